@@ -1,0 +1,48 @@
+"""Errors for user mistakes: each message says what went wrong and what to do.
+
+The CLI prints ``str(error)`` and exits with status 2; no traceback reaches the user.
+"""
+from __future__ import annotations
+
+import difflib
+from collections.abc import Iterable
+
+
+class FoonError(Exception):
+    """Base class of every error foon_opt raises for bad input."""
+
+
+class ParseError(FoonError):
+    """A malformed input file; carries the file name and the 1-based line number."""
+
+    def __init__(self, path: str, line: int | None, message: str):
+        self.path, self.line, self.message = str(path), line, message
+        where = f"{self.path}:{line}" if line is not None else self.path
+        super().__init__(f"{where}: {message}")
+
+
+class UnknownGoalError(FoonError):
+    """A goal label or object that matches nothing in the FOON."""
+
+    def __init__(self, wanted: str, known: Iterable[str], hint: str = ""):
+        close = difflib.get_close_matches(wanted, sorted(set(known)), n=5, cutoff=0.5)
+        msg = f"goal {wanted!r} is not an object of this FOON"
+        if close:
+            msg += "; closest labels: " + ", ".join(repr(c) for c in close)
+        if hint:
+            msg += f". {hint}"
+        super().__init__(msg)
+        self.close_matches = close
+
+
+class AmbiguousGoalError(FoonError):
+    """A goal label that several objects carry; the message lists them."""
+
+    def __init__(self, label: str, candidates: list[str]):
+        shown = "\n  ".join(candidates[:20])
+        more = f"\n  ... and {len(candidates) - 20} more" if len(candidates) > 20 else ""
+        super().__init__(
+            f"goal label {label!r} names {len(candidates)} objects; pick one with --goals FILE "
+            f"(a goal_nodes.json or goal_nodes.txt) or add --state/--container:\n  {shown}{more}"
+        )
+        self.candidates = candidates

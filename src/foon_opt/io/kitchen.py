@@ -1,0 +1,91 @@
+"""Kitchens and goals: JSON lists of objects, O/S text files, plain lists, or a label."""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from ..errors import ParseError
+from ..model import ObjectNode
+from ._source import read_text
+from .text import parse_lines
+
+OBJECTS = "a list of objects (JSON like kitchen.json, O/S lines like kitchen.txt, or one label a line)"
+
+
+def _object_from_json(item, path: str, line: int | None) -> ObjectNode:
+    if isinstance(item, str):
+        return ObjectNode.make(item)
+    if not isinstance(item, dict) or not isinstance(item.get("label"), str):
+        raise ParseError(path, line, f"expected an object {{\"label\": ..., \"states\": [...], "
+                                     f"\"ingredients\": [...], \"container\": ...}}, got {str(item)[:60]}")
+    states, ingredients = item.get("states") or [], item.get("ingredients") or []
+    container = item.get("container")
+    if not all(isinstance(s, str) for s in [*states, *ingredients]) or not (
+            container is None or isinstance(container, str)):
+        raise ParseError(path, line, f"object {item['label']!r}: states and ingredients must be lists of "
+                                     "strings and container a string or null")
+    return ObjectNode.make(item["label"].lower(), [s.lower() for s in states],
+                           [s.lower() for s in ingredients], container.lower() if container else None)
+
+
+def _json_objects(text: str, path: str) -> list[ObjectNode]:
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as e:
+        raise ParseError(path, e.lineno, f"invalid JSON ({e.msg}); expected {OBJECTS}") from None
+    if isinstance(data, dict):
+        data = data.get("objects", data.get("kitchen", data.get("goals")))
+    if not isinstance(data, list):
+        raise ParseError(path, 1, f"expected a JSON list of objects; expected {OBJECTS}")
+    # JSON line numbers of list items are not kept by the json module; point at the item index.
+    out = []
+    for i, item in enumerate(data):
+        try:
+            out.append(_object_from_json(item, path, None))
+        except ParseError as e:
+            raise ParseError(path, None, f"item {i}: {e.message}") from None
+    return out
+
+
+def _plain_objects(text: str, path: str) -> list[ObjectNode]:
+    """``label`` or ``label<TAB>state, state<TAB>{ingredients}<TAB>[container]`` per line."""
+    out = []
+    for no, raw in enumerate(text.split("\n"), 1):
+        line = raw.strip()
+        if not line or line.startswith("#"):
+            continue
+        label, *rest = [f.strip() for f in line.split("\t")]
+        states, ingredients, container = [], [], None
+        for f in rest:
+            if f.startswith("{") or f.startswith("["):
+                close = "}" if f[0] == "{" else "]"
+                if not f.endswith(close):
+                    raise ParseError(path, no, f"unclosed {f[0]!r} in {f!r}")
+                if f[0] == "{":
+                    ingredients = f[1:-1].split(",")
+                else:
+                    container = f[1:-1]
+            elif f:
+                states += f.split(",")
+        out.append(ObjectNode.make(label.lower(), [s.lower() for s in states],
+                                   [s.lower() for s in ingredients], container.lower() if container else None))
+    if not out:
+        raise ParseError(path, None, f"no objects found; expected {OBJECTS}")
+    return out
+
+
+def read_objects(path: str | Path) -> list[ObjectNode]:
+    """Read a kitchen or a goal list in any supported layout (detected from the content)."""
+    text = read_text(path, OBJECTS)
+    p = str(path)
+    head = text.lstrip()[:1]
+    if head in "[{":
+        return _json_objects(text, p)
+    first = next(l for l in text.split("\n") if l.strip() and not l.startswith("#"))
+    if first.split("\t")[0].rstrip("0123456789") in ("O", "S") and "\t" in first:
+        return parse_lines(text, p, objects_only=True).objects
+    return _plain_objects(text, p)
+
+
+read_kitchen = read_objects
+read_goals = read_objects

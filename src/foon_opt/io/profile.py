@@ -1,0 +1,93 @@
+"""Robot success-rate profiles: ``motion<TAB>rate`` lines, optional per-object overrides."""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ..errors import ParseError
+from ..model import FunctionalUnit
+from ._source import read_text
+
+WHAT = "a success-rate profile: 'motion<TAB>rate' lines, optionally 'motion<TAB>object<TAB>rate'"
+
+
+@dataclass
+class Profile:
+    """Success rates per motion, with overrides per (motion, object label).
+
+    The paper notes that rates depend on the objects as well as the motion; an override
+    applies when the unit has an input with that label (the lowest matching one wins,
+    so a profile never makes a unit look safer than its riskiest object).
+    """
+
+    rates: dict[str, float]
+    overrides: dict[tuple[str, str], float] = field(default_factory=dict)
+    default: float | None = None
+    source: str = "<memory>"
+
+    def rate(self, unit: FunctionalUnit) -> float:
+        motion = unit.motion_name
+        over = [self.overrides[(motion, o.label)] for o in unit.inputs if (motion, o.label) in self.overrides]
+        if over:
+            return min(over)
+        if motion in self.rates:
+            return self.rates[motion]
+        if self.default is not None:
+            return self.default
+        return min(self.rates.values()) if self.rates else 1.0
+
+    def missing(self, motions) -> list[str]:
+        return sorted(m for m in set(motions) if m not in self.rates)
+
+    def cost(self, unit: FunctionalUnit) -> float:
+        """-log(rate): reliabilities multiply, costs add."""
+        return -math.log(self.rate(unit))
+
+
+def _rate(text: str, path: str, no: int) -> float:
+    try:
+        r = float(text)
+    except ValueError:
+        raise ParseError(path, no, f"expected a success rate (a number in (0, 1]), got {text!r}") from None
+    if not (0.0 < r <= 1.0) or math.isnan(r):
+        raise ParseError(path, no, f"success rate {r} is outside (0, 1]; a rate is a probability > 0")
+    return r
+
+
+def read_profile(path: str | Path) -> Profile:
+    """Read ``motion.txt``-style files; ``*<TAB>rate`` sets the rate of unlisted motions."""
+    p = str(path)
+    rates: dict[str, float] = {}
+    overrides: dict[tuple[str, str], float] = {}
+    default = None
+    for no, raw in enumerate(read_text(path, WHAT).split("\n"), 1):
+        line = raw.strip()
+        if not line or line.startswith("#"):
+            continue
+        fields = [f.strip() for f in line.split("\t") if f.strip()]
+        if len(fields) == 2:
+            motion, rate = fields[0].lower().rstrip("*").strip(), _rate(fields[1], p, no)
+            if motion == "":
+                default = rate
+            elif motion in rates and rates[motion] != rate:
+                raise ParseError(p, no, f"motion {motion!r} is given two rates; keep one line per motion")
+            else:
+                rates[motion] = rate
+        elif len(fields) == 3:
+            overrides[(fields[0].lower().rstrip("*").strip(), fields[1].lower())] = _rate(fields[2], p, no)
+        else:
+            raise ParseError(p, no, f"expected 'motion<TAB>rate' or 'motion<TAB>object<TAB>rate', got {line[:50]!r}")
+    if not rates and default is None:
+        raise ParseError(p, None, f"no rates found; expected {WHAT}")
+    return Profile(rates, overrides, default, p)
+
+
+def uniform_profile(rate: float = 1.0) -> Profile:
+    return Profile({}, {}, rate, "<uniform>")
+
+
+def read_utensils(path: str | Path) -> frozenset[str]:
+    """One utensil label a line (``utensils.txt``)."""
+    text = read_text(path, "a list of utensil labels, one a line")
+    return frozenset(l.strip().lower() for l in text.split("\n") if l.strip() and not l.startswith("#"))
