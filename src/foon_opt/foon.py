@@ -104,8 +104,8 @@ class Foon:
 
     @cached_property
     def self_loops(self) -> list[int]:
-        """Units whose inputs equal their outputs."""
-        return [u for u in range(self.n_units) if set(self.unit_inputs[u]) == set(self.unit_outputs[u])]
+        """Units that take an object (not a bare tool) and give it back unchanged."""
+        return [u for u, unit in enumerate(self.units) if unit.loop_objects]
 
     # -- matrices for the optimisation models -------------------------------------------------
     def _incidence(self, lists: list[tuple[int, ...]]):

@@ -86,9 +86,10 @@ class FunctionalUnit:
         return self.motion.rstrip("*").strip()
 
     @property
-    def is_self_loop(self) -> bool:
-        """Its inputs equal its outputs: running it changes nothing."""
-        return set(self.inputs) == set(self.outputs)
+    def loop_objects(self) -> tuple[ObjectNode, ...]:
+        """Objects (other than bare tools) that the unit takes and gives back unchanged."""
+        outs = set(self.outputs)
+        return tuple(o for o in self.inputs if o in outs and not o.is_bare)
 
     def describe(self) -> str:
         ins = ", ".join(o.describe() for o in self.inputs)

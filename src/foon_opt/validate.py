@@ -97,8 +97,8 @@ def validate(units: Sequence[FunctionalUnit], kitchen: Iterable[ObjectNode], goa
     def ready(o: ObjectNode, avail: set[ObjectNode]) -> bool:
         return o in avail or is_free(o, semantics)
 
-    remarks = [Issue("self_loop", f"unit {i + 1} ({u.motion}) has inputs equal to its outputs: it changes nothing",
-                     (i,)) for i, u in enumerate(units) if u.is_self_loop]
+    remarks = [Issue("no_op", f"unit {i + 1} ({u.motion}) gives back exactly its inputs: it changes nothing",
+                     (i,)) for i, u in enumerate(units) if set(u.inputs) == set(u.outputs)]
 
     avail = set(kitchen)
     file_ok = True

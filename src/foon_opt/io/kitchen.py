@@ -28,22 +28,46 @@ def _object_from_json(item, path: str, line: int | None) -> ObjectNode:
                            [s.lower() for s in ingredients], container.lower() if container else None)
 
 
+def _item_lines(text: str) -> list[int]:
+    """1-based line of each item of a top-level JSON list (the json module keeps no positions)."""
+    dec, lines = json.JSONDecoder(), []
+    i = text.index("[") + 1
+    while True:
+        while i < len(text) and text[i] in " \t\r\n,":
+            i += 1
+        if i >= len(text) or text[i] == "]":
+            return lines
+        lines.append(text.count("\n", 0, i) + 1)
+        _, i = dec.raw_decode(text, i)
+
+
 def _json_objects(text: str, path: str) -> list[ObjectNode]:
     try:
         data = json.loads(text)
     except json.JSONDecodeError as e:
-        raise ParseError(path, e.lineno, f"invalid JSON ({e.msg}); expected {OBJECTS}") from None
+        raise ParseError(path, e.lineno, f"invalid JSON ({e.msg}, column {e.colno}); expected {OBJECTS}") from None
+    top_list = isinstance(data, list)
     if isinstance(data, dict):
         data = data.get("objects", data.get("kitchen", data.get("goals")))
+        if data is None:
+            raise ParseError(path, 1, "a JSON object without an 'objects', 'kitchen' or 'goals' list; "
+                                      f"expected {OBJECTS}")
     if not isinstance(data, list):
-        raise ParseError(path, 1, f"expected a JSON list of objects; expected {OBJECTS}")
-    # JSON line numbers of list items are not kept by the json module; point at the item index.
+        kind = {str: "string", int: "number", float: "number", bool: "boolean", dict: "object"}.get(
+            type(data), "null")
+        raise ParseError(path, 1, f"a JSON {kind}, not a list; expected {OBJECTS}")
     out = []
     for i, item in enumerate(data):
         try:
             out.append(_object_from_json(item, path, None))
         except ParseError as e:
-            raise ParseError(path, None, f"item {i}: {e.message}") from None
+            line = None
+            if top_list:
+                try:
+                    line = _item_lines(text)[i]
+                except (ValueError, IndexError):
+                    line = None
+            raise ParseError(path, line, f"item {i}: {e.message}") from None
     return out
 
 
@@ -79,9 +103,11 @@ def read_objects(path: str | Path) -> list[ObjectNode]:
     text = read_text(path, OBJECTS)
     p = str(path)
     head = text.lstrip()[:1]
-    if head in "[{":
+    if head in "[{" or Path(p).suffix.lower() == ".json":
         return _json_objects(text, p)
-    first = next(l for l in text.split("\n") if l.strip() and not l.startswith("#"))
+    first = next((l for l in text.split("\n") if l.strip() and not l.lstrip().startswith("#")), None)
+    if first is None:
+        raise ParseError(p, None, f"only comments, no objects; expected {OBJECTS}")
     if first.split("\t")[0].rstrip("0123456789") in ("O", "S") and "\t" in first:
         return parse_lines(text, p, objects_only=True).objects
     return _plain_objects(text, p)

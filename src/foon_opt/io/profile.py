@@ -51,7 +51,7 @@ def _rate(text: str, path: str, no: int) -> float:
     except ValueError:
         raise ParseError(path, no, f"expected a success rate (a number in (0, 1]), got {text!r}") from None
     if not (0.0 < r <= 1.0) or math.isnan(r):
-        raise ParseError(path, no, f"success rate {r} is outside (0, 1]; a rate is a probability > 0")
+        raise ParseError(path, no, f"success rate {text} is outside (0, 1]; expected a probability > 0 and <= 1")
     return r
 
 

@@ -91,7 +91,8 @@ def parse_lines(text: str, path: str, dialect: str = "auto", objects_only: bool 
     loose: list[_Obj] = []          # objects_only mode
     motion: tuple[str, tuple[str, ...], int] | None = None
     cur: _Obj | None = None
-    block_start = 1
+    block_start: int | None = None  # line of the current block's first record
+    no_motion: list[int] = []       # first lines of blocks skipped for lacking an M line
     seen_record = False
 
     def flush_obj() -> None:
@@ -115,10 +116,11 @@ def parse_lines(text: str, path: str, dialect: str = "auto", objects_only: bool 
                 tuple(o.moving for o in inputs), tuple(o.moving for o in outputs),
                 times, Path(path).name))
         elif inputs:
-            warnings.append(f"{path}:{block_start}: a unit without an M line (motion); "
+            no_motion.append(block_start or no)
+            warnings.append(f"{path}:{block_start or no}: a unit without an M line (motion); "
                             f"its {len(inputs)} object(s) were skipped")
         inputs, outputs, motion = [], [], None
-        block_start = no + 1
+        block_start = None
 
     for no, raw in enumerate(text.split("\n"), 1):
         line = raw.rstrip()
@@ -135,6 +137,8 @@ def parse_lines(text: str, path: str, dialect: str = "auto", objects_only: bool 
                 flush_unit(no)
             continue
         seen_record = True
+        if block_start is None:
+            block_start = no
         tag, ident, fields = _split_record(line, path, no)
         if ident:
             with_ids += 1
@@ -198,6 +202,10 @@ def parse_lines(text: str, path: str, dialect: str = "auto", objects_only: bool 
             raise ParseError(path, None, "no objects found; expected O<TAB>label lines")
     else:
         flush_unit(no + 1 if text else 1)
+        if not units and no_motion:
+            raise ParseError(path, no_motion[0], "no functional units found: the block starting here has no "
+                                                 "M line (motion); expected O/S lines, an M line and // for "
+                                                 "each unit")
         if not units:
             raise ParseError(path, None, "no functional units found; expected O/S lines, an M line and // "
                                          "for each unit")

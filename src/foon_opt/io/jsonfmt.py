@@ -1,0 +1,295 @@
+"""The two FOON JSON layouts: the bare list of units and the official FOON_API JSON.
+
+* ``"json"`` -- ``json-subgraphs/*.json``: a bare list of units ``{"input_nodes": [node],
+  "motion_node": "label", "output_nodes": [node]}`` with node = ``{"label", "states",
+  "ingredients", "container"}``; no ids, flags or times.
+* ``"foon_api_json"`` -- the FOON_API layout ``{"functional_units": [...], "source": [url]}``
+  whose nodes carry ``object_id``, ``object_label``, ``object_states`` (``state_id``,
+  ``state_label`` and an optional ``relative_object``), ``ingredients`` and
+  ``object_in_motion``, and whose motion is ``{"motion_id", "motion_label", "start_time",
+  "end_time"}``.
+
+The layout is detected from the top-level value (a list or an object). Relations follow the
+text reader: a state with a relative object sets the container (the last one wins) and its
+relation word is dropped; a ``contains``/``ingredients`` state marks the ``ingredients`` list
+and is dropped; any other state is kept. Labels, states and motions are lower-cased.
+Structural mistakes raise :class:`~foon_opt.errors.ParseError` naming the unit and the field.
+"""
+from __future__ import annotations
+
+import json
+from collections.abc import Iterable, Sequence
+from pathlib import Path
+
+from ..errors import ParseError
+from ..model import FunctionalUnit, ObjectNode
+from ._atomic import write_atomic
+from ._source import read_text
+from .text import ParsedFoon
+
+LAYOUTS = ("foon_api", "list")
+WHAT = ('FOON JSON: a list of units {"input_nodes", "motion_node", "output_nodes"} or '
+        'the FOON_API object {"functional_units": [...], "source": [...]}')
+_INGREDIENT_WORDS = {"contains", "ingredients", "ingredient"}
+_FLAGS = {"0": False, "1": True, "00": False, "01": True, "false": False, "true": True}
+
+
+class _ShapeError(Exception):
+    """A wrongly shaped value; the caller adds the file name and the unit index."""
+
+
+def _describe(value: object) -> str:
+    text = json.dumps(value, ensure_ascii=False) if not isinstance(value, str) else repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _string(container: dict, key: str, where: str, required: bool = True) -> str | None:
+    value = container.get(key)
+    if value is None and not required:
+        return None
+    if not isinstance(value, str):
+        got = "nothing" if key not in container else _describe(value)
+        raise _ShapeError(f"{where}expected {key!r} (a string), got {got}")
+    return value
+
+
+def _strings(container: dict, key: str, where: str) -> list[str]:
+    value = container.get(key)
+    if value is None:
+        return []
+    if not isinstance(value, list) or not all(isinstance(s, str) for s in value):
+        raise _ShapeError(f"{where}expected {key!r} to be a list of strings, got {_describe(value)}")
+    return [s.lower() for s in value]
+
+
+def _ingredient_list(node: dict, where: str) -> list[str]:
+    """FOON_API ``ingredients``: strings, or ingredient objects with an ``object_label``."""
+    value = node.get("ingredients")
+    if value is None:
+        return []
+    if not isinstance(value, list):
+        raise _ShapeError(f"{where}expected 'ingredients' to be a list, got {_describe(value)}")
+    out = []
+    for item in value:
+        if isinstance(item, dict) and isinstance(item.get("object_label"), str):
+            item = item["object_label"]
+        if not isinstance(item, str):
+            raise _ShapeError(f"{where}expected 'ingredients' to hold strings, got {_describe(item)}")
+        out.append(item.lower())
+    return out
+
+
+def _list_node(node: dict, where: str) -> ObjectNode:
+    label = _string(node, "label", where)
+    states = _strings(node, "states", where)
+    ingredients = _strings(node, "ingredients", where)
+    container = _string(node, "container", where, required=False)
+    return ObjectNode.make(label.lower(), states, ingredients, container.lower() if container else None)
+
+
+def _api_node(node: dict, where: str) -> tuple[ObjectNode, bool | None]:
+    label = _string(node, "object_label", where)
+    raw_states = node.get("object_states")
+    if raw_states is None:
+        raw_states = []
+    if not isinstance(raw_states, list):
+        raise _ShapeError(f"{where}expected 'object_states' to be a list, got {_describe(raw_states)}")
+    ingredients = _ingredient_list(node, where)
+    states: list[str] = []
+    container: str | None = None
+    for j, st in enumerate(raw_states):
+        at = f"{where}object_states[{j}]: "
+        if isinstance(st, str):          # tolerated: a bare state label
+            st = {"state_label": st}
+        if not isinstance(st, dict):
+            raise _ShapeError(f"{at}expected a state {{\"state_label\": ...}}, got {_describe(st)}")
+        word = _string(st, "state_label", at).strip().lower()
+        rel = _string(st, "relative_object", at, required=False)
+        rel = rel.strip() if rel else ""
+        if word in _INGREDIENT_WORDS:
+            if rel.startswith("{") and rel.endswith("}"):
+                ingredients += [s.strip().lower() for s in rel[1:-1].split(",")]
+            continue                    # the marker of the "ingredients" list
+        if not rel:
+            states.append(word)
+        elif rel.startswith("{") and rel.endswith("}"):
+            ingredients += [s.strip().lower() for s in rel[1:-1].split(",")]
+            states.append(word)         # as the text reader: {..} on a state word keeps the word
+        else:
+            if rel.startswith("[") and rel.endswith("]"):
+                rel = rel[1:-1].strip()
+            container = rel.lower() or container
+    moving = node.get("object_in_motion")
+    flag: bool | None
+    if moving is None:
+        flag = None
+    elif isinstance(moving, bool):
+        flag = moving
+    elif isinstance(moving, int):
+        flag = bool(moving)
+    else:
+        flag = _FLAGS.get(str(moving).strip().lower())
+    return ObjectNode.make(label.lower(), states, ingredients, container), flag
+
+
+def _motion(unit: dict, where: str) -> tuple[str, tuple[str, ...] | None]:
+    if "motion_node" not in unit or unit["motion_node"] is None:
+        raise _ShapeError(f"{where}expected 'motion_node' (every unit needs a motion)")
+    m = unit["motion_node"]
+    if isinstance(m, str):
+        label, times = m, None
+    elif isinstance(m, dict):
+        label = _string(m, "motion_label", f"{where}motion_node: ")
+        times = tuple(str(m[k]).strip() for k in ("start_time", "end_time")
+                      if m.get(k) is not None and str(m[k]).strip())
+    else:
+        raise _ShapeError(f"{where}expected 'motion_node' to be a motion label or "
+                          f"{{\"motion_label\": ...}}, got {_describe(m)}")
+    if not label.strip():
+        raise _ShapeError(f"{where}expected 'motion_node' to name a motion, got an empty label")
+    return label.strip().lower(), times
+
+
+def _unit(unit: object, i: int, name: str, warnings: list[str], path: str) -> FunctionalUnit:
+    where = f"unit {i}: "
+    if not isinstance(unit, dict):
+        raise _ShapeError(f"{where}expected a unit {{\"input_nodes\", \"motion_node\", "
+                          f"\"output_nodes\"}}, got {_describe(unit)}")
+    motion, times = _motion(unit, where)
+    sides: list[tuple[tuple[ObjectNode, ...], tuple[bool, ...]]] = []
+    for side in ("input_nodes", "output_nodes"):
+        nodes = unit.get(side)
+        if not isinstance(nodes, list):
+            got = "nothing" if side not in unit else _describe(nodes)
+            raise _ShapeError(f"{where}expected {side!r} (a list of objects), got {got}")
+        objs, flags = [], []
+        for j, node in enumerate(nodes):
+            at = f"{where}{side}[{j}]: "
+            if not isinstance(node, dict):
+                raise _ShapeError(f"{at}expected an object node, got {_describe(node)}")
+            if "object_label" in node or "object_states" in node:
+                obj, flag = _api_node(node, at)
+                if flag is None and node.get("object_in_motion") is not None:
+                    warnings.append(f"{path}: {at}motion flag {node['object_in_motion']!r} "
+                                    "is not 0 or 1; read as 0")
+            else:
+                if "label" not in node:
+                    raise _ShapeError(f"{at}expected 'label' (or 'object_label'), a string; "
+                                      f"got keys {sorted(node)}")
+                obj, flag = _list_node(node, at), None
+            objs.append(obj)
+            flags.append(bool(flag))
+        sides.append((tuple(objs), tuple(flags)))
+    (ins, in_flags), (outs, out_flags) = sides
+    if not outs:
+        warnings.append(f"{path}: unit {i} ('{motion}') has no output objects")
+    return FunctionalUnit(ins, motion, outs, in_flags, out_flags, times, name)
+
+
+def parse_foon_json(text: str, path: str) -> ParsedFoon:
+    """Parse the text of a FOON JSON file in either layout (``path`` names it in errors)."""
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as e:
+        raise ParseError(path, e.lineno, f"invalid JSON ({e.msg}, column {e.colno}); expected {WHAT}") from None
+    header: list[str] = []
+    if isinstance(data, list):
+        dialect, raw_units = "json", data
+        first = data[0] if data else None
+        if isinstance(first, dict) and "label" in first and "input_nodes" not in first \
+                and "motion_node" not in first:
+            raise ParseError(path, None, "a list of objects (like kitchen.json or goal_nodes.json), "
+                                         f"not of units; expected {WHAT}")
+    elif isinstance(data, dict):
+        dialect, raw_units = "foon_api_json", data.get("functional_units")
+        if not isinstance(raw_units, list):
+            got = "nothing" if "functional_units" not in data else _describe(raw_units)
+            raise ParseError(path, None, f"expected 'functional_units' (a list of units), got {got}; "
+                                         f"expected {WHAT}")
+        sources = data.get("source", [])
+        if isinstance(sources, str):
+            sources = [sources]
+        if not isinstance(sources, list) or not all(isinstance(s, str) for s in sources):
+            raise ParseError(path, None, f"expected 'source' to be a list of strings, got {_describe(sources)}")
+        header = [f"# Source:\t{s}" for s in sources]
+    else:
+        raise ParseError(path, 1, f"the top-level JSON value is {type(data).__name__} {_describe(data)}; "
+                                  f"expected {WHAT}")
+    warnings: list[str] = []
+    name = Path(path).name
+    units = []
+    for i, raw in enumerate(raw_units):
+        try:
+            units.append(_unit(raw, i, name, warnings, path))
+        except _ShapeError as e:
+            raise ParseError(path, None, str(e)) from None
+    if not units:
+        raise ParseError(path, None, f"no functional units found; expected {WHAT}")
+    return ParsedFoon(path, dialect, units, header=header, warnings=warnings)
+
+
+def read_foon_json(path: str | Path) -> ParsedFoon:
+    """Read a FOON JSON file; ``dialect`` is ``"json"`` (bare list) or ``"foon_api_json"``."""
+    return parse_foon_json(read_text(path, WHAT), str(path))
+
+
+# -- writers -------------------------------------------------------------------------------
+
+def _dumps(data: object) -> str:
+    return json.dumps(data, indent=2, sort_keys=False, ensure_ascii=False) + "\n"
+
+
+def format_foon_list_json(units: Iterable[FunctionalUnit]) -> str:
+    """The bare-list layout of ``json-subgraphs/`` (no ids, flags or times)."""
+    return _dumps([{"input_nodes": [o.to_dict() for o in u.inputs], "motion_node": u.motion,
+                    "output_nodes": [o.to_dict() for o in u.outputs]} for u in units])
+
+
+def format_foon_api_json(units: Iterable[FunctionalUnit], source: Sequence[str] | str = ()) -> str:
+    """The FOON_API layout. Object ids are numbered by label, state ids by state label and
+    motion ids by motion name (``pour*`` shares ``pour``'s id), each in first-use order from 0;
+    missing times are written ``"Assumed"`` as in the official text writer."""
+    ids: dict[str, dict[str, int]] = {"O": {}, "S": {}, "M": {}}
+
+    def nid(kind: str, key: str) -> int:
+        table = ids[kind]
+        return table.setdefault(key, len(table))
+
+    def state(label: str, rel: str | None = None) -> dict:
+        out: dict = {"state_id": nid("S", label), "state_label": label}
+        if rel is not None:
+            out["relative_object"] = rel
+        return out
+
+    def node(o: ObjectNode, moving: bool) -> dict:
+        states = [state(s) for s in o.states]
+        if o.ingredients:
+            states.append(state("contains"))
+        if o.container:
+            states.append(state("in", o.container))
+        return {"object_id": nid("O", o.label), "object_label": o.label, "object_states": states,
+                "ingredients": list(o.ingredients), "object_in_motion": "1" if moving else "0",
+                "has_portions": "False"}
+
+    def flag(flags: tuple[bool, ...], i: int) -> bool:
+        return bool(flags[i]) if i < len(flags) else False
+
+    out = []
+    for u in units:
+        ins = [node(o, flag(u.input_moving, i)) for i, o in enumerate(u.inputs)]
+        times = [t for t in (u.times or ()) if t] + ["Assumed", "Assumed"]
+        motion = {"motion_id": nid("M", u.motion_name), "motion_label": u.motion,
+                  "start_time": times[0], "end_time": times[1]}
+        outs = [node(o, flag(u.output_moving, i)) for i, o in enumerate(u.outputs)]
+        out.append({"input_nodes": ins, "motion_node": motion, "output_nodes": outs})
+    sources = [source] if isinstance(source, str) else list(source)
+    return _dumps({"functional_units": out, "source": sources})
+
+
+def write_foon_json(units: Iterable[FunctionalUnit], path: str | Path, layout: str = "foon_api",
+                    source: Sequence[str] | str = ()) -> None:
+    """Write units atomically in the ``"foon_api"`` or the ``"list"`` layout."""
+    if layout not in LAYOUTS:
+        raise ValueError(f"unknown JSON layout {layout!r}; expected one of {', '.join(LAYOUTS)}")
+    text = format_foon_api_json(units, source) if layout == "foon_api" else format_foon_list_json(units)
+    write_atomic(path, text)

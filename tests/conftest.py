@@ -1,0 +1,43 @@
+"""Shared fixtures: the reference data in FOON_SHARED (default ../shared).
+
+A test that needs the data is skipped when it is missing on a developer's machine, and
+fails when it is missing on CI (CI=true), so it can never pass silently there.
+"""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pytest
+
+from foon_opt.defaults import shared_dir
+
+SHARED = shared_dir()
+
+
+def need_shared(*parts: str) -> Path:
+    path = SHARED.joinpath(*parts)
+    if not path.exists():
+        msg = f"reference data missing: {path} (set FOON_SHARED)"
+        if os.environ.get("CI"):
+            pytest.fail(msg)
+        pytest.skip(msg)
+    return path
+
+
+@pytest.fixture(scope="session")
+def course10():
+    """course-2021-10 loaded once: (foon, kitchen, goals, profile, utensils)."""
+    from foon_opt import read_foon, read_goals, read_kitchen, read_profile, read_utensils
+
+    d = need_shared("foon", "course-2021-10")
+    return (read_foon(d / "FOON.txt", warn=lambda m: None), frozenset(read_kitchen(d / "kitchen.json")),
+            read_goals(d / "goal_nodes.json"), read_profile(d / "motion.txt"), read_utensils(d / "utensils.txt"))
+
+
+@pytest.fixture(scope="session")
+def course10_ctx(course10):
+    from foon_opt import Context
+
+    foon, kitchen, goals, profile, utensils = course10
+    return Context(foon, kitchen, profile, "course", utensils)

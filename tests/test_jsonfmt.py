@@ -1,0 +1,290 @@
+"""The FOON JSON layouts: the json-subgraphs bare list and the official FOON_API JSON."""
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from foon_opt.errors import ParseError
+from foon_opt.io.jsonfmt import (
+    format_foon_api_json,
+    format_foon_list_json,
+    parse_foon_json,
+    read_foon_json,
+    write_foon_json,
+)
+from foon_opt.io.text import ParsedFoon, read_foon_text
+from foon_opt.model import FunctionalUnit, ObjectNode
+
+REPO = Path(__file__).resolve().parents[1]
+SHARED = Path(os.environ.get("FOON_SHARED", REPO.parent / "shared"))
+
+# Counted from the 111 files of json-subgraphs/ (2022 revision): 2,487 units in all, of which
+# 2,376 are distinct across files (a few units recur in several recipes; 5 recur inside a file).
+SUBGRAPH_FILES = 111
+SUBGRAPH_UNITS = 2487
+SUBGRAPH_DISTINCT_UNITS = 2376
+COURSE_UNITS = 2376
+
+
+def _shared(*parts: str) -> Path:
+    """A path in the shared data folder; skip when it is missing, unless on CI."""
+    p = SHARED.joinpath(*parts)
+    if not p.exists():
+        msg = f"shared FOON data not found at {p} (set FOON_SHARED)"
+        if os.environ.get("CI"):
+            pytest.fail(msg)
+        pytest.skip(msg)
+    return p
+
+
+@pytest.fixture(scope="module")
+def subgraphs() -> list[ParsedFoon]:
+    folder = _shared("foon", "json-subgraphs")
+    return [read_foon_json(f) for f in sorted(folder.glob("*.json"))]
+
+
+def _same_units(a: list[FunctionalUnit], b: list[FunctionalUnit]) -> None:
+    """Equal lists, and also the same objects in the same order and the same flags."""
+    assert a == b
+    for u, v in zip(a, b):
+        assert (u.motion, u.inputs, u.outputs) == (v.motion, v.inputs, v.outputs)
+
+
+# -- the json-subgraphs files ---------------------------------------------------------------
+
+def test_every_subgraph_file_parses(subgraphs):
+    total = sum(len(p.units) for p in subgraphs)
+    distinct = len({u for p in subgraphs for u in p.units})
+    print(f"json-subgraphs: {len(subgraphs)} files, {total} units, {distinct} distinct")
+    assert len(subgraphs) == SUBGRAPH_FILES
+    assert total == SUBGRAPH_UNITS
+    assert distinct == SUBGRAPH_DISTINCT_UNITS
+    for p in subgraphs:
+        assert p.dialect == "json"
+        assert p.units, p.path
+        assert all(u.source == Path(p.path).name and u.times is None for u in p.units)
+        assert all(len(u.input_moving) == len(u.inputs) and not any(u.input_moving) for u in p.units)
+
+
+def test_subgraph_reads_nodes_as_written():
+    p = read_foon_json(_shared("foon", "json-subgraphs", "0001-whipped_cream.json"))
+    first = p.units[0]
+    assert first.motion == "turn on"
+    assert first.inputs[0] == ObjectNode.make("mixer", ["off (ready)"], container="mixing bowl")
+    assert first.outputs == (ObjectNode.make("mixer", ["on"], container="mixing bowl"),)
+    carton = p.units[1].inputs[0]
+    assert carton == ObjectNode.make("carton", ingredients=["heavy cream"])
+
+
+def test_the_one_unit_without_outputs_is_a_warning(subgraphs):
+    warned = [w for p in subgraphs for w in p.warnings]
+    assert len(warned) == 1 and "0018-" in warned[0] and "no output objects" in warned[0]
+
+
+@pytest.mark.parametrize("layout", ["foon_api", "list"])
+def test_subgraphs_round_trip(subgraphs, layout, tmp_path):
+    for p in subgraphs:
+        out = tmp_path / f"{layout}-{Path(p.path).name}"
+        write_foon_json(p.units, out, layout=layout)
+        back = read_foon_json(out)
+        assert back.dialect == ("foon_api_json" if layout == "foon_api" else "json")
+        _same_units(back.units, p.units)
+    assert not list(tmp_path.glob(".*.tmp")), "atomic write left a temporary file"
+
+
+# -- the course FOON through FOON_API JSON -----------------------------------------------------
+
+def test_course_foon_round_trip(tmp_path):
+    course = read_foon_text(_shared("foon", "course-2021-10", "FOON.txt"))
+    assert len(course.units) == COURSE_UNITS
+    out = tmp_path / "FOON.json"
+    write_foon_json(course.units, out, source=["https://example.org/foon"])
+    back = read_foon_json(out)
+    assert back.dialect == "foon_api_json"
+    assert len(back.units) == COURSE_UNITS
+    _same_units(back.units, course.units)
+    assert back.header == ["# Source:\thttps://example.org/foon"]
+    # and once more: the text is a fixed point of read -> write
+    assert format_foon_api_json(back.units, ["https://example.org/foon"]) == out.read_text("utf-8")
+
+
+# -- a hand-written FOON_API file ------------------------------------------------------------
+
+HAND = {
+    "functional_units": [{
+        "input_nodes": [
+            {"object_id": 7, "object_label": "Bowl",
+             "object_states": [{"state_id": 3, "state_label": "contains"},
+                               {"state_id": 9, "state_label": "on", "relative_object": "table"},
+                               {"state_id": 4, "state_label": "in", "relative_object": "Fridge"}],
+             "ingredients": ["Egg", "milk", "egg"], "object_in_motion": "0", "has_portions": "False"},
+            {"object_id": 2, "object_label": "whisk", "object_states": [{"state_id": 1, "state_label": "clean"}],
+             "ingredients": [], "object_in_motion": "1", "has_portions": "False"},
+            {"object_id": 5, "object_label": "tea cup",
+             "object_states": [{"state_id": 8, "state_label": "unsweetened tea"}],
+             "ingredients": ["tea", "sugar"], "object_in_motion": "0", "has_portions": "False"},
+        ],
+        "motion_node": {"motion_id": 4, "motion_label": "Mix*", "start_time": "0:01", "end_time": "0:09"},
+        "output_nodes": [
+            {"object_id": 7, "object_label": "bowl",
+             "object_states": [{"state_id": 10, "state_label": "mixed"},
+                               {"state_id": 4, "state_label": "in", "relative_object": "[fridge]"},
+                               {"state_id": 3, "state_label": "ingredients"}],
+             "ingredients": ["milk", "egg"], "object_in_motion": 0, "has_portions": "False"},
+        ],
+    }],
+    "source": ["https://example.org/recipe"],
+}
+
+
+def test_hand_written_foon_api_json(tmp_path):
+    f = tmp_path / "hand.json"
+    f.write_text(json.dumps(HAND), encoding="utf-8")
+    p = read_foon_json(f)
+    assert p.dialect == "foon_api_json"
+    assert p.header == ["# Source:\thttps://example.org/recipe"]
+    assert p.warnings == []
+    (u,) = p.units
+    assert u.motion == "mix*" and u.motion_name == "mix"
+    assert u.times == ("0:01", "0:09")
+    assert u.input_moving == (False, True, False) and u.output_moving == (False,)
+    assert u.source == "hand.json"
+    bowl, whisk, cup = u.inputs
+    # relations: the last relative object wins and the relation words are dropped
+    assert bowl == ObjectNode("bowl", (), ("egg", "milk"), "fridge")
+    assert whisk == ObjectNode("whisk", ("clean",))
+    # ingredients on a state that is not "contains": the state word is kept (Fig. 3 style)
+    assert cup == ObjectNode("tea cup", ("unsweetened tea",), ("sugar", "tea"))
+    assert u.outputs == (ObjectNode("bowl", ("mixed",), ("egg", "milk"), "fridge"),)
+
+
+def test_writer_ids_and_layout():
+    bowl = ObjectNode.make("bowl", ["mixed"], ["egg", "milk"], "fridge")
+    egg = ObjectNode.make("egg", ["whole"])
+    units = [FunctionalUnit((egg, bowl), "pour", (bowl,), (True, False), (False,), ("1:00", "1:05")),
+             FunctionalUnit((bowl,), "pour*", (ObjectNode.make("egg", ["cracked"]),))]
+    text = format_foon_api_json(units, source="https://example.org")
+    assert text == format_foon_api_json(units, source=["https://example.org"])  # deterministic
+    data = json.loads(text)
+    assert list(data) == ["functional_units", "source"] and data["source"] == ["https://example.org"]
+    u0, u1 = data["functional_units"]
+    e, b = u0["input_nodes"]
+    assert (e["object_id"], b["object_id"], u1["output_nodes"][0]["object_id"]) == (0, 1, 0)
+    assert e["object_in_motion"] == "1" and b["object_in_motion"] == "0"
+    assert e["object_states"] == [{"state_id": 0, "state_label": "whole"}]
+    assert b["object_states"] == [{"state_id": 1, "state_label": "mixed"},
+                                  {"state_id": 2, "state_label": "contains"},
+                                  {"state_id": 3, "state_label": "in", "relative_object": "fridge"}]
+    assert b["ingredients"] == ["egg", "milk"]
+    assert u1["output_nodes"][0]["object_states"] == [{"state_id": 4, "state_label": "cracked"}]
+    assert u0["motion_node"] == {"motion_id": 0, "motion_label": "pour", "start_time": "1:00", "end_time": "1:05"}
+    assert u1["motion_node"] == {"motion_id": 0, "motion_label": "pour*",
+                                 "start_time": "Assumed", "end_time": "Assumed"}
+    assert text.startswith('{\n  "functional_units": [\n')  # indent=2
+    listed = json.loads(format_foon_list_json(units))
+    assert listed[0] == {"input_nodes": [egg.to_dict(), bowl.to_dict()], "motion_node": "pour",
+                         "output_nodes": [bowl.to_dict()]}
+    back = parse_foon_json(text, "w.json").units
+    assert back == units and back[0].times == ("1:00", "1:05") and back[0].input_moving == (True, False)
+
+
+def test_unknown_layout_is_refused(tmp_path):
+    with pytest.raises(ValueError, match="layout"):
+        write_foon_json([], tmp_path / "x.json", layout="yaml")
+
+
+_label = st.text(alphabet="abcdefgh -", min_size=1, max_size=8).map(str.strip).filter(bool)
+_state = _label.filter(lambda s: s not in {"contains", "ingredients", "ingredient"})
+_node = st.builds(ObjectNode.make, _label, st.lists(_state, max_size=3), st.lists(_label, max_size=3),
+                  st.none() | _label)
+_unit = st.builds(FunctionalUnit, st.lists(_node, max_size=4).map(tuple), _label.map(lambda m: m + "*") | _label,
+                  st.lists(_node, max_size=3).map(tuple))
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(_unit, min_size=1, max_size=5))
+def test_random_units_round_trip(units):
+    for text in (format_foon_api_json(units), format_foon_list_json(units)):
+        _same_units(parse_foon_json(text, "h.json").units, units)
+
+
+# -- malformed input ------------------------------------------------------------------------
+
+_NODE = {"label": "egg", "states": [], "ingredients": [], "container": None}
+_API_NODE = {"object_id": 0, "object_label": "egg", "object_states": [], "ingredients": [],
+             "object_in_motion": "0"}
+_MOTION = {"motion_id": 0, "motion_label": "crack", "start_time": "Assumed", "end_time": "Assumed"}
+
+MALFORMED = {
+    "invalid JSON": ('[{"input_nodes": [],\n "motion_node": "pour",\n ]', "invalid JSON"),
+    "a number": ("42", "top-level JSON value is int"),
+    "a string": ('"pour"', "top-level JSON value is str"),
+    "unit without motion_node": (json.dumps([{"input_nodes": [_NODE], "motion_node": "crack", "output_nodes": []},
+                                             {"input_nodes": [_NODE], "output_nodes": [_NODE]}]),
+                                 "unit 1: expected 'motion_node'"),
+    "null motion": (json.dumps([{"input_nodes": [], "motion_node": None, "output_nodes": []}]),
+                    "unit 0: expected 'motion_node'"),
+    "empty motion": (json.dumps([{"input_nodes": [], "motion_node": " ", "output_nodes": []}]),
+                     "unit 0: expected 'motion_node' to name a motion"),
+    "node without label": (json.dumps([{"input_nodes": [_NODE, {"states": ["raw"]}], "motion_node": "crack",
+                                        "output_nodes": [_NODE]}]), "unit 0: input_nodes[1]: expected 'label'"),
+    "label not a string": (json.dumps([{"input_nodes": [], "motion_node": "crack",
+                                        "output_nodes": [{"label": 3}]}]),
+                           "unit 0: output_nodes[0]: expected 'label' (a string)"),
+    "states not a list": (json.dumps([{"input_nodes": [dict(_NODE, states="raw")], "motion_node": "crack",
+                                       "output_nodes": []}]), "expected 'states' to be a list of strings"),
+    "missing output_nodes": (json.dumps([{"input_nodes": [_NODE], "motion_node": "crack"}]),
+                             "unit 0: expected 'output_nodes'"),
+    "unit not an object": (json.dumps([["egg"]]), "unit 0: expected a unit"),
+    "empty list": ("[]", "no functional units"),
+    "a list of objects": (json.dumps([_NODE]), "list of objects"),
+    "no functional_units": (json.dumps({"units": []}), "expected 'functional_units'"),
+    "api node without object_label": (
+        json.dumps({"functional_units": [{"input_nodes": [dict(_API_NODE, object_label=None)],
+                                          "motion_node": _MOTION, "output_nodes": []}]}),
+        "unit 0: input_nodes[0]: expected 'object_label'"),
+    "api motion without label": (
+        json.dumps({"functional_units": [{"input_nodes": [_API_NODE], "motion_node": {"motion_id": 1},
+                                          "output_nodes": [_API_NODE]}]}),
+        "unit 0: motion_node: expected 'motion_label'"),
+    "api state without label": (
+        json.dumps({"functional_units": [{"input_nodes": [dict(_API_NODE, object_states=[{"state_id": 1}])],
+                                          "motion_node": _MOTION, "output_nodes": []}]}),
+        "unit 0: input_nodes[0]: object_states[0]: expected 'state_label'"),
+}
+
+
+@pytest.mark.parametrize("name", list(MALFORMED))
+def test_malformed_json_raises_parse_error(name, tmp_path):
+    text, fragment = MALFORMED[name]
+    f = tmp_path / "bad-input.json"
+    f.write_text(text, encoding="utf-8")
+    with pytest.raises(ParseError) as info:
+        read_foon_json(f)
+    assert "bad-input.json" in str(info.value)
+    assert fragment in str(info.value), str(info.value)
+
+
+def test_invalid_json_carries_the_line(tmp_path):
+    f = tmp_path / "broken.json"
+    f.write_text(MALFORMED["invalid JSON"][0], encoding="utf-8")
+    with pytest.raises(ParseError) as info:
+        read_foon_json(f)
+    assert info.value.line == 3 and str(info.value).startswith(f"{f}:3: invalid JSON (")
+    assert "expected" in info.value.message
+
+
+@pytest.mark.parametrize("content", [None, "", b"\x00\x01"])
+def test_missing_empty_and_binary_files(content, tmp_path):
+    f = tmp_path / "odd.json"
+    if isinstance(content, str):
+        f.write_text(content)
+    elif content is not None:
+        f.write_bytes(content)
+    with pytest.raises(ParseError, match="odd.json"):
+        read_foon_json(f)
