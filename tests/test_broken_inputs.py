@@ -1,0 +1,392 @@
+"""Broken inputs: every user mistake raises a foon_opt error that names the file, the line
+(``file:line:``) where there is one, and says what was expected instead.
+"""
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+
+from conftest import need_shared
+from foon_opt import read_foon, read_goals, read_kitchen, read_profile, read_utensils, resolve_goal
+from foon_opt.defaults import default_paths
+from foon_opt.errors import AmbiguousGoalError, FoonError, ParseError, UnknownGoalError
+from foon_opt.io.text import parse_lines
+from foon_opt.model import ObjectNode
+
+T = "\t"
+QUIET = {"warn": lambda m: None}
+
+# One well-formed unit (6 lines, the last one a // separator).
+UNIT = f"O{T}pot\nS{T}empty\nM{T}boil\nO{T}pot\nS{T}hot\n//\n"
+
+
+def _write(tmp_path: Path, name: str, content: str | bytes) -> Path:
+    path = tmp_path / name
+    path.write_bytes(content if isinstance(content, bytes) else content.encode("utf-8"))
+    return path
+
+
+def _check(err: FoonError, path: Path, line: int | None, phrase: str) -> str:
+    """The message names the file, the line (or no line), and says what was expected."""
+    msg = str(err)
+    if line is None:
+        assert msg.startswith(f"{path}: "), msg
+        assert not re.match(re.escape(str(path)) + r":\d", msg), msg
+    else:
+        assert msg.startswith(f"{path}:{line}: "), msg
+        assert err.line == line
+    assert err.path == str(path)
+    assert phrase in msg, msg
+    assert "Traceback" not in msg
+    return msg
+
+
+# -- FOON text files -----------------------------------------------------------------------------
+
+FOON_CASES = [
+    # id, file content, line of the error (None: the whole file), phrase of the message
+    ("s-before-o", f"S{T}hot\nO{T}pot\nM{T}boil\nO{T}pot\n//\n", 1, "S line before any O line; expected O<TAB>label"),
+    ("s-before-o-after-sep", UNIT + f"S{T}hot\n", 7, "S line before any O line"),
+    ("only-block-without-m", f"O{T}pot\nS{T}empty\nO{T}water\n//\n", 1, "has no M line (motion)"),
+    ("only-block-without-m-after-header", f"# recipe\n\n//\nO{T}pot\nS{T}empty\n//\n", 4, "no functional units found"),
+    ("second-m", f"O{T}pot\nM{T}boil\nO{T}pot\nM{T}heat\nO{T}pan\n//\n", 4, "a second M line in one unit; expected //"),
+    ("unclosed-brace", f"O{T}pot\nS{T}contains{T}{{water,salt\nM{T}boil\nO{T}pot\n//\n", 2, "unclosed '{' in '{water,salt'; expected {a,b,...}"),
+    ("unclosed-bracket", f"O{T}pot\nS{T}in{T}[stove\nM{T}boil\nO{T}pot\n//\n", 2, "unclosed '[' in '[stove'; expected [label]"),
+    ("brace-on-state", f"O{T}pot\nS{T}contains {{water\nM{T}boil\nO{T}pot\n//\n", 2,
+     "expected {...} closed on the same line"),
+    ("bracket-on-label", f"O{T}pot [stove\nM{T}boil\nO{T}pot\n//\n", 1, "unbalanced '['"),
+    ("o-without-label", UNIT + f"O\nS{T}hot\n", 7, "expected O<TAB>label"),
+    ("o-with-empty-label", UNIT + f"O{T}\nS{T}hot\n", 7, "expected O<TAB>label"),
+    ("s-without-state", f"O{T}pot\nS{T}\nM{T}boil\nO{T}pot\n//\n", 2, "expected S<TAB>state"),
+    ("m-without-motion", f"O{T}pot\nM{T}\nO{T}pot\n//\n", 2, "expected M<TAB>motion"),
+    ("unknown-tag", f"O{T}pot\nX{T}what\nM{T}boil\nO{T}pot\n//\n", 2, "expected a line starting with O, S, M, // or #"),
+    ("lowercase-tag", UNIT + UNIT + f"o{T}pan\n", 13, "expected a line starting with O, S, M"),
+    ("spaces-not-tabs", f"O pot\nS hot\nM boil\nO pot\n//\n", 1, "fields must be separated by TAB"),
+    ("spaces-on-m-line", f"O{T}pot\nM boil\nO{T}pot\n//\n", 2, "fields must be separated by TAB"),
+    ("bad-relation", f"O{T}pot\nS{T}in{T}stove\nM{T}boil\nO{T}pot\n//\n", 2, "expected {ingredients} or [container]"),
+    ("empty-file", "", None, "empty file; expected a FOON text file"),
+    ("whitespace-only", "  \n\t\n   \r\n", None, "empty file; expected a FOON text file"),
+    ("comments-only", "# a header\n# nothing else\n", None, "no functional units found; expected O/S lines, an M line"),
+    ("separators-only", "//\n//\n", None, "no functional units found"),
+    ("binary-nul", b"O\tpot\x00\x00\x01\nM\tboil\n", None, "binary file (NUL bytes)"),
+    ("latin-1", "O\tpot\nS\tcaf\xe9 au lait\nM\tboil\n".encode("latin-1"), 2, "not UTF-8 text"),
+    ("latin-1-late", (UNIT * 3 + "O\tcr\xe8me\n").encode("latin-1"), 19, "not UTF-8 text"),
+]
+
+
+@pytest.mark.parametrize("content,line,phrase", [c[1:] for c in FOON_CASES], ids=[c[0] for c in FOON_CASES])
+def test_broken_foon_text(tmp_path, content, line, phrase):
+    path = _write(tmp_path, "broken.txt", content)
+    with pytest.raises(ParseError) as ei:
+        read_foon(path, **QUIET)
+    _check(ei.value, path, line, phrase)
+
+
+def test_one_block_without_m_is_a_warning_and_the_others_are_read(tmp_path):
+    # Lines 1-6: a unit; 7-9: a block without an M line; 10-15: another unit.
+    path = _write(tmp_path, "partial.txt", UNIT + f"O{T}pan\nS{T}cold\n//\n" + UNIT.replace("boil", "heat"))
+    warnings: list[str] = []
+    foon = read_foon(path, warn=warnings.append)
+    assert foon.n_units == 2
+    assert sorted(u.motion for u in foon.units) == ["boil", "heat"]
+    assert len(warnings) == 1
+    assert warnings[0].startswith(f"{path}:7: ") and "without an M line (motion)" in warnings[0]
+    assert "1 object(s) were skipped" in warnings[0]
+
+
+def test_warning_points_at_the_block_not_at_a_comment_before_it(tmp_path):
+    path = _write(tmp_path, "commented.txt", UNIT + f"# a stray block\n\nO{T}pan\n//\n" + UNIT)
+    warnings: list[str] = []
+    read_foon(path, warn=warnings.append)
+    assert [w.split(": ")[0] for w in warnings] == [f"{path}:9"]
+
+
+def test_unit_without_outputs_is_a_warning_with_its_line(tmp_path):
+    path = _write(tmp_path, "noout.txt", UNIT + f"O{T}pan\nM{T}wipe\n//\n")
+    warnings: list[str] = []
+    foon = read_foon(path, warn=warnings.append)
+    assert foon.n_units == 2
+    assert warnings == [f"{path}:7: unit 'wipe' has no output objects"]
+
+
+def test_missing_file(tmp_path):
+    path = tmp_path / "nope.txt"
+    with pytest.raises(ParseError) as ei:
+        read_foon(path)
+    _check(ei.value, path, None, "no such file; expected a FOON text file")
+
+
+def test_missing_json_file(tmp_path):
+    path = tmp_path / "nope.json"
+    with pytest.raises(ParseError) as ei:
+        read_foon(path)
+    _check(ei.value, path, None, "no such file; expected FOON JSON")
+
+
+def test_folder_without_foon_files(tmp_path):
+    (tmp_path / "README.md").write_text("not a FOON\n")
+    (tmp_path / "sub").mkdir()
+    (tmp_path / "sub" / "unit.txt").write_text(UNIT)       # subfolders are not searched
+    with pytest.raises(ParseError) as ei:
+        read_foon(tmp_path)
+    _check(ei.value, tmp_path, None, "folder holds no FOON files (*.txt or *.json)")
+
+
+def test_one_broken_file_in_a_folder_is_named(tmp_path):
+    _write(tmp_path, "a.txt", UNIT)
+    bad = _write(tmp_path, "b.txt", UNIT + f"S{T}orphan\n")
+    with pytest.raises(ParseError) as ei:
+        read_foon(tmp_path, **QUIET)
+    _check(ei.value, bad, 7, "S line before any O line")
+
+
+def test_official_format_forced_on_a_course_file():
+    path = need_shared("foon", "course-2021-10", "FOON.txt")
+    with pytest.raises(ParseError) as ei:
+        read_foon(path, "official", **QUIET)
+    # Line 1 is a # header, line 2 the first //, line 3 the first O line (no id).
+    _check(ei.value, path, 3, "expected an id after O (official format, e.g. O12)")
+
+
+def test_course_format_forced_on_an_official_file():
+    path = need_shared("foon", "foon-111", "0001-whipped_cream.txt")
+    with pytest.raises(ParseError) as ei:
+        read_foon(path, "course", **QUIET)
+    _check(ei.value, path, 4, "unexpected id O278 in the course format")
+
+
+def test_official_format_forced_on_a_small_course_file(tmp_path):
+    path = _write(tmp_path, "course.txt", "//\n" + UNIT)
+    with pytest.raises(ParseError) as ei:
+        read_foon(path, "official")
+    _check(ei.value, path, 2, "expected an id after O")
+
+
+def test_json_format_forced_on_a_text_file(tmp_path):
+    path = _write(tmp_path, "course.txt", UNIT)
+    with pytest.raises(ParseError) as ei:
+        read_foon(path, "json")
+    _check(ei.value, path, 1, "invalid JSON")
+
+
+def test_kitchen_list_given_as_a_foon(tmp_path):
+    path = _write(tmp_path, "kitchen.json", '[{"label": "pot", "states": ["empty"]}]')
+    with pytest.raises(ParseError) as ei:
+        read_foon(path)
+    _check(ei.value, path, None, "a list of objects (like kitchen.json or goal_nodes.json), not of units")
+
+
+def test_unknown_format_name_is_rejected():
+    with pytest.raises(ValueError, match="unknown format 'xml'; choose from auto, course"):
+        read_foon(default_paths()["foon"], "xml")
+
+
+# -- objects (kitchen and goal files) -------------------------------------------------------------
+
+KITCHEN_CASES = [
+    ("json-missing-comma", "kitchen.json", '[\n  {"label": "pot"},\n  {"label": "pan"}\n  {"label": "cup"}\n]\n', 4,
+     "invalid JSON (Expecting ',' delimiter"),
+    ("json-trailing-comma", "kitchen.json", '[\n  {"label": "pot",}\n]\n', 2, "invalid JSON"),
+    ("json-truncated", "kitchen.json", '[\n  {"label": "pot"},\n  {"label": "pan"', 3, "invalid JSON"),
+    ("json-object-not-list", "kitchen.json", '{"pot": 1, "pan": 2}', 1,
+     "without an 'objects', 'kitchen' or 'goals' list"),
+    ("json-string-not-list", "kitchen.json", '"pot"\n', 1, "a JSON string, not a list"),
+    ("json-number-not-list", "kitchen.json", "42\n", 1, "a JSON number, not a list"),
+    ("json-wrapped-not-list", "kitchen.json", '{"kitchen": {"label": "pot"}}', 1, "a JSON object, not a list"),
+    ("json-item-without-label", "kitchen.json",
+     '[\n  {"label": "pot", "states": ["empty"]},\n  {"label": "pan"},\n  {"states": ["clean"]}\n]\n', 4,
+     'item 2: expected an object {"label": ...'),
+    ("json-item-number", "kitchen.json", '[\n  "pot",\n  7\n]\n', 3, "item 1: expected an object"),
+    ("json-label-not-string", "kitchen.json", '[{"label": 3}]', 1, "item 0: expected an object"),
+    ("json-states-not-strings", "kitchen.json", '[\n  {"label": "pot", "states": [1, 2]}\n]', 2,
+     "states and ingredients must be lists of strings"),
+    ("os-text-m-line", "kitchen.txt", f"O{T}pot\nS{T}empty\nM{T}boil\n", 3, "unexpected M line: a kitchen or goal file"),
+    ("os-text-s-first", "kitchen.txt", f"S{T}empty\nO{T}pot\n", 1, "S line before any O line"),
+    ("os-text-unclosed", "kitchen.txt", f"O{T}pot\nS{T}contains{T}{{water\n", 2, "unclosed '{'"),
+    ("plain-unclosed", "kitchen.txt", f"pot\nbowl{T}empty{T}[shelf\n", 2, "unclosed '['"),
+    ("comments-only", "kitchen.txt", "# my kitchen\n# (to do)\n", None, "only comments, no objects"),
+    ("empty", "kitchen.json", "\n\n", None, "empty file; expected a list of objects"),
+    ("binary", "kitchen.json", b"[\x00\x00]", None, "binary file (NUL bytes)"),
+]
+
+
+@pytest.mark.parametrize("name,content,line,phrase", [c[1:] for c in KITCHEN_CASES], ids=[c[0] for c in KITCHEN_CASES])
+def test_broken_kitchen(tmp_path, name, content, line, phrase):
+    path = _write(tmp_path, name, content)
+    with pytest.raises(ParseError) as ei:
+        read_kitchen(path)
+    _check(ei.value, path, line, phrase)
+
+
+def test_broken_goal_file_is_reported_like_a_kitchen(tmp_path):
+    path = _write(tmp_path, "goal_nodes.json", '[\n  {"label": "macaroni"},\n  {"label": ["ice"]}\n]\n')
+    with pytest.raises(ParseError) as ei:
+        read_goals(path)
+    _check(ei.value, path, 3, "item 1: expected an object")
+
+
+def test_missing_kitchen(tmp_path):
+    path = tmp_path / "kitchen.json"
+    with pytest.raises(ParseError) as ei:
+        read_kitchen(path)
+    _check(ei.value, path, None, "no such file; expected a list of objects")
+
+
+def test_folder_given_as_kitchen(tmp_path):
+    with pytest.raises(ParseError) as ei:
+        read_kitchen(tmp_path)
+    _check(ei.value, tmp_path, None, "is a folder; expected a list of objects")
+
+
+def test_good_kitchens_still_read(tmp_path):
+    """The checks above do not reject the layouts a kitchen may have."""
+    js = _write(tmp_path, "k.json", '{"objects": [{"label": "Pot", "states": ["Empty"]}, "knife"]}')
+    assert read_kitchen(js) == [ObjectNode.make("pot", ["empty"]), ObjectNode.make("knife")]
+    os_text = _write(tmp_path, "k.txt", f"# kitchen\nO{T}pot\nS{T}contains{T}{{water}}\n//\nO{T}knife\n")
+    assert read_kitchen(os_text) == [ObjectNode.make("pot", [], ["water"]), ObjectNode.make("knife")]
+    plain = _write(tmp_path, "k2.txt", f"# labels\nknife\nbowl{T}empty{T}[shelf]\n")
+    assert read_kitchen(plain) == [ObjectNode.make("knife"), ObjectNode.make("bowl", ["empty"], container="shelf")]
+
+
+# -- profiles and utensils -------------------------------------------------------------------------
+
+@pytest.mark.parametrize("rate", ["0", "0.0", "1.5", "-1", "nan", "inf", "1e-400"])
+def test_profile_rate_outside_unit_interval(tmp_path, rate):
+    path = _write(tmp_path, "motion.txt", f"# rates\nboil{T}0.9\nstir{T}{rate}\n")
+    with pytest.raises(ParseError) as ei:
+        read_profile(path)
+    msg = _check(ei.value, path, 3, "is outside (0, 1]")
+    assert f"success rate {rate} " in msg                # the value as the user wrote it
+
+
+@pytest.mark.parametrize("rate", ["abc", "0,5", "50%", "high"])
+def test_profile_rate_not_a_number(tmp_path, rate):
+    path = _write(tmp_path, "motion.txt", f"boil{T}0.9\n\nstir{T}{rate}\n")
+    with pytest.raises(ParseError) as ei:
+        read_profile(path)
+    msg = _check(ei.value, path, 3, "expected a success rate (a number in (0, 1])")
+    assert repr(rate) in msg
+
+
+def test_profile_override_rate_checked_too(tmp_path):
+    path = _write(tmp_path, "motion.txt", f"boil{T}0.9\nboil{T}egg{T}2\n")
+    with pytest.raises(ParseError) as ei:
+        read_profile(path)
+    _check(ei.value, path, 2, "success rate 2 is outside (0, 1]")
+
+
+@pytest.mark.parametrize("line", ["boil", f"boil{T}pot{T}0.5{T}extra", "boil 0.5"],
+                         ids=["one-field", "four-fields", "space-separated"])
+def test_profile_wrong_number_of_fields(tmp_path, line):
+    path = _write(tmp_path, "motion.txt", f"stir{T}0.9\n{line}\n")
+    with pytest.raises(ParseError) as ei:
+        read_profile(path)
+    _check(ei.value, path, 2, "expected 'motion<TAB>rate' or 'motion<TAB>object<TAB>rate'")
+
+
+def test_profile_same_motion_two_rates(tmp_path):
+    path = _write(tmp_path, "motion.txt", f"stir{T}0.9\nboil{T}0.8\nstir{T}0.5\n")
+    with pytest.raises(ParseError) as ei:
+        read_profile(path)
+    _check(ei.value, path, 3, "motion 'stir' is given two rates")
+
+
+def test_profile_without_rates(tmp_path):
+    path = _write(tmp_path, "motion.txt", "# nothing here yet\n")
+    with pytest.raises(ParseError) as ei:
+        read_profile(path)
+    _check(ei.value, path, None, "no rates found; expected a success-rate profile")
+
+
+def test_binary_utensils(tmp_path):
+    path = _write(tmp_path, "utensils.txt", b"knife\x00spoon\n")
+    with pytest.raises(ParseError) as ei:
+        read_utensils(path)
+    _check(ei.value, path, None, "binary file (NUL bytes); expected a list of utensil labels")
+
+
+# -- goals -------------------------------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def embedded():
+    return read_foon(default_paths()["foon"], **QUIET)
+
+
+def test_unknown_goal_lists_close_matches(embedded):
+    with pytest.raises(UnknownGoalError) as ei:
+        resolve_goal(embedded, "macaron")
+    msg = str(ei.value)
+    assert "goal 'macaron' is not an object of this FOON" in msg
+    assert "closest labels: 'macaroni'" in msg
+    assert ei.value.close_matches[0] == "macaroni"
+
+
+def test_unknown_goal_is_case_and_space_insensitive_before_failing(embedded):
+    assert resolve_goal(embedded, "  MACARONI ", states=["cooked"]).label == "macaroni"
+    with pytest.raises(UnknownGoalError) as ei:
+        resolve_goal(embedded, "Tea Cupp")
+    assert "'tea cup'" in str(ei.value)
+
+
+def test_unknown_goal_without_any_close_label(embedded):
+    with pytest.raises(UnknownGoalError) as ei:
+        resolve_goal(embedded, "zzqxj")
+    assert "not an object of this FOON" in str(ei.value) and "closest" not in str(ei.value)
+    assert ei.value.close_matches == []
+
+
+def test_unknown_goal_in_the_goal_file(embedded):
+    goals = read_goals(default_paths()["goals"])
+    with pytest.raises(UnknownGoalError) as ei:
+        resolve_goal(embedded, "macaron", goals)
+    assert "closest labels: 'macaroni'" in str(ei.value) and "Pick a label from the goal file" in str(ei.value)
+
+
+def test_goal_states_that_match_nothing(embedded):
+    with pytest.raises(UnknownGoalError) as ei:
+        resolve_goal(embedded, "macaroni", states=["burnt"])
+    assert "No object with that label has those states/container" in str(ei.value)
+
+
+def test_ambiguous_goal_lists_candidates(embedded):
+    with pytest.raises(AmbiguousGoalError) as ei:
+        resolve_goal(embedded, "tea cup")
+    msg = str(ei.value)
+    made = [o for o in embedded.objects if o.label == "tea cup" and embedded.producers[embedded.object_id[o]]]
+    assert len(ei.value.candidates) == len(made) >= 2
+    assert f"goal label 'tea cup' names {len(made)} objects" in msg
+    assert "pick one with --goals FILE" in msg and "--state/--container" in msg
+    for o in made:
+        assert o.describe() in ei.value.candidates and f"\n  {o.describe()}" in msg
+    # Narrowing by a state picks one of them.
+    assert resolve_goal(embedded, "tea cup", states=["sweetened tea"]).states == ("sweetened tea",)
+
+
+def test_ambiguous_goal_in_a_goal_file(embedded, tmp_path):
+    path = _write(tmp_path, "goal_nodes.json",
+                  '[{"label": "macaroni", "states": ["cooked"], "container": "pot"},'
+                  ' {"label": "macaroni", "states": ["uncooked"], "container": "box"}]')
+    with pytest.raises(AmbiguousGoalError) as ei:
+        resolve_goal(embedded, "macaroni", read_goals(path))
+    assert ei.value.candidates == ["macaroni (cooked; in [pot])", "macaroni (uncooked; in [box])"]
+    assert "names 2 objects" in str(ei.value)
+
+
+def test_goal_file_object_missing_from_the_foon(embedded, tmp_path):
+    path = _write(tmp_path, "goal_nodes.json", '[{"label": "macaroni", "states": ["fried"]}]')
+    with pytest.raises(UnknownGoalError) as ei:
+        resolve_goal(embedded, "macaroni", read_goals(path))
+    assert "goal 'macaroni (fried)' is not an object of this FOON" in str(ei.value)
+    assert "The goal file names an object this FOON does not hold" in str(ei.value)
+
+
+def test_parse_lines_rejects_an_unknown_dialect():
+    with pytest.raises(ValueError, match="unknown dialect 'xml'"):
+        parse_lines(UNIT, "x.txt", "xml")
+
+
+def test_every_error_is_a_foon_error():
+    assert issubclass(ParseError, FoonError)
+    assert issubclass(UnknownGoalError, FoonError) and issubclass(AmbiguousGoalError, FoonError)

@@ -1,0 +1,385 @@
+"""The command line: run in-process through ``foon_opt.cli.main`` (and a few times as a real
+process), checking exit codes, that stdout holds only results and that user mistakes give
+one ``error:`` line, never a traceback.
+"""
+from __future__ import annotations
+
+import json
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from conftest import need_shared
+from foon_opt import RETRIEVERS, read_foon
+from foon_opt.cli import main
+from foon_opt.defaults import default_paths
+
+M = {k: str(v) for k, v in default_paths().items()}
+MODELS = Path(M["foon"]).parent
+PEER = ("peer-outputs", "sandeep24599+Task-Tree-Retrival-for-Robotic-cooking")
+STEP = re.compile(r"^\s+(\d+)\. (\S[^:]*): (.+) -> (.+)$")
+
+
+def run(capsys, *argv: str) -> tuple[int, str, str]:
+    """``foon-opt argv`` in-process: (exit status, stdout, stderr)."""
+    capsys.readouterr()
+    try:
+        rc = main([str(a) for a in argv])
+    except SystemExit as e:          # argparse: --help and usage errors
+        rc = e.code
+    out, err = capsys.readouterr()
+    return rc, out, err
+
+
+def run_process(*argv: str, cwd: Path, env: dict | None = None) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "foon_opt.cli", *map(str, argv)], cwd=cwd, capture_output=True,
+                          text=True, timeout=120, env={**os.environ, **(env or {})})
+
+
+def steps(out: str) -> list[tuple[int, str]]:
+    """The numbered steps of a retrieve printout: (number, motion)."""
+    return [(int(m.group(1)), m.group(2)) for m in map(STEP.match, out.splitlines()) if m]
+
+
+def course10_world() -> list[str]:
+    d = need_shared("foon", "course-2021-10")
+    return ["--kitchen", d / "kitchen.json", "--goals", d / "goal_nodes.json", "--utensils", d / "utensils.txt"]
+
+
+def _info_table(out: str) -> dict[str, str]:
+    rows = {}
+    for line in out.splitlines():
+        key, _, value = line.partition("  ")
+        rows[key.strip()] = value.strip()
+    return rows
+
+
+# -- info ----------------------------------------------------------------------------------------
+
+def test_info_embedded_text(capsys):
+    foon = read_foon(M["foon"], warn=lambda m: None)
+    rc, out, err = run(capsys, "info", M["foon"])
+    assert rc == 0 and "Traceback" not in err
+    rows = _info_table(out)
+    assert rows["files"] == "1" and rows["dialects"] == "course"
+    assert rows["units"] == str(foon.n_units) and int(rows["units"]) > 0
+    assert rows["objects"] == str(foon.n_objects)
+    assert rows["motions"] == str(len(foon.motions))
+
+
+def test_info_embedded_json_matches_text(capsys):
+    rc, out, _ = run(capsys, "info", M["foon"], "--json")
+    assert rc == 0
+    info = json.loads(out)
+    rc, text, _ = run(capsys, "info", M["foon"])
+    rows = _info_table(text)
+    assert {k: str(v) if not isinstance(v, list) else ", ".join(v) for k, v in info.items()} == \
+        {k.replace(" ", "_"): v for k, v in rows.items()}
+
+
+def test_info_course_2021_10_text(capsys):
+    path = need_shared("foon", "course-2021-10", "FOON.txt")
+    rc, out, err = run(capsys, "info", path)
+    assert rc == 0
+    rows = _info_table(out)
+    assert rows["units"] == "2376" and rows["motions"] == "129" and rows["dialects"] == "course"
+    # The file's one unit without outputs is a warning on stderr, with its line, not on stdout.
+    assert f"warning: {path}:25423: unit 'pick-and-place' has no output objects" in err
+    assert "warning" not in out
+
+
+def test_info_course_2021_10_json(capsys):
+    path = need_shared("foon", "course-2021-10", "FOON.txt")
+    rc, out, err = run(capsys, "info", path, "--json")
+    assert rc == 0
+    info = json.loads(out)
+    assert info["units"] == 2376 and info["motions"] == 129
+    assert info["files"] == 1 and info["dialects"] == ["course"] and info["objects"] == 4304
+    assert "warning:" in err
+
+
+def test_info_folder_of_subgraphs(capsys):
+    folder = need_shared("foon", "foon-111")
+    rc, out, _ = run(capsys, "info", folder, "--json")
+    assert rc == 0
+    info = json.loads(out)
+    assert info["files"] == 111 and info["units"] == 2212 and info["duplicates_dropped"] == 125
+
+
+# -- retrieve ------------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("method", list(RETRIEVERS))
+def test_retrieve_embedded_tea_cup(capsys, method):
+    rc, out, err = run(capsys, "retrieve", "--goal", "tea cup", "--method", method)
+    assert rc == 0, err
+    assert f"method    {method} (course semantics)" in out
+    assert "goal      tea cup (sweetened tea; contains sugar, tea)" in out
+    assert "status    feasible" in out
+    n = int(re.search(r"^units\s+(\d+)", out, re.M).group(1))
+    numbered = steps(out)
+    assert n > 0 and [s for s, _ in numbered] == list(range(1, n + 1))
+    assert numbered[-1][1] == "stir"              # the last step makes the sweetened tea
+    assert "valid     course  yes" in out
+    assert "Traceback" not in err and "error:" not in err
+
+
+@pytest.mark.parametrize("method", list(RETRIEVERS))
+def test_retrieve_json_stdout_is_pure_json(capsys, method, tmp_path):
+    tree = tmp_path / "tree.txt"
+    rc, out, err = run(capsys, "retrieve", "--goal", "tea cup", "--method", method, "--json", "-o", tree)
+    assert rc == 0
+    res = json.loads(out)                          # the whole of stdout, nothing else
+    assert res["method"] == method and res["status"] == "feasible"
+    assert res["n_units"] == len(res["units"]) == len(res["unit_ids"]) > 0
+    assert res["goal"] == {"label": "tea cup", "states": ["sweetened tea"], "ingredients": ["sugar", "tea"],
+                           "container": None}
+    assert res["validity"]["course"]["valid"] is True
+    # The log line goes to stderr.
+    assert f"wrote {res['n_units']} units to {tree}" in err and "wrote" not in out
+
+
+def test_retrieve_output_is_accepted_by_validate(capsys, tmp_path):
+    tree = tmp_path / "tree.txt"
+    rc, out, err = run(capsys, "retrieve", "--goal", "tea cup", "--method", "h1", "-o", tree)
+    assert rc == 0 and tree.is_file()
+    n = len(steps(out))
+    assert tree.read_text().count("\nM\t") == n
+    rc, out, err = run(capsys, "validate", tree, "--kitchen", M["kitchen"], "--goals", M["goals"],
+                       "--utensils", M["utensils"], "--goal", "tea cup")
+    assert rc == 0, out + err
+    assert f"tree      {tree} ({n} units)" in out
+    assert "*strict   CAN RUN" in out and " course   CAN RUN" in out
+    assert len(re.findall(r"^\s+\d+\. unit \d+: ", out, re.M)) == n
+
+
+def test_retrieve_output_validates_under_course_too(capsys, tmp_path):
+    tree = tmp_path / "mac.txt"
+    assert run(capsys, "retrieve", "--goal", "macaroni", "-o", tree)[0] == 0
+    rc, out, _ = run(capsys, "validate", tree, "--kitchen", M["kitchen"], "--goals", M["goals"],
+                     "--utensils", M["utensils"], "--goal", "macaroni", "--semantics", "course", "--json")
+    assert rc == 0
+    rep = json.loads(out)
+    assert rep["valid"] is True and rep["semantics"] == "course" and rep["goal"]["label"] == "macaroni"
+
+
+def test_retrieve_bare_kitchen_names_the_blocker(capsys, tmp_path):
+    tree = tmp_path / "never.txt"
+    bare = MODELS / "kitchen-bare.json"
+    rc, out, err = run(capsys, "retrieve", "--kitchen", bare, "--goal", "macaroni", "-o", tree)
+    assert rc == 1
+    assert "status    unreachable" in out
+    blockers = out.split("blocking objects:\n", 1)[1].splitlines()
+    assert any(line.startswith("  - macaroni") for line in blockers), out
+    assert not tree.exists() and not list(tmp_path.iterdir())    # no file, not even a temporary one
+    assert f"no tree, so {tree} was not written" in err
+    assert "Traceback" not in err
+
+
+def test_retrieve_bare_kitchen_json(capsys, tmp_path):
+    rc, out, _ = run(capsys, "retrieve", "--kitchen", MODELS / "kitchen-bare.json", "--goal", "macaroni", "--json")
+    assert rc == 1
+    res = json.loads(out)
+    assert res["status"] == "unreachable" and res["units"] == []
+    assert "macaroni" in [b["label"] for b in res["blockers"]]
+
+
+# -- validate the peer outputs (course-2021-10) ---------------------------------------------------
+
+@pytest.mark.parametrize("semantics", ["course", "strict"])
+def test_validate_peer_macaroni_has_a_cycle(capsys, semantics):
+    tree = need_shared(*PEER, "output_Heuristic1_macaroni.txt")
+    rc, out, err = run(capsys, "validate", tree, *course10_world(), "--goal", "macaroni", "--semantics", semantics)
+    assert rc == 1, err
+    main_line = next(l for l in out.splitlines() if l.startswith("*"))
+    assert main_line.startswith(f"*{semantics}") and "CANNOT RUN" in main_line
+    assert "cycle" in main_line
+    rc, out, _ = run(capsys, "validate", tree, *course10_world(), "--goal", "macaroni", "--semantics", semantics,
+                     "--json")
+    assert rc == 1
+    rep = json.loads(out)
+    assert rep["valid"] is False and rep["reports"][semantics]["problems"][0]["kind"] == "cycle"
+
+
+def test_validate_peer_greek_salad_course_runs(capsys):
+    tree = need_shared(*PEER, "output_IDDFS_greek salad.txt")
+    rc, out, err = run(capsys, "validate", tree, *course10_world(), "--goal", "greek salad", "--semantics", "course")
+    assert rc == 0, err
+    assert "*course   CAN RUN" in out and " strict   CANNOT RUN" in out
+    assert "execution order (course):" in out
+
+
+def test_validate_peer_greek_salad_strict_misses_the_bottle(capsys):
+    tree = need_shared(*PEER, "output_IDDFS_greek salad.txt")
+    rc, out, err = run(capsys, "validate", tree, *course10_world(), "--goal", "greek salad", "--semantics", "strict")
+    assert rc == 1, err
+    main_line = next(l for l in out.splitlines() if l.startswith("*"))
+    assert main_line.startswith("*strict   CANNOT RUN") and "needs bottle" in main_line
+    rc, out, _ = run(capsys, "validate", tree, *course10_world(), "--goal", "greek salad", "--semantics", "strict",
+                     "--json")
+    rep = json.loads(out)
+    first = rep["reports"]["strict"]["problems"][0]
+    assert rc == 1 and first["kind"] == "missing" and [o["label"] for o in first["objects"]] == ["bottle"]
+    assert rep["reports"]["course"]["valid"] is True
+
+
+# -- bad input: exit 2, one error line, no traceback ------------------------------------------------
+
+def _bad_inputs(tmp: Path) -> list[tuple[str, list[str], str]]:
+    """(id, argv, a phrase the error names) for mistakes a user makes."""
+    broken = tmp / "broken.txt"
+    broken.write_text("O\tpot\nS\tempty\nM\tboil\nM\theat\nO\tpot\n//\n")
+    bad_kitchen = tmp / "kitchen.json"
+    bad_kitchen.write_text('[\n  {"label": "pot"}\n  {"label": "pan"}\n]\n')
+    comments = tmp / "kitchen.txt"
+    comments.write_text("# to do\n")
+    bad_profile = tmp / "profile.txt"
+    bad_profile.write_text("boil\t1.5\n")
+    tree = tmp / "tree.txt"
+    tree.write_text(Path(M["foon"]).read_text())
+    return [
+        ("missing-foon", ["retrieve", "--foon", tmp / "nope.txt", "--goal", "tea cup"], f"{tmp / 'nope.txt'}: no such file"),
+        ("missing-info", ["info", tmp / "nope.txt"], "no such file"),
+        ("missing-tree", ["validate", tmp / "nope.txt", "--goal", "macaroni"], "no such file"),
+        ("missing-kitchen", ["retrieve", "--goal", "tea cup", "--kitchen", tmp / "nope.json"], "no such file"),
+        ("unknown-goal", ["retrieve", "--goal", "macaron"], "closest labels: 'macaroni'"),
+        ("unknown-goal-no-goal-file", ["retrieve", "--foon", M["foon"], "--goal", "macaron", "--kitchen", M["kitchen"]],
+         "goal 'macaron' is not an object of this FOON"),
+        ("ambiguous-goal", ["validate", tree, "--goal", "tea cup"], "objects; pick one with --goals FILE"),
+        ("malformed-foon-info", ["info", broken], f"{broken}:4: a second M line"),
+        ("malformed-foon-retrieve", ["retrieve", "--foon", broken, "--goal", "pot"], f"{broken}:4:"),
+        ("malformed-tree", ["validate", broken, "--goal", "pot"], f"{broken}:4:"),
+        ("malformed-kitchen", ["retrieve", "--goal", "tea cup", "--kitchen", bad_kitchen], f"{bad_kitchen}:3: invalid JSON"),
+        ("comment-only-kitchen", ["retrieve", "--goal", "tea cup", "--kitchen", comments], "only comments, no objects"),
+        ("bad-profile", ["retrieve", "--goal", "tea cup", "--profile", bad_profile], f"{bad_profile}:1: success rate 1.5"),
+        ("wrong-format", ["info", M["foon"], "--format", "official"], "expected an id after O"),
+        ("empty-folder", ["info", tmp / "empty"], "folder holds no FOON files"),
+        ("output-is-a-folder", ["retrieve", "--goal", "tea cup", "-o", tmp], "is a folder"),
+    ]
+
+
+BAD_IDS = [
+    "missing-foon", "missing-info", "missing-tree", "missing-kitchen", "unknown-goal", "unknown-goal-no-goal-file",
+    "ambiguous-goal", "malformed-foon-info", "malformed-foon-retrieve", "malformed-tree", "malformed-kitchen",
+    "comment-only-kitchen", "bad-profile", "wrong-format", "empty-folder", "output-is-a-folder"]
+
+
+@pytest.mark.parametrize("case", BAD_IDS)
+def test_bad_input_exits_2_with_one_error(capsys, tmp_path, case):
+    (tmp_path / "empty").mkdir()
+    cases = {c[0]: c for c in _bad_inputs(tmp_path)}
+    assert set(cases) == set(BAD_IDS)
+    _, argv, phrase = cases[case]
+    rc, out, err = run(capsys, *argv)
+    assert rc == 2, (out, err)
+    assert "Traceback" not in err and "Traceback" not in out
+    errors = [l for l in err.splitlines() if l.startswith("error: ")]
+    assert len(errors) == 1, err
+    assert phrase in err, err
+    assert out == ""                                # nothing half-printed on stdout
+
+
+def test_bad_inputs_in_a_real_process_give_no_traceback(tmp_path):
+    (tmp_path / "empty").mkdir()
+    for name, argv, phrase in _bad_inputs(tmp_path):
+        proc = run_process(*argv, cwd=tmp_path)
+        assert proc.returncode == 2, (name, proc.stderr)
+        assert "Traceback" not in proc.stderr, (name, proc.stderr)
+        assert proc.stderr.startswith("error: ") or "\nerror: " in proc.stderr, (name, proc.stderr)
+        assert phrase in proc.stderr, (name, proc.stderr)
+        assert proc.stdout == "", name
+
+
+@pytest.mark.parametrize("argv", [["retrieve", "--goal", "tea cup", "--method", "astar"], ["retrieve"],
+                                  ["frobnicate"], ["info"], ["validate", "tree.txt"]],
+                         ids=["unknown-method", "no-goal", "unknown-command", "info-no-file", "validate-no-goal"])
+def test_usage_errors_exit_2(capsys, argv):
+    rc, out, err = run(capsys, *argv)
+    assert rc == 2 and "usage: foon-opt" in err and "error:" in err and "Traceback" not in err and out == ""
+
+
+# -- help ---------------------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("command", ["info", "validate", "retrieve"])
+def test_subcommand_help_shows_an_example(capsys, command):
+    rc, out, err = run(capsys, command, "--help")
+    assert rc == 0 and err == ""
+    assert out.startswith(f"usage: foon-opt {command}")
+    assert "example:" in out and f"foon-opt {command}" in out.split("example:", 1)[1]
+
+
+def test_top_level_help_lists_the_subcommands(capsys):
+    rc, out, _ = run(capsys, "--help")
+    assert rc == 0
+    for command in ("info", "validate", "retrieve"):
+        assert command in out
+
+
+def test_retrieve_help_lists_every_method(capsys):
+    rc, out, _ = run(capsys, "retrieve", "--help")
+    assert rc == 0
+    choices = re.search(r"--method \{([^}]*)\}", out).group(1).split(",")
+    assert choices == list(RETRIEVERS)
+
+
+# -- determinism ----------------------------------------------------------------------------------------
+
+def _drop_timing(obj):
+    if isinstance(obj, dict):
+        return {k: _drop_timing(v) for k, v in obj.items() if k not in ("seconds", "time", "elapsed", "ms")}
+    if isinstance(obj, list):
+        return [_drop_timing(v) for v in obj]
+    return obj
+
+
+_TIMING = re.compile(r"search \d+(\.\d+)? ms")
+
+
+@pytest.mark.parametrize("method", list(RETRIEVERS))
+def test_retrieve_twice_gives_the_same_output(capsys, method):
+    argv = ["retrieve", "--goal", "macaroni", "--method", method]
+    first, second = run(capsys, *argv), run(capsys, *argv)
+    assert first[0] == second[0] == 0
+    # The text printout differs only in the measured search time.
+    assert _TIMING.sub("search T ms", first[1]) == _TIMING.sub("search T ms", second[1])
+    j1, j2 = run(capsys, *argv, "--json"), run(capsys, *argv, "--json")
+    d1, d2 = json.loads(j1[1]), json.loads(j2[1])
+    assert isinstance(d1["seconds"], float)
+    assert json.dumps(_drop_timing(d1)) == json.dumps(_drop_timing(d2))
+    assert _drop_timing(d1) != {} and d1["unit_ids"] == d2["unit_ids"]
+
+
+def test_retrieve_is_the_same_across_processes_and_hash_seeds(tmp_path):
+    """Set and dict order must not leak into the result: two processes, two hash seeds."""
+    d = need_shared("foon", "course-2021-10")
+    argv = ["retrieve", "--foon", d / "FOON.txt", *course10_world(), "--profile", d / "motion.txt",
+            "--goal", "greek salad", "--method", "h2", "--json"]
+    outs = []
+    for seed in ("1", "2"):
+        proc = run_process(*argv, cwd=tmp_path, env={"PYTHONHASHSEED": seed})
+        assert proc.returncode == 0, proc.stderr
+        outs.append(_drop_timing(json.loads(proc.stdout)))
+    assert outs[0] == outs[1]
+    assert outs[0]["n_units"] > 0
+
+
+def test_written_tree_is_byte_identical_across_runs(capsys, tmp_path):
+    a, b = tmp_path / "a.txt", tmp_path / "b.txt"
+    assert run(capsys, "retrieve", "--goal", "tea cup", "-o", a)[0] == 0
+    assert run(capsys, "retrieve", "--goal", "tea cup", "-o", b)[0] == 0
+    assert a.read_bytes() == b.read_bytes() and a.read_bytes().startswith(b"//\n")
+
+
+def test_closed_stdout_is_not_an_error(tmp_path):
+    r, w = os.pipe()
+    os.close(r)                                   # like `foon-opt retrieve ... | head -0`
+    try:
+        proc = subprocess.run([sys.executable, "-m", "foon_opt.cli", "retrieve", "--goal", "tea cup", "--json"],
+                              cwd=tmp_path, stdout=w, stderr=subprocess.PIPE, text=True, timeout=120)
+    finally:
+        os.close(w)
+    assert "error:" not in proc.stderr and "Traceback" not in proc.stderr
+    assert proc.returncode == 0
