@@ -118,7 +118,7 @@ def test_retrieve_embedded_tea_cup(capsys, method):
     assert rc == 0, err
     assert f"method    {method} (course semantics)" in out
     assert "goal      tea cup (sweetened tea; contains sugar, tea)" in out
-    assert "status    feasible" in out
+    assert ("status    optimal" if method == "ilp" else "status    feasible") in out   # only the ILP proves
     n = int(re.search(r"^units\s+(\d+)", out, re.M).group(1))
     numbered = steps(out)
     assert n > 0 and [s for s, _ in numbered] == list(range(1, n + 1))
@@ -133,7 +133,7 @@ def test_retrieve_json_stdout_is_pure_json(capsys, method, tmp_path):
     rc, out, err = run(capsys, "retrieve", "--goal", "tea cup", "--method", method, "--json", "-o", tree)
     assert rc == 0
     res = json.loads(out)                          # the whole of stdout, nothing else
-    assert res["method"] == method and res["status"] == "feasible"
+    assert res["method"] == method and res["status"] == ("optimal" if method == "ilp" else "feasible")
     assert res["n_units"] == len(res["units"]) == len(res["unit_ids"]) > 0
     assert res["goal"] == {"label": "tea cup", "states": ["sweetened tea"], "ingredients": ["sugar", "tea"],
                            "container": None}
@@ -329,7 +329,7 @@ def test_retrieve_help_lists_every_method(capsys):
 
 def _drop_timing(obj):
     if isinstance(obj, dict):
-        return {k: _drop_timing(v) for k, v in obj.items() if k not in ("seconds", "time", "elapsed", "ms")}
+        return {k: _drop_timing(v) for k, v in obj.items() if k not in ("seconds", "timings", "time", "elapsed", "ms")}
     if isinstance(obj, list):
         return [_drop_timing(v) for v in obj]
     return obj

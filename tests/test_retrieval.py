@@ -89,7 +89,7 @@ def test_same_output_twice(course10, course10_ctx):
             gid = course10[0].object_id[g]
             for m in RETRIEVERS:
                 d = retrieve(course10_ctx, gid, m).to_dict()
-                d.pop("seconds")
+                d.pop("seconds"), d.pop("timings")
                 out.append(d)
         return json.dumps(out)
     assert run() == run()

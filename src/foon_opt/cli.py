@@ -17,7 +17,7 @@ EXAMPLES = {
     "info": "example: foon-opt info ../shared/foon/course-2021-10/FOON.txt --json",
     "validate": "example: foon-opt validate tree.txt --kitchen kitchen.json --goal macaroni --goals goal_nodes.json "
                 "--utensils utensils.txt --semantics course",
-    "retrieve": "example: foon-opt retrieve --goal macaroni --method h1 -o macaroni.txt",
+    "retrieve": "example: foon-opt retrieve --goal macaroni --method ilp --objective reliability -o macaroni.txt",
 }
 
 
@@ -59,6 +59,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--method", default="iddfs", choices=list(RETRIEVERS))
     p.add_argument("--h2-count", default="paper", choices=["paper", "inputs"],
                    help="Heuristic 2 counting rule (default: the paper's, inputs plus extra ingredients)")
+    p.add_argument("--objective", default="units", choices=["units", "reliability", "inputs", "cost",
+                                                             "units-reliability", "reliability-units"],
+                   help="what --method ilp minimises (a-b: a first, then b among the a-optimal trees)")
+    p.add_argument("--costs", metavar="FILE", help="motion<TAB>cost table for --objective cost")
+    p.add_argument("--time-limit", type=float, metavar="S", help="solver time limit in seconds (ilp)")
+    p.add_argument("--mip-gap", type=float, metavar="G", help="relative gap at which the solver may stop (ilp)")
     p.add_argument("-o", "--output", metavar="TREE", help="write the tree in the course text format")
     return ap
 
@@ -195,6 +201,10 @@ def cmd_retrieve(args) -> int:
     goal = resolve_goal(foon, args.goal, goals, args.state, args.container)
     ctx = Context(foon, kitchen, profile, args.semantics, utensils)
     options = {"count": args.h2_count} if args.method == "h2" else {}
+    if args.method == "ilp":
+        from .io.profile import read_costs
+        options = {"objective": args.objective, "time_limit": args.time_limit, "mip_gap": args.mip_gap,
+                   "costs": read_costs(args.costs) if args.costs else None}
     res = retrieve(ctx, foon.object_id[goal], args.method, **options)
     if args.output and res.status.has_tree:
         write_text(res.units, args.output)

@@ -14,7 +14,7 @@ def _clean(items: Iterable[str]) -> tuple[str, ...]:
     return tuple(sorted({s.strip() for s in items if s and s.strip()}))
 
 
-@dataclass(frozen=True, slots=True, order=True)
+@dataclass(frozen=True, slots=True)
 class ObjectNode:
     """An object in a state: label, states, ingredients and the container it is in.
 
@@ -39,6 +39,11 @@ class ObjectNode:
     def is_bare(self) -> bool:
         """No state, ingredient or container: a tool like ``knife``."""
         return not (self.states or self.ingredients or self.container)
+
+    @property
+    def sort_key(self) -> tuple:
+        """A total order (``None`` container first) for stable sorting."""
+        return (self.label, self.states, self.ingredients, self.container or "")
 
     def describe(self) -> str:
         """One line for people: ``bowl (mixed; contains egg, milk; in [fridge])``."""
@@ -72,7 +77,8 @@ class FunctionalUnit:
 
     @property
     def key(self) -> tuple:
-        return (self.motion, tuple(sorted(set(self.inputs))), tuple(sorted(set(self.outputs))))
+        by = ObjectNode.sort_key.fget
+        return (self.motion, tuple(sorted(set(self.inputs), key=by)), tuple(sorted(set(self.outputs), key=by)))
 
     def __eq__(self, other: object) -> bool:
         return isinstance(other, FunctionalUnit) and self.key == other.key

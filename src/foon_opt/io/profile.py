@@ -91,3 +91,26 @@ def read_utensils(path: str | Path) -> frozenset[str]:
     """One utensil label a line (``utensils.txt``)."""
     text = read_text(path, "a list of utensil labels, one a line")
     return frozenset(l.strip().lower() for l in text.split("\n") if l.strip() and not l.startswith("#"))
+
+
+def read_costs(path: str | Path) -> dict[str, float]:
+    """A cost table per motion: ``motion<TAB>cost`` lines (cost >= 0), ``*<TAB>cost`` as default."""
+    p = str(path)
+    out: dict[str, float] = {}
+    for no, raw in enumerate(read_text(path, "a cost table: 'motion<TAB>cost' lines").split("\n"), 1):
+        line = raw.strip()
+        if not line or line.startswith("#"):
+            continue
+        fields = [f.strip() for f in line.split("\t") if f.strip()]
+        if len(fields) != 2:
+            raise ParseError(p, no, f"expected 'motion<TAB>cost', got {line[:50]!r}")
+        try:
+            cost = float(fields[1])
+        except ValueError:
+            raise ParseError(p, no, f"expected a cost (a number >= 0), got {fields[1]!r}") from None
+        if not (cost >= 0 and math.isfinite(cost)):
+            raise ParseError(p, no, f"cost {fields[1]} must be a finite number >= 0")
+        out[fields[0].lower().rstrip("*").strip() or "*"] = cost
+    if not out:
+        raise ParseError(p, None, "no costs found; expected 'motion<TAB>cost' lines")
+    return out

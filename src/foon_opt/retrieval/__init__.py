@@ -10,6 +10,7 @@ from collections.abc import Callable
 from .context import Context
 from .greedy import heuristic1, heuristic2
 from .iddfs import iddfs, iddfs_full
+from .ilp import retrieve_ilp
 from .result import Result, Status, finish
 
 Retriever = Callable[..., Result]
@@ -39,6 +40,7 @@ RETRIEVERS: dict[str, Retriever] = {
     "iddfs-full": _search("iddfs-full", iddfs_full, "iterative deepening over all producers: minimal depth, not minimal size"),
     "h1": _search("h1", heuristic1, "Heuristic 1 (highest success rate per object); no optimality claim"),
     "h2": _search("h2", heuristic2, "Heuristic 2 (fewest inputs per object); no optimality claim"),
+    "ilp": retrieve_ilp,
 }
 
 

@@ -40,6 +40,7 @@ class Result:
     stats: dict = field(default_factory=dict)
     blockers: list[ObjectNode] = field(default_factory=list)
     message: str = ""
+    timings: dict = field(default_factory=dict)      # seconds per phase; kept out of stats so stats are deterministic
 
     @property
     def n_units(self) -> int:
@@ -56,7 +57,7 @@ class Result:
             "method": self.method, "goal": self.goal.to_dict(), "status": self.status.value,
             "semantics": self.semantics.value, "n_units": self.n_units,
             "reliability": self.reliability, "total_inputs": self.total_inputs,
-            "seconds": self.seconds, "unit_ids": self.unit_ids,
+            "seconds": self.seconds, "timings": self.timings, "unit_ids": self.unit_ids,
             "units": [{"motion": u.motion, "inputs": [o.to_dict() for o in u.inputs],
                        "outputs": [o.to_dict() for o in u.outputs]} for u in self.units],
             "validity": {k: v.to_dict() for k, v in self.validity.items()},

@@ -1,0 +1,467 @@
+"""Solver-free analysis of a delete-free task: reachability, relevance, blockers, upper bound.
+
+Everything here is pure numpy/scipy and linear (or ``O(E log E)``) in the size of
+the FOON, so it can run on every query before any model is built.  The batched
+"counter queue" pattern recurs: a frontier of objects decrements the count of
+unsatisfied inputs of their consumers, units whose count reaches zero fire, their
+new outputs form the next frontier.  Each edge is touched once, and each round
+is a handful of numpy calls instead of one Python step per edge.
+
+References
+----------
+D. E. Knuth, "A generalization of Dijkstra's algorithm", Information Processing
+Letters 6(1) (1977) 1-5.
+
+B. Bonet and H. Geffner, "Planning as heuristic search", Artificial Intelligence
+129 (2001) 5-33 (relaxed reachability, h_add).
+"""
+from __future__ import annotations
+
+import heapq
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.csgraph import connected_components
+
+from .problem import PlanningProblem, gather_rows
+
+__all__ = [
+    "forward_reachable", "backward_relevant", "relevant_units", "blocking_objects",
+    "explain_unreachable", "Unreachability", "cheapest_tree", "is_valid_plan",
+    "execution_order", "plan_cost",
+]
+
+
+def _readonly(a: np.ndarray) -> np.ndarray:
+    a.setflags(write=False)
+    return a
+
+
+def forward_reachable(problem: PlanningProblem) -> tuple[np.ndarray, np.ndarray]:
+    """Relaxed fixpoint from the kitchen: which objects can be made, which units can run.
+
+    Parameters
+    ----------
+    problem : PlanningProblem
+
+    Returns
+    -------
+    reached_objects : numpy.ndarray
+        ``bool[n_objects]``, read-only.
+    usable_units : numpy.ndarray
+        ``bool[n_units]``: all inputs reachable, read-only.
+
+    Notes
+    -----
+    Counter-based queue, ``O(objects + units + edges)``; the result does not depend
+    on the goal and is cached on the problem (shared by :meth:`~PlanningProblem.with_goal`).
+
+    References
+    ----------
+    Bonet & Geffner (2001), relaxed reachability.
+
+    Examples
+    --------
+    >>> p = PlanningProblem.from_lists(4, [[0], [1], [3]], [[1], [2], [0]], [0], 2)
+    >>> r, u = forward_reachable(p)
+    >>> r.tolist(), u.tolist()
+    ([True, True, True, False], [True, True, False])
+    """
+    cached = problem._shared.get("forward")
+    if cached is not None:
+        return cached
+    pre = problem.pre
+    out = problem.add_eff_by_unit
+    need = problem.n_inputs.copy()
+    reached = problem.initial.copy()
+    usable = np.zeros(problem.n_units, dtype=bool)
+    ready = np.flatnonzero(need == 0)  # units without inputs fire at once
+    frontier = np.flatnonzero(reached)
+    while True:
+        consumers = gather_rows(pre.indptr, pre.indices, frontier)
+        if consumers.size:
+            units, counts = np.unique(consumers, return_counts=True)
+            need[units] -= counts
+            ready = np.concatenate([ready, units[need[units] == 0]])
+        if ready.size == 0:
+            break
+        usable[ready] = True
+        new = np.unique(gather_rows(out.indptr, out.indices, ready))
+        frontier = new[~reached[new]]
+        reached[frontier] = True
+        ready = ready[:0]
+    result = (_readonly(reached), _readonly(usable))
+    problem._shared["forward"] = result
+    return result
+
+
+def _backward(problem: PlanningProblem, allowed: np.ndarray | None, stop: np.ndarray,
+              add: sp.csr_matrix) -> tuple[np.ndarray, np.ndarray]:
+    """Units (and objects) on producer paths to the goal, not expanding objects in ``stop``."""
+    relevant = np.zeros(problem.n_units, dtype=bool)
+    needed = np.zeros(problem.n_objects, dtype=bool)
+    needed[problem.goal] = True
+    frontier = np.array([problem.goal], dtype=np.int64)
+    frontier = frontier[~stop[frontier]]
+    pre_u = problem.pre_by_unit
+    while frontier.size:
+        prods = np.unique(gather_rows(add.indptr, add.indices, frontier))
+        keep = ~relevant[prods]
+        if allowed is not None:
+            keep &= allowed[prods]
+        prods = prods[keep]
+        if prods.size == 0:
+            break
+        relevant[prods] = True
+        ins = np.unique(gather_rows(pre_u.indptr, pre_u.indices, prods))
+        ins = ins[~needed[ins]]
+        needed[ins] = True
+        frontier = ins[~stop[ins]]
+    return relevant, needed
+
+
+def backward_relevant(problem: PlanningProblem, usable_units: np.ndarray) -> np.ndarray:
+    """Usable units that (transitively) supply the goal.
+
+    Parameters
+    ----------
+    problem : PlanningProblem
+    usable_units : numpy.ndarray
+        ``bool[n_units]``, normally the second result of :func:`forward_reachable`.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``bool[n_units]``: usable units that are a first-achiever candidate of the goal
+        or of an input of a relevant unit.  The search stops at objects in ``initial``
+        (they need no producer); a unit is never counted as a supplier of an object
+        that is also its own input.
+
+    References
+    ----------
+    Imai & Fukunaga, JAIR 54 (2015), section 5.1 (backward relevance analysis).
+
+    Examples
+    --------
+    >>> p = PlanningProblem.from_lists(4, [[0], [1], [0]], [[1], [2], [3]], [0], 2)
+    >>> backward_relevant(p, forward_reachable(p)[1]).tolist()
+    [True, True, False]
+    """
+    usable_units = np.asarray(usable_units, dtype=bool)
+    return _backward(problem, usable_units, problem.initial, problem.add_eff)[0]
+
+
+def relevant_units(problem: PlanningProblem) -> np.ndarray:
+    """Ids of the units that survive pruning (forward reachable and backward relevant).
+
+    Returns an empty array when the goal is unreachable or initially available.
+
+    Examples
+    --------
+    >>> p = PlanningProblem.from_lists(4, [[0], [1], [0]], [[1], [2], [3]], [0], 2)
+    >>> relevant_units(p).tolist()
+    [0, 1]
+    """
+    reached, usable = forward_reachable(problem)
+    if problem.initial[problem.goal] or not reached[problem.goal]:
+        return np.empty(0, dtype=np.int64)
+    return np.flatnonzero(backward_relevant(problem, usable))
+
+
+def blocking_objects(problem: PlanningProblem) -> list[int]:
+    """Missing objects that stop the goal from being made.
+
+    Parameters
+    ----------
+    problem : PlanningProblem
+
+    Returns
+    -------
+    list of int
+        Sorted ids of objects that are inputs of units on some producer path to the
+        goal (searched backward over all units, not expanding objects that are
+        reachable), are not reachable, and have no producer at all.  The goal
+        itself is listed if it is unreachable and nothing makes it.  Empty when the
+        goal is reachable; see :func:`explain_unreachable` when it is empty although
+        the goal is unreachable.
+
+    Examples
+    --------
+    >>> p = PlanningProblem.from_lists(4, [[0, 1], [3]], [[2], [2]], [0], 2)
+    >>> blocking_objects(p)   # object 1 is missing; object 3 too; nothing makes them
+    [1, 3]
+    """
+    reached, _ = forward_reachable(problem)
+    if reached[problem.goal]:
+        return []
+    _, cone = _backward(problem, None, reached, problem.add)
+    producers = np.diff(problem.add.indptr)
+    return np.flatnonzero(cone & ~reached & (producers == 0)).tolist()
+
+
+@dataclass(frozen=True)
+class Unreachability:
+    """Why a goal cannot be made (see :func:`explain_unreachable`).
+
+    Attributes
+    ----------
+    reachable : bool
+        The goal can be made (then every other field is empty).
+    blockers : list of int
+        :func:`blocking_objects`.
+    cycle_objects : list of int
+        Unreachable objects on producer paths to the goal that can only be made from
+        each other (a strongly connected "needs" cycle, or a unit needing its own output).
+    self_loop_units : list of int
+        Units on those paths that need an object they output.
+    message : str
+        One sentence in object ids, for logs.
+    """
+
+    reachable: bool
+    blockers: list[int] = field(default_factory=list)
+    cycle_objects: list[int] = field(default_factory=list)
+    self_loop_units: list[int] = field(default_factory=list)
+    message: str = ""
+
+
+def explain_unreachable(problem: PlanningProblem) -> Unreachability:
+    """Say why the goal is unreachable: missing objects, or support that only cycles give.
+
+    When :func:`blocking_objects` is empty but the goal is unreachable, every
+    unreachable object on the producer paths has a producer, and each such producer
+    needs another unreachable object; following those needs must close a cycle.
+    This function reports the objects on such cycles (strongly connected components
+    of the "object needs object" graph) and the units that need their own output.
+
+    Examples
+    --------
+    >>> # k initial; A: p -> q, B: q -> p, C: q -> g
+    >>> p = PlanningProblem.from_lists(4, [[1], [2], [2]], [[2], [1], [3]], [0], 3)
+    >>> e = explain_unreachable(p)
+    >>> e.blockers, e.cycle_objects
+    ([], [1, 2])
+    """
+    reached, _ = forward_reachable(problem)
+    g = problem.goal
+    if reached[g]:
+        return Unreachability(True, message=f"goal {g} is reachable")
+    blockers = blocking_objects(problem)
+    units_mask, cone = _backward(problem, None, reached, problem.add)
+    units = np.flatnonzero(units_mask)
+    # "o needs i" edges: u outputs unreachable o, u has unreachable input i.
+    add_u = problem.add[:, units].tocsc()
+    pre_u = problem.pre[:, units].tocsc()
+    rows_o, cols_o = add_u.nonzero()
+    rows_i, cols_i = pre_u.nonzero()
+    keep_o, keep_i = ~reached[rows_o], ~reached[rows_i]
+    rows_o, cols_o, rows_i, cols_i = rows_o[keep_o], cols_o[keep_o], rows_i[keep_i], cols_i[keep_i]
+    n = problem.n_objects
+    out_m = sp.csr_matrix((np.ones(rows_o.size), (rows_o, cols_o)), shape=(n, units.size))
+    in_m = sp.csr_matrix((np.ones(rows_i.size), (cols_i, rows_i)), shape=(units.size, n))
+    needs = (out_m @ in_m).tocsr()  # objects x objects
+    _, labels = connected_components(needs, directed=True, connection="strong")
+    sizes = np.bincount(labels, minlength=labels.max() + 1 if labels.size else 0)
+    self_edge = needs.diagonal() > 0
+    on_cycle = (sizes[labels] > 1) | self_edge
+    cycle_objects = np.flatnonzero(on_cycle & cone & ~reached).tolist()
+    both = (problem.add[:, units].multiply(problem.pre[:, units])).tocsc()
+    loops = units[np.flatnonzero(np.diff(both.indptr) > 0)].tolist()
+    parts = []
+    if blockers:
+        parts.append(f"missing objects that nothing produces: {blockers}")
+    if cycle_objects:
+        parts.append(f"objects {cycle_objects} can only be made from each other")
+    if loops:
+        parts.append(f"units {loops} need an object they output")
+    msg = f"goal {g} is unreachable: " + ("; ".join(parts) if parts else "no producer path")
+    return Unreachability(False, blockers, cycle_objects, loops, msg)
+
+
+def _check_costs(problem: PlanningProblem, unit_cost) -> np.ndarray:
+    c = np.asarray(unit_cost, dtype=float).ravel()
+    if c.shape != (problem.n_units,):
+        raise ValueError(f"need one cost per unit ({problem.n_units}), got shape {c.shape}")
+    if not np.all(np.isfinite(c)) or np.any(c < 0):
+        raise ValueError("unit costs must be finite and nonnegative")
+    return c
+
+
+def cheapest_tree(problem: PlanningProblem, unit_cost, allowed: np.ndarray | None = None
+                  ) -> tuple[float, list[int]] | None:
+    """Cheapest task tree under tree-cost (sub-trees counted per use): Knuth's algorithm.
+
+    Parameters
+    ----------
+    problem : PlanningProblem
+    unit_cost : array_like
+        Nonnegative cost per unit.
+    allowed : numpy.ndarray, optional
+        ``bool[n_units]`` or unit ids: only these units may be used (e.g. the pruned set).
+
+    Returns
+    -------
+    (float, list of int) or None
+        The de-duplicated cost of the extracted tree and its units in a valid
+        execution order; ``(0.0, [])`` if the goal is initially available; ``None``
+        if the goal cannot be made with the allowed units.
+
+    Notes
+    -----
+    Object cost ``d(o) = 0`` for initial objects, else the minimum over units ``u``
+    that can supply ``o`` of ``c_u + sum of d(i)`` over inputs ``i`` of ``u`` (a
+    superior function, so Knuth's generalisation of Dijkstra applies).  Shared
+    sub-trees are counted once per use in ``d``, but the extracted tree is
+    de-duplicated, so the returned cost is that of a real plan: an executable upper
+    bound on the optimum (exact when no sub-tree is shared).  Ties break on the
+    lowest unit id (heap entries are ``(cost, unit, object)``).
+
+    References
+    ----------
+    Knuth, IPL 6 (1977) 1-5.
+
+    Examples
+    --------
+    >>> # two routes to 3: unit 0 (cost 5) or units 1, 2 (cost 1 each)
+    >>> p = PlanningProblem.from_lists(4, [[0], [0], [2]], [[3], [2], [3]], [0], 3)
+    >>> cheapest_tree(p, [5, 1, 1])
+    (2.0, [1, 2])
+    """
+    c = _check_costs(problem, unit_cost)
+    initial, goal = problem.initial, problem.goal
+    if initial[goal]:
+        return 0.0, []
+    n_units = problem.n_units
+    if allowed is None:
+        mask = np.ones(n_units, dtype=bool)
+    else:
+        allowed = np.asarray(allowed)
+        if allowed.dtype == bool:
+            mask = allowed
+        else:
+            mask = np.zeros(n_units, dtype=bool)
+            mask[allowed.astype(np.int64)] = True
+    ids = np.flatnonzero(mask)
+    pre_u, out_u, pre = problem.pre_by_unit, problem.add_eff_by_unit, problem.pre
+    # Unsatisfied (non-initial) inputs per allowed unit.
+    row_of = np.repeat(ids, np.diff(pre_u.indptr)[ids])
+    ins = gather_rows(pre_u.indptr, pre_u.indices, ids)
+    need_arr = np.bincount(row_of[~initial[ins]], minlength=n_units)
+    need = dict(zip(ids.tolist(), need_arr[ids].tolist()))
+    acc: dict[int, float] = {}
+    best: dict[int, tuple[float, int]] = {}
+    settled: dict[int, int] = {}   # object -> settle rank
+    pred: dict[int, int] = {}
+    heap: list[tuple[float, int, int]] = []
+    out_ptr, out_idx, pre_ptr, pre_idx = out_u.indptr, out_u.indices, pre.indptr, pre.indices
+
+    def fire(u: int) -> None:
+        val = float(c[u]) + acc.get(u, 0.0)
+        for o in out_idx[out_ptr[u]:out_ptr[u + 1]].tolist():
+            if initial[o] or o in settled:
+                continue
+            cur = best.get(o)
+            if cur is None or (val, u) < cur:
+                best[o] = (val, u)
+                heapq.heappush(heap, (val, u, o))
+
+    for u in ids[need_arr[ids] == 0].tolist():
+        fire(u)
+    while heap:
+        val, u, o = heapq.heappop(heap)
+        if o in settled or best[o] != (val, u):
+            continue  # stale entry
+        settled[o] = len(settled)
+        pred[o] = u
+        if o == goal:
+            break
+        cons = pre_idx[pre_ptr[o]:pre_ptr[o + 1]]
+        for v in cons[mask[cons]].tolist():
+            need[v] -= 1
+            acc[v] = acc.get(v, 0.0) + val
+            if need[v] == 0:
+                fire(v)
+    if goal not in settled:
+        return None
+    # Extract the tree; order each unit by the earliest settle rank it is used for.
+    key: dict[int, int] = {}
+    stack, seen = [goal], {goal}
+    while stack:
+        o = stack.pop()
+        u = pred[o]
+        key[u] = min(key.get(u, settled[o]), settled[o])
+        for i in pre_u.indices[pre_u.indptr[u]:pre_u.indptr[u + 1]].tolist():
+            if not initial[i] and i not in seen:
+                seen.add(i)
+                stack.append(i)
+    order = sorted(key, key=lambda u: (key[u], u))
+    return float(c[order].sum()) if order else 0.0, order
+
+
+def is_valid_plan(problem: PlanningProblem, units) -> bool:
+    """Does executing ``units`` in this order from the kitchen make the goal?
+
+    Each unit's inputs must be initial or output by an *earlier* unit (its own
+    outputs do not count).  An empty plan is valid iff the goal is initial.
+
+    Examples
+    --------
+    >>> p = PlanningProblem.from_lists(3, [[0], [1]], [[1], [2]], [0], 2)
+    >>> is_valid_plan(p, [0, 1]), is_valid_plan(p, [1, 0])
+    (True, False)
+    """
+    have = problem.initial.copy()
+    for u in units:
+        u = int(u)
+        if not 0 <= u < problem.n_units or not have[problem.unit_inputs[u]].all():
+            return False
+        have[problem.unit_outputs[u]] = True
+    return bool(have[problem.goal])
+
+
+def execution_order(problem: PlanningProblem, units) -> list[int] | None:
+    """A valid execution order of a set of units, or ``None`` if they cannot all run.
+
+    Simulates the set from the kitchen, firing the lowest-id ready unit first.
+    Whether the goal is produced is not checked (use :func:`is_valid_plan`).
+
+    Examples
+    --------
+    >>> p = PlanningProblem.from_lists(3, [[0], [1]], [[1], [2]], [0], 2)
+    >>> execution_order(p, [1, 0])
+    [0, 1]
+    """
+    units = sorted({int(u) for u in units})
+    have = problem.initial.copy()
+    need = {u: int((~have[problem.unit_inputs[u]]).sum()) for u in units}
+    waiting: dict[int, list[int]] = {}
+    for u in units:
+        for o in problem.unit_inputs[u][~have[problem.unit_inputs[u]]].tolist():
+            waiting.setdefault(o, []).append(u)
+    heap = [u for u in units if need[u] == 0]
+    heapq.heapify(heap)
+    order = []
+    while heap:
+        u = heapq.heappop(heap)
+        order.append(u)
+        for o in problem.unit_outputs[u].tolist():
+            if not have[o]:
+                have[o] = True
+                for v in waiting.pop(o, ()):
+                    need[v] -= 1
+                    if need[v] == 0:
+                        heapq.heappush(heap, v)
+    return order if len(order) == len(units) else None
+
+
+def plan_cost(unit_cost, units) -> float:
+    """Sum of the costs of the distinct units of a plan.
+
+    Examples
+    --------
+    >>> plan_cost([1.0, 2.0, 4.0], [2, 0, 2])
+    5.0
+    """
+    ids = sorted({int(u) for u in units})
+    return float(np.asarray(unit_cost, dtype=float)[ids].sum()) if ids else 0.0
