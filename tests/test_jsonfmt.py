@@ -9,6 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from conftest import need_shared as _shared
 from foon_opt.errors import ParseError
 from foon_opt.io.jsonfmt import (
     format_foon_api_json,
@@ -20,26 +21,12 @@ from foon_opt.io.jsonfmt import (
 from foon_opt.io.text import ParsedFoon, read_foon_text
 from foon_opt.model import FunctionalUnit, ObjectNode
 
-REPO = Path(__file__).resolve().parents[1]
-SHARED = Path(os.environ.get("FOON_SHARED", REPO.parent / "shared"))
-
 # Counted from the 111 files of json-subgraphs/ (2022 revision): 2,487 units in all, of which
 # 2,376 are distinct across files (a few units recur in several recipes; 5 recur inside a file).
 SUBGRAPH_FILES = 111
 SUBGRAPH_UNITS = 2487
 SUBGRAPH_DISTINCT_UNITS = 2376
 COURSE_UNITS = 2376
-
-
-def _shared(*parts: str) -> Path:
-    """A path in the shared data folder; skip when it is missing, unless on CI."""
-    p = SHARED.joinpath(*parts)
-    if not p.exists():
-        msg = f"shared FOON data not found at {p} (set FOON_SHARED)"
-        if os.environ.get("CI"):
-            pytest.fail(msg)
-        pytest.skip(msg)
-    return p
 
 
 @pytest.fixture(scope="module")

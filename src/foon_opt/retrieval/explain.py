@@ -8,58 +8,19 @@ from .result import Status
 
 
 def forward_reachable(ctx: Context) -> np.ndarray:
-    """Objects reachable from the kitchen by the relaxed fixpoint over all units (cached)."""
-    cache = ctx.__dict__.setdefault("_reach", None)
-    if cache is not None:
-        return cache
-    needs, outs = ctx.needs, ctx.foon.unit_outputs
-    reached = ctx.available.copy()
-    missing = [len(n) for n in needs]
-    waiting: list[list[int]] = [[] for _ in range(ctx.foon.n_objects)]
-    queue = []
-    for u, n in enumerate(needs):
-        for o in n:
-            waiting[o].append(u)
-    fired = [False] * len(needs)
-    for u, n in enumerate(needs):
-        missing[u] = sum(1 for o in n if not reached[o])
-        if missing[u] == 0:
-            queue.append(u)
-    while queue:
-        u = queue.pop()
-        if fired[u]:
-            continue
-        fired[u] = True
-        for o in outs[u]:
-            if not reached[o]:
-                reached[o] = True
-                for v in waiting[o]:
-                    missing[v] -= 1
-                    if missing[v] == 0:
-                        queue.append(v)
-    ctx.__dict__["_reach"] = reached
-    return reached
+    """Objects reachable from the kitchen by the relaxed fixpoint over all units."""
+    from .bounds import forward_reachable as reach
+    from .ilp import planning_problem
+
+    return reach(planning_problem(ctx, 0))[0]
 
 
 def blocking_objects(ctx: Context, goal: int) -> list[int]:
     """Unreachable objects with no producer that some producer path to the goal needs."""
-    reached = forward_reachable(ctx)
-    seen = {goal}
-    stack = [goal]
-    out = []
-    while stack:
-        o = stack.pop()
-        if reached[o]:
-            continue
-        prods = ctx.foon.producers[o]
-        if not prods:
-            out.append(o)
-        for u in prods:
-            for n in ctx.needs[u]:
-                if n not in seen:
-                    seen.add(n)
-                    stack.append(n)
-    return sorted(out)
+    from .bounds import blocking_objects as blockers
+    from .ilp import planning_problem
+
+    return blockers(planning_problem(ctx, goal))
 
 
 def why_unreachable(ctx: Context, goal: int, dead: list[int], method: str) -> tuple[Status, list[int], str]:
