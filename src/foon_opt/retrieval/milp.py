@@ -29,8 +29,16 @@ fractionally).
 
 Pipeline of :func:`solve`: trivial goal / unreachable goal without a solver; the
 Knuth upper bound (:func:`~foon_opt.retrieval.bounds.cheapest_tree`) is checked
-against the landmark bound and then the LP relaxation (Clarabel); only when they
-differ does HiGHS solve the MIP, warm-started from the Knuth tree.
+against the landmark bound and then the LP relaxation (Clarabel); if they differ,
+Knuth is rerun with costs ``c_u / (x_u + 0.01)`` from the LP solution ``x`` (LP-guided
+rounding: on the course FOON it finds the optimum for every goal); only when the
+bounds still differ does HiGHS solve the MIP.
+
+The MIP is not warm-started: HiGHS 1.16 given a MIP start through cvxpy's solver
+cache mapped it into presolve's reduced space (objective 25), proved 25 optimal
+there, and then returned the original start (26) as the "optimal" solution
+(course-2021-10, grilled cheese sandwich).  The Knuth tree is still used as a
+fallback plan when a time limit leaves HiGHS without an incumbent.
 
 All variables live in one cvxpy ``Variable`` ``z = [x, f, r, t_u, t_o]`` and the
 rows in one sparse matrix: measured on 25 goals of 30-160 units, that compiles in
@@ -56,6 +64,7 @@ import math
 import os
 import sys
 import time
+import warnings
 from dataclasses import dataclass, field
 from importlib import metadata
 
@@ -82,8 +91,13 @@ STATUSES = ("optimal", "unreachable", "time_limit_feasible", "time_limit_no_solu
 DEFAULT_MIP_GAP = 1e-6
 #: Relative tolerance when an upper bound is compared with a (float) lower bound.
 PROOF_TOL = 1e-6
-#: Models with more units skip the Python-level landmark pass (bitset cost grows ~k^2/64).
-LANDMARK_MAX_UNITS = 20000
+#: Models with more units skip the Python-level landmark pass (bitset work grows ~k^2/64;
+#: 0.3 s at 29k units).
+LANDMARK_MAX_UNITS = 200000
+#: Larger models skip the Clarabel LP: measured 0.7 s at 15k variables, 10 s at 22k,
+#: 18 s at 30k and ~10 s per interior-point iteration at 147k (HiGHS's root LP is far
+#: cheaper there, and the MIP computes it anyway).
+LP_MAX_VARS = 15000
 
 
 def _version(dist: str) -> str:
@@ -123,7 +137,7 @@ class MilpSolution:
     source : str
         Where ``units`` came from: ``"milp"``, ``"cheapest_tree"`` or ``""``.
     heuristic_objective : float or None
-        Cost of the Knuth tree (the upper bound / warm start).
+        Cost of the Knuth tree (the first upper bound).
     n_vars, n_constraints, n_units_in_model : int
         Size of the primary model (0 when none was built).
     build_seconds, compile_seconds, solve_seconds : float
@@ -208,7 +222,7 @@ def quiet_stdout():
 
 
 # ------------------------------------------------------------------ landmarks
-def _landmarks(n_units: int, m: int, in_unit, in_obj, pair_unit, pair_obj) -> np.ndarray:
+def _landmarks(n_units: int, m: int, in_unit, in_obj, pair_unit, pair_obj) -> list:
     """Zhu-Givan landmarks of every model object, as Python-int bitsets (None: unreached).
 
     ``LM(o) = {o} | intersection over achievers u of (union of LM(i), i input of u)``,
@@ -317,8 +331,16 @@ class MilpModel:
     def slices(self) -> dict[str, slice]:
         """Where ``x, f, r, t_u, t_o`` sit in ``z``."""
         k, p, m = self.k, self.p, self.m
-        return {"x": slice(0, k), "f": slice(k, k + p), "r": slice(k + p, k + p + m),
-                "t_u": slice(k + p + m, 2 * k + p + m), "t_o": slice(2 * k + p + m, 2 * k + p + 2 * m)}
+        e = np.cumsum([0, k, p, m, k, m])
+        return {nm: slice(int(a), int(b)) for nm, a, b in zip(("x", "f", "r", "t_u", "t_o"), e, e[1:])}
+
+    def row_blocks(self) -> dict[str, slice]:
+        """Where each constraint family sits in ``A`` (``t_*`` rows are the ordering)."""
+        k, p, m, q = self.k, self.p, self.m, int(self.in_unit.size)
+        edges = np.cumsum([0, m, p, q, q, p, k])
+        names = ("r_needs_achiever", "f_le_x", "x_le_r_inputs", "t_inputs", "t_achiever",
+                 "x_le_sum_f")
+        return {nm: slice(int(a), int(b)) for nm, a, b in zip(names, edges[:-1], edges[1:])}
 
     def objective_vector(self, unit_cost: np.ndarray) -> np.ndarray:
         """Cost over ``z`` from a cost per *global* unit."""
@@ -327,7 +349,11 @@ class MilpModel:
         return c
 
     def encode(self, plan: list[int]) -> np.ndarray:
-        """A feasible ``z`` for a valid plan (global ids, execution order): the warm start."""
+        """A feasible ``z`` for a valid plan (global ids, execution order).
+
+        Units that first-achieve nothing new are left out (``x_u <= sum f``).  Used by
+        the tests to show that no valid plan is cut off by pruning or landmarks.
+        """
         k, p, m = self.k, self.p, self.m
         sl = self.slices()
         z = np.zeros(self.n_vars)
@@ -448,6 +474,8 @@ def build_model(problem: PlanningProblem, units: np.ndarray | None = None,
     >>> m.k, m.m, m.n_vars, m.landmarks.tolist()
     (2, 2, 10, [0, 1])
     """
+    if problem.initial[problem.goal]:
+        raise ValueError("the goal is initially available: there is nothing to model")
     if units is None:
         _, usable = forward_reachable(problem)
         units = np.flatnonzero(backward_relevant(problem, usable))
@@ -533,6 +561,44 @@ def build_model(problem: PlanningProblem, units: np.ndarray | None = None,
                      in_obj, t_max, A, b, lb, ub, integrality, lm_objs, act)
 
 
+def landmark_bound(model: MilpModel, unit_cost) -> float:
+    """Lower bound from landmarks with pairwise disjoint achiever sets (no solver).
+
+    Every plan reaches each landmark object, so it uses one of its achievers; for
+    landmarks whose achiever sets are pairwise disjoint those units are distinct,
+    and the sum of their cheapest achievers' costs is a lower bound.  Greedy pick:
+    fewest achievers first (sole achievers = action landmarks), then dearest.
+
+    Examples
+    --------
+    >>> # 0 -> 1 -> 2 (goal), unit 2 is a second way to make 1
+    >>> p = PlanningProblem.from_lists(3, [[0], [1], [0]], [[1], [2], [1]], [0], 2)
+    >>> landmark_bound(build_model(p), [1.0, 3.0, 2.0])
+    4.0
+    """
+    c = np.asarray(unit_cost, dtype=float)[model.units]
+    lm = model.landmarks
+    if lm.size == 0:
+        return 0.0
+    is_lm = np.zeros(model.m, dtype=bool)
+    is_lm[lm] = True
+    sel = is_lm[model.pair_obj]
+    objs, units = model.pair_obj[sel], model.pair_unit[sel]
+    order = np.lexsort((units, objs))
+    objs, units = objs[order], units[order]
+    starts = np.flatnonzero(np.concatenate(([True], objs[1:] != objs[:-1])))
+    groups = np.split(units, starts[1:])
+    mins = [float(c[g].min()) for g in groups]
+    taken = np.zeros(model.k, dtype=bool)
+    total = 0.0
+    for i in sorted(range(len(groups)), key=lambda i: (groups[i].size, -mins[i])):
+        g = groups[i]
+        if not taken[g].any():
+            taken[g] = True
+            total += mins[i]
+    return total
+
+
 # ------------------------------------------------------------------ cvxpy backends
 def _cvxpy_problem(model: MilpModel, cost_z: np.ndarray, integer: bool,
                    cap: tuple[np.ndarray, float] | None = None):
@@ -553,28 +619,51 @@ def _compile(prob, solver) -> tuple[dict, float]:
     return data, time.perf_counter() - t0
 
 
-def lp_bound(model: MilpModel, unit_cost, cap: tuple[np.ndarray, float] | None = None
-             ) -> tuple[float | None, float, float]:
-    """Value of the LP relaxation of ``model`` solved by Clarabel through cvxpy.
+def lp_bound(model: MilpModel, unit_cost, cap: tuple[np.ndarray, float] | None = None,
+             time_limit: float | None = None
+             ) -> tuple[float | None, np.ndarray | None, float, float]:
+    """The LP relaxation of ``model`` solved by Clarabel through cvxpy.
+
+    Parameters
+    ----------
+    model : MilpModel
+    unit_cost : array_like
+        Cost per global unit.
+    cap : (numpy.ndarray, float), optional
+        Extra row ``cap[0] @ z <= cap[1]`` (lexicographic stage).
+    time_limit : float, optional
+        Seconds for Clarabel (checked between interior-point iterations).
 
     Returns
     -------
-    (value or None, compile seconds, solve seconds)
-        ``None`` if Clarabel did not report an accurate optimum.
+    (value, x, compile seconds, solve seconds)
+        ``value`` and the LP's ``x`` (one entry per model unit) are ``None`` unless
+        Clarabel reports an accurate optimum.  ``value`` is a lower bound on the
+        optimum up to Clarabel's tolerances (1e-8).
+
+    Examples
+    --------
+    >>> p = PlanningProblem.from_lists(3, [[0], [1]], [[1], [2]], [0], 2)
+    >>> v, x, _, _ = lp_bound(build_model(p), [1.0, 2.0])
+    >>> round(v, 6), np.round(x, 6).tolist()
+    (3.0, [1.0, 1.0])
     """
     import cvxpy as cp
 
-    prob, _ = _cvxpy_problem(model, model.objective_vector(unit_cost), False, cap)
+    prob, z = _cvxpy_problem(model, model.objective_vector(unit_cost), False, cap)
     _, t_comp = _compile(prob, cp.CLARABEL)
     t0 = time.perf_counter()
     try:
-        prob.solve(solver=cp.CLARABEL, verbose=False)
+        opts = {} if time_limit is None else {"time_limit": max(float(time_limit), 1e-3)}
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", UserWarning)  # "inaccurate" on a time limit
+            prob.solve(solver=cp.CLARABEL, verbose=False, **opts)
     except cp.error.SolverError:
-        return None, t_comp, time.perf_counter() - t0
+        return None, None, t_comp, time.perf_counter() - t0
     t_solve = time.perf_counter() - t0
-    if prob.status != cp.OPTIMAL or prob.value is None:
-        return None, t_comp, t_solve
-    return float(prob.value), t_comp, t_solve
+    if prob.status != cp.OPTIMAL or prob.value is None or z.value is None:
+        return None, None, t_comp, t_solve
+    return float(prob.value), np.clip(z.value[: model.k], 0.0, 1.0), t_comp, t_solve
 
 
 @dataclass
@@ -587,22 +676,20 @@ class _MipOutcome:
     message: str = ""
 
 
-def _mip_highs(model: MilpModel, unit_cost, time_limit, mip_gap, warm: list[int] | None,
-               cap=None) -> _MipOutcome:
+def _mip_highs(model: MilpModel, unit_cost, time_limit, mip_gap, cap=None) -> _MipOutcome:
     import cvxpy as cp
 
     prob, z = _cvxpy_problem(model, model.objective_vector(unit_cost), True, cap)
-    data, t_comp = _compile(prob, cp.HIGHS)
-    # No warm start: planting an incumbent in cvxpy's solver cache made HiGHS report
-    # "optimal" for trees one unit above the optimum (grilled cheese sandwich: 26, not 25).
-    warm = None
+    _, t_comp = _compile(prob, cp.HIGHS)
     opts = {"mip_rel_gap": DEFAULT_MIP_GAP if mip_gap is None else float(mip_gap)}
     if time_limit is not None:
         opts["time_limit"] = max(float(time_limit), 1e-3)
     t0 = time.perf_counter()
     try:
-        with quiet_stdout():
-            prob.solve(solver=cp.HIGHS, verbose=False, warm_start=warm is not None, **opts)
+        with quiet_stdout(), warnings.catch_warnings():
+            # cvxpy warns "may be inaccurate" on user_limit; the plan check below decides
+            warnings.simplefilter("ignore", UserWarning)
+            prob.solve(solver=cp.HIGHS, verbose=False, **opts)
     except cp.error.SolverError as exc:
         return _MipOutcome("infeasible", None, None, t_comp, time.perf_counter() - t0,
                            f"HiGHS failed: {exc}")
@@ -675,50 +762,75 @@ def _cap(model: MilpModel, c: np.ndarray, value: float, integral: bool):
 
 
 def _stage(model: MilpModel, c: np.ndarray, candidates: list[list[int]], time_limit, mip_gap,
-           backend: str, use_bounds: bool, lp: str, cap=None) -> dict:
-    """Optimise ``c`` over ``model`` (optionally with a cap row); returns a dict of facts."""
+           backend: str, use_bounds: bool, lp: str, cap=None, admissible=None) -> dict:
+    """Optimise ``c`` over ``model`` (optionally with a cap row); returns a dict of facts.
+
+    ``candidates`` are valid plans (upper bounds); ``admissible(plan)`` says whether a
+    new heuristic plan respects the cap of a lexicographic stage.
+    """
     integral = bool(np.all(c == np.round(c)))
-    out = {"compile": 0.0, "solve": 0.0, "lp": None, "solver": "none", "version": ""}
+    out = {"compile": 0.0, "solve": 0.0, "lp": None, "solver": "none", "version": "",
+           "message": ""}
     best = min(candidates, key=lambda pl: (_cost(c, pl), len(pl))) if candidates else None
     ub = _cost(c, best) if best is not None else math.inf
-    lm_bound = float(c[model.units[model.action_landmarks]].sum()) if model.action_landmarks.size else 0.0
+    lm_bound = landmark_bound(model, c)
+    proved = False
     if backend == "highs" and use_bounds and best is not None and _proves(ub, lm_bound, integral):
         out.update(status="optimal", plan=best, bound=lm_bound, proof="proved by landmark bound",
                    source="cheapest_tree")
-        if lp != "always":
-            return out
-    if backend == "highs" and (lp == "always" or (lp == "auto" and use_bounds and "status" not in out)):
-        value, tc, ts = lp_bound(model, c, cap)
+        proved = True
+    want_lp = lp == "always" or (lp == "auto" and use_bounds and not proved)
+    if backend == "highs" and want_lp and model.n_vars > LP_MAX_VARS:
+        out["message"] = f"LP relaxation skipped ({model.n_vars} > LP_MAX_VARS variables)"
+    elif backend == "highs" and want_lp:
+        value, x_lp, tc, ts = lp_bound(model, c, cap, time_limit)
         out["compile"] += tc
         out["solve"] += ts
         out["lp"] = value
-        if "status" in out:
+        if proved:
             return out
+        if use_bounds and x_lp is not None and not _proves(ub, value, integral):
+            # LP-guided rounding: Knuth on costs that make the LP's units cheap
+            guided = np.asarray(c, dtype=float).copy()
+            guided[model.units] = c[model.units] / (x_lp + 0.01)
+            alt = cheapest_tree(model.problem, guided, allowed=model.units)
+            if alt is not None and (admissible is None or admissible(alt[1])) \
+                    and _cost(c, alt[1]) < ub:
+                best, ub = alt[1], _cost(c, alt[1])
         if use_bounds and best is not None and _proves(ub, value, integral):
             out.update(status="optimal", plan=best, bound=value, proof="proved by LP bound",
                        source="cheapest_tree", solver="Clarabel", version=_version("clarabel"))
             return out
-    if "status" in out:
+    if proved:
         return out
+    if time_limit is not None:  # the LP used part of the budget
+        time_limit = max(time_limit - out["compile"] - out["solve"], 1e-3)
     if backend == "highs":
-        res = _mip_highs(model, c, time_limit, mip_gap, best, cap)
+        res = _mip_highs(model, c, time_limit, mip_gap, cap)
         out.update(solver="HiGHS", version=_version("highspy"))
     else:
         res = _mip_scipy(model, c, time_limit, mip_gap, cap)
         out.update(solver="scipy.optimize.milp", version=_version("scipy"))
     out["compile"] += res.compile_s
     out["solve"] += res.solve_s
-    plan, source = res.plan, "milp"
-    if plan is not None and best is not None and _cost(c, best) < _cost(c, plan) - 1e-12:
-        plan, source = best, "cheapest_tree"  # the time limit left a worse incumbent
-    if res.status == "time_limit_no_solution" and best is not None and backend == "highs":
-        plan, source = best, "cheapest_tree"
-        res.status = "time_limit_feasible"
-    out.update(status=res.status, plan=plan, bound=res.bound,
-               proof="solver" if res.status == "optimal" else "", source=source if plan else "",
-               message=res.message)
-    if res.status == "optimal" and plan is not None:
-        out["bound"] = _cost(c, plan) if res.bound is None else min(res.bound, _cost(c, plan))
+    status, plan, source, bound = res.status, res.plan, "milp", res.bound
+    messages = [out["message"], res.message]
+    if status == "optimal" and plan is not None:
+        value = _cost(c, plan)
+        bound = value if bound is None else min(bound, value)
+        if (best is not None and _cost(c, best) < value - PROOF_TOL * max(1.0, value)) or \
+                not _proves(value, bound, integral):
+            # the solver's "optimal" contradicts a known plan or its own bound: unproved
+            status = "time_limit_feasible"
+            messages.append(f"{out['solver']} reported optimal {value} but its bound is {bound}; "
+                            "not claimed optimal")
+    if best is not None and (plan is None or _cost(c, best) < _cost(c, plan)):
+        if status in ("time_limit_feasible", "time_limit_no_solution"):
+            # a time limit left no (or a worse) incumbent: keep the heuristic plan
+            plan, source, status = best, "cheapest_tree", "time_limit_feasible"
+    out.update(status=status, plan=plan, bound=bound,
+               proof="solver" if status == "optimal" else "", source=source if plan else "",
+               message="; ".join(x for x in messages if x))
     return out
 
 
@@ -740,7 +852,8 @@ def _run(problem: PlanningProblem, costs, secondary_costs, time_limit, mip_gap, 
                                     "(relaxed forward fixpoint); no solver called")
     units = np.flatnonzero(backward_relevant(problem, usable))
     knuth = cheapest_tree(problem, c, allowed=units)
-    assert knuth is not None, "reachable goal must have a Knuth tree over relevant units"
+    if knuth is None:  # pragma: no cover - forward reachability guarantees a tree
+        raise RuntimeError("reachable goal without a Knuth tree over the relevant units")
     model = build_model(problem, units)
     build_s = time.perf_counter() - t_start
     deadline = None if time_limit is None else t_start + float(time_limit)
@@ -760,12 +873,16 @@ def _run(problem: PlanningProblem, costs, secondary_costs, time_limit, mip_gap, 
         primary = _cost(c, plan)
         integral = bool(np.all(c == np.round(c)))
         cap = _cap(model, c, primary, integral)
+
+        def admissible(pl):  # respects the primary cap
+            return _cost(c, pl) <= cap[1]
+
         cands = [plan]
         alt = cheapest_tree(problem, c2, allowed=units)
-        if alt is not None and _cost(c, alt[1]) <= cap[1]:
+        if alt is not None and admissible(alt[1]):
             cands.append(alt[1])
         st2 = _stage(model, c2, cands, remaining(), mip_gap, backend, use_bounds,
-                     "auto" if lp != "never" else "never", cap)
+                     "auto" if lp != "never" else "never", cap, admissible)
         compile_s += st2["compile"]
         solve_s += st2["solve"]
         if st2["plan"] is not None:
@@ -773,9 +890,10 @@ def _run(problem: PlanningProblem, costs, secondary_costs, time_limit, mip_gap, 
             sol.source = st2["source"]
         if st2["status"] != "optimal":
             status = "time_limit_feasible" if plan is not None else st2["status"]
+        if status != "optimal":
             proof = ""
-        else:
-            proof = proof if proof == st2["proof"] else f"{proof}; secondary {st2['proof']}"
+        elif proof != st2["proof"]:
+            proof = f"{proof}; secondary {st2['proof']}"
         solver = st2["solver"] if st2["solver"] != "none" else solver
         version = st2["version"] or version
         message = "; ".join(x for x in (message, st2.get("message", "")) if x)

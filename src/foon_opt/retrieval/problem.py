@@ -124,7 +124,7 @@ class PlanningProblem:
     Examples
     --------
     >>> p = PlanningProblem.from_lists(3, [[0], [1]], [[1], [2]], [0], goal=2)
-    >>> p.n_units, p.pre.shape, p.add.toarray().tolist()
+    >>> p.n_units, p.pre.shape, p.add.toarray().astype(int).tolist()
     (2, (3, 2), [[0, 0], [1, 0], [0, 1]])
     """
 
@@ -240,7 +240,7 @@ class PlanningProblem:
 
     def _matrix(self, which: str) -> sp.csr_matrix:
         units, objs = self._shared["pre_pairs" if which == "pre" else "add_pairs"]
-        data = np.ones(objs.size, dtype=np.int8)
+        data = np.ones(objs.size, dtype=np.float64)  # float: safe in products with costs
         m = sp.csr_matrix((data, (objs, units)), shape=(self.n_objects, self.n_units))
         m.sort_indices()
         return m
@@ -267,7 +267,7 @@ class PlanningProblem:
             m = (self.add - self.add.multiply(self.pre)).tocsr()
             m.eliminate_zeros()
             m.sort_indices()
-            return m.astype(np.int8)
+            return m
         return self._cached("add_eff", build)
 
     @property
