@@ -107,6 +107,16 @@ class Foon:
         """Units that take an object (not a bare tool) and give it back unchanged."""
         return [u for u, unit in enumerate(self.units) if unit.loop_objects]
 
+    def official_kitchen(self) -> frozenset[ObjectNode]:
+        """The default kitchen of the official FOON code.
+
+        Every object no unit produces, plus every object some unit consumes whose states
+        all lie in {empty, off, off (ready), clean, whole, unpeeled, clove} (FORMATS.md).
+        """
+        raw = {"empty", "off", "off (ready)", "clean", "whole", "unpeeled", "clove"}
+        return frozenset(o for i, o in enumerate(self.objects)
+                         if not self.producers[i] or (self.consumers[i] and set(o.states) <= raw))
+
     # -- matrices for the optimisation models -------------------------------------------------
     def _incidence(self, lists: list[tuple[int, ...]]):
         from scipy import sparse
