@@ -1,0 +1,43 @@
+"""The cross-checker: every method and other programs' files, scored against the proven optimum."""
+from __future__ import annotations
+
+import csv
+import io
+
+from conftest import need_shared
+from foon_opt.analysis.compare import compare, format_csv, format_table, tree_files
+
+
+def test_peer_files_join_as_columns_and_are_scored_like_our_trees(course10, course10_ctx):
+    foon, _, goals, _, _ = course10
+    paper = [g for g in goals if g.label in ("greek salad", "macaroni")]
+    folder = need_shared("peer-outputs", "sandeep24599+Task-Tree-Retrival-for-Robotic-cooking")
+    trees = tree_files(folder, goals[:5])
+    assert set(trees) == {"output_IDDFS", "output_Heuristic1", "output_Heuristic2"}
+    assert all(len(v) == 5 for v in trees.values())
+    rows = compare(course10_ctx, paper, trees=trees)
+    by = {(r.goal, r.method): r for r in rows}
+    # The paper's own files score exactly as our re-implementation of its algorithms.
+    for ours, theirs in (("iddfs", "output_IDDFS"), ("h1", "output_Heuristic1"), ("h2", "output_Heuristic2")):
+        for g in ("greek salad", "macaroni"):
+            a, b = by[g, ours], by[g, theirs]
+            assert (a.units, a.valid_course, a.valid_strict, a.gap_units) == \
+                   (b.units, b.valid_course, b.valid_strict, b.gap_units)
+            assert abs(a.reliability - b.reliability) < 1e-15
+    assert by["greek salad", "ilp:units"].units == 25 and by["greek salad", "ilp:units"].gap_units == 0
+    assert by["greek salad", "output_Heuristic1"].gap_units == 10
+    assert by["macaroni", "h1"].gap_units is None and "cycle" in by["macaroni", "h1"].why_not
+    assert by["macaroni", "ilp:reliability"].gap_reliability == 1
+    assert by["macaroni", "h2"].gap_reliability > 1
+    # Table and CSV carry the same rows.
+    parsed = list(csv.DictReader(io.StringIO(format_csv(rows))))
+    assert len(parsed) == len(rows) and parsed[0]["method"] == "iddfs"
+    assert "output_IDDFS" in format_table(rows)
+
+
+def test_unreachable_goal_rows_say_so(course10, course10_ctx):
+    _, _, goals, _, _ = course10
+    rows = compare(course10_ctx, [g for g in goals if g.label == "whipped cream"], methods=("h1", "ilp:units"))
+    h1, ilp = rows
+    assert h1.status == "feasible" and not h1.valid_course and h1.gap_units is None
+    assert ilp.status == "unreachable" and ilp.units is None and "no task tree exists" in ilp.why_not
