@@ -41,3 +41,22 @@ def test_unreachable_goal_rows_say_so(course10, course10_ctx):
     h1, ilp = rows
     assert h1.status == "feasible" and not h1.valid_course and h1.gap_units is None
     assert ilp.status == "unreachable" and ilp.units is None and "no task tree exists" in ilp.why_not
+
+
+def test_compare_command_with_peer_folders(capsys):
+    from foon_opt.cli import main
+
+    d = need_shared("foon", "course-2021-10")
+    peers = need_shared("peer-outputs", "ryanstapf+FOONSearch")
+    argv = ["compare", "--foon", str(d / "FOON.txt"), "--kitchen", str(d / "kitchen.json"),
+            "--goals", str(d / "goal_nodes.json"), "--profile", str(d / "motion.txt"),
+            "--utensils", str(d / "utensils.txt"), "--goal", "macaroni", "--trees", str(peers), "--csv"]
+    assert main(argv) == 0
+    rows = list(csv.DictReader(io.StringIO(capsys.readouterr().out)))
+    methods = [r["method"] for r in rows]
+    assert methods[:6] == ["iddfs", "iddfs-full", "h1", "h2", "ilp:units", "ilp:reliability"]
+    assert set(methods[6:]) == {"output_BFS", "output_Greedy_BFS_NumObjects", "output_Greedy_BFS_SuccessRate",
+                                "output_Iter_Deep"}
+    sr = next(r for r in rows if r["method"] == "output_Greedy_BFS_SuccessRate")
+    assert sr["valid_course"] == "False" and "cycle" in sr["why_not"]
+    assert main(argv[:-1] + ["--tree", f"mine={d}/nonexistent_{{goal}}.txt"]) == 2

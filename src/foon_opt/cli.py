@@ -17,18 +17,21 @@ EXAMPLES = {
     "info": "example: foon-opt info ../shared/foon/course-2021-10/FOON.txt --json",
     "validate": "example: foon-opt validate tree.txt --kitchen kitchen.json --goal macaroni --goals goal_nodes.json "
                 "--utensils utensils.txt --semantics course",
+    "compare": "example: foon-opt compare --foon $S/FOON.txt --kitchen $S/kitchen.json --goals $S/goal_nodes.json "
+               "--profile $S/motion.txt --utensils $S/utensils.txt --trees ../shared/peer-outputs/ryanstapf+FOONSearch",
     "retrieve": "example: foon-opt retrieve --goal macaroni --method ilp --objective reliability -o macaroni.txt",
 }
 
 
-def _add_world(p: argparse.ArgumentParser, foon: bool = True) -> None:
+def _add_world(p: argparse.ArgumentParser, foon: bool = True, goal_required: bool = True) -> None:
     if foon:
         p.add_argument("--foon", nargs="+", metavar="FILE", help="FOON file(s) or folder(s) of subgraphs "
                        "(default: the embedded models/foon.txt)")
         p.add_argument("--format", default="auto", choices=["auto", "course", "official", "fig3", "json"],
                        help="force the FOON format (default: detect)")
     p.add_argument("--kitchen", metavar="FILE", help="objects on hand (default: models/kitchen.json)")
-    p.add_argument("--goal", required=True, metavar="LABEL", help="the goal object's label")
+    p.add_argument("--goal", required=goal_required, metavar="LABEL",
+                   help="the goal object's label" + ("" if goal_required else " (default: every goal of --goals)"))
     p.add_argument("--goals", metavar="FILE", help="goal_nodes.json/.txt giving the full goal object for the label")
     p.add_argument("--state", action="append", metavar="STATE", help="narrow the goal by a state (repeatable)")
     p.add_argument("--container", metavar="LABEL", help="narrow the goal by its container")
@@ -66,6 +69,19 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--time-limit", type=float, metavar="S", help="solver time limit in seconds (ilp)")
     p.add_argument("--mip-gap", type=float, metavar="G", help="relative gap at which the solver may stop (ilp)")
     p.add_argument("-o", "--output", metavar="TREE", help="write the tree in the course text format")
+    p = sub.add_parser("compare", help="every method (and other programs' tree files) against the proven optimum",
+                       epilog=EXAMPLES["compare"])
+    _add_world(p, goal_required=False)
+    p.add_argument("--profile", metavar="FILE", help="motion success rates (default: models/profile.txt)")
+    p.add_argument("--semantics", default="course", choices=["course", "strict"])
+    p.add_argument("--method", action="append", metavar="M",
+                   help="methods to compare (repeatable; ilp:OBJECTIVE for the ILP); default: all")
+    p.add_argument("--tree", action="append", default=[], metavar="NAME=PATH",
+                   help="a tree file to score as a column; PATH may contain {goal} (repeatable)")
+    p.add_argument("--trees", action="append", default=[], metavar="DIR",
+                   help="a folder of tree files named PREFIX<goal label>.txt; each prefix becomes a column")
+    p.add_argument("--time-limit", type=float, metavar="S", help="ILP time limit per solve")
+    p.add_argument("--csv", action="store_true", help="CSV on stdout")
     return ap
 
 
@@ -220,7 +236,54 @@ def cmd_retrieve(args) -> int:
     return 3 if res.status is Status.TIME_LIMIT_NO_TREE else 1
 
 
-COMMANDS = {"info": cmd_info, "validate": cmd_validate, "retrieve": cmd_retrieve}
+def cmd_compare(args) -> int:
+    from pathlib import Path
+
+    from .analysis.compare import DEFAULT_METHODS, compare, format_csv, format_table, tree_files
+    from .errors import FoonError
+    from .goals import resolve_goal
+    from .retrieval.context import Context
+
+    foon, kitchen, goals, utensils, profile = _load_world(args)
+    if args.goal:
+        chosen = [resolve_goal(foon, args.goal, goals, args.state, args.container)]
+    elif goals is not None:
+        chosen = [g for g in goals if g in foon.object_id]
+        missing = [g.describe() for g in goals if g not in foon.object_id]
+        if missing:
+            print(f"warning: {len(missing)} goals are not objects of this FOON: {'; '.join(missing[:5])}",
+                  file=sys.stderr)
+    else:
+        raise FoonError("compare needs --goal LABEL or --goals FILE")
+    trees: dict[str, dict[str, Path]] = {}
+    for spec in args.tree:
+        name, sep, pattern = spec.partition("=")
+        if not sep or not name or not pattern:
+            raise FoonError(f"--tree expects NAME=PATH, got {spec!r}")
+        trees[name] = {g.label: Path(pattern.format(goal=g.label)) for g in chosen
+                       if Path(pattern.format(goal=g.label)).is_file()}
+        if not trees[name]:
+            raise FoonError(f"--tree {spec}: no such file for any goal (use {{goal}} in PATH for several goals)")
+    for folder in args.trees:
+        if not Path(folder).is_dir():
+            raise FoonError(f"--trees {folder}: not a folder")
+        found = tree_files(folder, chosen)
+        if not found:
+            raise FoonError(f"--trees {folder}: no file named after a goal label (PREFIX<goal>.txt)")
+        for name, files in found.items():
+            trees[name if name not in trees else f"{Path(folder).name}/{name}"] = files
+    ctx = Context(foon, kitchen, profile, args.semantics, utensils)
+    rows = compare(ctx, chosen, tuple(args.method or DEFAULT_METHODS), trees, args.time_limit)
+    if args.json:
+        _dump({"semantics": args.semantics, "rows": [r.to_dict() for r in rows]})
+    elif args.csv:
+        sys.stdout.write(format_csv(rows))
+    else:
+        print(format_table(rows))
+    return 0
+
+
+COMMANDS = {"compare": cmd_compare, "info": cmd_info, "validate": cmd_validate, "retrieve": cmd_retrieve}
 
 
 def main(argv: list[str] | None = None) -> int:
