@@ -266,7 +266,11 @@ def explain_unreachable(problem: PlanningProblem) -> Unreachability:
     self_edge = needs.diagonal() > 0
     on_cycle = (sizes[labels] > 1) | self_edge
     cycle_objects = np.flatnonzero(on_cycle & cone & ~reached).tolist()
-    both = (problem.add[:, units].multiply(problem.pre[:, units])).tocsc()
+    # Only a unit that needs an *unreachable* object it also outputs blocks anything; one that
+    # passes a reachable object through unchanged (a pot staying on the stove) is harmless.
+    unreached = sp.diags((~reached).astype(float))
+    both = (unreached @ problem.add[:, units].multiply(problem.pre[:, units])).tocsc()
+    both.eliminate_zeros()
     loops = units[np.flatnonzero(np.diff(both.indptr) > 0)].tolist()
     parts = []
     if blockers:
