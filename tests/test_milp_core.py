@@ -35,6 +35,7 @@ from foon_opt.retrieval.bounds import (
     relevant_units,
 )
 from foon_opt.retrieval.problem import PlanningProblem
+from foon_opt.synthetic import foon_like_arrays as foon_like
 
 SRC = Path(__file__).resolve().parents[1] / "src"
 
@@ -373,35 +374,6 @@ def test_json_printed_after_a_solve_is_not_corrupted():
 
 
 # ----------------------------------------------------------------- FOON-shaped scale
-def foon_like(n_units, seed=0, n_kitchen=300, recipe=30, share=0.02, alt=0.1):
-    """Synthetic FOON, vectorised: recipes of chained units, most objects one producer.
-
-    Unit u makes object n_kitchen + u from 1-2 kitchen items and 1-2 recent
-    intermediates of its own recipe; a few inputs come from earlier recipes, and a
-    fraction ``alt`` of units also make an earlier intermediate of their recipe (a
-    second producer, possibly on a cycle).  Returns inputs, outputs, n_objects,
-    kitchen ids and one goal (the last object) per recipe.
-    """
-    rng = np.random.default_rng(seed)
-    u = np.arange(n_units)
-    start = (u // recipe) * recipe
-    own = n_kitchen + u
-    second = (rng.random(n_units) < alt) & (u - start >= 3)
-    earlier = n_kitchen + u - rng.integers(2, 4, n_units)
-    kit = rng.integers(0, n_kitchen, (n_units, 2))
-    back = rng.integers(1, 6, (n_units, 2))
-    inter = np.where(u[:, None] - back >= start[:, None], n_kitchen + u[:, None] - back, kit)
-    far = (rng.random(n_units) < share) & (start > 0)  # from an earlier recipe
-    inter[far, 1] = n_kitchen + rng.integers(0, start[far])
-    use2 = rng.random(n_units) < 0.5
-    outs = [[int(o), int(e)] if s2 else [int(o)] for o, e, s2 in zip(own, earlier, second)]
-    ins = [sorted({int(a), int(b), int(c)} | ({int(d)} if e else set()))
-           for a, b, c, d, e in zip(kit[:, 0], kit[:, 1], inter[:, 0], inter[:, 1], use2)]
-    goals = (n_kitchen + start + recipe - 1)[::recipe]
-    goals = goals[goals < n_kitchen + n_units]
-    return ins, outs, n_kitchen + n_units, list(range(n_kitchen)), goals
-
-
 def test_hundred_thousand_unit_foon_prunes_in_linear_time():
     ins, outs, n, kit, goals = foon_like(100_000, seed=3)
     t0 = time.perf_counter()
