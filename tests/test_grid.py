@@ -53,3 +53,28 @@ def test_dask_local_cluster_equals_serial(tmp_path):
 def test_duplicate_keys_refused(tmp_path):
     with pytest.raises(ValueError):
         run_grid([{"key": "a"}, {"key": "a"}], square, tmp_path / "x.csv")
+
+
+def solve_embedded_goal(task: dict) -> dict:
+    """A real experiment task: every method on one goal of the embedded models."""
+    from foon_opt import Context, read_foon, read_goals, read_kitchen, read_profile, read_utensils, retrieve
+    from foon_opt.defaults import default_paths
+
+    d = default_paths()
+    foon = read_foon(d["foon"], warn=lambda m: None)
+    ctx = Context(foon, frozenset(read_kitchen(d["kitchen"])), read_profile(d["profile"]), "course",
+                  read_utensils(d["utensils"]))
+    goal = read_goals(d["goals"])[task["index"]]
+    row = {"key": task["key"], "goal": goal.label}
+    for m in ("iddfs", "h1", "h2", "ilp"):
+        r = retrieve(ctx, foon.object_id[goal], m)
+        row[m] = f"{r.status.value}:{r.n_units}:{r.reliability:.6f}:{r.valid}"
+    return row
+
+
+def test_experiment_grid_on_two_dask_workers_equals_serial(tmp_path):
+    pytest.importorskip("distributed")
+    grid = [{"key": f"g{i}", "index": i} for i in range(5)]
+    serial = run_grid(grid, solve_embedded_goal, tmp_path / "s.csv", executor="serial")
+    dask = run_grid(grid, solve_embedded_goal, tmp_path / "d.csv", dask=True, workers=2)
+    assert dask == serial and all(r["ilp"].startswith("optimal") for r in serial)
