@@ -1,0 +1,224 @@
+"""A task tree as a numbered recipe a person can follow.
+
+Each functional unit becomes one sentence, derived from the unit itself: the motion verb,
+the object it moves (an input whose container changes, or ingredients that pass from one
+container to another), ``from X`` (where it was) and ``into Y``/``onto Y`` (where it ends
+up), the tools it uses; when nothing moves, the first input that is not a utensil. A unit
+that gives no handle falls back to ``motion: inputs -> outputs``.
+
+>>> from foon_opt.model import ObjectNode as O, FunctionalUnit as U
+>>> cup, pot = O.make("measuring cup", ingredients=["water"]), O.make("pot", ["empty"])
+>>> phrase(U((cup, pot), "pour", (O.make("pot", ingredients=["water"]), O.make("measuring cup", ["empty"]))))
+'pour water from measuring cup into pot'
+"""
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+
+from .model import FunctionalUnit, ObjectNode
+from .semantics import Semantics, is_free, needed_inputs
+
+# Destinations one puts things *onto* rather than *into* (matched on the label's last word).
+_SURFACES = {"board", "plate", "saucer", "stove", "table", "counter", "countertop", "tray", "sheet", "rack",
+             "burner", "griddle", "surface", "grill", "platter", "tortilla", "bread", "toast", "slice", "lid",
+             "paper", "foil", "wrap", "mat", "skewer", "bun", "cracker", "stand"}
+
+
+def _onto(label: str) -> bool:
+    return label.split()[-1] in _SURFACES if label else False
+
+
+def _join(words: Sequence[str]) -> str:
+    words = list(dict.fromkeys(words))
+    return words[0] if len(words) == 1 else ", ".join(words[:-1]) + " and " + words[-1]
+
+
+def _counterpart(o: ObjectNode, outputs: Sequence[ObjectNode]) -> ObjectNode | None:
+    """The output that is ``o`` after the unit: same label, preferably same container."""
+    same = [p for p in outputs if p.label == o.label]
+    if not same:
+        return None
+    return next((p for p in same if p.container == o.container), same[0])
+
+
+def _moves(unit: FunctionalUnit, utensils: frozenset[str] = frozenset()) -> list[tuple[str, str | None, str | None]]:
+    """(what, from, to) for everything the unit carries from one place to another."""
+    ins, outs = unit.inputs, unit.outputs
+    before = set(ins)
+    moves: list[tuple[str, str | None, str | None]] = []
+    # 1. an input object whose container changes (a new output with its label elsewhere)
+    for o in ins:
+        if o.is_bare:
+            continue
+        for p in outs:
+            if p.label == o.label and p.container != o.container and p not in before \
+                    and not any(q.label == o.label and q.container == p.container for q in ins):
+                moves.append((o.label, o.container, p.container))
+                break
+    if moves:
+        return sorted(moves, key=lambda m: m[0] in utensils)      # food before utensils, else stable
+    # ingredients each container loses and gains
+    lost: list[tuple[str, str]] = []
+    gained: dict[str, list[str]] = {}
+    for o in ins:
+        after = _counterpart(o, outs)
+        if after is None:
+            continue
+        lost += [(x, o.label) for x in o.ingredients if x not in after.ingredients]
+        new = [x for x in after.ingredients if x not in o.ingredients]
+        if new:
+            gained[o.label] = new
+    # 2. an input object that ends up as an ingredient of a container (sprinkle salt, pour egg mixture)
+    for o in ins:
+        if o.is_bare or o.label in gained:
+            continue
+        for d, new in gained.items():
+            if d == o.container:
+                continue
+            if o.label in new:
+                moves.append((o.label, o.container, d))
+            elif _counterpart(o, outs) is None and set(o.ingredients) & set(new):
+                moves.append((o.label, o.container, d))     # used up, its contents poured into d
+            else:
+                continue
+            break
+    if moves:
+        return sorted(moves, key=lambda m: m[0] not in gained.get(m[2], ()))   # named ingredients first
+    # 3. ingredients that leave one container and arrive in another
+    dests = [d for d in gained if any(src != d for _, src in lost)]
+    if lost and dests:
+        return [(x, src, dests[0]) for x, src in lost if src != dests[0]]
+    return []
+
+
+def _things(what: list[str], where: str | None) -> str:
+    """``a``, ``a and b``, or ``the contents of X`` for long lists."""
+    if len(what) > 3 and where:
+        return f"the contents of {where}"
+    return _join(what)
+
+
+def phrase(unit: FunctionalUnit, utensils: frozenset[str] = frozenset()) -> str:
+    """One imperative sentence for a unit (without the success rate)."""
+    verb = unit.motion_name
+    moves = _moves(unit, utensils)
+    if moves:
+        src, dst = moves[0][1], moves[0][2]
+        what = list(dict.fromkeys(m[0] for m in moves if (m[1], m[2]) == (src, dst)))
+        text = f"{verb} {_things(what, src)}"
+        if src:
+            text += f" from {src}"
+        if dst:
+            text += f" {'onto' if _onto(dst) else 'into'} {dst}"
+        named = set(what) | {src, dst}
+    else:
+        unchanged = set(unit.inputs) & set(unit.outputs)
+        subject = next((o for o in unit.inputs if not o.is_bare and o.label not in utensils), None)
+        if subject is not None:
+            group = [o.label for o in unit.inputs if not o.is_bare and o.label not in utensils
+                     and o.container == subject.container]
+            what, where = (group, subject.container) if subject.container else ([subject.label], None)
+        else:
+            subject = next((o for o in unit.inputs if not o.is_bare and o not in unchanged), None)
+            if subject is None:
+                return unit.describe()
+            what, where = (list(subject.ingredients), subject.label) if subject.ingredients else ([subject.label], None)
+        text = f"{verb} {_things(list(dict.fromkeys(what)), where)}"
+        if where and not text.endswith(where):
+            text += f" {'on' if _onto(where) else 'in'} {where}"
+        named = {subject.label, subject.container, *what}
+    tools = [o.label for o in unit.inputs
+             if (o.is_bare or (o.label in utensils and not o.ingredients)) and o.label not in named]
+    if tools:
+        text += f" with {_join(tools)}"
+    return text
+
+
+@dataclass
+class Recipe:
+    """A tree as steps: what to take from the kitchen, then one sentence per unit."""
+
+    goal: ObjectNode | None
+    semantics: Semantics
+    kitchen_items: list[ObjectNode] = field(default_factory=list)   # needed, taken from the kitchen
+    tools: list[ObjectNode] = field(default_factory=list)            # free under the course semantics
+    missing: list[ObjectNode] = field(default_factory=list)          # needed, neither at hand nor made before
+    steps: list[tuple[str, float | None]] = field(default_factory=list)
+    reliability: float | None = None
+
+    def lines(self) -> list[str]:
+        out = []
+        if self.goal is not None:
+            out.append(f"To make {self.goal.describe()} ({len(self.steps)} steps, {self.semantics.value} semantics)")
+        out.append("From the kitchen:" if self.kitchen_items else "From the kitchen: nothing")
+        out += [f"  - {o.describe()}" for o in self.kitchen_items]
+        if self.tools:
+            out.append("Tools taken as at hand (no state given): " + ", ".join(o.label for o in self.tools))
+        if self.missing:
+            out.append("MISSING (neither in the kitchen nor made by an earlier step):")
+            out += [f"  - {o.describe()}" for o in self.missing]
+        out.append("Steps:")
+        if not self.steps:
+            out.append("  nothing to do: the goal is already in the kitchen")
+        width = len(str(len(self.steps)))
+        for i, (text, rate) in enumerate(self.steps, 1):
+            out.append(f"  {i:>{width}}. {text}" + (f"; success {rate:.2f}" if rate is not None else ""))
+        if self.reliability is not None and self.steps:
+            out.append(f"All steps succeed with probability {self.reliability:.3g}.")
+        return out
+
+    def text(self) -> str:
+        return "\n".join(self.lines()) + "\n"
+
+    def to_dict(self) -> dict:
+        return {"goal": self.goal.to_dict() if self.goal else None, "semantics": self.semantics.value,
+                "kitchen": [o.to_dict() for o in self.kitchen_items], "tools": [o.to_dict() for o in self.tools],
+                "missing": [o.to_dict() for o in self.missing],
+                "steps": [{"step": i, "text": t, "success": r} for i, (t, r) in enumerate(self.steps, 1)],
+                "reliability": self.reliability}
+
+
+def recipe(units: Sequence[FunctionalUnit], kitchen: Iterable[ObjectNode], goal: ObjectNode | None = None,
+           semantics: Semantics | str = Semantics.COURSE, utensils: frozenset[str] = frozenset(),
+           rates: Sequence[float] | None = None) -> Recipe:
+    """The recipe of ``units`` taken in the given order (put them in an execution order first).
+
+    ``rates`` gives each unit's success rate (same order); without it no rates are shown.
+
+    >>> from foon_opt.model import ObjectNode as O, FunctionalUnit as U
+    >>> egg, bowl = O.make("egg", ["raw"]), O.make("bowl", ["empty"])
+    >>> r = recipe([U((egg, bowl), "crack", (O.make("bowl", ingredients=["egg"]),))], {egg, bowl}, rates=[0.3])
+    >>> r.steps, [o.label for o in r.kitchen_items]
+    ([('crack egg into bowl', 0.3)], ['egg', 'bowl'])
+    """
+    semantics = Semantics.parse(semantics)
+    kitchen = set(kitchen)
+    made: set[ObjectNode] = set()
+    seen: set[ObjectNode] = set()
+    rec = Recipe(goal, semantics)
+    for i, u in enumerate(units):
+        for o in needed_inputs(u, semantics, utensils):
+            if o in made or o in seen:
+                continue
+            seen.add(o)
+            if o in kitchen:
+                rec.kitchen_items.append(o)
+            elif is_free(o, semantics):
+                rec.tools.append(o)
+            else:
+                rec.missing.append(o)
+        made.update(u.outputs)
+        rec.steps.append((phrase(u, utensils), rates[i] if rates is not None else None))
+    if rates is not None:
+        p = 1.0
+        for r in rates:
+            p *= r
+        rec.reliability = p
+    return rec
+
+
+def result_recipe(res, ctx) -> Recipe:
+    """The recipe of a retrieval :class:`~foon_opt.retrieval.result.Result` (its units are in execution order)."""
+    rates = [ctx.rates[u] for u in res.unit_ids]
+    return recipe(res.units, ctx.kitchen, res.goal, ctx.semantics, ctx.utensils, rates)
