@@ -41,3 +41,16 @@ def course10_ctx(course10):
 
     foon, kitchen, goals, profile, utensils = course10
     return Context(foon, kitchen, profile, "course", utensils)
+
+
+def run_cli(capsys, *argv) -> tuple[int, str, str]:
+    """Run ``foon-opt ARGV`` in-process: (exit status, stdout, stderr)."""
+    from foon_opt.cli import main
+
+    capsys.readouterr()
+    try:
+        rc = main([str(a) for a in argv])
+    except SystemExit as e:          # argparse errors and --help
+        rc = e.code
+    out, err = capsys.readouterr()
+    return rc, out, err

@@ -3,16 +3,12 @@ from __future__ import annotations
 
 import json
 
-from foon_opt.cli import main
 from foon_opt.defaults import models_dir
+from conftest import run_cli as run
 
 BARE = str(models_dir() / "kitchen-bare.json")
 
 
-def run(capsys, *argv):
-    rc = main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    return rc, out, err
 
 
 def test_explain_buys_the_missing_macaroni(capsys):

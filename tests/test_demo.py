@@ -13,20 +13,12 @@ from pathlib import Path
 import pytest
 
 from foon_opt import RETRIEVERS
-from foon_opt.cli import main
 from foon_opt.demo import DISHES, run_demo
+from conftest import run_cli as run
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def run(capsys, *argv) -> tuple[int, str, str]:
-    capsys.readouterr()
-    try:
-        rc = main([str(a) for a in argv])
-    except SystemExit as e:
-        rc = e.code
-    out, err = capsys.readouterr()
-    return rc, out, err
 
 
 def graphviz_ready() -> bool:

@@ -16,11 +16,11 @@ import pytest
 from cases import CASES
 from foon_opt import (Context, read_foon, read_goals, read_kitchen, read_profile, read_utensils, resolve_goal,
                       retrieve, validate)
-from foon_opt.cli import main
 from foon_opt.defaults import default_paths
 from foon_opt.io.export import (export_texts, format_graphml, format_pddl, plan_with_pyperplan,
                                 relevant_unit_ids, unit_of_action, write_export)
 from foon_opt.retrieval.result import Status
+from conftest import run_cli as run
 
 M = default_paths()
 MODELS = M["foon"].parent
@@ -38,14 +38,6 @@ def need_pyperplan():
         pytest.skip("pyperplan is not installed")
 
 
-def run(capsys, *argv) -> tuple[int, str, str]:
-    capsys.readouterr()
-    try:
-        rc = main([str(a) for a in argv])
-    except SystemExit as e:
-        rc = e.code
-    out, err = capsys.readouterr()
-    return rc, out, err
 
 
 @pytest.fixture(scope="module")

@@ -18,12 +18,12 @@ import pytest
 
 from cases import CASES
 from foon_opt import Context, read_foon, read_goals, read_kitchen, read_profile, read_utensils, resolve_goal, retrieve
-from foon_opt.cli import main
 from foon_opt.defaults import default_paths
 from foon_opt.model import FunctionalUnit as U, ObjectNode
 from foon_opt.render import (COLOURS, available_objects, neighbourhood, neighbourhood_graph, object_detail,
                              tree_graph, write_picture)
 from foon_opt.steps import phrase, recipe, result_recipe
+from conftest import run_cli as run
 
 o = ObjectNode.make
 M = default_paths()
@@ -45,14 +45,6 @@ def need_graphviz():
         pytest.skip(msg)
 
 
-def run(capsys, *argv) -> tuple[int, str, str]:
-    capsys.readouterr()
-    try:
-        rc = main([str(a) for a in argv])
-    except SystemExit as e:
-        rc = e.code
-    out, err = capsys.readouterr()
-    return rc, out, err
 
 
 @pytest.fixture(scope="module")

@@ -198,14 +198,7 @@ def _solve_rows(model: milp.MilpModel, unit_cost: np.ndarray, rows: list[tuple[n
     except cp.error.SolverError as exc:
         return _Outcome("infeasible", None, None, time.perf_counter() - t0, f"HiGHS failed: {exc}")
     seconds = time.perf_counter() - t0
-    info = prob.solver_stats.extra_stats if prob.solver_stats is not None else None
-    bound = None
-    if info is not None:
-        db = getattr(info, "mip_dual_bound", None)
-        if db is not None and np.isfinite(db):
-            bound = float(db)
-    has_solution = info is None or getattr(info, "primal_solution_status", 2) == 2
-    plan = model.decode(z.value) if (z.value is not None and has_solution) else None
+    bound, plan = milp.highs_answer(prob, model, z)
     if prob.status in (cp.INFEASIBLE, cp.INFEASIBLE_INACCURATE):
         return _Outcome("infeasible", None, None, seconds, "HiGHS: infeasible")
     if prob.status == cp.OPTIMAL and plan is not None:

@@ -40,7 +40,7 @@ import numpy as np
 from ..model import FunctionalUnit, ObjectNode
 from ..retrieval.bounds import Unreachability, explain_unreachable, forward_reachable
 from ..retrieval.context import Context
-from ..retrieval.ilp import _bound_closes, planning_problem
+from ..retrieval.ilp import STATUS_FROM_MILP, bound_closes, planning_problem
 from ..retrieval.problem import PlanningProblem
 from ..retrieval.result import Result, Status, finish
 from ..validate import ValidationReport, validate
@@ -49,10 +49,6 @@ __all__ = ["BUYABLE", "ShoppingResult", "buy_costs", "buyable_objects", "shoppin
 
 #: Which objects may be bought (see :func:`buyable_objects`).
 BUYABLE = ("leaves", "unproduced")
-
-_STATUS = {"optimal": Status.OPTIMAL, "unreachable": Status.UNREACHABLE,
-           "infeasible": Status.UNREACHABLE, "time_limit_feasible": Status.TIME_LIMIT,
-           "time_limit_no_solution": Status.TIME_LIMIT_NO_TREE}
 
 
 @dataclass
@@ -339,8 +335,8 @@ def shopping_list(ctx: Context, goal: int, costs: Mapping[str, float] | None = N
     t_build = time.perf_counter() - t0
     sol = milp.solve(problem, c1, c2, time_limit=time_limit, mip_gap=mip_gap)
     seconds = time.perf_counter() - t0
-    status = _STATUS[sol.status]
-    if status is Status.OPTIMAL and not _bound_closes(sol, c1):
+    status = STATUS_FROM_MILP[sol.status]
+    if status is Status.OPTIMAL and not bound_closes(sol, c1):
         status = Status.TIME_LIMIT       # never "optimal" unless the proved bound meets the list
     res = ShoppingResult(status, goal_obj, reachable_without_purchases=reachable0,
                          missing=[foon.objects[o] for o in why.blockers],

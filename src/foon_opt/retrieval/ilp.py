@@ -14,7 +14,7 @@ from .context import Context
 from .result import Result, Status, finish
 
 OBJECTIVES = ("units", "reliability", "inputs", "cost", "units-reliability", "reliability-units")
-_STATUS = {"optimal": Status.OPTIMAL, "unreachable": Status.UNREACHABLE, "infeasible": Status.UNREACHABLE,
+STATUS_FROM_MILP = {"optimal": Status.OPTIMAL, "unreachable": Status.UNREACHABLE, "infeasible": Status.UNREACHABLE,
            "time_limit_feasible": Status.TIME_LIMIT, "time_limit_no_solution": Status.TIME_LIMIT_NO_TREE}
 
 
@@ -53,7 +53,7 @@ def unit_costs(ctx: Context, kind: str, costs: dict[str, float] | None = None) -
     raise ValueError(f"unknown objective {kind!r}; choose from {', '.join(OBJECTIVES)}")
 
 
-def _bound_closes(sol, costs: np.ndarray) -> bool:
+def bound_closes(sol, costs: np.ndarray) -> bool:
     if sol.proof == "goal initially available" or sol.objective == 0:
         return True
     if sol.best_bound is None or sol.objective is None:
@@ -92,8 +92,8 @@ def retrieve_ilp(ctx: Context, goal: int, objective: str = "units", costs: dict[
     solve = milp.solve_scipy if backend == "scipy" else milp.solve
     sol = solve(problem, c1, c2, time_limit=time_limit, mip_gap=mip_gap)
     seconds = time.perf_counter() - t0
-    status = _STATUS[sol.status]
-    if status is Status.OPTIMAL and not _bound_closes(sol, c1):
+    status = STATUS_FROM_MILP[sol.status]
+    if status is Status.OPTIMAL and not bound_closes(sol, c1):
         status = Status.FEASIBLE       # never "optimal" unless the proved bound meets the tree
     stats = {"objective": objective, "objective_value": sol.objective, "best_bound": sol.best_bound,
              "gap": sol.gap, "lp_bound": sol.lp_bound, "secondary_value": sol.secondary_objective,

@@ -676,6 +676,23 @@ class _MipOutcome:
     message: str = ""
 
 
+def highs_answer(prob, model: "MilpModel", z) -> tuple[float | None, list[int] | None]:
+    """HiGHS's dual bound and the plan in ``z``, or None where HiGHS has none.
+
+    On a time limit cvxpy reports ``user_limit`` even when HiGHS holds no incumbent and the
+    values are zeros: the primal solution status decides whether ``z`` is a plan at all.
+    """
+    info = prob.solver_stats.extra_stats if prob.solver_stats is not None else None
+    bound = None
+    if info is not None:
+        db = getattr(info, "mip_dual_bound", None)
+        if db is not None and np.isfinite(db):
+            bound = float(db)
+    has_solution = info is None or getattr(info, "primal_solution_status", 2) == 2
+    plan = model.decode(z.value) if (z.value is not None and has_solution) else None
+    return bound, plan
+
+
 def _mip_highs(model: MilpModel, unit_cost, time_limit, mip_gap, cap=None) -> _MipOutcome:
     import cvxpy as cp
 
@@ -694,14 +711,7 @@ def _mip_highs(model: MilpModel, unit_cost, time_limit, mip_gap, cap=None) -> _M
         return _MipOutcome("infeasible", None, None, t_comp, time.perf_counter() - t0,
                            f"HiGHS failed: {exc}")
     t_solve = time.perf_counter() - t0
-    info = prob.solver_stats.extra_stats if prob.solver_stats is not None else None
-    bound = None
-    if info is not None:
-        db = getattr(info, "mip_dual_bound", None)
-        if db is not None and np.isfinite(db):
-            bound = float(db)
-    has_solution = info is None or getattr(info, "primal_solution_status", 2) == 2
-    plan = model.decode(z.value) if (z.value is not None and has_solution) else None
+    bound, plan = highs_answer(prob, model, z)
     st = prob.status
     if st == cp.OPTIMAL and plan is not None:
         return _MipOutcome("optimal", plan, bound, t_comp, t_solve)
