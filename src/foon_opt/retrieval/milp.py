@@ -94,6 +94,8 @@ PROOF_TOL = 1e-6
 #: Models with more units skip the Python-level landmark pass (bitset work grows ~k^2/64;
 #: 0.3 s at 29k units).
 LANDMARK_MAX_UNITS = 200000
+#: Bitset words the landmark pass may touch before it gives up (about a second).
+LANDMARK_MAX_WORK = 3 * 10**8
 #: Larger models skip the Clarabel LP: measured 0.7 s at 15k variables, 10 s at 22k,
 #: 18 s at 30k and ~10 s per interior-point iteration at 147k (HiGHS's root LP is far
 #: cheaper there, and the MIP computes it anyway).
@@ -222,12 +224,18 @@ def quiet_stdout():
 
 
 # ------------------------------------------------------------------ landmarks
-def _landmarks(n_units: int, m: int, in_unit, in_obj, pair_unit, pair_obj) -> list:
+def _landmarks(n_units: int, m: int, in_unit, in_obj, pair_unit, pair_obj) -> list | None:
     """Zhu-Givan landmarks of every model object, as Python-int bitsets (None: unreached).
 
     ``LM(o) = {o} | intersection over achievers u of (union of LM(i), i input of u)``,
-    by a worklist from the units whose inputs are all initial.  Returns the list.
+    by a worklist from the units whose inputs are all initial.  Returns the list, or None
+    when the work (bitset words touched) passes :data:`LANDMARK_MAX_WORK`: on large cyclic
+    models the worklist revisits units many times (a uniform 1e5-unit FOON ran for more
+    than 20 minutes), and landmarks only strengthen the model. Counting work, not seconds,
+    keeps the model, and so the answer, deterministic.
     """
+    words = m // 64 + 1
+    work = 0
     ins = [[] for _ in range(n_units)]
     for u, o in zip(in_unit.tolist(), in_obj.tolist()):
         ins[u].append(o)
@@ -244,6 +252,9 @@ def _landmarks(n_units: int, m: int, in_unit, in_obj, pair_unit, pair_obj) -> li
     while stack:
         u = stack.pop()
         queued[u] = False
+        work += (len(ins[u]) + len(outs[u])) * words
+        if work > LANDMARK_MAX_WORK:
+            return None
         la = 0
         for i in ins[u]:
             la |= lm[i]
@@ -545,8 +556,8 @@ def build_model(problem: PlanningProblem, units: np.ndarray | None = None,
     act = np.empty(0, dtype=np.int64)
     if landmarks and k <= LANDMARK_MAX_UNITS:
         lm = _landmarks(k, m, in_unit, in_obj, pair_unit, pair_obj)
-        bits = lm[goal_index]
-        if bits is not None:  # None only if the units cannot make the goal
+        bits = lm[goal_index] if lm is not None else None
+        if bits is not None:  # None if the pass gave up, or the units cannot make the goal
             lm_objs = np.array([i for i in range(m) if bits >> i & 1], dtype=np.int64)
     lb[orr + lm_objs] = 1.0
     # sole achiever of a landmark: used by every plan
