@@ -390,3 +390,12 @@ def test_parse_lines_rejects_an_unknown_dialect():
 def test_every_error_is_a_foon_error():
     assert issubclass(ParseError, FoonError)
     assert issubclass(UnknownGoalError, FoonError) and issubclass(AmbiguousGoalError, FoonError)
+
+
+def test_goal_file_label_with_states_that_match_nothing():
+    from foon_opt.goals import goal_from_file
+
+    goals = [ObjectNode.make("macaroni", ["cooked"], container="pot")]
+    with pytest.raises(UnknownGoalError, match="no goal with that label has those states|No goal with that label"):
+        goal_from_file(goals, "macaroni", ["raw"])
+    assert goal_from_file(goals, "Macaroni ", ["cooked"]) == goals[0]

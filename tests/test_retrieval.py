@@ -63,7 +63,7 @@ def test_whipped_cream_and_fried_rice_are_unreachable(course10, course10_ctx):
         assert not forward_reachable(course10_ctx)[gid]
         assert not forward_reachable(course10_ctx.with_semantics("strict"))[gid]
         res = retrieve(course10_ctx, gid, "iddfs-full")
-        assert res.status is Status.UNREACHABLE and "proved unreachable" in res.message
+        assert res.status is Status.UNREACHABLE and "proved: no task tree exists" in res.message
 
 
 def test_h2_plain_input_count_option(course10, course10_ctx):

@@ -203,18 +203,13 @@ def cmd_info(args) -> int:
 
 
 def cmd_validate(args) -> int:
-    from .foon import Foon
-    from .goals import resolve_goal
     from .io.foonfile import read_parsed
     from .semantics import Semantics
     from .validate import validate
 
     _, kitchen, goals, utensils, _ = _load_world(args, need_foon=False)
     units = read_parsed(args.tree).units
-    universe = Foon.from_units(units)
-    goal = resolve_goal(universe, args.goal, goals, args.state, args.container) if goals is None else None
-    if goal is None:
-        goal = _goal_from_file(goals, args)
+    goal = _tree_goal(units, goals, args)
     reports = {s: validate(units, kitchen, goal, s, utensils) for s in Semantics}
     main = reports[Semantics.parse(args.semantics)]
     if args.json:
@@ -237,19 +232,6 @@ def cmd_validate(args) -> int:
     for rem in main.remarks:
         print(f"note: {rem.message}")
     return 0 if main.valid else 1
-
-
-def _goal_from_file(goals, args):
-    from .errors import AmbiguousGoalError, UnknownGoalError
-    from .goals import _narrow
-
-    label = args.goal.strip().lower()
-    hits = _narrow([g for g in goals if g.label == label], args.state, args.container)
-    if not hits:
-        raise UnknownGoalError(label, [g.label for g in goals], "Pick a label from the goal file")
-    if len(hits) > 1:
-        raise AmbiguousGoalError(label, [g.describe() for g in hits])
-    return hits[0]
 
 
 def format_result(res, recipe=None) -> str:
@@ -480,10 +462,10 @@ def _no_tree_status(res) -> int:
 def _tree_goal(units, goals, args):
     """The goal a tree file is meant to make: from --goals, or the label among the tree's objects."""
     from .foon import Foon
-    from .goals import resolve_goal
+    from .goals import goal_from_file, resolve_goal
 
     if goals is not None:
-        return _goal_from_file(goals, args)
+        return goal_from_file(goals, args.goal, args.state, args.container)
     return resolve_goal(Foon.from_units(units), args.goal, None, args.state, args.container)
 
 

@@ -15,13 +15,7 @@ def resolve_goal(foon: Foon, label: str, goals: list[ObjectNode] | None = None,
     """
     label = label.strip().lower()
     if goals is not None:
-        hits = [g for g in goals if g.label == label]
-        if not hits:
-            raise UnknownGoalError(label, [g.label for g in goals], "Pick a label from the goal file")
-        hits = _narrow(hits, states, container)
-        if len(hits) > 1:
-            raise AmbiguousGoalError(label, [g.describe() for g in hits])
-        goal = hits[0]
+        goal = goal_from_file(goals, label, states, container)
         if goal not in foon.object_id:
             raise UnknownGoalError(goal.describe(), [o.describe() for o in foon.objects if o.label == label]
                                    or foon.by_label, "The goal file names an object this FOON does not hold")
@@ -36,6 +30,22 @@ def resolve_goal(foon: Foon, label: str, goals: list[ObjectNode] | None = None,
     if len(hits) > 1:
         made = [h for h in hits if foon.producers[foon.object_id[h]]]
         raise AmbiguousGoalError(label, [h.describe() for h in (made or hits)])
+    return hits[0]
+
+
+def goal_from_file(goals: list[ObjectNode], label: str, states: list[str] | None = None,
+                   container: str | None = None) -> ObjectNode:
+    """The one object of a goal file with this label (narrowed by states and container)."""
+    label = label.strip().lower()
+    named = [g for g in goals if g.label == label]
+    if not named:
+        raise UnknownGoalError(label, [g.label for g in goals], "Pick a label from the goal file")
+    hits = _narrow(named, states, container)
+    if not hits:
+        raise UnknownGoalError(label, [g.describe() for g in named],
+                               "No goal with that label has those states/container")
+    if len(hits) > 1:
+        raise AmbiguousGoalError(label, [g.describe() for g in hits])
     return hits[0]
 
 

@@ -79,7 +79,7 @@ def retrieve_ilp(ctx: Context, goal: int, objective: str = "units", costs: dict[
     ('optimal', 2)
     """
     from . import milp
-    from .bounds import explain_unreachable
+    from .explain import unreachable_message
 
     if objective not in OBJECTIVES:
         raise ValueError(f"unknown objective {objective!r}; choose from {', '.join(OBJECTIVES)}")
@@ -102,17 +102,8 @@ def retrieve_ilp(ctx: Context, goal: int, objective: str = "units", costs: dict[
              "solver": sol.solver, "solver_version": sol.solver_version}
     timings = {"build_s": sol.build_seconds, "compile_s": sol.compile_seconds, "solve_s": sol.solve_seconds}
     if status is Status.UNREACHABLE:
-        why = explain_unreachable(problem)
-        names = "; ".join(ctx.foon.objects[b].describe() for b in why.blockers[:10])
-        loops = ", ".join(f"{u + 1} ({ctx.foon.units[u].motion})" for u in why.self_loop_units[:5])
-        msg = "proved: no task tree exists."
-        if why.blockers:
-            msg += f" Blocking objects (no unit makes them and the kitchen lacks them): {names}. Add them to the kitchen."
-        if why.cycle_objects:
-            msg += f" {len(why.cycle_objects)} objects on the way can only be made from each other (cyclic support)."
-        if loops:
-            msg += f" Units that need their own output: {loops}."
-        res = finish(ctx, "ilp", goal, status, [], seconds, stats, why.blockers, msg)
+        blockers, msg = unreachable_message(ctx, goal)
+        res = finish(ctx, "ilp", goal, status, [], seconds, stats, blockers, msg)
         res.timings = timings
         return res
     if status is Status.TIME_LIMIT_NO_TREE:
