@@ -209,7 +209,7 @@ def course_section(repeat, rows, inst, md, summary):
                      "target": "25 goals < 0.5 s", "target_met": total < 0.5})
     heur_total = {m: med(timed[m].passes) for m in HEURISTICS}
     ilp_total = {o: med(timed[o].passes) for o in ("units", "reliability")}
-    md += [f"## course-2021-10: 25 goals, course semantics",
+    md += ["## course-2021-10: 25 goals, course semantics",
            "",
            f"{foon.n_units} units, {foon.n_objects} objects; load {load:.3f} s, Context + planning problem "
            f"{ctx_s:.3f} s (once). Medians of {repeat} runs after one warm-up. `wall` is the whole `retrieve` "
@@ -220,8 +220,8 @@ def course_section(repeat, rows, inst, md, summary):
            "**Totals over the 25 goals** (median of the per-pass totals):",
            ""]
     md += table(["method", "total s (25 goals)", "ILP / method"],
-                [[f"ILP units", f"{ilp_total['units']:.3f}", ""],
-                 [f"ILP reliability", f"{ilp_total['reliability']:.3f}", ""]] +
+                [["ILP units", f"{ilp_total['units']:.3f}", ""],
+                 ["ILP reliability", f"{ilp_total['reliability']:.3f}", ""]] +
                 [[m.upper(), f"{heur_total[m]:.4f}", f"{ilp_total['units'] / heur_total[m]:.0f}x"]
                  for m in HEURISTICS])
     md += ["", f"Target < 0.5 s for 25 goals: ILP units {'met' if ilp_total['units'] < 0.5 else 'NOT met'} "

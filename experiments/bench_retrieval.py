@@ -12,7 +12,6 @@ Writes experiments/results/retrieval.csv and retrieval.md.
 from __future__ import annotations
 
 import argparse
-import csv
 import statistics
 import sys
 import time

@@ -63,7 +63,7 @@ FOON_CASES = [
     ("m-without-motion", f"O{T}pot\nM{T}\nO{T}pot\n//\n", 2, "expected M<TAB>motion"),
     ("unknown-tag", f"O{T}pot\nX{T}what\nM{T}boil\nO{T}pot\n//\n", 2, "expected a line starting with O, S, M, // or #"),
     ("lowercase-tag", UNIT + UNIT + f"o{T}pan\n", 13, "expected a line starting with O, S, M"),
-    ("spaces-not-tabs", f"O pot\nS hot\nM boil\nO pot\n//\n", 1, "fields must be separated by TAB"),
+    ("spaces-not-tabs", "O pot\nS hot\nM boil\nO pot\n//\n", 1, "fields must be separated by TAB"),
     ("spaces-on-m-line", f"O{T}pot\nM boil\nO{T}pot\n//\n", 2, "fields must be separated by TAB"),
     ("bad-relation", f"O{T}pot\nS{T}in{T}stove\nM{T}boil\nO{T}pot\n//\n", 2, "expected {ingredients} or [container]"),
     ("empty-file", "", None, "empty file; expected a FOON text file"),

@@ -81,7 +81,7 @@ def compile_semantics(foon: "Foon", semantics: Semantics | str, utensils: frozen
     key = (semantics, utensils)
     if key not in cache:
         needs = []
-        for u, unit in enumerate(foon.units):
+        for unit in foon.units:
             ids = [foon.object_id[unit.inputs[i]] for i in needed_positions(unit, semantics, utensils)]
             needs.append(tuple(dict.fromkeys(ids)))
         free = np.array([is_free(o, semantics) for o in foon.objects], dtype=bool)

@@ -51,6 +51,15 @@ def _score(ctx: Context, goal: ObjectNode, units: list[FunctionalUnit]) -> tuple
     return reps[Semantics.COURSE].valid, reps[Semantics.STRICT].valid, rel, why
 
 
+def _gaps(n: int, rel: float, valid: bool, opt_units: int | None, opt_rel: float | None):
+    """Extra units over the fewest, and best reliability / this one; None for a tree that cannot run."""
+    if not valid:
+        return None, None
+    gu = n - opt_units if opt_units is not None else None
+    gr = (opt_rel / rel) if (opt_rel is not None and rel) else None
+    return gu, gr
+
+
 def tree_files(folder: str | Path, goals: list[ObjectNode]) -> dict[str, dict[str, Path]]:
     """Group the files of a folder by name prefix: ``output_IDDFS_greek salad.txt`` ->
     ``{"output_IDDFS": {"greek salad": path}}`` for the goals given."""
@@ -78,13 +87,6 @@ def compare(ctx: Context, goals: list[ObjectNode], methods=DEFAULT_METHODS,
         opt_units = best_units.n_units if best_units.status is Status.OPTIMAL else None
         opt_rel = best_rel.reliability if best_rel.status is Status.OPTIMAL else None
 
-        def gaps(n, rel, valid):
-            if not valid:
-                return None, None
-            gu = n - opt_units if opt_units is not None else None
-            gr = (opt_rel / rel) if (opt_rel is not None and rel) else None
-            return gu, gr
-
         for m in methods:
             name, _, objective = m.partition(":")
             if name == "ilp":
@@ -99,7 +101,7 @@ def compare(ctx: Context, goals: list[ObjectNode], methods=DEFAULT_METHODS,
             why = "" if main.valid else (main.reason or res.message)
             if main.valid and not vs:
                 why = "strict: " + res.validity["strict"].reason
-            gu, gr = gaps(res.n_units, res.reliability, has and main.valid)
+            gu, gr = _gaps(res.n_units, res.reliability, has and main.valid, opt_units, opt_rel)
             rows.append(Row(goal.label, m, res.status.value, res.n_units if has else None,
                             res.reliability if has else None, res.total_inputs if has else None,
                             vc and has, vs and has, why if has else res.message, gu, gr,
@@ -111,7 +113,7 @@ def compare(ctx: Context, goals: list[ObjectNode], methods=DEFAULT_METHODS,
             units = read_parsed(path).units
             vc, vs, rel, why = _score(ctx, goal, units)
             valid = vc if ctx.semantics is Semantics.COURSE else vs
-            gu, gr = gaps(len(units), rel, valid)
+            gu, gr = _gaps(len(units), rel, valid, opt_units, opt_rel)
             rows.append(Row(goal.label, name, "file", len(units), rel, sum(len(u.inputs) for u in units),
                             vc, vs, why, gu, gr, None))
     return rows
