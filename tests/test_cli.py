@@ -98,7 +98,7 @@ def test_info_course_2021_10_json(capsys):
     assert rc == 0
     info = json.loads(out)
     assert info["units"] == 2376 and info["motions"] == 129
-    assert info["files"] == 1 and info["dialects"] == ["course"] and info["objects"] == 4304
+    assert info["files"] == 1 and info["dialects"] == ["course"] and info["objects"] == 4305
     assert "warning:" in err
 
 

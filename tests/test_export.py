@@ -66,7 +66,8 @@ def test_text_exports_read_back_to_the_same_foon(models, tmp_path, fmt, suffix):
 def test_foon_json_is_the_foon_api_layout(models):
     text = export_texts("foon-json", models[0], [0, 1])[""]
     data = json.loads(text)
-    assert list(data) == ["functional_units", "source"] and len(data["functional_units"]) == 2
+    assert list(data) == ["functional_units", "source", "identity"] and len(data["functional_units"]) == 2
+    assert data["identity"] == "course"          # models/ is a course FOON; read back under its rule
     unit = data["functional_units"][1]
     assert unit["motion_node"]["motion_label"] == "fill"
     assert {n["object_label"] for n in unit["input_nodes"]} == {"kettle", "faucet"}

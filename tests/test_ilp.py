@@ -147,9 +147,9 @@ def test_foon_111_every_goal_optimal_or_proved_unreachable():
 
     foon = read_foon(need_shared("foon", "foon-111"), warn=lambda m: None)
     kitchen = foon.official_kitchen()
-    assert len(kitchen) == 2336
+    assert len(kitchen) == 815              # FORMATS.md, section 5 (faithful reading)
     ctx = Context(foon, kitchen, uniform_profile(), "strict")
     statuses = [retrieve(ctx, foon.object_id[g], "ilp") for g in foon.goals]
     assert all(r.status in (Status.OPTIMAL, Status.UNREACHABLE) for r in statuses)
     assert all(r.valid for r in statuses if r.status is Status.OPTIMAL)
-    assert sum(r.status is Status.UNREACHABLE for r in statuses) == 3
+    assert sum(r.status is Status.OPTIMAL for r in statuses) == 67

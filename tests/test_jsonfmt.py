@@ -141,12 +141,16 @@ def test_hand_written_foon_api_json(tmp_path):
     assert u.input_moving == (False, True, False) and u.output_moving == (False,)
     assert u.source == "hand.json"
     bowl, whisk, cup = u.inputs
-    # relations: the last relative object wins and the relation words are dropped
-    assert bowl == ObjectNode("bowl", (), ("egg", "milk"), "fridge")
-    assert whisk == ObjectNode("whisk", ("clean",))
-    # ingredients on a state that is not "contains": the state word is kept (Fig. 3 style)
-    assert cup == ObjectNode("tea cup", ("unsweetened tea",), ("sugar", "tea"))
-    assert u.outputs == (ObjectNode("bowl", ("mixed",), ("egg", "milk"), "fridge"),)
+    # official identity: every relation with its word, repeated ingredients kept, ids kept
+    assert p.identity == "official" and bowl.oid == 7 and [l.sid for l in bowl.lines] == [3, 9, 4]
+    assert bowl == ObjectNode.make("bowl", ingredients=["egg", "egg", "milk"],
+                                   relations=[("on", "table"), ("in", "fridge")], identity="official")
+    assert whisk == ObjectNode.make("whisk", ["clean"], identity="official")
+    # ingredients with no state saying it holds them (Fig. 3 style): the plain state takes them
+    assert cup == ObjectNode.make("tea cup", ingredients=["sugar", "tea"], ingredient_word="unsweetened tea",
+                                  identity="official")
+    assert u.outputs == (ObjectNode.make("bowl", ["mixed"], ["egg", "milk"], relations=[("in", "fridge")],
+                                         ingredient_word="ingredients", identity="official"),)
 
 
 def test_writer_ids_and_layout():
@@ -157,7 +161,9 @@ def test_writer_ids_and_layout():
     text = format_foon_api_json(units, source="https://example.org")
     assert text == format_foon_api_json(units, source=["https://example.org"])  # deterministic
     data = json.loads(text)
-    assert list(data) == ["functional_units", "source"] and data["source"] == ["https://example.org"]
+    # course objects: the file says so, and reads back under the same rule
+    assert list(data) == ["functional_units", "source", "identity"] and data["source"] == ["https://example.org"]
+    assert data["identity"] == "course"
     u0, u1 = data["functional_units"]
     e, b = u0["input_nodes"]
     assert (e["object_id"], b["object_id"], u1["output_nodes"][0]["object_id"]) == (0, 1, 0)
@@ -221,7 +227,7 @@ MALFORMED = {
                                         "output_nodes": [_NODE]}]), "unit 0: input_nodes[1]: expected 'label'"),
     "label not a string": (json.dumps([{"input_nodes": [], "motion_node": "crack",
                                         "output_nodes": [{"label": 3}]}]),
-                           "unit 0: output_nodes[0]: expected 'label' (a string)"),
+                           "unit 0: output_nodes[0]: expected an object {\"label\""),
     "states not a list": (json.dumps([{"input_nodes": [dict(_NODE, states="raw")], "motion_node": "crack",
                                        "output_nodes": []}]), "expected 'states' to be a list of strings"),
     "missing output_nodes": (json.dumps([{"input_nodes": [_NODE], "motion_node": "crack"}]),

@@ -14,7 +14,9 @@ QUIET = {"warn": lambda m: None}
 def test_course_2021_10_counts(course10):
     foon, kitchen, goals, profile, utensils = course10
     assert (foon.n_units, foon.duplicates_dropped, len(foon.motions)) == (2376, 0, 129)
-    assert foon.n_objects == 4304
+    # 4,305: the course programs keep repeated ingredients, so lentil kofta with paprika twice
+    # is another object than lentil kofta with paprika once (4,304 when repetitions are merged)
+    assert foon.n_objects == 4305
     assert len(kitchen) == 1174 and len(goals) == 25
     assert len(profile.rates) == 129 and not profile.missing(foon.motions)
     assert len(utensils) == 109          # 108 newlines, the last label has none
@@ -38,13 +40,16 @@ def test_course_2021_09_counts():
     parsed = read_foon_text(d / "FOON.txt")
     assert parsed.dialect == "official" and len(parsed.units) == 1887
     foon = Foon.from_units(parsed.units)
-    # Four pairs differ only by a relation word ("attached" vs "with" [x]), which identity drops.
-    assert foon.n_units == 1883 and foon.duplicates_dropped == 4
+    # Official file, official identity: relation words count, so every unit is distinct ...
+    assert foon.identity == "official" and foon.n_units == 1887 and foon.duplicates_dropped == 0
+    # ... while the course rule drops them: four pairs differ only by "attached" vs "with" [x].
+    course = Foon.from_units(read_foon_text(d / "FOON.txt", identity="course").units)
+    assert course.n_units == 1883 and course.duplicates_dropped == 4
     kitchen = read_kitchen(d / "kitchen.txt")
     goals = read_goals(d / "goal_nodes.txt")
     assert len(kitchen) == 803
     assert [g.label for g in goals] == ["greek salad", "whipped cream", "sweet potato", "macaroni", "ice"]
-    assert goals[4] == ObjectNode.make("ice", ["crushed", "frozen"], container="drinking glass")
+    assert goals[4] == ObjectNode.make("ice", ["crushed", "frozen"], container="drinking glass", identity="official")
 
 
 def test_foon_111_merged_counts():
@@ -67,22 +72,45 @@ def test_foon_111_every_file_official_crlf():
         assert parsed.dialect == "official" and parsed.units and len(parsed.goals) == 1, f.name
 
 
-def _roundtrip(units, fmt):
-    text = fmt(units)
-    again = parse_lines(text, "<roundtrip>").units
-    assert again == units                      # unit identity: motion, inputs, outputs
-    assert [u.inputs for u in again] == [u.inputs for u in units]
-    return again
+def _records(text: str) -> list[str]:
+    """The O and S lines of the units of FOON text (blocks without an M line, which readers
+    skip, left out); LF line ends, blanks at line ends dropped."""
+    out: list[str] = []
+    for block in text.replace("\r\n", "\n").split("\n//"):
+        lines = [l.rstrip() for l in block.split("\n")]
+        if any(l.startswith("M") for l in lines):
+            out += [l for l in lines if l[:1] in ("O", "S")]
+    return out
+
+
+def _shared_text_files():
+    files = [need_shared("foon", "course-2021-10", "FOON.txt"), need_shared("foon", "course-2021-09", "FOON.txt")]
+    return files + sorted(need_shared("foon", "foon-111").glob("*.txt"))
+
+
+def test_roundtrip_line_for_line_every_shared_text_file():
+    """Written in its own dialect, every file gives back its O and S lines as they were:
+    ids, relation words, several relations per object, repeated ingredients."""
+    for f in _shared_text_files():
+        parsed = read_foon_text(f)
+        fmt = format_official if parsed.dialect == "official" else format_course
+        # "00" is one motion flag read as 0 (and written 0); nothing else may change
+        want = [l.replace("\t00", "\t0") for l in _records(f.read_text(encoding="utf-8-sig"))]
+        assert _records(fmt(parsed.units, parsed.header)) == want, f.name
+        again = parse_lines(fmt(parsed.units), "<rt>", identity=parsed.identity).units
+        assert again == parsed.units, f.name
+        assert [[o.lines for o in u.inputs + u.outputs] for u in again] == \
+               [[o.lines for o in u.inputs + u.outputs] for u in parsed.units], f.name
 
 
 @pytest.mark.parametrize("fmt", [format_course, format_official])
-def test_roundtrip_every_shared_text_file(fmt):
-    files = [need_shared("foon", "course-2021-10", "FOON.txt"), need_shared("foon", "course-2021-09", "FOON.txt")]
-    files += sorted(need_shared("foon", "foon-111").glob("*.txt"))
-    for f in files:
-        units = read_foon_text(f).units
-        again = _roundtrip(units, fmt)
-        assert Foon.from_units(again).objects == Foon.from_units(units).objects, f.name
+def test_roundtrip_across_writers_keeps_every_object(fmt):
+    """Either writer, read back under the file's own identity, gives the same FOON."""
+    for f in _shared_text_files():
+        parsed = read_foon_text(f)
+        again = parse_lines(fmt(parsed.units), "<rt>", identity=parsed.identity).units
+        assert again == parsed.units, f.name
+        assert Foon.from_units(again).objects == Foon.from_units(parsed.units).objects, f.name
 
 
 def test_official_roundtrip_keeps_times_and_flags():
@@ -101,7 +129,10 @@ def test_fig3_dialect_sweetened_tea():
     assert parsed.dialect == "fig3"
     (unit,) = parsed.units
     cup = unit.inputs[0]
-    assert cup == ObjectNode.make("tea cup", ["unsweetened tea"], ["sugar", "tea"])
+    # Fig. 3 files compare under the official rule, which keeps the word of the ingredient list
+    assert parsed.identity == "official"
+    assert cup == ObjectNode.make("tea cup", ingredients=["sugar", "tea"], ingredient_word="unsweetened tea",
+                                  identity="official")
     assert unit.input_moving == (False, True) and unit.times == ("Assumed",)
     assert [o.describe() for o in unit.outputs][1] == "tea cup (sweetened tea; contains sugar, tea)"
 

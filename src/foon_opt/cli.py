@@ -187,7 +187,7 @@ def cmd_info(args) -> int:
 
     foon = read_foon(args.files, args.format)
     cyc = foon.cycles()
-    info = {"files": len(foon.sources), "dialects": foon.dialects, "units": foon.n_units,
+    info = {"files": len(foon.sources), "dialects": list(foon.dialects), "units": foon.n_units,
             "duplicates_dropped": foon.duplicates_dropped, "objects": foon.n_objects,
             "motions": len(foon.motions), "motion_labels": len({u.motion for u in foon.units}),
             "leaves": len(foon.leaves), "self_loop_units": len(foon.self_loops),
@@ -521,14 +521,14 @@ def cmd_render(args) -> int:
         return _picture(g, args, {"tree": args.tree, "units": len(units)})
     if args.around:
         from .errors import UnknownGoalError
-        from .goals import _narrow
+        from .goals import narrow
 
         foon, kitchen, goals, utensils, profile = _load_world(args)
         label = args.around.strip().lower()
         ids = foon.by_label.get(label)
         if not ids:
             raise UnknownGoalError(label, foon.by_label)
-        objs = _narrow([foon.objects[i] for i in ids], args.state, args.container)
+        objs = narrow([foon.objects[i] for i in ids], args.state, args.container)
         if not objs:
             raise UnknownGoalError(label, [foon.objects[i].describe() for i in ids],
                                    "No object with that label has those states/container")

@@ -14,6 +14,10 @@ import numpy as np
 from .model import FunctionalUnit, ObjectNode
 
 
+#: The states of the official code's default kitchen (FOON_API ``_isBaseState``).
+OFFICIAL_RAW_STATES = frozenset({"empty", "off", "off (ready)", "clean", "whole", "unpeeled", "clove"})
+
+
 @dataclass(eq=False)
 class Foon:
     """A universal FOON built from units in order; duplicate units are dropped.
@@ -37,9 +41,22 @@ class Foon:
     consumers: list[tuple[int, ...]]
     duplicates_dropped: int = 0
     sources: list[str] = field(default_factory=list)
+    identity: str = "course"
+    dialects: tuple[str, ...] = ()
+    goals: list[ObjectNode] = field(default_factory=list)        # goal-marked objects, first mark first
+    goal_files: dict[ObjectNode, str] = field(default_factory=dict)  # the file that marks each goal
 
     @classmethod
-    def from_units(cls, units: Iterable[FunctionalUnit], sources: Iterable[str] = ()) -> "Foon":
+    def from_units(cls, units: Iterable[FunctionalUnit], sources: Iterable[str] = (), *,
+                   identity: str | None = None, dialects: Iterable[str] = (),
+                   goals: Iterable[ObjectNode] = (), goal_files: dict[ObjectNode, str] | None = None) -> "Foon":
+        """Merge ``units`` in order (duplicates dropped) into one FOON whose objects all compare
+        under ``identity`` (default: the first object's rule); objects under another rule are
+        converted."""
+        units = list(units)
+        if identity is None:
+            identity = next((o.identity for u in units for o in (*u.inputs, *u.outputs)), "course")
+        units = [u.with_identity(identity) for u in units]
         kept: list[FunctionalUnit] = []
         seen: set[FunctionalUnit] = set()
         dropped = 0
@@ -62,16 +79,32 @@ class Foon:
                 prod[x].append(uid)
             for x in i:
                 cons[x].append(uid)
+        marked: dict[ObjectNode, str] = {}
+        for g in goals:
+            g = g.with_identity(identity)
+            marked.setdefault(g, (goal_files or {}).get(g, ""))
         return cls(kept, list(object_id), object_id, ins, outs,
-                   [tuple(p) for p in prod], [tuple(c) for c in cons], dropped, list(sources))
+                   [tuple(p) for p in prod], [tuple(c) for c in cons], dropped, list(sources),
+                   identity, tuple(sorted(set(dialects))), list(marked), marked)
 
     @classmethod
-    def merge(cls, foons: Iterable["Foon"]) -> "Foon":
-        """Union of several FOONs (subgraphs) with duplicate units removed."""
+    def merge(cls, foons: Iterable["Foon"], identity: str | None = None) -> "Foon":
+        """Union of several FOONs (subgraphs) with duplicate units removed; goal marks kept."""
         foons = list(foons)
-        merged = cls.from_units((u for f in foons for u in f.units), [s for f in foons for s in f.sources])
+        files: dict[ObjectNode, str] = {}
+        for f in foons:
+            for g, name in f.goal_files.items():
+                files.setdefault(g.with_identity(identity or foons[0].identity), name)
+        merged = cls.from_units((u for f in foons for u in f.units), [s for f in foons for s in f.sources],
+                                identity=identity or (foons[0].identity if foons else None),
+                                dialects=[d for f in foons for d in f.dialects],
+                                goals=[g for f in foons for g in f.goals], goal_files=files)
         merged.duplicates_dropped += sum(f.duplicates_dropped for f in foons)
         return merged
+
+    def __repr__(self) -> str:
+        return (f"<Foon: {self.n_units} units, {self.n_objects} objects, {self.identity} identity, "
+                f"{len(self.sources)} file(s)>")
 
     # -- sizes and lookups --------------------------------------------------------------------
     @property
@@ -108,14 +141,15 @@ class Foon:
         return [u for u, unit in enumerate(self.units) if unit.loop_objects]
 
     def official_kitchen(self) -> frozenset[ObjectNode]:
-        """The default kitchen of the official FOON code.
+        """The default kitchen of the official FOON code (FOON_API ``_findNodes_InputOnly``).
 
-        Every object no unit produces, plus every object some unit consumes whose states
-        all lie in {empty, off, off (ready), clean, whole, unpeeled, clove} (FORMATS.md).
+        Every object no unit outputs, plus every object some unit takes as input all of whose
+        state lines (plain, ``contains {..}`` and relation lines alike) have a word in
+        :data:`OFFICIAL_RAW_STATES`; an object with no state line passes (FORMATS.md, section 5).
         """
-        raw = {"empty", "off", "off (ready)", "clean", "whole", "unpeeled", "clove"}
         return frozenset(o for i, o in enumerate(self.objects)
-                         if not self.producers[i] or (self.consumers[i] and set(o.states) <= raw))
+                         if not self.producers[i] or (self.consumers[i] and all(l.word in OFFICIAL_RAW_STATES
+                                                                             for l in o.lines)))
 
     # -- matrices for the optimisation models -------------------------------------------------
     def _incidence(self, lists: list[tuple[int, ...]]):

@@ -1,70 +1,230 @@
-"""Object nodes and functional units: small frozen values with FOON's identity rules.
+"""Object nodes and functional units: frozen values that keep what their file said.
 
-Identity of an object ignores the order of its states and ingredients and ignores the
-0/1 motion flag; identity of a unit ignores the order of its inputs and outputs and the
-annotations (times, flags, source file).
+An object keeps its label and every state line in file order, each as a :class:`StateLine`
+(``empty``; ``in [bowl]`` with the relation word kept; ``contains {a,b}`` with the items as
+written, repetitions included), and the file's ids as annotations. Whether two objects are
+the same is decided by an *identity rule*, stated here and nowhere else:
+
+``course``
+    the FOON course programs' rule (course-2021-10 and the peer programs): label, the sorted
+    plain states, the sorted ingredients with their repetitions, and one container (the
+    last ``[x]`` line; its relation word is dropped, as is the word of a ``{..}`` line).
+``official``
+    the official FOON code's level 3 (FOON_API ``Object.equals_lvl3``): label, the set of
+    states, each state a (word, related object) pair so that ``in [bowl]``, ``on [plate]``
+    and ``from [faucet]`` differ and one object may carry several, and the sorted
+    ingredients with their repetitions.
+
+Both compare ingredient items stripped of surrounding blanks (the course programs keep a
+blank after a comma, but no file spells one ingredient list both ways); an empty item from
+a trailing comma counts, as in both programs. Writers write the lines back as read.
+Identity of a unit ignores the order of its inputs and outputs and the annotations (ids,
+motion flags, times, goal marks, source file).
 """
 from __future__ import annotations
 
 from collections.abc import Iterable
 from dataclasses import dataclass, field
+from typing import NamedTuple
+
+IDENTITIES = ("course", "official")
+PLAIN, RELATION, INGREDIENTS = "", "[", "{"
+_INGREDIENT_WORDS = frozenset({"contains", "ingredients", "ingredient"})
 
 
-def _clean(items: Iterable[str]) -> tuple[str, ...]:
-    return tuple(sorted({s.strip() for s in items if s and s.strip()}))
+class StateLine(NamedTuple):
+    """One ``S`` line: ``word`` alone, ``word [value]`` (a related object) or ``word {items}``.
+
+    ``value`` is the related object's label, or the tuple of ingredient items as written;
+    ``sid`` is the file's state id (official format), an annotation only.
+    """
+
+    word: str
+    kind: str = PLAIN
+    value: str | tuple[str, ...] = ""
+    sid: int | None = None
 
 
-@dataclass(frozen=True, slots=True)
+def _items(line: StateLine) -> tuple[str, ...]:
+    return tuple(sorted(s.strip() for s in line.value))
+
+
+def identity_key(identity: str, label: str, lines: tuple[StateLine, ...]) -> tuple:
+    """The value two objects must share to be the same object under ``identity``.
+
+    >>> a = (StateLine("in", "[", "bowl"), StateLine("from", "[", "faucet"))
+    >>> b = (StateLine("from", "[", "faucet"),)
+    >>> identity_key("course", "water", a) == identity_key("course", "water", b)   # the last [x] only
+    True
+    >>> identity_key("official", "water", a) == identity_key("official", "water", b)
+    False
+    >>> identity_key("official", "water", a)
+    ('official', 'water', (('from', 'faucet'), ('in', 'bowl')), ())
+    """
+    ingredients: tuple[str, ...] = ()
+    if identity == "course":
+        states, container = [], ""
+        for line in lines:
+            if line.kind == PLAIN:
+                states.append(line.word)
+            elif line.kind == RELATION:
+                container = line.value
+            else:
+                ingredients = _items(line)
+        return ("course", label, tuple(sorted(states)), ingredients, container)
+    if identity == "official":
+        pairs = set()
+        for line in lines:
+            pairs.add((line.word, line.value if line.kind == RELATION else ""))
+            if line.kind == INGREDIENTS:
+                ingredients = _items(line)
+        return ("official", label, tuple(sorted(pairs)), ingredients)
+    raise ValueError(f"unknown identity {identity!r}; use 'course' or 'official'")
+
+
 class ObjectNode:
-    """An object in a state: label, states, ingredients and the container it is in.
+    """An object in a state, as its file wrote it, compared under one identity rule.
+
+    Build one with :meth:`make` (label, states, ingredients, container) or from the lines
+    of a file (the readers do). Equal objects hash equal; the hash is computed once.
 
     >>> ObjectNode.make("tea cup", ingredients=["tea", "sugar"]) == ObjectNode.make(
     ...     "tea cup", ingredients=["sugar", "tea"])
     True
+    >>> ObjectNode.make("bowl", ["mixed"], ["egg", "milk"], "fridge").describe()
+    'bowl (mixed; contains egg, milk; in [fridge])'
     """
 
-    label: str
-    states: tuple[str, ...] = ()
-    ingredients: tuple[str, ...] = ()
-    container: str | None = None
+    __slots__ = ("label", "lines", "identity", "oid", "key", "_hash")
+
+    def __init__(self, label: str, lines: Iterable[StateLine] = (), identity: str = "course",
+                 oid: int | None = None):
+        lines = tuple(lines)
+        key = identity_key(identity, label, lines)
+        for name, value in (("label", label), ("lines", lines), ("identity", identity), ("oid", oid),
+                            ("key", key), ("_hash", hash(key))):
+            object.__setattr__(self, name, value)
+
+    def __setattr__(self, name, value):
+        raise AttributeError("ObjectNode is immutable")
+
+    def __reduce__(self):
+        return ObjectNode, (self.label, self.lines, self.identity, self.oid)
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, ObjectNode) and self.key == other.key
+
+    def __hash__(self) -> int:
+        return self._hash
+
+    def __repr__(self) -> str:
+        text = self.describe()
+        return f"ObjectNode({text if len(text) <= 150 else text[:147] + '...'!r})"
 
     @classmethod
     def make(cls, label: str, states: Iterable[str] = (), ingredients: Iterable[str] = (),
-             container: str | None = None) -> "ObjectNode":
-        """Build a node in canonical form (sorted, stripped, empty items dropped)."""
-        container = container.strip() if container and container.strip() else None
-        return cls(label.strip(), _clean(states), _clean(ingredients), container)
+             container: str | None = None, *, relations: Iterable[tuple[str, str]] = (),
+             identity: str = "course", ingredient_word: str = "contains") -> "ObjectNode":
+        """An object from its parts, laid out as the course files write them: the states,
+        then ``contains {..}``, then the relations and ``in [container]``. Blanks around each
+        part are stripped and empty parts dropped; repetitions are kept."""
+        lines = [StateLine(s.strip()) for s in states if s and s.strip()]
+        items = tuple(s.strip() for s in ingredients if s and s.strip())
+        if items:
+            lines.append(StateLine(ingredient_word, INGREDIENTS, items))
+        lines += [StateLine(w.strip(), RELATION, t.strip()) for w, t in relations if t and t.strip()]
+        if container and container.strip():
+            lines.append(StateLine("in", RELATION, container.strip()))
+        return cls(label.strip(), lines, identity)
+
+    def with_identity(self, identity: str) -> "ObjectNode":
+        """The same lines compared under another identity rule."""
+        return self if identity == self.identity else ObjectNode(self.label, self.lines, identity, self.oid)
+
+    # -- what the lines say ----------------------------------------------------------------------
+    @property
+    def states(self) -> tuple[str, ...]:
+        """Plain states (no relation, no ingredient list), sorted, each once."""
+        return tuple(sorted({l.word for l in self.lines if l.kind == PLAIN}))
+
+    @property
+    def ingredients(self) -> tuple[str, ...]:
+        """Items of the (last) ingredient list, sorted, repetitions kept, empty items left out."""
+        found: tuple[str, ...] = ()
+        for line in self.lines:
+            if line.kind == INGREDIENTS:
+                found = tuple(s for s in _items(line) if s)
+        return found
+
+    @property
+    def ingredient_word(self) -> str | None:
+        """The state word of the ingredient list (``contains``; Fig. 3's ``unsweetened tea``)."""
+        return next((l.word for l in reversed(self.lines) if l.kind == INGREDIENTS), None)
+
+    @property
+    def relations(self) -> tuple[tuple[str, str], ...]:
+        """(relation word, related object) of every ``[x]`` line, in file order."""
+        return tuple((l.word, l.value) for l in self.lines if l.kind == RELATION)
+
+    @property
+    def container(self) -> str | None:
+        """The related object of the last ``[x]`` line (the course programs' container)."""
+        return next((l.value for l in reversed(self.lines) if l.kind == RELATION), None)
 
     @property
     def is_bare(self) -> bool:
-        """No state, ingredient or container: a tool like ``knife``."""
-        return not (self.states or self.ingredients or self.container)
+        """No state line at all: a tool like ``knife``."""
+        return not self.lines
 
     @property
     def sort_key(self) -> tuple:
-        """A total order (``None`` container first) for stable sorting."""
-        return (self.label, self.states, self.ingredients, self.container or "")
+        """A total order of objects (the identity key: comparable, distinct for distinct objects)."""
+        return self.key
 
     def describe(self) -> str:
-        """One line for people: ``bowl (mixed; contains egg, milk; in [fridge])``."""
+        """One line for people: ``bowl (mixed; contains egg, milk; in [fridge])``; it shows what
+        the identity rule compares, so distinct objects read differently."""
         parts = list(self.states)
+        word = self.ingredient_word
+        if word is not None and word not in _INGREDIENT_WORDS and self.identity == "official":
+            parts.append(word)
         if self.ingredients:
             parts.append("contains " + ", ".join(self.ingredients))
-        if self.container:
-            parts.append(f"in [{self.container}]")
+        rel = self.relations[-1:] if self.identity == "course" else sorted(set(self.relations))
+        parts += [f"{w} [{t}]" for w, t in rel]
         return f"{self.label} ({'; '.join(parts)})" if parts else self.label
 
+    __str__ = describe
+
     def to_dict(self) -> dict:
-        return {"label": self.label, "states": list(self.states),
-                "ingredients": list(self.ingredients), "container": self.container}
+        """``label``, ``states``, ``ingredients``, ``container`` (states and ingredients as the
+        lines give them, repetitions kept, an empty item of a trailing comma left out); ``relations`` too when the object has a relation
+        other than one ``in [x]``, and ``ingredient_state`` when its list is not on
+        ``contains`` (kitchen files read both back)."""
+        items: list[str] = []
+        word = None
+        for line in self.lines:
+            if line.kind == INGREDIENTS:
+                items, word = [s.strip() for s in line.value if s.strip()], line.word
+        d = {"label": self.label, "states": [l.word for l in self.lines if l.kind == PLAIN],
+             "ingredients": items, "container": self.container}
+        rel = self.relations
+        if len(rel) > 1 or (rel and rel[0][0] != "in"):
+            d["relations"] = [list(r) for r in rel]
+        if word is not None and word not in _INGREDIENT_WORDS:
+            d["ingredient_state"] = word
+        return d
 
 
 @dataclass(frozen=True, slots=True, eq=False)
 class FunctionalUnit:
     """Input objects -> motion -> output objects.
 
-    ``input_moving``/``output_moving`` keep the 0/1 motion flags, ``times`` the start and
-    end annotations and ``source`` the file the unit came from; none of them is identity.
+    Annotations that are not identity, kept so that writers give back what was read:
+    ``input_moving``/``output_moving`` (the 0/1 motion flags), ``times`` (the fields after
+    the motion label: start and end times, and any further fields), ``source`` (file name),
+    ``motion_id`` (the file's motion id), ``input_marks``/``output_marks`` (an O line's goal
+    field, ``""`` when there is none).
     """
 
     inputs: tuple[ObjectNode, ...]
@@ -72,19 +232,25 @@ class FunctionalUnit:
     outputs: tuple[ObjectNode, ...]
     input_moving: tuple[bool, ...] = field(default=())
     output_moving: tuple[bool, ...] = field(default=())
-    times: tuple[str, str] | None = None
+    times: tuple[str, ...] | None = None
     source: str | None = None
+    motion_id: int | None = None
+    input_marks: tuple[str, ...] = field(default=())
+    output_marks: tuple[str, ...] = field(default=())
 
     @property
     def key(self) -> tuple:
-        by = ObjectNode.sort_key.fget
-        return (self.motion, tuple(sorted(set(self.inputs), key=by)), tuple(sorted(set(self.outputs), key=by)))
+        return (self.motion, tuple(sorted({o.key for o in self.inputs})),
+                tuple(sorted({o.key for o in self.outputs})))
 
     def __eq__(self, other: object) -> bool:
         return isinstance(other, FunctionalUnit) and self.key == other.key
 
     def __hash__(self) -> int:
         return hash(self.key)
+
+    def __repr__(self) -> str:
+        return f"FunctionalUnit({self.motion!r}: {len(self.inputs)} inputs -> {len(self.outputs)} outputs)"
 
     @property
     def motion_name(self) -> str:
@@ -96,6 +262,15 @@ class FunctionalUnit:
         """Objects (other than bare tools) that the unit takes and gives back unchanged."""
         outs = set(self.outputs)
         return tuple(o for o in self.inputs if o in outs and not o.is_bare)
+
+    def with_identity(self, identity: str) -> "FunctionalUnit":
+        """The unit with every object compared under ``identity``."""
+        if all(o.identity == identity for o in (*self.inputs, *self.outputs)):
+            return self
+        return FunctionalUnit(tuple(o.with_identity(identity) for o in self.inputs), self.motion,
+                              tuple(o.with_identity(identity) for o in self.outputs), self.input_moving,
+                              self.output_moving, self.times, self.source, self.motion_id,
+                              self.input_marks, self.output_marks)
 
     def describe(self) -> str:
         ins = ", ".join(o.describe() for o in self.inputs)

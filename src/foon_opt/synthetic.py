@@ -45,7 +45,7 @@ import numpy as np
 
 from .foon import Foon
 from .io.profile import Profile
-from .model import FunctionalUnit, ObjectNode
+from .model import RELATION, FunctionalUnit, ObjectNode, StateLine
 
 __all__ = ["Synthetic", "SyntheticArrays", "foon_like", "foon_like_arrays", "uniform",
            "uniform_arrays", "random_profile", "MOTIONS"]
@@ -339,9 +339,10 @@ def _foon_like_spec(n_units, seed, n_kitchen=300, recipe=(3, 40), share=0.02, al
     # ---- labels
     ing_l, cont_l, tool_l = _names(_INGREDIENTS, n_ing), _names(_CONTAINERS, n_cont), _names(_TOOLS, n_tool)
     exo_l = _names(_EXOTIC, n_exo)
-    whole, empty, dirty_s = ("whole",), ("empty",), ("dirty",)
-    step_state = [(f"step {k + 1}",) for k in range(int(j.max()) + 1)]
-    left_state = [("leftover", f"step {k + 1}") for k in range(int(j.max()) + 1)]
+    whole, empty, dirty_s = (StateLine("whole"),), (StateLine("empty"),), (StateLine("dirty"),)
+    step_state = [StateLine(f"step {k + 1}") for k in range(int(j.max()) + 1)]
+    left_state = [(StateLine("leftover"), StateLine(f"step {k + 1}")) for k in range(int(j.max()) + 1)]
+    inside = [StateLine("in", RELATION, c) for c in cont_l]
     dish: dict[int, str] = {}
     by_step = np.flatnonzero(by)
     rec_l, j_l, cont_s = rec.tolist(), j.tolist(), cont.tolist()
@@ -360,7 +361,7 @@ def _foon_like_spec(n_units, seed, n_kitchen=300, recipe=(3, 40), share=0.02, al
                 out.append(ObjectNode(dish_label(rec_l[s]), left_state[j_l[s]]))
             elif i >= o_step:
                 s = i - o_step
-                out.append(ObjectNode(dish_label(rec_l[s]), step_state[j_l[s]], (), cont_l[cont_s[s]]))
+                out.append(ObjectNode(dish_label(rec_l[s]), (step_state[j_l[s]], inside[cont_s[s]])))
             elif i >= o_dirty:
                 out.append(ObjectNode(cont_l[i - o_dirty], dirty_s))
             elif i >= o_exo:
@@ -508,7 +509,7 @@ def _uniform_spec(n_units, seed, n_kitchen=50, fan_in=(1, 5), producers=(1, 4), 
     out_obj = own.astype(np.int64)
     lo_goal = K + M // 2
     goals = np.unique(np.linspace(lo_goal, K + M - 1, min(n_goals, M - M // 2)).astype(np.int64))
-    made, whole = ("made",), ("whole",)
+    made, whole = (StateLine("made"),), (StateLine("whole"),)
 
     def nodes(ids: np.ndarray) -> list[ObjectNode]:
         return [ObjectNode(f"stock {i + 1}", whole) if i < K else ObjectNode(f"item {i - K + 1}", made)

@@ -91,7 +91,9 @@ def validate(units: Sequence[FunctionalUnit], kitchen: Iterable[ObjectNode], goa
     [1, 0]
     """
     semantics = Semantics.parse(semantics)
-    kitchen = set(kitchen)
+    identity = next((o.identity for u in units for o in u.inputs), goal.identity)
+    kitchen = {o.with_identity(identity) for o in kitchen}
+    goal = goal.with_identity(identity)
     needs = [needed_inputs(u, semantics, utensils) for u in units]
 
     def ready(o: ObjectNode, avail: set[ObjectNode]) -> bool:

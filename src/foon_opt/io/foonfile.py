@@ -2,29 +2,33 @@
 from __future__ import annotations
 
 import sys
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from pathlib import Path
 
 from ..errors import ParseError
 from ..foon import Foon
+from ..model import IDENTITIES
 from .text import ParsedFoon, read_foon_text
 
 FORMATS = ("auto", "course", "official", "fig3", "json")
 _SUFFIXES = (".txt", ".foon", ".json")
 
 
-def read_parsed(path: str | Path, fmt: str = "auto") -> ParsedFoon:
-    """Parse one FOON file (text dialects or JSON)."""
+def read_parsed(path: str | Path, fmt: str = "auto", identity: str | None = None,
+                quirks: bool = False) -> ParsedFoon:
+    """Parse one FOON file (text dialects or JSON); ``identity`` overrides the format's rule."""
     p = Path(path)
     if fmt not in FORMATS:
         raise ValueError(f"unknown format {fmt!r}; choose from {', '.join(FORMATS)}")
+    if identity is not None and identity not in IDENTITIES:
+        raise ValueError(f"unknown identity {identity!r}; choose from {', '.join(IDENTITIES)}")
     if fmt == "json" or (fmt == "auto" and p.suffix.lower() == ".json"):
         from .jsonfmt import read_foon_json
-        return read_foon_json(p)
+        return read_foon_json(p, identity)
     if fmt == "auto" and p.is_file() and p.read_bytes()[:64].lstrip()[:1] in (b"[", b"{"):
         from .jsonfmt import read_foon_json
-        return read_foon_json(p)
-    return read_foon_text(p, fmt)
+        return read_foon_json(p, identity)
+    return read_foon_text(p, fmt, identity, quirks)
 
 
 def subgraph_files(folder: Path) -> list[Path]:
@@ -34,9 +38,15 @@ def subgraph_files(folder: Path) -> list[Path]:
     return files
 
 
-def read_foon(paths: str | Path | Iterable[str | Path], fmt: str = "auto", warn=None) -> Foon:
+def read_foon(paths: str | Path | Iterable[str | Path], fmt: str = "auto",
+              warn: Callable[[str], None] | None = None, *, identity: str | None = None,
+              quirks: bool = False) -> Foon:
     """Read one or more FOON files or folders of subgraphs, merged into one universal FOON.
 
+    Objects compare under ``identity`` (``course`` or ``official``); by default under the
+    rule of the files' format, and when files of both rules are merged, under ``official``
+    (the finer one), which a warning says. ``quirks`` reads official files as the official
+    loader does (:mod:`foon_opt.io.text`). Goal-marked objects become the FOON's ``goals``.
     Warnings (quirks of real files that do not stop the reading) go to ``warn``, by default
     to stderr.
     """
@@ -45,12 +55,20 @@ def read_foon(paths: str | Path | Iterable[str | Path], fmt: str = "auto", warn=
     files: list[Path] = []
     for p in map(Path, paths):
         files.extend(subgraph_files(p) if p.is_dir() else [p])
-    parsed = [read_parsed(f, fmt) for f in files]
+    parsed = [read_parsed(f, fmt, identity, quirks) for f in files]
     warn = warn or (lambda msg: print(f"warning: {msg}", file=sys.stderr))
+    rules = sorted({pf.identity for pf in parsed})
+    if identity is None and len(rules) > 1:
+        identity = "official"
+        warn(f"{len(files)} files use both identity rules ({', '.join(rules)}); objects are compared "
+             "under the official rule (pass --identity course to compare them as the course programs do)")
     for pf in parsed:
         for w in pf.warnings:
             warn(w)
-    foon = Foon.from_units((u for pf in parsed for u in pf.units), [str(f) for f in files])
-    foon.__dict__["goals"] = [g for pf in parsed for g in pf.goals]
-    foon.__dict__["dialects"] = sorted({pf.dialect for pf in parsed})
-    return foon
+    goal_files = {}
+    for pf in parsed:
+        for g in pf.goals:
+            goal_files.setdefault(g.with_identity(identity or pf.identity), Path(pf.path).name)
+    return Foon.from_units((u for pf in parsed for u in pf.units), [str(f) for f in files],
+                           identity=identity or rules[0], dialects=[pf.dialect for pf in parsed],
+                           goals=[g for pf in parsed for g in pf.goals], goal_files=goal_files)

@@ -22,10 +22,10 @@ from collections.abc import Iterable, Sequence
 from pathlib import Path
 
 from ..errors import ParseError
-from ..model import FunctionalUnit, ObjectNode
+from ..model import IDENTITIES, INGREDIENTS, PLAIN, RELATION, FunctionalUnit, ObjectNode, StateLine
 from ._atomic import write_atomic
 from ._source import read_text
-from .text import ParsedFoon
+from .text import IdTable, ParsedFoon
 
 LAYOUTS = ("foon_api", "list")
 WHAT = ('FOON JSON: a list of units {"input_nodes", "motion_node", "output_nodes"} or '
@@ -34,8 +34,8 @@ _INGREDIENT_WORDS = {"contains", "ingredients", "ingredient"}
 _FLAGS = {"0": False, "1": True, "00": False, "01": True, "false": False, "true": True}
 
 
-class _ShapeError(Exception):
-    """A wrongly shaped value; the caller adds the file name and the unit index."""
+class ShapeError(ValueError):
+    """A wrongly shaped JSON value; the caller adds the file name (and the line or unit)."""
 
 
 def _describe(value: object) -> str:
@@ -49,7 +49,7 @@ def _string(container: dict, key: str, where: str, required: bool = True) -> str
         return None
     if not isinstance(value, str):
         got = "nothing" if key not in container else _describe(value)
-        raise _ShapeError(f"{where}expected {key!r} (a string), got {got}")
+        raise ShapeError(f"{where}expected {key!r} (a string), got {got}")
     return value
 
 
@@ -58,7 +58,7 @@ def _strings(container: dict, key: str, where: str) -> list[str]:
     if value is None:
         return []
     if not isinstance(value, list) or not all(isinstance(s, str) for s in value):
-        raise _ShapeError(f"{where}expected {key!r} to be a list of strings, got {_describe(value)}")
+        raise ShapeError(f"{where}expected {key!r} to be a list of strings, got {_describe(value)}")
     return [s.lower() for s in value]
 
 
@@ -68,57 +68,91 @@ def _ingredient_list(node: dict, where: str) -> list[str]:
     if value is None:
         return []
     if not isinstance(value, list):
-        raise _ShapeError(f"{where}expected 'ingredients' to be a list, got {_describe(value)}")
+        raise ShapeError(f"{where}expected 'ingredients' to be a list, got {_describe(value)}")
     out = []
     for item in value:
         if isinstance(item, dict) and isinstance(item.get("object_label"), str):
             item = item["object_label"]
         if not isinstance(item, str):
-            raise _ShapeError(f"{where}expected 'ingredients' to hold strings, got {_describe(item)}")
+            raise ShapeError(f"{where}expected 'ingredients' to hold strings, got {_describe(item)}")
         out.append(item.lower())
     return out
 
 
-def _list_node(node: dict, where: str) -> ObjectNode:
-    label = _string(node, "label", where)
+def node_from_dict(node: dict, where: str = "") -> ObjectNode:
+    """An object written as ``{"label", "states", "ingredients", "container"}`` (kitchen.json,
+    goal_nodes.json, json-subgraphs), with the optional ``relations`` (a list of
+    ``[word, object]``) and ``ingredient_state`` that :meth:`ObjectNode.to_dict` writes.
+    Raises :class:`ShapeError` naming the field."""
+    if not isinstance(node, dict) or not isinstance(node.get("label"), str):
+        raise ShapeError(f"{where}expected an object {{\"label\": ..., \"states\": [...], "
+                         f"\"ingredients\": [...], \"container\": ...}}, got {_describe(node)}")
+    label = node["label"]
+    if not label.strip():
+        raise ShapeError(f"{where}expected 'label' to name the object, got an empty string")
     states = _strings(node, "states", where)
     ingredients = _strings(node, "ingredients", where)
     container = _string(node, "container", where, required=False)
-    return ObjectNode.make(label.lower(), states, ingredients, container.lower() if container else None)
+    rels = node.get("relations")
+    if rels is None:
+        rels = []
+    if not isinstance(rels, list) or not all(
+            isinstance(r, list) and len(r) == 2 and all(isinstance(x, str) for x in r) for r in rels):
+        raise ShapeError(f"{where}expected 'relations' to be a list of [word, object] pairs, got {_describe(rels)}")
+    word = _string(node, "ingredient_state", where, required=False) or "contains"
+    relations = [(w.lower(), t.lower()) for w, t in rels]
+    if container and not any(t == container.lower() for _, t in relations):
+        relations.append(("in", container.lower()))
+    return ObjectNode.make(label.lower(), states, ingredients, relations=relations, ingredient_word=word.lower())
 
 
 def _api_node(node: dict, where: str) -> tuple[ObjectNode, bool | None]:
+    """A FOON_API node as the lines of an official text object: every state in order, a
+    relative object as ``word [x]``, the ingredients on the ``contains`` state (or on the
+    state whose relative object is ``{..}``), the object's id kept."""
     label = _string(node, "object_label", where)
     raw_states = node.get("object_states")
     if raw_states is None:
         raw_states = []
     if not isinstance(raw_states, list):
-        raise _ShapeError(f"{where}expected 'object_states' to be a list, got {_describe(raw_states)}")
-    ingredients = _ingredient_list(node, where)
-    states: list[str] = []
-    container: str | None = None
+        raise ShapeError(f"{where}expected 'object_states' to be a list, got {_describe(raw_states)}")
+    ingredients = tuple(_ingredient_list(node, where))
+    lines: list[StateLine] = []
+    placed = False
     for j, st in enumerate(raw_states):
         at = f"{where}object_states[{j}]: "
         if isinstance(st, str):          # tolerated: a bare state label
             st = {"state_label": st}
         if not isinstance(st, dict):
-            raise _ShapeError(f"{at}expected a state {{\"state_label\": ...}}, got {_describe(st)}")
+            raise ShapeError(f"{at}expected a state {{\"state_label\": ...}}, got {_describe(st)}")
         word = _string(st, "state_label", at).strip().lower()
         rel = _string(st, "relative_object", at, required=False)
         rel = rel.strip() if rel else ""
-        if word in _INGREDIENT_WORDS:
-            if rel.startswith("{") and rel.endswith("}"):
-                ingredients += [s.strip().lower() for s in rel[1:-1].split(",")]
-            continue                    # the marker of the "ingredients" list
-        if not rel:
-            states.append(word)
-        elif rel.startswith("{") and rel.endswith("}"):
-            ingredients += [s.strip().lower() for s in rel[1:-1].split(",")]
-            states.append(word)         # as the text reader: {..} on a state word keeps the word
-        else:
+        sid = st.get("state_id") if isinstance(st.get("state_id"), int) else None
+        if rel.startswith("{") and rel.endswith("}"):
+            lines.append(StateLine(word, INGREDIENTS, tuple(s.lower() for s in rel[1:-1].split(",")), sid))
+            placed = True
+        elif word in _INGREDIENT_WORDS and not rel:
+            lines.append(StateLine(word, INGREDIENTS, ingredients, sid))
+            placed = True
+        elif rel:
             if rel.startswith("[") and rel.endswith("]"):
                 rel = rel[1:-1].strip()
-            container = rel.lower() or container
+            lines.append(StateLine(word, RELATION, rel.lower(), sid))
+        else:
+            lines.append(StateLine(word, PLAIN, "", sid))
+    if ingredients and not placed:
+        # The official JSON writer puts a {..} state's items in "ingredients" without saying which
+        # state carried them (Fig. 3's "unsweetened tea {tea, sugar}"): the last plain state
+        # takes them (which one does not change the identity), else a "contains" line.
+        plain = [i for i, l in enumerate(lines) if l.kind == PLAIN]
+        if plain:
+            w = lines[plain[-1]]
+            lines[plain[-1]] = StateLine(w.word, INGREDIENTS, ingredients, w.sid)
+        else:
+            lines.append(StateLine("contains", INGREDIENTS, ingredients))
+    oid = node.get("object_id") if isinstance(node.get("object_id"), int) else None
+    obj = ObjectNode(label.lower(), lines, "official", oid)
     moving = node.get("object_in_motion")
     flag: bool | None
     if moving is None:
@@ -129,44 +163,46 @@ def _api_node(node: dict, where: str) -> tuple[ObjectNode, bool | None]:
         flag = bool(moving)
     else:
         flag = _FLAGS.get(str(moving).strip().lower())
-    return ObjectNode.make(label.lower(), states, ingredients, container), flag
+    return obj, flag
 
 
-def _motion(unit: dict, where: str) -> tuple[str, tuple[str, ...] | None]:
+def _motion(unit: dict, where: str) -> tuple[str, tuple[str, ...] | None, int | None]:
     if "motion_node" not in unit or unit["motion_node"] is None:
-        raise _ShapeError(f"{where}expected 'motion_node' (every unit needs a motion)")
+        raise ShapeError(f"{where}expected 'motion_node' (every unit needs a motion)")
     m = unit["motion_node"]
+    mid = None
     if isinstance(m, str):
         label, times = m, None
     elif isinstance(m, dict):
+        mid = m.get("motion_id") if isinstance(m.get("motion_id"), int) else None
         label = _string(m, "motion_label", f"{where}motion_node: ")
         times = tuple(str(m[k]).strip() for k in ("start_time", "end_time")
                       if m.get(k) is not None and str(m[k]).strip())
     else:
-        raise _ShapeError(f"{where}expected 'motion_node' to be a motion label or "
+        raise ShapeError(f"{where}expected 'motion_node' to be a motion label or "
                           f"{{\"motion_label\": ...}}, got {_describe(m)}")
     if not label.strip():
-        raise _ShapeError(f"{where}expected 'motion_node' to name a motion, got an empty label")
-    return label.strip().lower(), times
+        raise ShapeError(f"{where}expected 'motion_node' to name a motion, got an empty label")
+    return label.strip().lower(), times or None, mid
 
 
 def _unit(unit: object, i: int, name: str, warnings: list[str], path: str) -> FunctionalUnit:
     where = f"unit {i}: "
     if not isinstance(unit, dict):
-        raise _ShapeError(f"{where}expected a unit {{\"input_nodes\", \"motion_node\", "
+        raise ShapeError(f"{where}expected a unit {{\"input_nodes\", \"motion_node\", "
                           f"\"output_nodes\"}}, got {_describe(unit)}")
-    motion, times = _motion(unit, where)
+    motion, times, mid = _motion(unit, where)
     sides: list[tuple[tuple[ObjectNode, ...], tuple[bool, ...]]] = []
     for side in ("input_nodes", "output_nodes"):
         nodes = unit.get(side)
         if not isinstance(nodes, list):
             got = "nothing" if side not in unit else _describe(nodes)
-            raise _ShapeError(f"{where}expected {side!r} (a list of objects), got {got}")
+            raise ShapeError(f"{where}expected {side!r} (a list of objects), got {got}")
         objs, flags = [], []
         for j, node in enumerate(nodes):
             at = f"{where}{side}[{j}]: "
             if not isinstance(node, dict):
-                raise _ShapeError(f"{at}expected an object node, got {_describe(node)}")
+                raise ShapeError(f"{at}expected an object node, got {_describe(node)}")
             if "object_label" in node or "object_states" in node:
                 obj, flag = _api_node(node, at)
                 if flag is None and node.get("object_in_motion") is not None:
@@ -174,20 +210,23 @@ def _unit(unit: object, i: int, name: str, warnings: list[str], path: str) -> Fu
                                     "is not 0 or 1; read as 0")
             else:
                 if "label" not in node:
-                    raise _ShapeError(f"{at}expected 'label' (or 'object_label'), a string; "
+                    raise ShapeError(f"{at}expected 'label' (or 'object_label'), a string; "
                                       f"got keys {sorted(node)}")
-                obj, flag = _list_node(node, at), None
+                obj, flag = node_from_dict(node, at), None
             objs.append(obj)
             flags.append(bool(flag))
         sides.append((tuple(objs), tuple(flags)))
     (ins, in_flags), (outs, out_flags) = sides
     if not outs:
         warnings.append(f"{path}: unit {i} ('{motion}') has no output objects")
-    return FunctionalUnit(ins, motion, outs, in_flags, out_flags, times, name)
+    return FunctionalUnit(ins, motion, outs, in_flags, out_flags, times, name, mid)
 
 
-def parse_foon_json(text: str, path: str) -> ParsedFoon:
-    """Parse the text of a FOON JSON file in either layout (``path`` names it in errors)."""
+def parse_foon_json(text: str, path: str, identity: str | None = None) -> ParsedFoon:
+    """Parse the text of a FOON JSON file in either layout (``path`` names it in errors).
+
+    Objects are compared under ``identity``; by default ``course`` for the bare list (the
+    json-subgraphs revision keeps one container) and ``official`` for the FOON_API layout."""
     try:
         data = json.loads(text)
     except json.JSONDecodeError as e:
@@ -212,6 +251,8 @@ def parse_foon_json(text: str, path: str) -> ParsedFoon:
         if not isinstance(sources, list) or not all(isinstance(s, str) for s in sources):
             raise ParseError(path, None, f"expected 'source' to be a list of strings, got {_describe(sources)}")
         header = [f"# Source:\t{s}" for s in sources]
+        if identity is None and data.get("identity") in IDENTITIES:
+            identity = data["identity"]
     else:
         raise ParseError(path, 1, f"the top-level JSON value is {type(data).__name__} {_describe(data)}; "
                                   f"expected {WHAT}")
@@ -221,16 +262,18 @@ def parse_foon_json(text: str, path: str) -> ParsedFoon:
     for i, raw in enumerate(raw_units):
         try:
             units.append(_unit(raw, i, name, warnings, path))
-        except _ShapeError as e:
+        except ShapeError as e:
             raise ParseError(path, None, str(e)) from None
     if not units:
         raise ParseError(path, None, f"no functional units found; expected {WHAT}")
-    return ParsedFoon(path, dialect, units, header=header, warnings=warnings)
+    identity = identity or ("course" if dialect == "json" else "official")
+    units = [u.with_identity(identity) for u in units]
+    return ParsedFoon(path, dialect, units, header=header, warnings=warnings, identity=identity)
 
 
-def read_foon_json(path: str | Path) -> ParsedFoon:
+def read_foon_json(path: str | Path, identity: str | None = None) -> ParsedFoon:
     """Read a FOON JSON file; ``dialect`` is ``"json"`` (bare list) or ``"foon_api_json"``."""
-    return parse_foon_json(read_text(path, WHAT), str(path))
+    return parse_foon_json(read_text(path, WHAT), str(path), identity)
 
 
 # -- writers -------------------------------------------------------------------------------
@@ -246,29 +289,25 @@ def format_foon_list_json(units: Iterable[FunctionalUnit]) -> str:
 
 
 def format_foon_api_json(units: Iterable[FunctionalUnit], source: Sequence[str] | str = ()) -> str:
-    """The FOON_API layout. Object ids are numbered by label, state ids by state label and
-    motion ids by motion name (``pour*`` shares ``pour``'s id), each in first-use order from 0;
-    missing times are written ``"Assumed"`` as in the official text writer."""
-    ids: dict[str, dict[str, int]] = {"O": {}, "S": {}, "M": {}}
-
-    def nid(kind: str, key: str) -> int:
-        table = ids[kind]
-        return table.setdefault(key, len(table))
-
-    def state(label: str, rel: str | None = None) -> dict:
-        out: dict = {"state_id": nid("S", label), "state_label": label}
-        if rel is not None:
-            out["relative_object"] = rel
-        return out
+    """The FOON_API layout: every state line as read, with the file's own object, state and
+    motion ids where it gave them (others numbered by label from the next free id, as the
+    official text writer does); missing times are written ``"Assumed"``."""
+    units = list(units)
+    oids, sids, mids = IdTable.reserved(units)
 
     def node(o: ObjectNode, moving: bool) -> dict:
-        states = [state(s) for s in o.states]
-        if o.ingredients:
-            states.append(state("contains"))
-        if o.container:
-            states.append(state("in", o.container))
-        return {"object_id": nid("O", o.label), "object_label": o.label, "object_states": states,
-                "ingredients": list(o.ingredients), "object_in_motion": "1" if moving else "0",
+        states, ingredients = [], []
+        for line in o.lines:
+            st: dict = {"state_id": sids.get(line.word, line.sid), "state_label": line.word}
+            if line.kind == RELATION:
+                st["relative_object"] = line.value
+            elif line.kind == INGREDIENTS:
+                ingredients = list(line.value)
+                if line.word not in _INGREDIENT_WORDS:
+                    st["relative_object"] = "{" + ",".join(line.value) + "}"
+            states.append(st)
+        return {"object_id": oids.get(o.label, o.oid), "object_label": o.label, "object_states": states,
+                "ingredients": ingredients, "object_in_motion": "1" if moving else "0",
                 "has_portions": "False"}
 
     def flag(flags: tuple[bool, ...], i: int) -> bool:
@@ -278,12 +317,16 @@ def format_foon_api_json(units: Iterable[FunctionalUnit], source: Sequence[str] 
     for u in units:
         ins = [node(o, flag(u.input_moving, i)) for i, o in enumerate(u.inputs)]
         times = [t for t in (u.times or ()) if t] + ["Assumed", "Assumed"]
-        motion = {"motion_id": nid("M", u.motion_name), "motion_label": u.motion,
+        motion = {"motion_id": mids.get(u.motion_name, u.motion_id), "motion_label": u.motion,
                   "start_time": times[0], "end_time": times[1]}
         outs = [node(o, flag(u.output_moving, i)) for i, o in enumerate(u.outputs)]
         out.append({"input_nodes": ins, "motion_node": motion, "output_nodes": outs})
     sources = [source] if isinstance(source, str) else list(source)
-    return _dumps({"functional_units": out, "source": sources})
+    doc = {"functional_units": out, "source": sources}
+    rule = next((o.identity for u in units for o in (*u.inputs, *u.outputs)), "official")
+    if rule != "official":          # read back under the same rule (FOON_view ignores the key)
+        doc["identity"] = rule
+    return _dumps(doc)
 
 
 def write_foon_json(units: Iterable[FunctionalUnit], path: str | Path, layout: str = "foon_api",

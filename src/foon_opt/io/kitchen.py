@@ -7,6 +7,7 @@ from pathlib import Path
 from ..errors import ParseError
 from ..model import ObjectNode
 from ._source import read_text
+from .jsonfmt import ShapeError, node_from_dict
 from .text import parse_lines
 
 OBJECTS = "a list of objects (JSON like kitchen.json, O/S lines like kitchen.txt, or one label a line)"
@@ -14,18 +15,13 @@ OBJECTS = "a list of objects (JSON like kitchen.json, O/S lines like kitchen.txt
 
 def _object_from_json(item, path: str, line: int | None) -> ObjectNode:
     if isinstance(item, str):
-        return ObjectNode.make(item)
-    if not isinstance(item, dict) or not isinstance(item.get("label"), str):
-        raise ParseError(path, line, f"expected an object {{\"label\": ..., \"states\": [...], "
-                                     f"\"ingredients\": [...], \"container\": ...}}, got {str(item)[:60]}")
-    states, ingredients = item.get("states") or [], item.get("ingredients") or []
-    container = item.get("container")
-    if not all(isinstance(s, str) for s in [*states, *ingredients]) or not (
-            container is None or isinstance(container, str)):
-        raise ParseError(path, line, f"object {item['label']!r}: states and ingredients must be lists of "
-                                     "strings and container a string or null")
-    return ObjectNode.make(item["label"].lower(), [s.lower() for s in states],
-                           [s.lower() for s in ingredients], container.lower() if container else None)
+        if not item.strip():
+            raise ParseError(path, line, "an empty label; expected an object or a label")
+        return ObjectNode.make(item.lower())
+    try:
+        return node_from_dict(item)
+    except ShapeError as e:
+        raise ParseError(path, line, str(e)) from None
 
 
 def _item_lines(text: str) -> list[int]:

@@ -24,7 +24,7 @@ class Context:
 
     def __post_init__(self) -> None:
         self.semantics = Semantics.parse(self.semantics)
-        self.kitchen = frozenset(self.kitchen)
+        self.kitchen = frozenset(o.with_identity(self.foon.identity) for o in self.kitchen)
 
     @cached_property
     def compiled(self) -> Compiled:
