@@ -6,7 +6,7 @@ from pathlib import Path
 
 from foon_opt import Context, read_foon, read_goals, read_kitchen, read_profile, read_utensils
 from foon_opt.defaults import shared_dir
-from foon_opt.io._atomic import write_atomic
+from foon_opt.io.files import write_atomic
 
 RESULTS = Path(__file__).resolve().parent / "results"
 

@@ -40,7 +40,7 @@ import numpy as np
 
 from foon_opt import Context, Status, read_foon, read_goals, read_kitchen, read_profile, read_utensils, retrieve
 from foon_opt.defaults import shared_dir
-from foon_opt.io._atomic import write_atomic
+from foon_opt.io.files import write_atomic
 from foon_opt.io.profile import uniform_profile
 from foon_opt.retrieval.bounds import forward_reachable
 from foon_opt.retrieval.ilp import planning_problem

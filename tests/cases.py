@@ -7,8 +7,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from foon_opt import Context, Foon
-from foon_opt.io.profile import Profile
-from foon_opt.model import FunctionalUnit as U, ObjectNode
+from foon_opt.model import FunctionalUnit as U
+from foon_opt.model import ObjectNode
+from foon_opt.profile import Profile
 
 o = ObjectNode.make
 

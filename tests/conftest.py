@@ -28,7 +28,13 @@ def need_shared(*parts: str) -> Path:
 @pytest.fixture(scope="session")
 def course10():
     """course-2021-10 loaded once: (foon, kitchen, goals, profile, utensils)."""
-    from foon_opt import read_foon, read_goals, read_kitchen, read_profile, read_utensils
+    from foon_opt import (
+        read_foon,
+        read_goals,
+        read_kitchen,
+        read_profile,
+        read_utensils,
+    )
 
     d = need_shared("foon", "course-2021-10")
     return (read_foon(d / "FOON.txt", warn=lambda m: None), frozenset(read_kitchen(d / "kitchen.json")),

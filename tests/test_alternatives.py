@@ -5,16 +5,15 @@ import math
 from itertools import combinations
 
 import pytest
+from cases import CASES, Case, c, g, k, o
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from cases import CASES, Case, c, g, k, o
 from foon_opt import Context, Foon, ObjectNode, Status, retrieve, validate
 from foon_opt.analysis import k_best, pareto
 from foon_opt.analysis.alternatives import minimal_subtree
-from foon_opt.io.profile import Profile
 from foon_opt.model import FunctionalUnit as U
-from foon_opt.retrieval.ilp import planning_problem
+from foon_opt.profile import Profile
 
 d, e, f, h = o("d", ["x"]), o("e", ["x"]), o("f", ["x"]), o("h", ["x"])
 
@@ -96,7 +95,7 @@ def test_minimal_subtree_drops_chains_of_units_the_goal_does_not_need():
     cs = Case("chain", [U((k,), "boil", (g,)), U((k,), "cut", (c,)), U((c,), "peel", (d,)),
                         U((d, k), "fry", (g, e))], [k], g, 1)
     ctx = cs.context()
-    prob = planning_problem(ctx, cs.goal_id(ctx))
+    prob = ctx.problem(cs.goal_id(ctx))
     assert minimal_subtree(prob, [1, 2, 3, 0]) == [0]
     with pytest.raises(ValueError, match="valid plan"):
         minimal_subtree(prob, [2])

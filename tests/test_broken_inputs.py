@@ -7,9 +7,16 @@ import re
 from pathlib import Path
 
 import pytest
-
 from conftest import need_shared
-from foon_opt import read_foon, read_goals, read_kitchen, read_profile, read_utensils, resolve_goal
+
+from foon_opt import (
+    read_foon,
+    read_goals,
+    read_kitchen,
+    read_profile,
+    read_utensils,
+    resolve_goal,
+)
 from foon_opt.defaults import default_paths
 from foon_opt.errors import AmbiguousGoalError, FoonError, ParseError, UnknownGoalError
 from foon_opt.io.text import parse_lines

@@ -12,8 +12,8 @@ import sys
 from pathlib import Path
 
 import pytest
-
 from conftest import need_shared
+
 from foon_opt import RETRIEVERS, read_foon
 from foon_opt.cli import main
 from foon_opt.defaults import default_paths
@@ -169,7 +169,7 @@ def test_retrieve_output_validates_under_course_too(capsys, tmp_path):
 def test_retrieve_bare_kitchen_names_the_blocker(capsys, tmp_path):
     tree = tmp_path / "never.txt"
     bare = MODELS / "kitchen-bare.json"
-    rc, out, err = run(capsys, "retrieve", "--kitchen", bare, "--goal", "macaroni", "-o", tree)
+    rc, out, err = run(capsys, "retrieve", "--data", "models", "--kitchen", bare, "--goal", "macaroni", "-o", tree)
     assert rc == 1
     assert "status    unreachable" in out
     blockers = out.split("blocking objects:\n", 1)[1].splitlines()
@@ -180,7 +180,8 @@ def test_retrieve_bare_kitchen_names_the_blocker(capsys, tmp_path):
 
 
 def test_retrieve_bare_kitchen_json(capsys, tmp_path):
-    rc, out, _ = run(capsys, "retrieve", "--kitchen", MODELS / "kitchen-bare.json", "--goal", "macaroni", "--json")
+    rc, out, _ = run(capsys, "retrieve", "--data", "models", "--kitchen", "kitchen-bare.json", "--goal", "macaroni",
+                     "--json")
     assert rc == 1
     res = json.loads(out)
     assert res["status"] == "unreachable" and res["units"] == []
@@ -244,17 +245,18 @@ def _bad_inputs(tmp: Path) -> list[tuple[str, list[str], str]]:
         ("missing-foon", ["retrieve", "--foon", tmp / "nope.txt", "--goal", "tea cup"], f"{tmp / 'nope.txt'}: no such file"),
         ("missing-info", ["info", tmp / "nope.txt"], "no such file"),
         ("missing-tree", ["validate", tmp / "nope.txt", "--goal", "macaroni"], "no such file"),
-        ("missing-kitchen", ["retrieve", "--goal", "tea cup", "--kitchen", tmp / "nope.json"], "no such file"),
+        ("missing-kitchen", ["retrieve", "--data", "models", "--goal", "tea cup", "--kitchen", tmp / "nope.json"], "no such file"),
         ("unknown-goal", ["retrieve", "--goal", "macaron"], "closest labels: 'macaroni'"),
         ("unknown-goal-no-goal-file", ["retrieve", "--foon", M["foon"], "--goal", "macaron", "--kitchen", M["kitchen"]],
          "goal 'macaron' is not an object of this FOON"),
-        ("ambiguous-goal", ["validate", tree, "--goal", "tea cup"], "objects; pick one with --goals FILE"),
+        ("ambiguous-goal", ["validate", tree, "--kitchen", M["kitchen"], "--goal", "tea cup"],
+         "objects; pick one with --goals FILE"),
         ("malformed-foon-info", ["info", broken], f"{broken}:4: a second M line"),
         ("malformed-foon-retrieve", ["retrieve", "--foon", broken, "--goal", "pot"], f"{broken}:4:"),
         ("malformed-tree", ["validate", broken, "--goal", "pot"], f"{broken}:4:"),
-        ("malformed-kitchen", ["retrieve", "--goal", "tea cup", "--kitchen", bad_kitchen], f"{bad_kitchen}:3: invalid JSON"),
-        ("comment-only-kitchen", ["retrieve", "--goal", "tea cup", "--kitchen", comments], "only comments, no objects"),
-        ("bad-profile", ["retrieve", "--goal", "tea cup", "--profile", bad_profile], f"{bad_profile}:1: success rate 1.5"),
+        ("malformed-kitchen", ["retrieve", "--data", "models", "--goal", "tea cup", "--kitchen", bad_kitchen], f"{bad_kitchen}:3: invalid JSON"),
+        ("comment-only-kitchen", ["retrieve", "--data", "models", "--goal", "tea cup", "--kitchen", comments], "only comments, no objects"),
+        ("bad-profile", ["retrieve", "--data", "models", "--goal", "tea cup", "--profile", bad_profile], f"{bad_profile}:1: success rate 1.5"),
         ("wrong-format", ["info", M["foon"], "--format", "official"], "expected an id after O"),
         ("empty-folder", ["info", tmp / "empty"], "folder holds no FOON files"),
         ("output-is-a-folder", ["retrieve", "--goal", "tea cup", "-o", tmp], "is a folder"),

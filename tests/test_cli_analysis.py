@@ -3,8 +3,9 @@ from __future__ import annotations
 
 import json
 
-from foon_opt.defaults import models_dir
 from conftest import run_cli as run
+
+from foon_opt.defaults import models_dir
 
 BARE = str(models_dir() / "kitchen-bare.json")
 
@@ -12,10 +13,10 @@ BARE = str(models_dir() / "kitchen-bare.json")
 
 
 def test_explain_buys_the_missing_macaroni(capsys):
-    rc, out, err = run(capsys, "explain", "--goal", "macaroni", "--kitchen", BARE)
+    rc, out, err = run(capsys, "explain", "--data", "models", "--goal", "macaroni", "--kitchen", BARE)
     assert rc == 0, err
     assert "buy: macaroni (uncooked; in [box])" in out and "the tree that then works" in out
-    rc, out, _ = run(capsys, "explain", "--goal", "macaroni", "--kitchen", BARE, "--json")
+    rc, out, _ = run(capsys, "explain", "--data", "models", "--goal", "macaroni", "--kitchen", BARE, "--json")
     d = json.loads(out)
     assert d["status"] == "optimal" and [p["label"] for p in d["purchases"]] == ["macaroni"]
 
@@ -26,7 +27,7 @@ def test_explain_on_a_reachable_goal_buys_nothing(capsys):
 
 
 def test_retrieve_names_the_shopping_list_when_unreachable(capsys):
-    rc, out, _ = run(capsys, "retrieve", "--goal", "macaroni", "--kitchen", BARE, "--method", "ilp")
+    rc, out, _ = run(capsys, "retrieve", "--data", "models", "--goal", "macaroni", "--kitchen", BARE, "--method", "ilp")
     assert rc == 1 and "proved: no task tree exists" in out
     assert "to make it reachable, buy: macaroni (uncooked; in [box])" in out
 

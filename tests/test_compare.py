@@ -5,6 +5,7 @@ import csv
 import io
 
 from conftest import need_shared
+
 from foon_opt.analysis.compare import compare, format_csv, format_table, tree_files
 
 

@@ -11,10 +11,10 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import pytest
+from conftest import run_cli as run
 
 from foon_opt import RETRIEVERS
-from foon_opt.demo import DISHES, run_demo
-from conftest import run_cli as run
+from foon_opt.present.demo import DISHES, run_demo
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -12,15 +12,31 @@ import os
 
 import networkx as nx
 import pytest
-
 from cases import CASES
-from foon_opt import (Context, read_foon, read_goals, read_kitchen, read_profile, read_utensils, resolve_goal,
-                      retrieve, validate)
-from foon_opt.defaults import default_paths
-from foon_opt.io.export import (export_texts, format_graphml, format_pddl, plan_with_pyperplan,
-                                relevant_unit_ids, unit_of_action, write_export)
-from foon_opt.retrieval.result import Status
 from conftest import run_cli as run
+
+from foon_opt import (
+    Context,
+    read_foon,
+    read_goals,
+    read_kitchen,
+    read_profile,
+    read_utensils,
+    resolve_goal,
+    retrieve,
+    validate,
+)
+from foon_opt.defaults import default_paths
+from foon_opt.export import (
+    export_texts,
+    format_graphml,
+    format_pddl,
+    plan_with_pyperplan,
+    relevant_unit_ids,
+    unit_of_action,
+    write_export,
+)
+from foon_opt.retrieval.result import Status
 
 M = default_paths()
 MODELS = M["foon"].parent
@@ -243,5 +259,5 @@ def test_cli_export_mistakes(capsys, argv, needle):
 
 def test_cli_export_no_tree_exit_1(capsys, tmp_path):
     rc, out, err = run(capsys, "export", "--format", "official", "--goal", "macaroni", "--method", "ilp",
-                       "--kitchen", MODELS / "kitchen-bare.json", "-o", tmp_path / "x.txt")
+                       "--data", "models", "--kitchen", "kitchen-bare.json", "-o", tmp_path / "x.txt")
     assert rc == 1 and not (tmp_path / "x.txt").exists() and "unreachable" in err

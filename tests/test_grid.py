@@ -5,7 +5,7 @@ import json
 
 import pytest
 
-from foon_opt.grid import run_grid
+from foon_opt.lab.grid import run_grid
 
 
 def square(task: dict) -> dict:
@@ -57,7 +57,15 @@ def test_duplicate_keys_refused(tmp_path):
 
 def solve_embedded_goal(task: dict) -> dict:
     """A real experiment task: every method on one goal of the embedded models."""
-    from foon_opt import Context, read_foon, read_goals, read_kitchen, read_profile, read_utensils, retrieve
+    from foon_opt import (
+        Context,
+        read_foon,
+        read_goals,
+        read_kitchen,
+        read_profile,
+        read_utensils,
+        retrieve,
+    )
     from foon_opt.defaults import default_paths
 
     d = default_paths()

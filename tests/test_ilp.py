@@ -2,8 +2,8 @@
 from __future__ import annotations
 
 import pytest
-
 from cases import CASES
+
 from foon_opt import RETRIEVERS, Status, retrieve
 
 
@@ -75,8 +75,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from foon_opt import Context, Foon, ObjectNode, validate
-from foon_opt.io.profile import Profile
 from foon_opt.model import FunctionalUnit
+from foon_opt.profile import Profile
 
 OBJ = [ObjectNode.make(f"o{i}", ["s"]) for i in range(7)]
 
@@ -142,8 +142,9 @@ def test_time_limit_never_claims_optimal(course10, course10_ctx):
 
 def test_foon_111_every_goal_optimal_or_proved_unreachable():
     from conftest import need_shared
+
     from foon_opt import read_foon
-    from foon_opt.io.profile import uniform_profile
+    from foon_opt.profile import uniform_profile
 
     foon = read_foon(need_shared("foon", "foon-111"), warn=lambda m: None)
     kitchen = foon.official_kitchen()

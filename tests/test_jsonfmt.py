@@ -5,10 +5,10 @@ import json
 from pathlib import Path
 
 import pytest
+from conftest import need_shared as _shared
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from conftest import need_shared as _shared
 from foon_opt.errors import ParseError
 from foon_opt.io.jsonfmt import (
     format_foon_api_json,

@@ -22,20 +22,21 @@ from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 from scipy.optimize import Bounds, LinearConstraint, milp
 
-from foon_opt.retrieval import milp as M
-from foon_opt.retrieval.bounds import (
+from foon_opt.lab.synthetic import foon_like_arrays as foon_like
+from foon_opt.planning import driver as M
+from foon_opt.planning.bounds import (
     backward_relevant,
     blocking_objects,
     cheapest_tree,
-    execution_order,
     explain_unreachable,
     forward_reachable,
-    is_valid_plan,
-    plan_cost,
     relevant_units,
 )
-from foon_opt.retrieval.problem import PlanningProblem
-from foon_opt.synthetic import foon_like_arrays as foon_like
+from foon_opt.planning.limits import Deadline, Limits
+from foon_opt.planning.model import build_model
+from foon_opt.planning.plans import execution_order, is_valid_plan, plan_cost, trim_plan
+from foon_opt.planning.problem import PlanningProblem
+from foon_opt.planning.solvers import Outcome, solve_mip
 
 SRC = Path(__file__).resolve().parents[1] / "src"
 
@@ -137,7 +138,7 @@ def test_three_unit_cycle_is_unreachable_and_the_naive_model_would_accept_it():
     assert not why.reachable and why.blockers == [] and why.cycle_objects == [1, 2]
 
     # The model itself (built over all units, bypassing pruning) is infeasible ...
-    m = M.build_model(p, np.arange(3), landmarks=False)
+    m = build_model(p, np.arange(3), landmarks=False)
 
     def feasible(rows):
         A = m.A[rows]
@@ -264,7 +265,7 @@ def test_proofs_without_a_mip():
 
 def test_decode_rejects_zero_vectors_from_a_time_limit():
     p = P(**TWO_ROUTES)
-    m = M.build_model(p)
+    m = build_model(p)
     assert m.decode(np.zeros(m.n_vars)) is None
     assert m.decode(m.encode([1, 2])) == [1, 2]
 
@@ -306,11 +307,11 @@ def test_milp_matches_brute_force(problem, ints):
         return
     # every valid tree (trimmed to the units the goal needs) is feasible in the model:
     # pruning, landmarks and the WLOG row cut no plan off.
-    model = M.build_model(problem)
+    model = build_model(problem)
     for r in range(problem.n_units + 1):
         for subset in itertools.combinations(range(problem.n_units), r):
             if _fires_all(problem, subset):
-                order = M.trim_plan(problem, execution_order(problem, subset))
+                order = trim_plan(problem, execution_order(problem, subset))
                 z = model.encode(order)
                 assert np.all(model.A @ z <= model.b + 1e-9)
                 assert np.all(z >= model.lb - 1e-9) and np.all(z <= model.ub + 1e-9)
@@ -359,8 +360,8 @@ def test_forward_reachable_matches_a_naive_fixpoint(problem):
 def test_json_printed_after_a_solve_is_not_corrupted():
     code = (
         "import json\n"
-        "from foon_opt.retrieval.problem import PlanningProblem\n"
-        "from foon_opt.retrieval.milp import solve\n"
+        "from foon_opt.planning.problem import PlanningProblem\n"
+        "from foon_opt.planning.driver import solve\n"
         "p = PlanningProblem.from_lists(5, [[0,1,2],[0],[3]], [[4],[3],[4]], [0,1,2], 4)\n"
         "s = solve(p, [5.0, 1.0, 1.0], use_bounds=False, lp='always')\n"
         "print(json.dumps({'status': s.status, 'units': s.units}))\n"
@@ -415,15 +416,17 @@ def test_time_limit_never_claims_optimal_and_keeps_an_executable_tree():
     units = relevant_units(p)
     assert units.size > 1000
     c = np.ones(p.n_units)
-    s = M.solve(p, c, time_limit=0.05, use_bounds=False)
-    assert s.status in ("time_limit_feasible", "optimal")
+    s = M.solve(p, c, limits=Limits(0.05), use_bounds=False)
+    assert s.status in ("time_limit", "optimal")
     assert is_valid_plan(p, s.units)
     if s.status == "optimal":
         assert s.proof == "solver"
     else:
         assert s.proof == "" and s.source in ("milp", "cheapest_tree")
-    model = M.build_model(p, units)
-    res = M._mip_highs(model, c, 1e-3, None)
-    assert res.status in ("time_limit_no_solution", "time_limit_feasible", "optimal")
-    if res.plan is not None:
-        assert is_valid_plan(p, res.plan)
+    model = build_model(p, units)
+    ans = solve_mip(model.A, model.b, model.objective_vector(c), model.lb, model.ub, model.integrality,
+                    Deadline(1e-3))
+    assert ans.outcome in (Outcome.LIMIT, Outcome.OPTIMAL)
+    plan = model.decode(ans.x) if ans.x is not None else None
+    if plan is not None:
+        assert is_valid_plan(p, plan)

@@ -2,9 +2,16 @@
 from __future__ import annotations
 
 import pytest
-
 from conftest import need_shared
-from foon_opt import Foon, read_foon, read_goals, read_kitchen, read_profile, read_utensils
+
+from foon_opt import (
+    Foon,
+    read_foon,
+    read_goals,
+    read_kitchen,
+    read_profile,
+    read_utensils,
+)
 from foon_opt.io.text import format_course, format_official, parse_lines, read_foon_text
 from foon_opt.model import ObjectNode
 

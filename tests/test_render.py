@@ -15,15 +15,32 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import pytest
-
 from cases import CASES
-from foon_opt import Context, read_foon, read_goals, read_kitchen, read_profile, read_utensils, resolve_goal, retrieve
-from foon_opt.defaults import default_paths
-from foon_opt.model import FunctionalUnit as U, ObjectNode
-from foon_opt.render import (COLOURS, available_objects, neighbourhood, neighbourhood_graph, object_detail,
-                             tree_graph, write_picture)
-from foon_opt.steps import phrase, recipe, result_recipe
 from conftest import run_cli as run
+
+from foon_opt import (
+    Context,
+    read_foon,
+    read_goals,
+    read_kitchen,
+    read_profile,
+    read_utensils,
+    resolve_goal,
+    retrieve,
+)
+from foon_opt.defaults import default_paths
+from foon_opt.model import FunctionalUnit as U
+from foon_opt.model import ObjectNode
+from foon_opt.present.render import (
+    COLOURS,
+    available_objects,
+    neighbourhood,
+    neighbourhood_graph,
+    object_detail,
+    tree_graph,
+    write_picture,
+)
+from foon_opt.present.steps import phrase, recipe, result_recipe
 
 o = ObjectNode.make
 M = default_paths()
@@ -284,8 +301,8 @@ def test_cli_render_tree_file_and_around(capsys, tmp_path):
     tree = tmp_path / "mac.txt"
     rc, _, _ = run(capsys, "retrieve", "--goal", "macaroni", "--method", "h1", "-o", tree)
     assert rc == 0
-    rc, out, err = run(capsys, "render", "--tree", tree, "--goal", "macaroni", "--goals", M["goals"],
-                       "--profile", M["profile"], "-o", tmp_path / "mac.dot")
+    rc, out, err = run(capsys, "render", "--tree", tree, "--goal", "macaroni", "--data", "models",
+                       "-o", tmp_path / "mac.dot")
     dot = (tmp_path / "mac.dot").read_text()
     assert rc == 0 and "<b>9. cook</b>" in dot and ">0.30<" in dot and "peripheries=2" in dot
     rc, out, err = run(capsys, "render", "--around", "mixing bowl", "--levels", "1", "-o", tmp_path / "bowl.dot",

@@ -4,10 +4,10 @@ from __future__ import annotations
 import json
 
 import pytest
-
 from cases import CASES
+
 from foon_opt import RETRIEVERS, Status, retrieve
-from foon_opt.retrieval.explain import forward_reachable
+from foon_opt.retrieval.unreachable import is_reachable
 
 FIG5 = {  # goal: (IDDFS, Heuristic 1, Heuristic 2), the paper's Fig. 5
     "greek salad": (28, 35, 31), "ice": (1, 1, 1), "macaroni": (7, 7, 8),
@@ -30,6 +30,7 @@ def test_fig5_exactly(course10, course10_ctx):
 def test_fig5_trees_equal_the_paper_programs_files(course10, course10_ctx):
     """Our trees are the same sets of units that the paper author's program wrote."""
     from conftest import need_shared
+
     from foon_opt.io.foonfile import read_parsed
 
     root = need_shared("peer-outputs", "sandeep24599+Task-Tree-Retrival-for-Robotic-cooking")
@@ -60,8 +61,8 @@ def test_which_paper_trees_cannot_run(course10, course10_ctx):
 def test_whipped_cream_and_fried_rice_are_unreachable(course10, course10_ctx):
     for label in ("whipped cream", "fried rice"):
         gid = _goal(course10, label)
-        assert not forward_reachable(course10_ctx)[gid]
-        assert not forward_reachable(course10_ctx.with_semantics("strict"))[gid]
+        assert not is_reachable(course10_ctx, gid)
+        assert not is_reachable(course10_ctx.with_semantics("strict"), gid)
         res = retrieve(course10_ctx, gid, "iddfs-full")
         assert res.status is Status.UNREACHABLE and "proved: no task tree exists" in res.message
 

@@ -5,14 +5,14 @@ import json
 from itertools import combinations
 
 import pytest
+from cases import CASES, Case, a, b, c, g, k, o, p, q
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from cases import CASES, Case, a, b, c, g, k, o, p, q
 from foon_opt import Context, Foon, ObjectNode, Status, retrieve, validate
 from foon_opt.analysis import buy_costs, buyable_objects, shopping_list
-from foon_opt.io.profile import Profile
 from foon_opt.model import FunctionalUnit as U
+from foon_opt.profile import Profile
 
 d = o("d", ["raw"])
 

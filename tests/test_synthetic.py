@@ -1,4 +1,4 @@
-"""Synthetic FOONs (foon_opt.synthetic): reproducible, FOON-shaped or hard, and solved exactly."""
+"""Synthetic FOONs (foon_opt.lab.synthetic): reproducible, FOON-shaped or hard, and solved exactly."""
 from __future__ import annotations
 
 import collections
@@ -9,11 +9,17 @@ import numpy as np
 import pytest
 
 from foon_opt import Context, Status, retrieve, validate
-from foon_opt.io.profile import uniform_profile
-from foon_opt.retrieval.bounds import forward_reachable
-from foon_opt.retrieval.ilp import planning_problem
-from foon_opt.retrieval.problem import PlanningProblem
-from foon_opt.synthetic import foon_like, foon_like_arrays, random_profile, uniform, uniform_arrays
+from foon_opt.analysis.summary import cycle_summary
+from foon_opt.lab.synthetic import (
+    foon_like,
+    foon_like_arrays,
+    random_profile,
+    uniform,
+    uniform_arrays,
+)
+from foon_opt.planning.bounds import forward_reachable
+from foon_opt.planning.problem import PlanningProblem
+from foon_opt.profile import uniform_profile
 
 GENERATORS = {"foon_like": (foon_like, foon_like_arrays), "uniform": (uniform, uniform_arrays)}
 HEURISTICS = ("iddfs", "iddfs-full", "h1", "h2")
@@ -54,7 +60,7 @@ def test_integer_form_has_the_foon_ids(name):
     assert a.goals.tolist() == [f.object_id[g] for g in s.goals]
     # the same planning problem as the retrievers build under strict semantics
     ctx = Context(f, s.kitchen, semantics="strict")
-    p = planning_problem(ctx, int(a.goals[0]))
+    p = ctx.problem(int(a.goals[0]))
     q = PlanningProblem.from_lists(a.n_objects, a.inputs, a.outputs, a.kitchen, int(a.goals[0]))
     assert (p.pre != q.pre).nnz == 0 and (p.add != q.add).nnz == 0
     assert p.initial.tolist() == q.initial.tolist()
@@ -103,7 +109,7 @@ def test_foon_like_is_shaped_like_real_foon():
     assert len(uses) > 200 and np.median(list(uses.values())) > 10
     empties = [f.object_id[o] for o in s.kitchen if o.states == ("empty",) and o in f.object_id]
     assert any(f.producers[i] for i in empties)               # wash: dirty -> empty
-    assert f.cycles()["objects_on_cycles"] > 0.2 * f.n_objects
+    assert cycle_summary(f)["objects_on_cycles"] > 0.2 * f.n_objects
     # units are real FOON values: describe and motion names work
     assert all(m in f.motions for m in ("wash", "pour"))
 
@@ -125,7 +131,7 @@ def test_every_goal_is_reachable(name, semantics):
     gen, _ = GENERATORS[name]
     s = gen(5000, seed=21)
     ctx = Context(s.foon, s.kitchen, semantics=semantics)
-    reached, _ = forward_reachable(planning_problem(ctx, s.foon.object_id[s.goals[0]]))
+    reached, _ = forward_reachable(ctx.problem(s.foon.object_id[s.goals[0]]))
     assert all(reached[s.foon.object_id[g]] for g in s.goals)
 
 

@@ -4,9 +4,9 @@ from __future__ import annotations
 import re
 
 import pytest
-
 from cases import CASES, a, c, g, k, p, q
 from conftest import need_shared
+
 from foon_opt import read_goals, read_kitchen, read_utensils, validate
 from foon_opt.io.foonfile import read_parsed
 from foon_opt.model import FunctionalUnit as U

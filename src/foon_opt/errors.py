@@ -1,6 +1,8 @@
 """Errors for user mistakes: each message says what went wrong and what to do.
 
-The CLI prints ``str(error)`` and exits with status 2; no traceback reaches the user.
+Every error foon_opt raises for bad input is a :class:`FoonError` (a ``ValueError`` too, so
+code that catches ``ValueError`` keeps working). The command line prints ``str(error)`` and
+exits with status 2; any other exception is a bug and keeps its traceback.
 """
 from __future__ import annotations
 
@@ -8,8 +10,16 @@ import difflib
 from collections.abc import Iterable
 
 
-class FoonError(Exception):
+class FoonError(ValueError):
     """Base class of every error foon_opt raises for bad input."""
+
+
+class InputError(FoonError):
+    """A bad option, argument or combination of them (the message says which and why)."""
+
+
+class OutputError(FoonError):
+    """A result could not be written (the message names the file and the reason)."""
 
 
 class ParseError(FoonError):
@@ -41,8 +51,9 @@ class AmbiguousGoalError(FoonError):
     def __init__(self, label: str, candidates: list[str]):
         shown = "\n  ".join(candidates[:20])
         more = f"\n  ... and {len(candidates) - 20} more" if len(candidates) > 20 else ""
+        one = "object" if len(candidates) == 1 else "objects"
         super().__init__(
-            f"goal label {label!r} names {len(candidates)} objects; pick one with --goals FILE "
+            f"goal label {label!r} names {len(candidates)} {one}; pick one with --goals FILE "
             f"(a goal_nodes.json or goal_nodes.txt) or add --state/--container:\n  {shown}{more}"
         )
         self.candidates = candidates

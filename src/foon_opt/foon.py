@@ -1,6 +1,6 @@
-"""The universal FOON: merged, de-duplicated units with integer ids and sparse incidence.
+"""The universal FOON: merged, de-duplicated units with integer ids, producers and consumers.
 
-Load once, query many times: every retriever works on the integer arrays here and never
+Load once, query many times: every retriever works on the integer ids here and never
 scans lists of objects.
 """
 from __future__ import annotations
@@ -9,10 +9,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass, field
 from functools import cached_property
 
-import numpy as np
-
 from .model import FunctionalUnit, ObjectNode
-
 
 #: The states of the official code's default kitchen (FOON_API ``_isBaseState``).
 OFFICIAL_RAW_STATES = frozenset({"empty", "off", "off (ready)", "clean", "whole", "unpeeled", "clove"})
@@ -45,6 +42,7 @@ class Foon:
     dialects: tuple[str, ...] = ()
     goals: list[ObjectNode] = field(default_factory=list)        # goal-marked objects, first mark first
     goal_files: dict[ObjectNode, str] = field(default_factory=dict)  # the file that marks each goal
+    _cache: dict = field(default_factory=dict, repr=False, compare=False)
 
     @classmethod
     def from_units(cls, units: Iterable[FunctionalUnit], sources: Iterable[str] = (), *,
@@ -151,35 +149,9 @@ class Foon:
                          if not self.producers[i] or (self.consumers[i] and all(l.word in OFFICIAL_RAW_STATES
                                                                              for l in o.lines)))
 
-    # -- matrices for the optimisation models -------------------------------------------------
-    def _incidence(self, lists: list[tuple[int, ...]]):
-        from scipy import sparse
-
-        rows = np.fromiter((x for l in lists for x in l), dtype=np.int64)
-        cols = np.repeat(np.arange(len(lists)), [len(l) for l in lists])
-        return sparse.csr_matrix((np.ones(len(rows)), (rows, cols)), shape=(self.n_objects, len(lists)))
-
-    @cached_property
-    def input_matrix(self):
-        """Sparse objects x units matrix, 1 where the object is an input of the unit."""
-        return self._incidence(self.unit_inputs)
-
-    @cached_property
-    def output_matrix(self):
-        """Sparse objects x units matrix, 1 where the object is an output of the unit."""
-        return self._incidence(self.unit_outputs)
-
-    def cycles(self, limit: int = 1000) -> dict:
-        """Strongly connected components of the object graph (object -> unit -> object)."""
-        import networkx as nx
-
-        g = nx.DiGraph()
-        g.add_nodes_from(range(self.n_objects))
-        for u in range(self.n_units):
-            for a in self.unit_inputs[u]:
-                for b in self.unit_outputs[u]:
-                    if a != b:
-                        g.add_edge(a, b)
-        sccs = sorted((c for c in nx.strongly_connected_components(g) if len(c) > 1), key=len, reverse=True)
-        return {"components": len(sccs), "largest": len(sccs[0]) if sccs else 0,
-                "objects_on_cycles": sum(len(c) for c in sccs)}
+    def cached(self, key, build):
+        """A value derived from this FOON (compiled rules, planning arrays), built once."""
+        value = self._cache.get(key)
+        if value is None:
+            value = self._cache[key] = build()
+        return value

@@ -27,6 +27,8 @@ from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
+from .errors import InputError
+
 IDENTITIES = ("course", "official")
 PLAIN, RELATION, INGREDIENTS = "", "[", "{"
 _INGREDIENT_WORDS = frozenset({"contains", "ingredients", "ingredient"})
@@ -79,7 +81,7 @@ def identity_key(identity: str, label: str, lines: tuple[StateLine, ...]) -> tup
             if line.kind == INGREDIENTS:
                 ingredients = _items(line)
         return ("official", label, tuple(sorted(pairs)), ingredients)
-    raise ValueError(f"unknown identity {identity!r}; use 'course' or 'official'")
+    raise InputError(f"unknown identity {identity!r}; use 'course' or 'official'")
 
 
 class ObjectNode:

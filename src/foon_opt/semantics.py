@@ -1,4 +1,4 @@
-"""Which inputs a unit really needs, and what is available without the kitchen.
+"""Which inputs a unit really needs, and what is available without the kitchen: one rule set.
 
 Two semantics, always named in every report:
 
@@ -6,9 +6,13 @@ Two semantics, always named in every report:
     every input object must be in the kitchen or made by an earlier unit.
 ``course``
     the conventions of the FOON course programs that produced the paper's numbers:
-    an object with no state, ingredients or container (``knife``) counts as available,
-    and an input ``U contains {x}`` with ``U`` a utensil is satisfied when the same unit
-    also takes ``x in [U]`` (the pair describes one physical situation twice).
+    an object with no state line (``knife``) counts as available, and an input
+    ``U contains {x}`` with ``U`` a utensil is satisfied when the same unit also takes
+    ``x in [U]`` (the pair describes one physical situation twice).
+
+:class:`Rules` (a semantics and the utensil list) is the one place these conventions are
+written; the object-level validator, the planners' compiled problems, recipes and
+pictures all ask it.
 """
 from __future__ import annotations
 
@@ -16,8 +20,7 @@ from dataclasses import dataclass
 from enum import Enum
 from typing import TYPE_CHECKING
 
-import numpy as np
-
+from .errors import InputError
 from .model import FunctionalUnit, ObjectNode
 
 if TYPE_CHECKING:
@@ -33,57 +36,78 @@ class Semantics(str, Enum):
         try:
             return cls(value)
         except ValueError:
-            raise ValueError(f"unknown semantics {value!r}; use 'strict' or 'course'") from None
+            raise InputError(f"unknown semantics {value!r}; use 'strict' or 'course'") from None
+
+    def __str__(self) -> str:
+        return self.value
 
 
-def is_free(obj: ObjectNode, semantics: Semantics) -> bool:
-    """Available without being in the kitchen."""
-    return semantics is Semantics.COURSE and obj.is_bare
+@dataclass(frozen=True)
+class Rules:
+    """A semantics and the utensil labels its course convention needs.
 
+    >>> from foon_opt.model import ObjectNode as O, FunctionalUnit as U
+    >>> bowl, salt = O.make("bowl", ingredients=["salt"]), O.make("salt", container="bowl")
+    >>> unit = U((bowl, salt), "pour", (O.make("pot", ingredients=["salt"]),))
+    >>> Rules("course", frozenset({"bowl"})).needed_positions(unit), Rules("strict").needed_positions(unit)
+    ([1], [0, 1])
+    """
 
-def _paired_utensil(obj: ObjectNode, inputs: tuple[ObjectNode, ...], utensils: frozenset[str]) -> bool:
-    if obj.label not in utensils or len(obj.ingredients) != 1:
-        return False
-    return any(o.label == obj.ingredients[0] and o.container == obj.label for o in inputs)
+    semantics: Semantics = Semantics.STRICT
+    utensils: frozenset[str] = frozenset()
 
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "semantics", Semantics.parse(self.semantics))
+        object.__setattr__(self, "utensils", frozenset(self.utensils))
 
-def needed_positions(unit: FunctionalUnit, semantics: Semantics, utensils: frozenset[str]) -> list[int]:
-    """Positions of the inputs that must be available for ``unit`` to run."""
-    if semantics is Semantics.STRICT:
-        return list(range(len(unit.inputs)))
-    return [i for i, o in enumerate(unit.inputs) if not _paired_utensil(o, unit.inputs, utensils)]
+    def __repr__(self) -> str:
+        return f"Rules({self.semantics.value!r}, {len(self.utensils)} utensils)"
 
+    def is_free(self, obj: ObjectNode) -> bool:
+        """Available without being in the kitchen (a bare tool, under ``course``)."""
+        return self.semantics is Semantics.COURSE and obj.is_bare
 
-def needed_inputs(unit: FunctionalUnit, semantics: Semantics, utensils: frozenset[str]) -> list[ObjectNode]:
-    return [unit.inputs[i] for i in needed_positions(unit, semantics, utensils)]
+    def _paired_utensil(self, obj: ObjectNode, inputs: tuple[ObjectNode, ...]) -> bool:
+        if obj.label not in self.utensils or len(obj.ingredients) != 1:
+            return False
+        return any(o.label == obj.ingredients[0] and o.container == obj.label for o in inputs)
+
+    def needed_positions(self, unit: FunctionalUnit) -> list[int]:
+        """Positions of the inputs that must be available for ``unit`` to run."""
+        if self.semantics is Semantics.STRICT or not self.utensils:
+            return list(range(len(unit.inputs)))
+        return [i for i, o in enumerate(unit.inputs) if not self._paired_utensil(o, unit.inputs)]
+
+    def needed_inputs(self, unit: FunctionalUnit) -> list[ObjectNode]:
+        return [unit.inputs[i] for i in self.needed_positions(unit)]
+
+    def compile(self, foon: "Foon") -> "Compiled":
+        """The FOON under these rules (cached on the FOON): needed input ids per unit, and
+        the objects free of charge."""
+        return foon.cached(("rules", self), lambda: _compile(foon, self))
 
 
 @dataclass(frozen=True)
 class Compiled:
-    """A FOON under one semantics: required input ids per unit, objects free of charge."""
+    """A FOON under one :class:`Rules`: required input ids per unit, objects free of charge."""
 
-    semantics: Semantics
+    rules: Rules
     needs: tuple[tuple[int, ...], ...]
-    free: np.ndarray          # bool per object
+    free: tuple[bool, ...]
 
-    def available(self, foon: "Foon", kitchen: "set[ObjectNode] | frozenset[ObjectNode]") -> np.ndarray:
-        """Bool per object: in the kitchen or free."""
-        avail = self.free.copy()
-        ids = [foon.object_id[o] for o in kitchen if o in foon.object_id]
-        avail[ids] = True
+    def available(self, foon: "Foon", kitchen) -> list[bool]:
+        """Per object: in the kitchen or free."""
+        avail = list(self.free)
+        for o in kitchen:
+            i = foon.object_id.get(o)
+            if i is not None:
+                avail[i] = True
         return avail
 
 
-def compile_semantics(foon: "Foon", semantics: Semantics | str, utensils: frozenset[str] = frozenset()) -> Compiled:
-    """Compile (and cache on the FOON) the needs of every unit under ``semantics``."""
-    semantics = Semantics.parse(semantics)
-    cache = foon.__dict__.setdefault("_semantics_cache", {})
-    key = (semantics, utensils)
-    if key not in cache:
-        needs = []
-        for unit in foon.units:
-            ids = [foon.object_id[unit.inputs[i]] for i in needed_positions(unit, semantics, utensils)]
-            needs.append(tuple(dict.fromkeys(ids)))
-        free = np.array([is_free(o, semantics) for o in foon.objects], dtype=bool)
-        cache[key] = Compiled(semantics, tuple(needs), free)
-    return cache[key]
+def _compile(foon: "Foon", rules: Rules) -> Compiled:
+    needs = []
+    for unit in foon.units:
+        ids = [foon.object_id[unit.inputs[i]] for i in rules.needed_positions(unit)]
+        needs.append(tuple(dict.fromkeys(ids)))
+    return Compiled(rules, tuple(needs), tuple(rules.is_free(o) for o in foon.objects))

@@ -1,28 +1,46 @@
-"""The one judge of "can this task tree run": an execution simulator.
+"""The one judge of "can this task tree run", on the simulator of :mod:`foon_opt.planning.plans`.
 
-Every tree any retriever returns, and every tree file read from another program, passes
-through :func:`validate` before it is reported as valid.
+Every tree any retriever returns (:func:`judge`, on the FOON's integer ids) and every tree
+file read from another program (:func:`validate`, on its objects) is simulated by the same
+:func:`~foon_opt.planning.plans.run` under the same :class:`~foon_opt.semantics.Rules`
+before it is reported as valid.
 """
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
+from enum import Enum
 
 from .model import FunctionalUnit, ObjectNode
-from .semantics import Semantics, is_free, needed_inputs
+from .planning.graphs import find_cycle
+from .planning.plans import run
+from .semantics import Rules, Semantics
+
+
+class IssueKind(str, Enum):
+    """Why a tree cannot run (``NO_OP`` is a remark, not a problem)."""
+
+    MISSING = "missing"                     # neither in the kitchen nor made by another unit of the tree
+    NEEDS_OWN_OUTPUT = "needs_own_output"   # only the unit itself makes what it needs
+    CYCLE = "cycle"                         # units wait on each other
+    GOAL_NOT_MADE = "goal_not_made"
+    NO_OP = "no_op"                         # gives back exactly its inputs
+
+    def __str__(self) -> str:
+        return self.value
 
 
 @dataclass(frozen=True)
 class Issue:
     """Why a tree cannot run (or a remark about it)."""
 
-    kind: str            # missing | cycle | needs_own_output | goal_not_made | self_loop (remark)
+    kind: IssueKind
     message: str
     units: tuple[int, ...] = ()
     objects: tuple[ObjectNode, ...] = ()
 
     def to_dict(self) -> dict:
-        return {"kind": self.kind, "message": self.message, "units": list(self.units),
+        return {"kind": self.kind.value, "message": self.message, "units": list(self.units),
                 "objects": [o.to_dict() for o in self.objects]}
 
 
@@ -41,6 +59,10 @@ class ValidationReport:
     def reason(self) -> str:
         return self.problems[0].message if self.problems else ""
 
+    def __repr__(self) -> str:
+        return (f"<ValidationReport {self.semantics.value}: "
+                + ("runs" if self.valid else f"cannot run: {self.reason[:100]}") + ">")
+
     def to_dict(self) -> dict:
         return {"semantics": self.semantics.value, "valid": self.valid, "n_units": self.n_units,
                 "order": self.order, "file_order_ok": self.file_order_ok, "goal_made": self.goal_made,
@@ -48,31 +70,59 @@ class ValidationReport:
                 "remarks": [r.to_dict() for r in self.remarks]}
 
 
-def _find_cycle(edges: dict[int, list[int]]) -> list[int]:
-    """A cycle in a small graph of waiting units (DFS by ascending id, for determinism)."""
-    color: dict[int, int] = {}
-    stack: list[int] = []
+def judge(units: Sequence[FunctionalUnit], needs: Sequence[Sequence[int]], outputs: Sequence[Sequence[int]],
+          initial: Sequence[bool], goal: int, obj: Callable[[int], ObjectNode],
+          semantics: Semantics) -> ValidationReport:
+    """Simulate a tree given on object ids: ``needs[i]``/``outputs[i]`` are the ids unit ``i``
+    of the tree needs and makes, ``initial[o]`` says object ``o`` is at hand, ``obj(o)`` is
+    the object (for messages). The report's unit numbers are positions in ``units``."""
+    n = len(units)
+    positions = range(n)
+    remarks = [Issue(IssueKind.NO_OP, f"unit {i + 1} ({u.motion}) gives back exactly its inputs: it changes "
+                     "nothing", (i,)) for i, u in enumerate(units) if set(u.inputs) == set(u.outputs)]
+    in_file, made_in_file = run(initial, needs, outputs, positions, in_order=True)
+    file_ok = len(in_file) == n and bool(initial[goal] or goal in made_in_file)
+    order, made = run(initial, needs, outputs, positions)     # the lowest position that can run first
 
-    def dfs(v: int) -> list[int] | None:
-        color[v] = 1
-        stack.append(v)
-        for w in edges.get(v, ()):
-            if color.get(w) == 1:
-                return stack[stack.index(w):]
-            if w not in color:
-                found = dfs(w)
-                if found:
-                    return found
-        stack.pop()
-        color[v] = 2
-        return None
+    def ready(o: int) -> bool:
+        return bool(initial[o]) or o in made
 
-    for v in sorted(edges):
-        if v not in color:
-            found = dfs(v)
-            if found:
-                return found
-    return []
+    goal_made = ready(goal)
+    done = set(order)
+    pending = [i for i in positions if i not in done]
+    problems: list[Issue] = []
+    if pending:
+        made_by: dict[int, list[int]] = {}
+        for i in pending:
+            for o in outputs[i]:
+                made_by.setdefault(o, []).append(i)
+        waits: dict[int, list[int]] = {}
+        for i in pending:
+            for o in dict.fromkeys(needs[i]):
+                if ready(o):
+                    continue
+                makers = made_by.get(o, [])
+                others = [j for j in makers if j != i]
+                what = f"unit {i + 1} ({units[i].motion}) needs {obj(o).describe()}, which "
+                if not makers:
+                    problems.append(Issue(IssueKind.MISSING, what + "is neither in the kitchen nor made by "
+                                          "another unit of the tree", (i,), (obj(o),)))
+                elif not others:
+                    problems.append(Issue(IssueKind.NEEDS_OWN_OUTPUT, what + "only it makes itself", (i,),
+                                          (obj(o),)))
+                else:
+                    waits.setdefault(i, []).extend(others)
+        blocked = any(p.kind in (IssueKind.MISSING, IssueKind.NEEDS_OWN_OUTPUT) for p in problems)
+        cycle = [] if blocked else find_cycle(waits)
+        if cycle:
+            names = " -> ".join(f"{c + 1} ({units[c].motion})" for c in cycle + cycle[:1])
+            problems.append(Issue(IssueKind.CYCLE, f"units wait on each other in a cycle: {names}", tuple(cycle)))
+    if not goal_made:
+        problems.append(Issue(IssueKind.GOAL_NOT_MADE, f"the goal {obj(goal).describe()} is never made"
+                              + (" (blocked by the problems above)" if problems else ""), (), (obj(goal),)))
+    problems.sort(key=lambda p: (p.kind is IssueKind.GOAL_NOT_MADE, p.units[:1] or (n,)))
+    valid = goal_made and not pending
+    return ValidationReport(semantics, valid, n, order if valid else None, file_ok, goal_made, problems, remarks)
 
 
 def validate(units: Sequence[FunctionalUnit], kitchen: Iterable[ObjectNode], goal: ObjectNode,
@@ -83,80 +133,30 @@ def validate(units: Sequence[FunctionalUnit], kitchen: Iterable[ObjectNode], goa
     Returns an execution order (the file's own order when it works), or every reason the
     tree cannot run: an input that is neither in the kitchen nor made by another unit, a
     cycle of units waiting on each other, a unit that waits on its own output, or a goal
-    that is never made. A unit's own output never satisfies its own input.
+    that is never made. A unit's own output never satisfies its own input. Objects are
+    compared under the identity rule of the tree's objects.
 
     >>> from foon_opt.model import ObjectNode as O, FunctionalUnit as U
     >>> k, q, g = O.make("k", ["raw"]), O.make("q", ["cut"]), O.make("g", ["done"])
     >>> validate([U((q,), "cook", (g,)), U((k,), "cut", (q,))], [k], g).order
     [1, 0]
     """
-    semantics = Semantics.parse(semantics)
+    rules = Rules(semantics, utensils)
     identity = next((o.identity for u in units for o in u.inputs), goal.identity)
     kitchen = {o.with_identity(identity) for o in kitchen}
     goal = goal.with_identity(identity)
-    needs = [needed_inputs(u, semantics, utensils) for u in units]
+    ids: dict[ObjectNode, int] = {}
+    objects: list[ObjectNode] = []
 
-    def ready(o: ObjectNode, avail: set[ObjectNode]) -> bool:
-        return o in avail or is_free(o, semantics)
+    def id_of(o: ObjectNode) -> int:
+        i = ids.get(o)
+        if i is None:
+            i = ids[o] = len(objects)
+            objects.append(o)
+        return i
 
-    remarks = [Issue("no_op", f"unit {i + 1} ({u.motion}) gives back exactly its inputs: it changes nothing",
-                     (i,)) for i, u in enumerate(units) if set(u.inputs) == set(u.outputs)]
-
-    avail = set(kitchen)
-    file_ok = True
-    for i, u in enumerate(units):
-        if not all(ready(o, avail) for o in needs[i]):
-            file_ok = False
-            break
-        avail.update(u.outputs)
-    file_ok = file_ok and ready(goal, avail)
-
-    # Execution order: always run the lowest-index runnable unit, so a working file order is kept.
-    avail = set(kitchen)
-    pending = list(range(len(units)))
-    order: list[int] = []
-    progress = True
-    while pending and progress:
-        progress = False
-        for i in pending:
-            if all(ready(o, avail) for o in needs[i]):
-                order.append(i)
-                avail.update(units[i].outputs)
-                pending.remove(i)
-                progress = True
-                break
-    goal_made = ready(goal, avail)
-    problems: list[Issue] = []
-    if pending:
-        made_by: dict[ObjectNode, list[int]] = {}
-        for i in pending:
-            for o in units[i].outputs:
-                made_by.setdefault(o, []).append(i)
-        waits: dict[int, list[int]] = {}
-        for i in pending:
-            for o in needs[i]:
-                if ready(o, avail):
-                    continue
-                makers = made_by.get(o, [])
-                others = [j for j in makers if j != i]
-                if not makers:
-                    problems.append(Issue(
-                        "missing", f"unit {i + 1} ({units[i].motion}) needs {o.describe()}, which is neither in "
-                                   "the kitchen nor made by another unit of the tree", (i,), (o,)))
-                elif not others:
-                    problems.append(Issue(
-                        "needs_own_output", f"unit {i + 1} ({units[i].motion}) needs {o.describe()}, which only "
-                                            "it makes itself", (i,), (o,)))
-                else:
-                    waits.setdefault(i, []).extend(others)
-        cycle = _find_cycle(waits) if not any(p.kind in ("missing", "needs_own_output") for p in problems) else []
-        if cycle:
-            names = " -> ".join(f"{c + 1} ({units[c].motion})" for c in cycle + cycle[:1])
-            problems.append(Issue("cycle", f"units wait on each other in a cycle: {names}", tuple(cycle)))
-    if not goal_made:
-        problems.append(Issue("goal_not_made", f"the goal {goal.describe()} is never made"
-                              + (" (blocked by the problems above)" if problems else ""), (), (goal,)))
-    problems.sort(key=lambda p: (p.kind == "goal_not_made", p.units[:1] or (len(units),)))
-    valid = goal_made and not pending
-    return ValidationReport(semantics, valid, len(units), order if valid else None,
-                            file_ok, goal_made, problems, remarks)
+    needs = [[id_of(o) for o in rules.needed_inputs(u)] for u in units]
+    outputs = [[id_of(o) for o in u.outputs] for u in units]
+    g = id_of(goal)
+    initial = [o in kitchen or rules.is_free(o) for o in objects]
+    return judge(units, needs, outputs, initial, g, objects.__getitem__, rules.semantics)

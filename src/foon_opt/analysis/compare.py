@@ -11,6 +11,7 @@ import re
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
+from ..errors import InputError
 from ..io.foonfile import read_parsed
 from ..model import FunctionalUnit, ObjectNode
 from ..retrieval import retrieve
@@ -74,6 +75,29 @@ def tree_files(folder: str | Path, goals: list[ObjectNode]) -> dict[str, dict[st
                 out.setdefault(m.group(1) or f.stem, {})[label] = f
                 break
     return out
+
+
+def pattern_files(spec: str, goals: list[ObjectNode]) -> tuple[str, dict[str, Path]]:
+    """``NAME=PATH`` with ``{goal}`` in PATH: the name, and the file of each goal that has one.
+
+    The goal's label replaces ``{goal}`` as it is (peer files are named after labels with
+    blanks), but a label that would leave the pattern's folder (a path separator, ``..``, a
+    NUL) is never substituted.
+    """
+    name, sep, pattern = spec.partition("=")
+    if not sep or not name or not pattern:
+        raise InputError(f"--tree expects NAME=PATH, got {spec!r}")
+    found: dict[str, Path] = {}
+    for g in goals:
+        label = g.label
+        if "{goal}" in pattern and (any(c in label for c in "/\\\0") or label.startswith(".")):
+            continue
+        path = Path(pattern.replace("{goal}", label))
+        if path.is_file():
+            found[label] = path
+    if not found:
+        raise InputError(f"--tree {spec}: no such file for any goal (use {{goal}} in PATH for several goals)")
+    return name, found
 
 
 def compare(ctx: Context, goals: list[ObjectNode], methods=DEFAULT_METHODS,

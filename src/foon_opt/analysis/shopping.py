@@ -2,7 +2,7 @@
 
 An object that no functional unit can make and that the kitchen lacks can still be
 *bought*.  The query "which purchases make the goal reachable, at least cost" is the
-delete-free planning task of :mod:`foon_opt.retrieval.milp` with one extra action
+delete-free planning task of :mod:`foon_opt.planning` with one extra action
 per buyable object: a *buy* pseudo-unit with no inputs whose only output is that
 object, costing its price.  Real units cost nothing in the primary objective and one
 each in a lexicographic second stage, so the answer is
@@ -10,8 +10,8 @@ each in a lexicographic second stage, so the answer is
 1. the cheapest set of purchases after which some task tree for the goal exists, and
 2. among those, the tree with the fewest functional units.
 
-Because the extended task is an ordinary :class:`~foon_opt.retrieval.problem.PlanningProblem`,
-everything :func:`foon_opt.retrieval.milp.solve` does applies unchanged: forward
+Because the extended task is an ordinary :class:`~foon_opt.planning.problem.PlanningProblem`,
+everything :func:`foon_opt.planning.driver.solve` does applies unchanged: forward
 reachability proves "unreachable even with purchases" without a solver, backward
 relevance prunes the purchases that cannot help, the first-achiever variables and
 ordering labels forbid cyclic support, and ``optimal`` is reported only when a proved
@@ -37,11 +37,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..errors import InputError
 from ..model import FunctionalUnit, ObjectNode
-from ..retrieval.bounds import Unreachability, explain_unreachable, forward_reachable
+from ..planning.bounds import Unreachability, explain_unreachable, forward_reachable
+from ..planning.driver import solve
+from ..planning.limits import Limits
+from ..planning.problem import PlanningProblem
 from ..retrieval.context import Context
-from ..retrieval.ilp import STATUS_FROM_MILP, bound_closes, planning_problem
-from ..retrieval.problem import PlanningProblem
+from ..retrieval.ilp import claim
 from ..retrieval.result import Result, Status, finish
 from ..validate import ValidationReport, validate
 
@@ -60,8 +63,9 @@ class ShoppingResult:
     status : Status
         ``OPTIMAL``: the purchases are the cheapest (and, among the cheapest, the tree has
         the fewest units), proved.  ``UNREACHABLE``: proved that no tree exists even
-        when every buyable object is bought.  ``TIME_LIMIT``: a working list and tree
-        without the optimality proof.  ``TIME_LIMIT_NO_TREE``: nothing found in time.
+        when every buyable object is bought.  ``TIME_LIMIT`` or ``FEASIBLE``: a working list
+        and tree without the optimality proof.  ``TIME_LIMIT_NO_TREE``: nothing found in time;
+        ``SOLVER_ERROR``: every solver failed.
     goal : ObjectNode
     purchases : list of ObjectNode
         What to buy (empty when the goal is reachable from the kitchen), sorted.
@@ -80,7 +84,7 @@ class ShoppingResult:
     reachable_without_purchases : bool
         The goal can be made from the kitchen alone.
     missing : list of ObjectNode
-        From :func:`~foon_opt.retrieval.bounds.explain_unreachable` on the original
+        From :func:`~foon_opt.planning.bounds.explain_unreachable` on the original
         problem: objects on producer paths to the goal that nothing makes and the
         kitchen lacks.
     cycle_objects : list of ObjectNode
@@ -170,18 +174,18 @@ def buyable_objects(ctx: Context, buyable: str = "leaves") -> np.ndarray:
 
     Examples
     --------
-    >>> from foon_opt.retrieval.demo import tiny_context
+    >>> from foon_opt.retrieval.examples import tiny_context
     >>> ctx, _ = tiny_context()            # kitchen: the raw egg and the empty bowl
     >>> buyable_objects(ctx).tolist()      # every leaf is in the kitchen already
     []
     """
     if buyable not in BUYABLE:
-        raise ValueError(f"unknown buyable={buyable!r}; choose from {', '.join(BUYABLE)}")
+        raise InputError(f"unknown buyable={buyable!r}; choose from {', '.join(BUYABLE)}")
     avail = ctx.available
     if buyable == "leaves":
         unmade = np.array([not p for p in ctx.foon.producers], dtype=bool)
     else:
-        base = planning_problem(ctx, 0)
+        base = ctx.problem(0)
         unmade = np.diff(base.add_eff.indptr) == 0
     return np.flatnonzero(unmade & ~avail)
 
@@ -211,7 +215,7 @@ def buy_costs(ctx: Context, objects, costs: Mapping[str, float] | None = None) -
 
     Examples
     --------
-    >>> from foon_opt.retrieval.demo import tiny_context
+    >>> from foon_opt.retrieval.examples import tiny_context
     >>> ctx, _ = tiny_context()
     >>> buy_costs(ctx, [0, 1], {"egg": 2.5}).tolist()   # object 0 is the raw egg
     [2.5, 1.0]
@@ -225,10 +229,10 @@ def buy_costs(ctx: Context, objects, costs: Mapping[str, float] | None = None) -
         try:
             price = float(price)
         except (TypeError, ValueError):
-            raise ValueError(f"the price of {obj.describe()} is {price!r}, not a number; "
+            raise InputError(f"the price of {obj.describe()} is {price!r}, not a number; "
                              "give prices as numbers (e.g. {'milk': 2.0})") from None
         if not math.isfinite(price) or price < 0:
-            raise ValueError(f"the price of {obj.describe()} is {price}; prices must be finite "
+            raise InputError(f"the price of {obj.describe()} is {price}; prices must be finite "
                              "and nonnegative")
         out.append(price)
     return np.array(out, dtype=float)
@@ -236,16 +240,13 @@ def buy_costs(ctx: Context, objects, costs: Mapping[str, float] | None = None) -
 
 def _shopping_problem(ctx: Context, goal: int, buy: np.ndarray) -> PlanningProblem:
     """The FOON problem plus one input-free unit per buyable object (ids after the FOON's)."""
-    key = ("_shopping_problem", tuple(buy.tolist()))
-    cache = ctx.__dict__.setdefault("_shopping_cache", {})
-    base = cache.get(key)
-    if base is None:
+    def build() -> PlanningProblem:
         inputs = list(ctx.needs) + [()] * buy.size
         outputs = list(ctx.foon.unit_outputs) + [(int(o),) for o in buy]
-        base = PlanningProblem.from_lists(ctx.foon.n_objects, inputs, outputs,
+        return PlanningProblem.from_lists(ctx.foon.n_objects, inputs, outputs,
                                           np.flatnonzero(ctx.available).tolist(), goal)
-        cache.clear()          # one extended problem per context is plenty
-        cache[key] = base
+
+    base = ctx.cached(("shopping", tuple(buy.tolist())), build)
     return base if base.goal == goal else base.with_goal(goal)
 
 
@@ -263,7 +264,7 @@ def _object_names(ctx: Context, ids, limit: int = 6) -> str:
 
 def shopping_list(ctx: Context, goal: int, costs: Mapping[str, float] | None = None,
                   time_limit: float | None = None, *, buyable: str = "leaves",
-                  mip_gap: float | None = None) -> ShoppingResult:
+                  mip_gap: float | None = None, limits: Limits | None = None) -> ShoppingResult:
     """The cheapest purchases that make ``goal`` reachable, and the tree that then works.
 
     Parameters
@@ -280,7 +281,7 @@ def shopping_list(ctx: Context, goal: int, costs: Mapping[str, float] | None = N
         Which objects may be bought; see :func:`buyable_objects`.  The default,
         ``"leaves"``, buys only objects no unit makes.
     mip_gap : float, optional
-        Relative MIP gap for HiGHS (default :data:`foon_opt.retrieval.milp.DEFAULT_MIP_GAP`).
+        Relative MIP gap (default :data:`foon_opt.planning.limits.DEFAULT_MIP_GAP`).
 
     Returns
     -------
@@ -301,7 +302,7 @@ def shopping_list(ctx: Context, goal: int, costs: Mapping[str, float] | None = N
     -----
     Primary costs are the prices on buy units and 0 on FOON units; the secondary
     (lexicographic) costs are 1 on FOON units and 0 on buy units, solved by
-    :func:`foon_opt.retrieval.milp.solve` with ``secondary_costs`` (exact, no epsilon
+    :func:`foon_opt.planning.driver.solve` with ``secondary_costs`` (exact, no epsilon
     weights).  Objects that are free under the ``course`` semantics (bare tools) or in
     the kitchen are never bought.
 
@@ -311,19 +312,17 @@ def shopping_list(ctx: Context, goal: int, costs: Mapping[str, float] | None = N
 
     Examples
     --------
-    >>> from foon_opt.retrieval.demo import tiny_context
+    >>> from foon_opt.retrieval.examples import tiny_context
     >>> ctx, goal = tiny_context()
     >>> s = shopping_list(ctx, goal)        # reachable: nothing to buy
     >>> s.status.value, s.purchases, s.total_cost, s.n_units
     ('optimal', [], 0.0, 2)
     """
-    from ..retrieval import milp
-
     ctx.prepare()
     t0 = time.perf_counter()
     foon = ctx.foon
     goal_obj = foon.objects[goal]
-    original = planning_problem(ctx, goal)
+    original = ctx.problem(goal)
     reachable0 = bool(forward_reachable(original)[0][goal])
     why = explain_unreachable(original)
     buy = buyable_objects(ctx, buyable)
@@ -333,11 +332,9 @@ def shopping_list(ctx: Context, goal: int, costs: Mapping[str, float] | None = N
     c1 = np.concatenate([np.zeros(n_real), price])
     c2 = np.concatenate([np.ones(n_real), np.zeros(buy.size)])
     t_build = time.perf_counter() - t0
-    sol = milp.solve(problem, c1, c2, time_limit=time_limit, mip_gap=mip_gap)
+    sol = solve(problem, c1, c2, limits or Limits(time_limit, mip_gap))
     seconds = time.perf_counter() - t0
-    status = STATUS_FROM_MILP[sol.status]
-    if status is Status.OPTIMAL and not bound_closes(sol, c1):
-        status = Status.TIME_LIMIT       # never "optimal" unless the proved bound meets the list
+    status = sol.status
     res = ShoppingResult(status, goal_obj, reachable_without_purchases=reachable0,
                          missing=[foon.objects[o] for o in why.blockers],
                          cycle_objects=[foon.objects[o] for o in why.cycle_objects],
@@ -370,8 +367,8 @@ def shopping_list(ctx: Context, goal: int, costs: Mapping[str, float] | None = N
         parts.append(hint + ".")
         res.message = " ".join(parts)
         return res
-    if status is Status.TIME_LIMIT_NO_TREE:
-        res.message = "time limit reached before any shopping list was found; raise the time limit"
+    if not status.has_tree:
+        res.message = "no shopping list: " + claim(sol, "purchase cost, then units")
         return res
 
     bought = sorted((int(buy[u - n_real]) for u in sol.units if u >= n_real),
@@ -388,10 +385,10 @@ def shopping_list(ctx: Context, goal: int, costs: Mapping[str, float] | None = N
     tree_ids = [tree_ids[i] for i in report.order]
     res.unit_ids, res.units, res.validation = tree_ids, [foon.units[u] for u in tree_ids], report
     extended = Context(foon, kitchen, ctx.profile, ctx.semantics, ctx.utensils)
-    claim = ("proved cheapest shopping list, then fewest units" if status is Status.OPTIMAL
-             else "time limit: a working list, cheapest not proved")
+    said = ("proved cheapest shopping list, then fewest units" if status is Status.OPTIMAL
+            else "a working list, cheapest not proved (" + claim(sol, "purchase cost, then units") + ")")
     res.tree = finish(extended, "shopping", goal, status, tree_ids, seconds, dict(res.stats),
-                      message=claim)
+                      message=said)
     if not bought:
         res.message = (f"nothing to buy: {goal_obj.describe()} can be made from the kitchen "
                        f"with {len(tree_ids)} units" + (" (fewest units, proved)."
@@ -399,5 +396,5 @@ def shopping_list(ctx: Context, goal: int, costs: Mapping[str, float] | None = N
     else:
         res.message = (f"buy {len(bought)} object(s) for {res.total_cost:g}: "
                        f"{_object_names(ctx, bought, limit=20)}; then a {len(tree_ids)}-unit tree "
-                       f"makes {goal_obj.describe()}. " + claim[0].upper() + claim[1:] + ".")
+                       f"makes {goal_obj.describe()}. " + said[0].upper() + said[1:] + ".")
     return res

@@ -5,10 +5,12 @@ import sys
 from collections.abc import Callable, Iterable
 from pathlib import Path
 
-from ..errors import ParseError
+from ..errors import InputError, ParseError
 from ..foon import Foon
-from ..model import IDENTITIES
-from .text import ParsedFoon, read_foon_text
+from ..model import IDENTITIES, FunctionalUnit
+from .files import write_atomic
+from .jsonfmt import format_foon_api_json, read_foon_json
+from .text import ParsedFoon, format_course, format_official, read_foon_text
 
 FORMATS = ("auto", "course", "official", "fig3", "json")
 _SUFFIXES = (".txt", ".foon", ".json")
@@ -19,14 +21,12 @@ def read_parsed(path: str | Path, fmt: str = "auto", identity: str | None = None
     """Parse one FOON file (text dialects or JSON); ``identity`` overrides the format's rule."""
     p = Path(path)
     if fmt not in FORMATS:
-        raise ValueError(f"unknown format {fmt!r}; choose from {', '.join(FORMATS)}")
+        raise InputError(f"unknown format {fmt!r}; choose from {', '.join(FORMATS)}")
     if identity is not None and identity not in IDENTITIES:
-        raise ValueError(f"unknown identity {identity!r}; choose from {', '.join(IDENTITIES)}")
+        raise InputError(f"unknown identity {identity!r}; choose from {', '.join(IDENTITIES)}")
     if fmt == "json" or (fmt == "auto" and p.suffix.lower() == ".json"):
-        from .jsonfmt import read_foon_json
         return read_foon_json(p, identity)
     if fmt == "auto" and p.is_file() and p.read_bytes()[:64].lstrip()[:1] in (b"[", b"{"):
-        from .jsonfmt import read_foon_json
         return read_foon_json(p, identity)
     return read_foon_text(p, fmt, identity, quirks)
 
@@ -72,3 +72,22 @@ def read_foon(paths: str | Path | Iterable[str | Path], fmt: str = "auto",
     return Foon.from_units((u for pf in parsed for u in pf.units), [str(f) for f in files],
                            identity=identity or rules[0], dialects=[pf.dialect for pf in parsed],
                            goals=[g for pf in parsed for g in pf.goals], goal_files=goal_files)
+
+
+TREE_FORMATS = ("course", "official", "json")
+
+
+def format_tree(units: list[FunctionalUnit], fmt: str) -> str:
+    """A task tree as text in one of :data:`TREE_FORMATS` (``json``: the FOON_API layout)."""
+    if fmt == "course":
+        return format_course(units)
+    if fmt == "official":
+        return format_official(units)
+    if fmt == "json":
+        return format_foon_api_json(units)
+    raise InputError(f"unknown tree format {fmt!r}; choose from {', '.join(TREE_FORMATS)}")
+
+
+def write_text(units: list[FunctionalUnit], path: str | Path, dialect: str = "course") -> None:
+    """Write units atomically (a temporary file renamed into place: nothing half-written)."""
+    write_atomic(path, format_tree(units, dialect))

@@ -21,10 +21,17 @@ import json
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 
-from ..errors import ParseError
-from ..model import IDENTITIES, INGREDIENTS, PLAIN, RELATION, FunctionalUnit, ObjectNode, StateLine
-from ._atomic import write_atomic
-from ._source import read_text
+from ..errors import InputError, ParseError
+from ..model import (
+    IDENTITIES,
+    INGREDIENTS,
+    PLAIN,
+    RELATION,
+    FunctionalUnit,
+    ObjectNode,
+    StateLine,
+)
+from .files import read_text, write_atomic
 from .text import IdTable, ParsedFoon
 
 LAYOUTS = ("foon_api", "list")
@@ -333,6 +340,6 @@ def write_foon_json(units: Iterable[FunctionalUnit], path: str | Path, layout: s
                     source: Sequence[str] | str = ()) -> None:
     """Write units atomically in the ``"foon_api"`` or the ``"list"`` layout."""
     if layout not in LAYOUTS:
-        raise ValueError(f"unknown JSON layout {layout!r}; expected one of {', '.join(LAYOUTS)}")
+        raise InputError(f"unknown JSON layout {layout!r}; expected one of {', '.join(LAYOUTS)}")
     text = format_foon_api_json(units, source) if layout == "foon_api" else format_foon_list_json(units)
     write_atomic(path, text)

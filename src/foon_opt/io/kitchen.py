@@ -6,7 +6,7 @@ from pathlib import Path
 
 from ..errors import ParseError
 from ..model import ObjectNode
-from ._source import read_text
+from .files import read_text
 from .jsonfmt import ShapeError, node_from_dict
 from .text import parse_lines
 

@@ -1,48 +1,15 @@
-"""Robot success-rate profiles: ``motion<TAB>rate`` lines, optional per-object overrides."""
+"""Robot success-rate profiles (``motion<TAB>rate`` lines, optional per-object overrides),
+utensil lists and cost tables."""
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..errors import ParseError
-from ..model import FunctionalUnit
-from ._source import read_text
+from ..profile import Profile
+from .files import read_text
 
 WHAT = "a success-rate profile: 'motion<TAB>rate' lines, optionally 'motion<TAB>object<TAB>rate'"
-
-
-@dataclass
-class Profile:
-    """Success rates per motion, with overrides per (motion, object label).
-
-    The paper notes that rates depend on the objects as well as the motion; an override
-    applies when the unit has an input with that label (the lowest matching one wins,
-    so a profile never makes a unit look safer than its riskiest object).
-    """
-
-    rates: dict[str, float]
-    overrides: dict[tuple[str, str], float] = field(default_factory=dict)
-    default: float | None = None
-    source: str = "<memory>"
-
-    def rate(self, unit: FunctionalUnit) -> float:
-        motion = unit.motion_name
-        over = [self.overrides[(motion, o.label)] for o in unit.inputs if (motion, o.label) in self.overrides]
-        if over:
-            return min(over)
-        if motion in self.rates:
-            return self.rates[motion]
-        if self.default is not None:
-            return self.default
-        return min(self.rates.values()) if self.rates else 1.0
-
-    def missing(self, motions) -> list[str]:
-        return sorted(m for m in set(motions) if m not in self.rates)
-
-    def cost(self, unit: FunctionalUnit) -> float:
-        """-log(rate): reliabilities multiply, costs add."""
-        return -math.log(self.rate(unit))
 
 
 def _rate(text: str, path: str, no: int) -> float:
@@ -81,10 +48,6 @@ def read_profile(path: str | Path) -> Profile:
     if not rates and default is None:
         raise ParseError(p, None, f"no rates found; expected {WHAT}")
     return Profile(rates, overrides, default, p)
-
-
-def uniform_profile(rate: float = 1.0) -> Profile:
-    return Profile({}, {}, rate, "<uniform>")
 
 
 def read_utensils(path: str | Path) -> frozenset[str]:

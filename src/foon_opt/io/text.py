@@ -19,9 +19,9 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..errors import ParseError
+from ..errors import InputError, ParseError
 from ..model import INGREDIENTS, PLAIN, RELATION, FunctionalUnit, ObjectNode, StateLine
-from ._source import read_text
+from .files import read_text
 
 DIALECTS = ("course", "official", "fig3")
 DEFAULT_IDENTITY = {"course": "course", "official": "official", "fig3": "official"}
@@ -108,7 +108,7 @@ def parse_lines(text: str, path: str, dialect: str = "auto", objects_only: bool 
     ``quirks`` reads as the official loader does (see the module notes).
     """
     if dialect not in ("auto", *DIALECTS):
-        raise ValueError(f"unknown dialect {dialect!r}")
+        raise InputError(f"unknown dialect {dialect!r}")
     units: list[FunctionalUnit] = []
     goals: list[ObjectNode] = []
     header: list[str] = []
@@ -359,24 +359,3 @@ def format_official(units: list[FunctionalUnit], header: list[str] | None = None
             obj(o, at(u.output_moving, i, False), at(u.output_marks, i, ""))
         out.append("//")
     return "\n".join(out) + "\n"
-
-
-TREE_FORMATS = ("course", "official", "json")
-
-
-def format_tree(units: list[FunctionalUnit], fmt: str) -> str:
-    """A task tree as text in one of :data:`TREE_FORMATS` (``json``: the FOON_API layout)."""
-    if fmt == "course":
-        return format_course(units)
-    if fmt == "official":
-        return format_official(units)
-    if fmt == "json":
-        from .jsonfmt import format_foon_api_json
-        return format_foon_api_json(units)
-    raise ValueError(f"unknown tree format {fmt!r}; choose from {', '.join(TREE_FORMATS)}")
-
-
-def write_text(units: list[FunctionalUnit], path: str | Path, dialect: str = "course") -> None:
-    """Write units atomically (a temporary file renamed into place: nothing half-written)."""
-    from ._atomic import write_atomic
-    write_atomic(path, format_tree(units, dialect))

@@ -7,13 +7,18 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 
+from ..errors import InputError
+from ..planning.status import Status
 from .context import Context
 from .greedy import heuristic1, heuristic2
 from .iddfs import iddfs, iddfs_full
-from .ilp import retrieve_ilp
-from .result import Result, Status, finish
+from .ilp import OBJECTIVES, retrieve_ilp
+from .result import Result, finish
+from .unreachable import why_no_tree
 
 Retriever = Callable[..., Result]
+
+__all__ = ["Context", "OBJECTIVES", "RETRIEVERS", "Result", "Retriever", "Status", "retrieve"]
 
 
 def _search(name: str, fn, claim: str) -> Retriever:
@@ -26,8 +31,7 @@ def _search(name: str, fn, claim: str) -> Retriever:
         seconds = time.perf_counter() - t0
         if ids is not None:
             return finish(ctx, name, goal, Status.FEASIBLE, ids, seconds, stats, message=claim)
-        from .explain import why_unreachable
-        status, blockers, message = why_unreachable(ctx, goal, dead, name)
+        status, blockers, message = why_no_tree(ctx, goal, dead, name)
         return finish(ctx, name, goal, status, [], seconds, stats, blockers, message)
 
     run.__name__ = f"retrieve_{name.replace('-', '_')}"
@@ -49,5 +53,5 @@ def retrieve(ctx: Context, goal: int, method: str = "iddfs", **options) -> Resul
     try:
         fn = RETRIEVERS[method]
     except KeyError:
-        raise ValueError(f"unknown method {method!r}; choose from {', '.join(RETRIEVERS)}") from None
+        raise InputError(f"unknown method {method!r}; choose from {', '.join(RETRIEVERS)}") from None
     return fn(ctx, goal, **options)

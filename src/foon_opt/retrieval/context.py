@@ -4,44 +4,67 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from functools import cached_property
 
-import numpy as np
-
 from ..foon import Foon
-from ..io.profile import Profile, uniform_profile
 from ..model import ObjectNode
-from ..semantics import Compiled, Semantics, compile_semantics
+from ..planning.problem import PlanningProblem
+from ..profile import Profile, uniform_profile
+from ..semantics import Compiled, Rules, Semantics
 
 
 @dataclass(eq=False)
 class Context:
-    """A FOON, a kitchen, a robot profile and a semantics, indexed for repeated queries."""
+    """A FOON, a kitchen, a robot profile and a semantics, indexed for repeated queries.
+
+    The kitchen's objects are compared under the FOON's identity rule (converted on the way
+    in); without a profile every success rate is 1.
+
+    >>> from foon_opt.retrieval.examples import tiny_context
+    >>> tiny_context()[0]
+    <Context: 3 units, 2 kitchen objects, course semantics, uniform profile>
+    """
 
     foon: Foon
     kitchen: frozenset[ObjectNode]
-    profile: Profile = field(default_factory=uniform_profile)
+    profile: Profile | None = None
     semantics: Semantics = Semantics.COURSE
     utensils: frozenset[str] = frozenset()
+    _siblings: dict = field(default_factory=dict, repr=False, init=False, compare=False)
 
     def __post_init__(self) -> None:
         self.semantics = Semantics.parse(self.semantics)
+        self.profile = self.profile if self.profile is not None else uniform_profile()
+        self.utensils = frozenset(self.utensils)
         self.kitchen = frozenset(o.with_identity(self.foon.identity) for o in self.kitchen)
+
+    def __repr__(self) -> str:
+        prof = "uniform profile" if self.profile.uniform else f"profile {self.profile.source}"
+        return (f"<Context: {self.foon.n_units} units, {len(self.kitchen)} kitchen objects, "
+                f"{self.semantics.value} semantics, {prof}>")
+
+    @cached_property
+    def rules(self) -> Rules:
+        return Rules(self.semantics, self.utensils)
 
     @cached_property
     def compiled(self) -> Compiled:
-        return compile_semantics(self.foon, self.semantics, self.utensils)
+        return self.rules.compile(self.foon)
 
     @property
     def needs(self) -> tuple[tuple[int, ...], ...]:
+        """Per unit, the ids of the inputs it needs under the semantics."""
         return self.compiled.needs
 
     @cached_property
-    def available(self) -> np.ndarray:
-        """Bool per object: in the kitchen, or free under the semantics."""
+    def available_list(self) -> list[bool]:
+        """Per object: in the kitchen, or free under the semantics."""
         return self.compiled.available(self.foon, self.kitchen)
 
     @cached_property
-    def available_list(self) -> list[bool]:
-        return self.available.tolist()
+    def available(self):
+        """:attr:`available_list` as a numpy bool array."""
+        import numpy as np
+
+        return np.array(self.available_list, dtype=bool)
 
     @cached_property
     def rates(self) -> list[float]:
@@ -60,10 +83,32 @@ class Context:
     def input_counts(self) -> list[int]:
         return [len(u.inputs) for u in self.foon.units]
 
+    def problem(self, goal: int) -> PlanningProblem:
+        """The query for ``goal`` as a planning problem on integer ids; what does not depend
+        on the goal (matrices, forward reachability) is built once per context."""
+        base = self.cached("problem", lambda: PlanningProblem.from_lists(
+            self.foon.n_objects, self.needs, self.foon.unit_outputs,
+            [i for i, a in enumerate(self.available_list) if a], goal))
+        return base if base.goal == goal else base.with_goal(goal)
+
+    def cached(self, key, build):
+        """A value derived from this context (an extended planning problem, say), built once."""
+        value = self._siblings.get(key)
+        if value is None:
+            value = self._siblings[key] = build()
+        return value
+
     def prepare(self) -> "Context":
         """Compute the cached indexes now, so that timings measure the search alone."""
         self.available_list, self.neg_rates, self.h2_counts, self.input_counts  # noqa: B018
         return self
 
-    def with_semantics(self, semantics: Semantics | str) -> "Context":
-        return Context(self.foon, self.kitchen, self.profile, Semantics.parse(semantics), self.utensils)
+    def under(self, semantics: Semantics | str) -> "Context":
+        """The same FOON, kitchen and profile under another semantics (built once)."""
+        semantics = Semantics.parse(semantics)
+        if semantics is self.semantics:
+            return self
+        return self.cached(semantics, lambda: Context(self.foon, self.kitchen, self.profile, semantics,
+                                                      self.utensils))
+
+    with_semantics = under

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
+from ..errors import InputError
 from .context import Context
 
 
@@ -56,7 +57,7 @@ def level_search(ctx: Context, goal: int, score: Sequence[float]) -> tuple[list[
 def heuristic1(ctx: Context, goal: int) -> tuple[list[int] | None, dict, list[int]]:
     """Heuristic 1: the producer with the highest success rate (robot profile).
 
-    >>> from foon_opt.retrieval.demo import tiny_context
+    >>> from foon_opt.retrieval.examples import tiny_context
     >>> ctx, goal = tiny_context()
     >>> heuristic1(ctx, goal)[0]
     [0, 1]
@@ -72,5 +73,5 @@ def heuristic2(ctx: Context, goal: int, count: str = "paper") -> tuple[list[int]
     is the rule that reproduces Fig. 5. ``count="inputs"`` counts input nodes only.
     """
     if count not in ("paper", "inputs"):
-        raise ValueError(f"unknown count rule {count!r}; use 'paper' or 'inputs'")
+        raise InputError(f"unknown count rule {count!r}; use 'paper' or 'inputs'")
     return level_search(ctx, goal, ctx.h2_counts if count == "paper" else ctx.input_counts)

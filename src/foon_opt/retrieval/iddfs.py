@@ -9,6 +9,7 @@ Artificial Intelligence 27 (1985).
 from __future__ import annotations
 
 from .context import Context
+from .unreachable import is_reachable
 
 
 def iddfs(ctx: Context, goal: int, max_depth: int | None = None) -> tuple[list[int] | None, dict, list[int]]:
@@ -23,7 +24,7 @@ def iddfs(ctx: Context, goal: int, max_depth: int | None = None) -> tuple[list[i
     Returns ``(unit ids or None, stats, dead objects)``; dead objects are inputs on the
     chosen path that no unit makes and the kitchen lacks.
 
-    >>> from foon_opt.retrieval.demo import tiny_context
+    >>> from foon_opt.retrieval.examples import tiny_context
     >>> ctx, goal = tiny_context()
     >>> iddfs(ctx, goal)[0]
     [0, 1]
@@ -85,8 +86,7 @@ def iddfs_full(ctx: Context, goal: int, max_depth: int | None = None) -> tuple[l
     avail, producers, needs = ctx.available_list, ctx.foon.producers, ctx.needs
     if avail[goal]:
         return [], {"depth": 0, "expanded": 0, "iterations": 0}, []
-    from .explain import forward_reachable
-    if not forward_reachable(ctx)[goal]:   # no bound would ever succeed
+    if not is_reachable(ctx, goal):   # no bound would ever succeed
         return None, {"depth": 0, "expanded": 0, "iterations": 0}, []
     # (object, depth) -> unit; CUT when it failed because the bound cut it, DEAD when it fails at any bound.
     CUT, DEAD = -1, -2

@@ -1,6 +1,6 @@
-"""Exact task trees: the FOON query posed as the delete-free planning MIP of :mod:`.milp`.
+"""Exact task trees: the FOON query posed as the delete-free planning MIP of :mod:`foon_opt.planning`.
 
-The objective picks what "best" means; the status comes from the solver's proof (or a
+The objective picks what "best" means; the status comes from the planning core's proof (a
 lower bound meeting an executable tree), never from the method's name.
 """
 from __future__ import annotations
@@ -10,24 +10,15 @@ import time
 
 import numpy as np
 
+from ..errors import InputError
+from ..planning.driver import Query, Solution
+from ..planning.limits import Limits
+from ..planning.status import Status
 from .context import Context
-from .result import Result, Status, finish
+from .result import Result, finish
+from .unreachable import unreachable_message
 
 OBJECTIVES = ("units", "reliability", "inputs", "cost", "units-reliability", "reliability-units")
-STATUS_FROM_MILP = {"optimal": Status.OPTIMAL, "unreachable": Status.UNREACHABLE, "infeasible": Status.UNREACHABLE,
-           "time_limit_feasible": Status.TIME_LIMIT, "time_limit_no_solution": Status.TIME_LIMIT_NO_TREE}
-
-
-def planning_problem(ctx: Context, goal: int):
-    """The query as integer arrays; goal-independent parts are built once per context."""
-    from .problem import PlanningProblem
-
-    base = ctx.__dict__.get("_problem")
-    if base is None:
-        base = PlanningProblem.from_lists(ctx.foon.n_objects, ctx.needs, ctx.foon.unit_outputs,
-                                          np.flatnonzero(ctx.available).tolist(), goal)
-        ctx.__dict__["_problem"] = base
-    return base if base.goal == goal else base.with_goal(goal)
 
 
 def unit_costs(ctx: Context, kind: str, costs: dict[str, float] | None = None) -> np.ndarray:
@@ -40,79 +31,89 @@ def unit_costs(ctx: Context, kind: str, costs: dict[str, float] | None = None) -
         return np.array(ctx.input_counts, dtype=float)
     if kind == "cost":
         if not costs:
-            raise ValueError("--objective cost needs --costs FILE (motion<TAB>cost lines)")
+            raise InputError("objective 'cost' needs costs: --costs FILE (motion<TAB>cost lines), or "
+                             "costs={motion: cost} in Python (a '*' key sets the default)")
         default = costs.get("*")
         out = []
         for u in ctx.foon.units:
             c = costs.get(u.motion_name, default)
             if c is None:
-                raise ValueError(f"the cost table gives no cost for motion {u.motion_name!r}; "
+                raise InputError(f"the cost table gives no cost for motion {u.motion_name!r}; "
                                  "add a line for it or a default line '*<TAB>cost'")
             out.append(c)
         return np.array(out, dtype=float)
-    raise ValueError(f"unknown objective {kind!r}; choose from {', '.join(OBJECTIVES)}")
+    raise InputError(f"unknown objective {kind!r}; choose from {', '.join(OBJECTIVES)}")
 
 
-def bound_closes(sol, costs: np.ndarray) -> bool:
-    if sol.proof == "goal initially available" or sol.objective == 0:
-        return True
-    if sol.best_bound is None or sol.objective is None:
-        return False
-    integral = bool(np.all(np.abs(costs - np.round(costs)) < 1e-9))
-    if integral:
-        return math.ceil(sol.best_bound - 1e-6) >= round(sol.objective)
-    return sol.objective - sol.best_bound <= 1e-6 * max(1.0, abs(sol.objective))
+def objective_costs(ctx: Context, objective: str, costs: dict[str, float] | None = None
+                    ) -> tuple[np.ndarray, np.ndarray | None]:
+    """The primary and (for ``a-b``) the secondary cost vectors of an objective."""
+    if objective not in OBJECTIVES:
+        raise InputError(f"unknown objective {objective!r}; choose from {', '.join(OBJECTIVES)}")
+    primary, _, secondary = objective.partition("-")
+    return unit_costs(ctx, primary, costs), (unit_costs(ctx, secondary, costs) if secondary else None)
+
+
+def solution_stats(sol: Solution, objective: str) -> tuple[dict, dict]:
+    """The facts a report shows about a solve (deterministic), and its timings (not)."""
+    stats = {"objective": objective, "objective_value": sol.objective, "best_bound": sol.best_bound,
+             "gap": sol.gap, "lp_bound": sol.lp_bound, "secondary_value": sol.secondary_objective,
+             "proof": sol.proof, "source": sol.source, "heuristic_value": sol.heuristic_objective,
+             "n_vars": sol.n_vars, "n_constraints": sol.n_constraints, "units_in_model": sol.n_units_in_model,
+             "solver": sol.solver if sol.solver != "none" else None, "solver_version": sol.solver_version}
+    timings = {"build_s": sol.build_seconds, "compile_s": sol.compile_seconds, "solve_s": sol.solve_seconds}
+    return stats, timings
+
+
+def claim(sol: Solution, objective: str) -> str:
+    """One sentence on what a solve established, for the report."""
+    bound = "" if sol.best_bound is None else f", best bound {sol.best_bound:.6g}"
+    gap = "" if sol.gap is None else f", gap {sol.gap:.3g}"
+    if sol.status is Status.OPTIMAL:
+        return f"optimal for '{objective}', proved ({sol.proof})"
+    if sol.status is Status.FEASIBLE:
+        return f"a tree, not proved optimal for '{objective}'{bound}{gap}: {sol.message}"
+    if sol.status is Status.TIME_LIMIT:
+        return f"time limit: the best tree so far{bound}{gap}; raise --time-limit for a proof"
+    if sol.status is Status.TIME_LIMIT_NO_TREE:
+        return f"time limit reached before any tree was found{bound}; raise --time-limit"
+    if sol.status is Status.SOLVER_ERROR:
+        return (f"every solver failed, so nothing is claimed ({sol.message}); try again, or --method h2 "
+                "for a heuristic tree")
+    return sol.message
 
 
 def retrieve_ilp(ctx: Context, goal: int, objective: str = "units", costs: dict[str, float] | None = None,
-                 time_limit: float | None = None, mip_gap: float | None = None, backend: str = "highs") -> Result:
+                 time_limit: float | None = None, mip_gap: float | None = None, backend: str = "highs",
+                 limits: Limits | None = None) -> Result:
     """Provably best task tree by mixed-integer programming (HiGHS through cvxpy).
 
     ``objective``: ``units`` (fewest units), ``reliability`` (highest product of success
     rates, as a sum of -log rate), ``inputs`` (fewest total inputs), ``cost`` (a table per
     motion), or a lexicographic pair ``units-reliability`` / ``reliability-units``.
+    ``limits`` (or ``time_limit`` and ``mip_gap``) bound the whole query.
 
-    >>> from foon_opt.retrieval.demo import tiny_context
+    >>> from foon_opt.retrieval.examples import tiny_context
     >>> ctx, goal = tiny_context()
     >>> r = retrieve_ilp(ctx, goal)
     >>> r.status.value, r.n_units
     ('optimal', 2)
     """
-    from . import milp
-    from .explain import unreachable_message
-
-    if objective not in OBJECTIVES:
-        raise ValueError(f"unknown objective {objective!r}; choose from {', '.join(OBJECTIVES)}")
+    c1, c2 = objective_costs(ctx, objective, costs)
+    limits = limits or Limits(time_limit, mip_gap)
     ctx.prepare()
     t0 = time.perf_counter()
-    problem = planning_problem(ctx, goal)
-    primary, _, secondary = objective.partition("-")
-    c1 = unit_costs(ctx, primary, costs)
-    c2 = unit_costs(ctx, secondary, costs) if secondary else None
-    solve = milp.solve_scipy if backend == "scipy" else milp.solve
-    sol = solve(problem, c1, c2, time_limit=time_limit, mip_gap=mip_gap)
+    q = Query(ctx.problem(goal), limits)
+    if backend == "scipy":
+        sol = q.solve(c1, c2, use_bounds=False, lp="never", backend="scipy")
+    else:
+        sol = q.solve(c1, c2, backend=backend)
     seconds = time.perf_counter() - t0
-    status = STATUS_FROM_MILP[sol.status]
-    if status is Status.OPTIMAL and not bound_closes(sol, c1):
-        status = Status.FEASIBLE       # never "optimal" unless the proved bound meets the tree
-    stats = {"objective": objective, "objective_value": sol.objective, "best_bound": sol.best_bound,
-             "gap": sol.gap, "lp_bound": sol.lp_bound, "secondary_value": sol.secondary_objective,
-             "proof": sol.proof, "source": sol.source, "heuristic_value": sol.heuristic_objective,
-             "n_vars": sol.n_vars, "n_constraints": sol.n_constraints, "units_in_model": sol.n_units_in_model,
-             "solver": sol.solver, "solver_version": sol.solver_version}
-    timings = {"build_s": sol.build_seconds, "compile_s": sol.compile_seconds, "solve_s": sol.solve_seconds}
-    if status is Status.UNREACHABLE:
-        blockers, msg = unreachable_message(ctx, goal)
-        res = finish(ctx, "ilp", goal, status, [], seconds, stats, blockers, msg)
-        res.timings = timings
-        return res
-    if status is Status.TIME_LIMIT_NO_TREE:
-        res = finish(ctx, "ilp", goal, status, [], seconds, stats,
-                     message="time limit reached before any tree was found; raise --time-limit")
-        res.timings = timings
-        return res
-    claim = (f"optimal for '{objective}', proved ({sol.proof})" if status is Status.OPTIMAL else
-             f"time limit: best tree so far, gap {sol.gap:.3g}" if sol.gap is not None else "time limit")
-    res = finish(ctx, "ilp", goal, status, list(sol.units), seconds, stats, message=claim)
+    stats, timings = solution_stats(sol, objective)
+    blockers: list[int] = []
+    message = claim(sol, objective)
+    if sol.status is Status.UNREACHABLE:
+        blockers, message = unreachable_message(ctx, goal)
+    res = finish(ctx, "ilp", goal, sol.status, list(sol.units), seconds, stats, blockers, message)
     res.timings = timings
     return res

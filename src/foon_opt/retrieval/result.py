@@ -2,31 +2,49 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
-from enum import Enum
 
 from ..model import FunctionalUnit, ObjectNode
+from ..planning.status import Status
 from ..semantics import Semantics
-from ..validate import ValidationReport, validate
+from ..validate import ValidationReport, judge
+
+__all__ = ["Result", "Status", "Validity", "finish", "result_text"]
 
 
-class Status(str, Enum):
-    """How a retrieval ended. Only a solver's proof gives ``OPTIMAL`` or ``UNREACHABLE``."""
+class Validity(Mapping):
+    """A tree's :class:`~foon_opt.validate.ValidationReport` per semantics (``"strict"``,
+    ``"course"``), each judged the first time it is asked for."""
 
-    OPTIMAL = "optimal"                    # solved, optimality proved by the solver
-    FEASIBLE = "feasible"                  # a tree was found, no optimality claim
-    UNREACHABLE = "unreachable"            # proved: no tree exists
-    NOT_FOUND = "not_found"                # the method found no tree (no proof none exists)
-    TIME_LIMIT = "time_limit"              # time limit, best tree so far returned
-    TIME_LIMIT_NO_TREE = "time_limit_no_tree"
+    def __init__(self, judge_under: Callable[[Semantics], ValidationReport]):
+        self._judge = judge_under
+        self._done: dict[Semantics, ValidationReport] = {}
 
-    @property
-    def has_tree(self) -> bool:
-        return self in (Status.OPTIMAL, Status.FEASIBLE, Status.TIME_LIMIT)
+    def __getitem__(self, key) -> ValidationReport:
+        s = Semantics.parse(key)
+        if s not in self._done:
+            self._done[s] = self._judge(s)
+        return self._done[s]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(s.value for s in Semantics)
+
+    def __len__(self) -> int:
+        return len(Semantics)
+
+    def __reduce__(self):                  # pickled as the judged reports
+        return dict, (dict(self.items()),)
+
+    def __repr__(self) -> str:
+        return "{" + ", ".join(f"{s.value!r}: {'judged' if s in self._done else 'not judged yet'}"
+                               for s in Semantics) + "}"
 
 
-@dataclass
+@dataclass(repr=False)
 class Result:
+    """What a retrieval returned: the status, the tree in an execution order and its scores."""
+
     method: str
     goal: ObjectNode
     status: Status
@@ -36,7 +54,7 @@ class Result:
     total_inputs: int = 0
     seconds: float = 0.0
     semantics: Semantics = Semantics.COURSE
-    validity: dict[str, ValidationReport] = field(default_factory=dict)
+    validity: Mapping[str, ValidationReport] = field(default_factory=dict)
     stats: dict = field(default_factory=dict)
     blockers: list[ObjectNode] = field(default_factory=list)
     message: str = ""
@@ -51,6 +69,14 @@ class Result:
         """Runs under the semantics the search used (the validator's verdict)."""
         rep = self.validity.get(self.semantics.value)
         return bool(rep and rep.valid)
+
+    def __repr__(self) -> str:
+        goal = self.goal.label if len(self.goal.label) <= 40 else self.goal.label[:37] + "..."
+        tree = f", {self.n_units} units, reliability {self.reliability:.3g}" if self.status.has_tree else ""
+        return f"<Result {self.method} {goal!r}: {self.status.value}{tree}>"
+
+    def __str__(self) -> str:
+        return result_text(self)
 
     def to_dict(self) -> dict:
         return {
@@ -67,19 +93,56 @@ class Result:
 
 def finish(ctx, method: str, goal_id: int, status: Status, unit_ids: list[int], seconds: float,
            stats: dict | None = None, blockers: list[int] = (), message: str = "") -> Result:
-    """Validate ``unit_ids`` under both semantics and put them in an execution order."""
+    """Judge ``unit_ids`` by the validator (on the FOON's ids, under the context's semantics
+    now and the other one when asked) and put them in an execution order."""
     foon = ctx.foon
-    goal = foon.objects[goal_id]
+    unit_ids = list(unit_ids)
     units = [foon.units[u] for u in unit_ids]
-    validity = {s.value: validate(units, ctx.kitchen, goal, s, ctx.utensils) for s in Semantics}
+
+    def judge_under(semantics: Semantics) -> ValidationReport:
+        c = ctx.under(semantics)
+        return judge(units, [c.needs[u] for u in unit_ids], [foon.unit_outputs[u] for u in unit_ids],
+                     c.available_list, goal_id, foon.objects.__getitem__, semantics)
+
+    validity = Validity(judge_under)
     order = validity[ctx.semantics.value].order
-    if order is None:
-        other = [v.order for v in validity.values() if v.order is not None]
-        order = other[0] if other else None
+    if order is None and unit_ids:
+        other = next(s for s in Semantics if s is not ctx.semantics)
+        order = validity[other.value].order
     if order is not None:
         unit_ids = [unit_ids[i] for i in order]
         units = [units[i] for i in order]
     reliability = math.prod(ctx.rates[u] for u in unit_ids) if unit_ids else 1.0
-    return Result(method, goal, status, list(unit_ids), units, reliability,
+    return Result(method, foon.objects[goal_id], status, unit_ids, units, reliability,
                   sum(len(u.inputs) for u in units), seconds, ctx.semantics, validity,
-                  stats or {}, [foon.objects[b] for b in blockers], message)
+                  {k: v for k, v in (stats or {}).items() if v is not None and v != ""},
+                  [foon.objects[b] for b in blockers], message)
+
+
+def result_text(res: Result, recipe=None) -> str:
+    """The report ``foon-opt retrieve`` prints (and ``print(result)`` shows); with ``recipe``
+    (a :class:`~foon_opt.present.steps.Recipe`) the steps are sentences a person can follow."""
+    lines = [f"method    {res.method} ({res.semantics.value} semantics)",
+             f"goal      {res.goal.describe()}",
+             f"status    {res.status.value}: {res.message}"]
+    if res.status.has_tree:
+        lines.append(f"units     {res.n_units}   reliability {res.reliability:.6g}   total inputs {res.total_inputs}"
+                     f"   search {res.seconds * 1e3:.3f} ms")
+        for name, rep in res.validity.items():
+            lines.append(f"valid     {name:<7} " + ("yes" if rep.valid else f"NO: {rep.reason}"))
+        lines.append("")
+        if recipe is not None:
+            lines += recipe.lines()
+        elif not res.units:
+            lines.append("  the goal is already in the kitchen: nothing to do")
+        for step, u in enumerate(res.units if recipe is None else (), 1):
+            ins = ", ".join(o.describe() for o in u.inputs)
+            outs = ", ".join(o.describe() for o in u.outputs)
+            lines.append(f"  {step:>3}. {u.motion}: {ins} -> {outs}")
+    elif res.blockers:
+        lines.append("blocking objects:")
+        lines += [f"  - {b.describe()}" for b in res.blockers]
+    stats = ", ".join(f"{k} {v:.6g}" if isinstance(v, float) else f"{k} {v}" for k, v in res.stats.items())
+    if stats:
+        lines.append(f"search    {stats}")
+    return "\n".join(lines)

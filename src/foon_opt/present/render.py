@@ -13,7 +13,7 @@ The DOT text is built here without any dependency; pictures (SVG, PNG, PDF) come
 for. When either is missing the DOT file is still written and the caller is told how to
 finish the job.
 
->>> from foon_opt.retrieval.demo import tiny_context
+>>> from foon_opt.retrieval.examples import tiny_context
 >>> ctx, goal = tiny_context()
 >>> g = tree_graph(ctx.foon.units[:2], goal=ctx.foon.objects[goal], rates=[0.3, 0.9])
 >>> g.counts()
@@ -22,14 +22,15 @@ finish the job.
 from __future__ import annotations
 
 import html
-import os
-import tempfile
 import textwrap
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .model import FunctionalUnit, ObjectNode
+from ..errors import InputError
+from ..io.files import write_atomic
+from ..model import FunctionalUnit, ObjectNode
+from ..semantics import Rules
 
 # The paper's colours: green input objects, red motion nodes, blue output objects.
 COLOURS = {
@@ -236,10 +237,8 @@ def tree_graph(units: Sequence[FunctionalUnit], goal: ObjectNode | None = None,
 def available_objects(units: Iterable[FunctionalUnit], kitchen: Iterable[ObjectNode],
                       semantics="course") -> frozenset[ObjectNode]:
     """The kitchen plus the inputs of ``units`` that are free under ``semantics`` (bare tools, course)."""
-    from .semantics import Semantics, is_free
-
-    sem = Semantics.parse(semantics)
-    return frozenset(kitchen) | {o for u in units for o in u.inputs if is_free(o, sem)}
+    rules = Rules(semantics)
+    return frozenset(kitchen) | {o for u in units for o in u.inputs if rules.is_free(o)}
 
 
 @dataclass
@@ -254,7 +253,7 @@ def neighbourhood(foon, centres: Iterable[int], levels: int = 1, max_units: int 
     then the producers and consumers of those units' objects, and so on (breadth first,
     in FOON order; at most ``max_units``)."""
     if levels < 1:
-        raise ValueError("--levels must be at least 1")
+        raise InputError("--levels must be at least 1")
     centres = list(dict.fromkeys(centres))
     chosen: dict[int, None] = {}
     frontier = list(centres)
@@ -310,30 +309,13 @@ class RenderOutcome:
     message: str = ""
 
 
-def _write_bytes(path: Path, data: bytes) -> None:
-    """Atomic: a temporary file in the same folder renamed into place."""
-    if not path.parent.is_dir():
-        raise FileNotFoundError(f"folder {path.parent} does not exist; create it first")
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-
-
 def output_format(path: str | Path) -> str:
     suffix = Path(path).suffix.lower().lstrip(".")
     if suffix in ("dot", "gv"):
         return "dot"
     if suffix in PICTURE_FORMATS:
         return suffix
-    raise ValueError(f"cannot tell the picture format from {str(path)!r}; end the name with .svg, .png, .pdf or .dot")
+    raise InputError(f"cannot tell the picture format from {str(path)!r}; end the name with .svg, .png, .pdf or .dot")
 
 
 def write_picture(dot: str, path: str | Path) -> RenderOutcome:
@@ -345,23 +327,23 @@ def write_picture(dot: str, path: str | Path) -> RenderOutcome:
     path = Path(path)
     fmt = output_format(path)
     if fmt == "dot":
-        _write_bytes(path, dot.encode("utf-8"))
+        write_atomic(path, dot)
         return RenderOutcome(path, "dot", True)
     fallback = path.with_suffix(".dot")
     try:
         import graphviz
     except ImportError:
-        _write_bytes(fallback, dot.encode("utf-8"))
+        write_atomic(fallback, dot)
         return RenderOutcome(fallback, "dot", False,
                              f"the graphviz Python package is not installed (pip install 'foon-opt[render]'), "
                              f"so {path} was not drawn; wrote the DOT text to {fallback} instead")
     try:
         data = graphviz.Source(dot).pipe(format=fmt)
     except graphviz.ExecutableNotFound:
-        _write_bytes(fallback, dot.encode("utf-8"))
+        write_atomic(fallback, dot)
         return RenderOutcome(fallback, "dot", False,
                              f"Graphviz's 'dot' program was not found on PATH, so {path} was not drawn; wrote the "
                              f"DOT text to {fallback} instead. Install Graphviz (apt-get install graphviz, brew install "
                              f"graphviz) and run: dot -T{fmt} {fallback} -o {path}")
-    _write_bytes(path, data)
+    write_atomic(path, data)
     return RenderOutcome(path, fmt, True)

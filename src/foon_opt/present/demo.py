@@ -71,14 +71,14 @@ def _best(runs: list[Run]) -> Run | None:
 
 def run_demo(out_dir: str | Path, fmt: str = "svg", semantics: str = "course") -> DemoReport:
     """Run the demo; pictures go to ``out_dir`` (which must exist) as ``<dish>.<fmt>``."""
-    from .defaults import default_paths
-    from .goals import resolve_goal
-    from .io.foonfile import read_foon
-    from .io.kitchen import read_goals, read_kitchen
-    from .io.profile import read_profile, read_utensils
+    from ..defaults import default_paths
+    from ..goals import resolve_goal
+    from ..io.foonfile import read_foon
+    from ..io.kitchen import read_goals, read_kitchen
+    from ..io.profile import read_profile, read_utensils
+    from ..retrieval import RETRIEVERS, retrieve
+    from ..retrieval.context import Context
     from .render import available_objects, tree_graph, write_picture
-    from .retrieval import RETRIEVERS, retrieve
-    from .retrieval.context import Context
     from .steps import result_recipe
 
     d = default_paths()

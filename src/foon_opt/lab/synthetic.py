@@ -29,7 +29,7 @@ free under ``course`` semantics; every tool is in the kitchen too, so ``strict``
 
 Examples
 --------
->>> from foon_opt.synthetic import foon_like
+>>> from foon_opt.lab.synthetic import foon_like
 >>> foon, kitchen, goals = foon_like(200, seed=1)
 >>> foon.n_units, len(goals) > 3, all(g in foon.object_id for g in goals)
 (200, True, True)
@@ -43,9 +43,9 @@ from typing import Callable, NamedTuple
 
 import numpy as np
 
-from .foon import Foon
-from .io.profile import Profile
-from .model import RELATION, FunctionalUnit, ObjectNode, StateLine
+from ..foon import Foon
+from ..model import RELATION, FunctionalUnit, ObjectNode, StateLine
+from ..profile import Profile
 
 __all__ = ["Synthetic", "SyntheticArrays", "foon_like", "foon_like_arrays", "uniform",
            "uniform_arrays", "random_profile", "MOTIONS"]
@@ -446,7 +446,7 @@ def foon_like_arrays(n_units: int, seed: int = 0, *, n_kitchen: int = 300, recip
     -------
     SyntheticArrays
         ``(inputs, outputs, n_objects, kitchen, goals)``, ready for
-        :meth:`PlanningProblem.from_lists <foon_opt.retrieval.problem.PlanningProblem.from_lists>`.
+        :meth:`PlanningProblem.from_lists <foon_opt.planning.problem.PlanningProblem.from_lists>`.
 
     Examples
     --------

@@ -16,8 +16,8 @@ from __future__ import annotations
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 
-from .model import FunctionalUnit, ObjectNode
-from .semantics import Semantics, is_free, needed_inputs
+from ..model import FunctionalUnit, ObjectNode
+from ..semantics import Rules, Semantics
 
 # Destinations one puts things *onto* rather than *into* (matched on the label's last word).
 _SURFACES = {"board", "plate", "saucer", "stove", "table", "counter", "countertop", "tray", "sheet", "rack",
@@ -192,19 +192,20 @@ def recipe(units: Sequence[FunctionalUnit], kitchen: Iterable[ObjectNode], goal:
     >>> r.steps, [o.label for o in r.kitchen_items]
     ([('crack egg into bowl', 0.3)], ['egg', 'bowl'])
     """
-    semantics = Semantics.parse(semantics)
+    rules = Rules(semantics, utensils)
+    semantics = rules.semantics
     kitchen = set(kitchen)
     made: set[ObjectNode] = set()
     seen: set[ObjectNode] = set()
     rec = Recipe(goal, semantics)
     for i, u in enumerate(units):
-        for o in needed_inputs(u, semantics, utensils):
+        for o in rules.needed_inputs(u):
             if o in made or o in seen:
                 continue
             seen.add(o)
             if o in kitchen:
                 rec.kitchen_items.append(o)
-            elif is_free(o, semantics):
+            elif rules.is_free(o):
                 rec.tools.append(o)
             else:
                 rec.missing.append(o)

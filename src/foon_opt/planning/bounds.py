@@ -22,14 +22,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.sparse as sp
-from scipy.sparse.csgraph import connected_components
 
+from .graphs import strong_components
 from .problem import PlanningProblem, gather_rows
 
 __all__ = [
     "forward_reachable", "backward_relevant", "relevant_units", "blocking_objects",
-    "explain_unreachable", "Unreachability", "cheapest_tree", "is_valid_plan",
-    "execution_order", "plan_cost",
+    "explain_unreachable", "Unreachability", "cheapest_tree", "check_costs",
 ]
 
 
@@ -68,9 +67,10 @@ def forward_reachable(problem: PlanningProblem) -> tuple[np.ndarray, np.ndarray]
     >>> r.tolist(), u.tolist()
     ([True, True, True, False], [True, True, False])
     """
-    cached = problem._shared.get("forward")
-    if cached is not None:
-        return cached
+    return problem.cached("forward", lambda: _forward(problem))
+
+
+def _forward(problem: PlanningProblem) -> tuple[np.ndarray, np.ndarray]:
     pre = problem.pre
     out = problem.add_eff_by_unit
     need = problem.n_inputs.copy()
@@ -91,9 +91,7 @@ def forward_reachable(problem: PlanningProblem) -> tuple[np.ndarray, np.ndarray]
         frontier = new[~reached[new]]
         reached[frontier] = True
         ready = ready[:0]
-    result = (_readonly(reached), _readonly(usable))
-    problem._shared["forward"] = result
-    return result
+    return _readonly(reached), _readonly(usable)
 
 
 def _backward(problem: PlanningProblem, allowed: np.ndarray | None, stop: np.ndarray,
@@ -260,10 +258,11 @@ def explain_unreachable(problem: PlanningProblem) -> Unreachability:
     n = problem.n_objects
     out_m = sp.csr_matrix((np.ones(rows_o.size), (rows_o, cols_o)), shape=(n, units.size))
     in_m = sp.csr_matrix((np.ones(rows_i.size), (cols_i, rows_i)), shape=(units.size, n))
-    needs = (out_m @ in_m).tocsr()  # objects x objects
-    _, labels = connected_components(needs, directed=True, connection="strong")
+    needs = (out_m @ in_m).tocoo()  # objects x objects
+    labels = strong_components(n, needs.row, needs.col)
     sizes = np.bincount(labels, minlength=labels.max() + 1 if labels.size else 0)
-    self_edge = needs.diagonal() > 0
+    self_edge = np.zeros(n, dtype=bool)
+    self_edge[needs.row[needs.row == needs.col]] = True
     on_cycle = (sizes[labels] > 1) | self_edge
     cycle_objects = np.flatnonzero(on_cycle & cone & ~reached).tolist()
     # Only a unit that needs an *unreachable* object it also outputs blocks anything; one that
@@ -283,7 +282,7 @@ def explain_unreachable(problem: PlanningProblem) -> Unreachability:
     return Unreachability(False, blockers, cycle_objects, loops, msg)
 
 
-def _check_costs(problem: PlanningProblem, unit_cost) -> np.ndarray:
+def check_costs(problem: PlanningProblem, unit_cost) -> np.ndarray:
     c = np.asarray(unit_cost, dtype=float).ravel()
     if c.shape != (problem.n_units,):
         raise ValueError(f"need one cost per unit ({problem.n_units}), got shape {c.shape}")
@@ -332,7 +331,7 @@ def cheapest_tree(problem: PlanningProblem, unit_cost, allowed: np.ndarray | Non
     >>> cheapest_tree(p, [5, 1, 1])
     (2.0, [1, 2])
     """
-    c = _check_costs(problem, unit_cost)
+    c = check_costs(problem, unit_cost)
     initial, goal = problem.initial, problem.goal
     if initial[goal]:
         return 0.0, []
@@ -401,71 +400,3 @@ def cheapest_tree(problem: PlanningProblem, unit_cost, allowed: np.ndarray | Non
                 stack.append(i)
     order = sorted(key, key=lambda u: (key[u], u))
     return float(c[order].sum()) if order else 0.0, order
-
-
-def is_valid_plan(problem: PlanningProblem, units) -> bool:
-    """Does executing ``units`` in this order from the kitchen make the goal?
-
-    Each unit's inputs must be initial or output by an *earlier* unit (its own
-    outputs do not count).  An empty plan is valid iff the goal is initial.
-
-    Examples
-    --------
-    >>> p = PlanningProblem.from_lists(3, [[0], [1]], [[1], [2]], [0], 2)
-    >>> is_valid_plan(p, [0, 1]), is_valid_plan(p, [1, 0])
-    (True, False)
-    """
-    have = problem.initial.copy()
-    for u in units:
-        u = int(u)
-        if not 0 <= u < problem.n_units or not have[problem.unit_inputs[u]].all():
-            return False
-        have[problem.unit_outputs[u]] = True
-    return bool(have[problem.goal])
-
-
-def execution_order(problem: PlanningProblem, units) -> list[int] | None:
-    """A valid execution order of a set of units, or ``None`` if they cannot all run.
-
-    Simulates the set from the kitchen, firing the lowest-id ready unit first.
-    Whether the goal is produced is not checked (use :func:`is_valid_plan`).
-
-    Examples
-    --------
-    >>> p = PlanningProblem.from_lists(3, [[0], [1]], [[1], [2]], [0], 2)
-    >>> execution_order(p, [1, 0])
-    [0, 1]
-    """
-    units = sorted({int(u) for u in units})
-    have = problem.initial.copy()
-    need = {u: int((~have[problem.unit_inputs[u]]).sum()) for u in units}
-    waiting: dict[int, list[int]] = {}
-    for u in units:
-        for o in problem.unit_inputs[u][~have[problem.unit_inputs[u]]].tolist():
-            waiting.setdefault(o, []).append(u)
-    heap = [u for u in units if need[u] == 0]
-    heapq.heapify(heap)
-    order = []
-    while heap:
-        u = heapq.heappop(heap)
-        order.append(u)
-        for o in problem.unit_outputs[u].tolist():
-            if not have[o]:
-                have[o] = True
-                for v in waiting.pop(o, ()):
-                    need[v] -= 1
-                    if need[v] == 0:
-                        heapq.heappush(heap, v)
-    return order if len(order) == len(units) else None
-
-
-def plan_cost(unit_cost, units) -> float:
-    """Sum of the costs of the distinct units of a plan.
-
-    Examples
-    --------
-    >>> plan_cost([1.0, 2.0, 4.0], [2, 0, 2])
-    5.0
-    """
-    ids = sorted({int(u) for u in units})
-    return float(np.asarray(unit_cost, dtype=float)[ids].sum()) if ids else 0.0

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 def tiny_context():
     from ..foon import Foon
-    from ..model import FunctionalUnit as U, ObjectNode as O
+    from ..model import FunctionalUnit as U
+    from ..model import ObjectNode as O
     from .context import Context
 
     egg, bowl = O.make("egg", ["raw"]), O.make("bowl", ["empty"])

@@ -13,12 +13,12 @@ import csv
 import io
 import json
 import os
-import sys
 from collections.abc import Callable, Iterable
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
-from .io._atomic import write_atomic
+from ..io.files import write_atomic
+from ..present.progress import Progress
 
 
 def _load_journal(path: Path) -> dict[str, dict]:
@@ -49,20 +49,6 @@ def rows_to_csv(rows: list[dict]) -> str:
     return buf.getvalue()
 
 
-class _Progress:
-    def __init__(self, total: int, done: int, label: str, stream=sys.stderr):
-        self.total, self.done, self.label, self.stream = total, done, label, stream
-
-    def step(self, key: str) -> None:
-        self.done += 1
-        width = 30
-        fill = int(width * self.done / max(self.total, 1))
-        self.stream.write(f"\r{self.label} [{'#' * fill}{'.' * (width - fill)}] {self.done}/{self.total} {key[:40]:<40}")
-        if self.done == self.total:
-            self.stream.write("\n")
-        self.stream.flush()
-
-
 def run_grid(tasks: Iterable[dict], fn: Callable[[dict], dict], out: str | Path, *, workers: int = 2,
              executor: str = "process", dask: bool = False, scheduler: str | None = None,
              order_by: Callable[[dict], object] | None = None) -> list[dict]:
@@ -81,7 +67,7 @@ def run_grid(tasks: Iterable[dict], fn: Callable[[dict], dict], out: str | Path,
     journal = out.with_suffix(".jsonl")
     done = _load_journal(journal)
     todo = [t for t in tasks if t["key"] not in done]
-    progress = _Progress(len(tasks), len(tasks) - len(todo), out.stem)
+    progress = Progress(len(tasks), len(tasks) - len(todo), out.stem)
 
     def table() -> list[dict]:
         rows = [done[k] for k in keys if k in done]
@@ -98,7 +84,8 @@ def run_grid(tasks: Iterable[dict], fn: Callable[[dict], dict], out: str | Path,
 
     if todo:
         if dask or scheduler:
-            from dask.distributed import Client, LocalCluster, as_completed as dask_completed
+            from dask.distributed import Client, LocalCluster
+            from dask.distributed import as_completed as dask_completed
 
             cluster = None if scheduler else LocalCluster(n_workers=workers, threads_per_worker=1,
                                                           processes=True, dashboard_address=None)

@@ -16,6 +16,7 @@ from __future__ import annotations
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from itertools import chain
+
 import numpy as np
 import scipy.sparse as sp
 
@@ -89,6 +90,21 @@ def _is_sorted_unique(arrays: tuple[np.ndarray, ...]) -> bool:
     return bool(np.all(objs[1:][same_unit] > objs[:-1][same_unit]))
 
 
+class _Lists:
+    """A read-only view of per-unit id arrays that gives each row as a Python list."""
+
+    __slots__ = ("_arrays",)
+
+    def __init__(self, arrays: tuple[np.ndarray, ...]):
+        self._arrays = arrays
+
+    def __getitem__(self, u: int) -> list[int]:
+        return self._arrays[u].tolist()
+
+    def __len__(self) -> int:
+        return len(self._arrays)
+
+
 @dataclass(frozen=True, eq=False)
 class PlanningProblem:
     """A delete-free planning task over integer object and unit ids.
@@ -134,6 +150,9 @@ class PlanningProblem:
     initial: np.ndarray
     goal: int
     _shared: dict = field(default_factory=dict, repr=False, compare=False)
+
+    def __repr__(self) -> str:
+        return f"<PlanningProblem: {self.n_units} units, {self.n_objects} objects, goal {self.goal}>"
 
     def __post_init__(self) -> None:
         n = int(self.n_objects)
@@ -231,8 +250,8 @@ class PlanningProblem:
         """Number of functional units."""
         return len(self.unit_inputs)
 
-    def _cached(self, key, build):
-        # Goal-independent values live in the dict shared by with_goal copies.
+    def cached(self, key, build):
+        """A goal-independent value, built once and shared by every :meth:`with_goal` copy."""
         value = self._shared.get(key)
         if value is None:
             value = self._shared[key] = build()
@@ -249,12 +268,12 @@ class PlanningProblem:
     @property
     def pre(self) -> sp.csr_matrix:
         """``objects x units`` CSR, ``pre[o, u] = 1`` iff ``o`` is an input of ``u``."""
-        return self._cached("pre", lambda: self._matrix("pre"))
+        return self.cached("pre", lambda: self._matrix("pre"))
 
     @property
     def add(self) -> sp.csr_matrix:
         """``objects x units`` CSR, ``add[o, u] = 1`` iff ``u`` outputs ``o``."""
-        return self._cached("add", lambda: self._matrix("add"))
+        return self.cached("add", lambda: self._matrix("add"))
 
     @property
     def add_eff(self) -> sp.csr_matrix:
@@ -268,19 +287,29 @@ class PlanningProblem:
             m.eliminate_zeros()
             m.sort_indices()
             return m
-        return self._cached("add_eff", build)
+        return self.cached("add_eff", build)
 
     @property
     def pre_by_unit(self) -> sp.csr_matrix:
         """``units x objects`` CSR of inputs (rows are :attr:`unit_inputs`)."""
-        return self._cached("pre_T", lambda: self.pre.T.tocsr())
+        return self.cached("pre_T", lambda: self.pre.T.tocsr())
 
     @property
     def add_eff_by_unit(self) -> sp.csr_matrix:
         """``units x objects`` CSR of effective outputs."""
-        return self._cached("add_eff_T", lambda: self.add_eff.T.tocsr())
+        return self.cached("add_eff_T", lambda: self.add_eff.T.tocsr())
+
+    @property
+    def unit_input_lists(self) -> "_Lists":
+        """Per unit, its inputs as a Python list (for the simulator of :mod:`.plans`)."""
+        return _Lists(self.unit_inputs)
+
+    @property
+    def unit_output_lists(self) -> "_Lists":
+        """Per unit, its outputs as a Python list."""
+        return _Lists(self.unit_outputs)
 
     @property
     def n_inputs(self) -> np.ndarray:
         """Number of inputs of each unit (``int64[n_units]``)."""
-        return self._cached("n_inputs", lambda: np.diff(self.pre_by_unit.indptr).astype(_INT))
+        return self.cached("n_inputs", lambda: np.diff(self.pre_by_unit.indptr).astype(_INT))

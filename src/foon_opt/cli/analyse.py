@@ -1,0 +1,132 @@
+"""``compare`` (every method and other programs' trees against the proven optimum), ``explain``
+(what to buy) and ``pareto`` (fewest units against highest reliability)."""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+from ..errors import InputError
+from .common import Console, add_data, add_limits, chosen_goals, dump, exit_code, load
+
+EXAMPLES = {
+    "compare": "example: foon-opt compare --data ../shared/foon/course-2021-10 "
+               "--trees ../shared/peer-outputs/ryanstapf+FOONSearch --csv\n"
+               "         foon-opt compare --goal 'whipped cream' --method h1 --method ilp:reliability",
+    "explain": "example: foon-opt explain --data models --kitchen kitchen-bare.json --goal macaroni",
+    "pareto": "example: foon-opt pareto --goal 'whipped cream'",
+}
+
+
+def add_parsers(sub, fmt) -> None:
+    p = sub.add_parser("compare", help="every method (and other programs' tree files) against the proven optimum",
+                       epilog=EXAMPLES["compare"], formatter_class=fmt)
+    add_data(p, goal="many")
+    p.add_argument("--method", action="append", metavar="M",
+                   help="methods to compare (repeatable; ilp:OBJECTIVE for the ILP); default: all")
+    p.add_argument("--tree", action="append", default=[], metavar="NAME=PATH",
+                   help="a tree file to score as a column; PATH may contain {goal} (repeatable)")
+    p.add_argument("--trees", action="append", default=[], metavar="DIR",
+                   help="a folder of tree files named PREFIX<goal label>.txt; each prefix becomes a column")
+    add_limits(p)
+    p.add_argument("--csv", action="store_true", help="CSV on stdout")
+    p.set_defaults(run=cmd_compare)
+
+    for name, helptext, run in (("explain", "why a goal is out of reach, and what to buy", cmd_explain),
+                                ("pareto", "the front of fewest units against highest reliability", cmd_pareto)):
+        p = sub.add_parser(name, help=helptext, epilog=EXAMPLES[name], formatter_class=fmt)
+        add_data(p)
+        add_limits(p)
+        if name == "explain":
+            p.add_argument("--prices", metavar="FILE",
+                           help="object<TAB>price lines (label or full description); default 1 each")
+            p.add_argument("--buyable", default="leaves", choices=["leaves", "unproduced"],
+                           help="leaves: objects no unit makes; unproduced: also objects only self-loop units make")
+        p.set_defaults(run=run)
+
+
+def cmd_compare(args, console: Console) -> int:
+    from ..analysis.compare import (
+        DEFAULT_METHODS,
+        compare,
+        format_csv,
+        format_table,
+        pattern_files,
+        tree_files,
+    )
+
+    ws = load(args, console)
+    if args.goal or args.all_goals:
+        chosen = [ws.foon.objects[g] for g in chosen_goals(args, ws)]
+    else:
+        chosen = ws.all_goals()
+        if ws.goals is not None:
+            missing = [g.describe() for g in ws.goals if g.with_identity(ws.foon.identity) not in ws.foon.object_id]
+            if missing:
+                console.note(f"warning: {len(missing)} goals are not objects of this FOON: {'; '.join(missing[:5])}")
+        if not chosen:
+            raise InputError("compare needs --goal LABEL, --goals FILE or a FOON that marks its goals")
+    trees: dict[str, dict[str, Path]] = {}
+    for spec in args.tree:
+        name, files = pattern_files(spec, chosen)
+        trees[name] = files
+    for folder in args.trees:
+        if not Path(folder).is_dir():
+            raise InputError(f"--trees {folder}: not a folder")
+        found = tree_files(folder, chosen)
+        if not found:
+            raise InputError(f"--trees {folder}: no file named after a goal label (PREFIX<goal>.txt)")
+        for name, files in found.items():
+            trees[name if name not in trees else f"{Path(folder).name}/{name}"] = files
+    rows = compare(ws.context(), chosen, tuple(args.method or DEFAULT_METHODS), trees, args.time_limit)
+    if args.json:
+        dump({"semantics": args.semantics, "rows": [r.to_dict() for r in rows]})
+    elif args.csv:
+        sys.stdout.write(format_csv(rows))
+    else:
+        print(format_table(rows))
+    return 0
+
+
+def cmd_pareto(args, console: Console) -> int:
+    from .retrieve import print_alternatives
+
+    ws = load(args, console)
+    if ws.profile.uniform:
+        console.note("note: every success rate is 1 (no profile): the front is one point")
+    (gid,) = chosen_goals(args, ws)
+    return print_alternatives(args, ws.context(), gid)
+
+
+def cmd_explain(args, console: Console) -> int:
+    from ..analysis import shopping_list
+    from ..io.profile import read_costs
+    from ..present.report import result_text
+    from .common import limits
+
+    ws = load(args, console)
+    (gid,) = chosen_goals(args, ws)
+    goal = ws.foon.objects[gid]
+    prices = read_costs(args.prices) if args.prices else None
+    shop = shopping_list(ws.context(), gid, prices, buyable=args.buyable, limits=limits(args))
+    if args.json:
+        dump(shop.to_dict())
+        return exit_code(shop.status)
+    print(f"goal      {goal.describe()}")
+    print(f"status    {shop.status.value}: {shop.message}")
+    if shop.reachable_without_purchases:
+        print("nothing to buy: the goal is reachable from the kitchen")
+    for o in shop.purchases:
+        print(f"  buy: {o.describe()}")
+    if shop.missing:
+        print("objects no unit makes and the kitchen lacks:")
+        print("\n".join(f"  - {o.describe()}" for o in shop.missing[:20]))
+    if shop.self_loop_units:
+        print("units that need their own output: " + ", ".join(
+            f"{u + 1} ({ws.foon.units[u].motion})" for u in shop.self_loop_units[:10]))
+    if shop.cycle_objects:
+        print(f"{len(shop.cycle_objects)} objects can only be made from each other (cyclic support), e.g.:")
+        print("\n".join(f"  - {o.describe()}" for o in shop.cycle_objects[:5]))
+    if shop.tree is not None and shop.tree.units:
+        print("\nthe tree that then works:")
+        print(result_text(shop.tree))
+    return exit_code(shop.status)

@@ -1,0 +1,224 @@
+"""What every subcommand shares: option groups (built once), loading, goals, limits, exit codes.
+
+Exit status, one map for every command: 0 a tree (or the tree runs), 1 no tree (or it cannot
+run), 2 bad input, 3 time limit with no tree, 4 a picture was asked for but Graphviz is
+missing (DOT written instead), 5 every solver failed.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import re
+import sys
+from collections import defaultdict
+
+from ..errors import InputError
+from ..io.foonfile import FORMATS as FOON_FORMATS
+from ..io.foonfile import TREE_FORMATS
+from ..model import IDENTITIES
+from ..planning.status import Status
+from ..semantics import Semantics
+
+EXIT_OK, EXIT_NO_TREE, EXIT_BAD_INPUT, EXIT_TIME_LIMIT, EXIT_NO_GRAPHVIZ, EXIT_SOLVER_ERROR = 0, 1, 2, 3, 4, 5
+_EXIT = {Status.TIME_LIMIT_NO_TREE: EXIT_TIME_LIMIT, Status.SOLVER_ERROR: EXIT_SOLVER_ERROR}
+
+SEMANTICS = tuple(s.value for s in Semantics)
+H2_COUNTS = ("paper", "inputs")
+#: The choices of the options, for the subcommand modules.
+CHOICES = {"semantics": SEMANTICS, "identity": IDENTITIES, "format": FOON_FORMATS, "tree_format": TREE_FORMATS,
+           "h2_count": H2_COUNTS}
+
+
+def exit_code(status: Status) -> int:
+    """The exit status of one result."""
+    return EXIT_OK if status.has_tree else _EXIT.get(status, EXIT_NO_TREE)
+
+
+def worst_exit(statuses) -> int:
+    """The exit status of a batch: 0 when every goal has a tree, else the most serious failure."""
+    codes = {exit_code(s) for s in statuses}
+    for code in (EXIT_SOLVER_ERROR, EXIT_TIME_LIMIT, EXIT_NO_TREE):
+        if code in codes:
+            return code
+    return EXIT_OK
+
+
+# -- stderr: notes and warnings ------------------------------------------------------------------
+
+class Console:
+    """Notes and warnings for stderr: data-quirk warnings once per file and kind, with a count;
+    ``quiet`` keeps everything but errors off stderr."""
+
+    _LINE = re.compile(r"^(?P<file>.*?):(?P<line>\d+): (?P<what>.*)$")
+
+    def __init__(self, quiet: bool = False):
+        self.quiet = quiet
+        self.quirks: dict[tuple[str, str], list[str]] = defaultdict(list)
+
+    def note(self, message: str) -> None:
+        if not self.quiet:
+            print(message, file=sys.stderr)
+
+    def quirk(self, message: str) -> None:
+        """A reader's warning: collected, and printed by :meth:`flush` grouped by file and kind."""
+        m = self._LINE.match(message)
+        if m is None:
+            self.quirks[(message, "")].append("")
+        else:
+            kind = re.sub(r"'[^']*'|\d+", "#", m["what"])
+            self.quirks[(m["file"], kind)].append(f"{m['line']}|{m['what']}")
+
+    def flush(self) -> None:
+        for (file, kind), hits in self.quirks.items():
+            if not kind:
+                self.note(f"warning: {file}")
+            elif len(hits) == 1:
+                line, what = hits[0].split("|", 1)
+                self.note(f"warning: {file}:{line}: {what}")
+            else:
+                lines = ", ".join(h.split("|", 1)[0] for h in hits[:5]) + (", ..." if len(hits) > 5 else "")
+                self.note(f"warning: {file}: {len(hits)} times (lines {lines}): {hits[0].split('|', 1)[1]}")
+        self.quirks.clear()
+
+
+def dump(obj) -> None:
+    """JSON on stdout."""
+    sys.stdout.write(json.dumps(obj, indent=2, sort_keys=False) + "\n")
+
+
+# -- argument types ------------------------------------------------------------------------------
+
+def _number(convert, ok, what: str):
+    """An argparse type: ``convert`` the text, and refuse values ``ok`` rejects, saying ``what``."""
+    def parse(text: str):
+        try:
+            value = convert(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected {what}, got {text!r}") from None
+        if not ok(value):
+            raise argparse.ArgumentTypeError(f"expected {what}, got {text}")
+        return value
+    return parse
+
+
+positive_float = _number(float, lambda v: math.isfinite(v) and v > 0, "a positive number of seconds")
+positive_int = _number(int, lambda v: v >= 1, "a whole number of at least 1")
+fraction = _number(float, lambda v: math.isfinite(v) and 0 <= v < 1, "a number in [0, 1)")
+
+
+# -- option groups ---------------------------------------------------------------------------------
+
+def add_data(p: argparse.ArgumentParser, *, foon: bool = True, goal: str = "one", semantics: str = "course",
+             profile: bool = True, format_flag: str = "--format") -> None:
+    """The data set, the goal and the semantics. ``goal``: ``one`` (required), ``optional``,
+    ``many`` (``--goal`` optional, ``--all-goals``)."""
+    g = p.add_argument_group("data (a folder, or its parts; nothing given: the embedded models/)")
+    if foon:
+        g.add_argument("--data", metavar="DIR", help="a data folder: FOON.txt (or subgraph files), kitchen.json, "
+                       "goal_nodes.json, motion.txt, utensils.txt; 'models' is the embedded demo data")
+        g.add_argument("--foon", nargs="+", metavar="FILE", help="FOON file(s) or folder(s) of subgraphs")
+        g.add_argument(format_flag, dest="format", default="auto", choices=FOON_FORMATS,
+                       help="force the FOON format (default: detect)")
+        g.add_argument("--identity", choices=IDENTITIES, help="how objects are compared (default: the FOON "
+                       "file's own rule: official for files with ids, course for course files)")
+        g.add_argument("--official-loader-quirks", action="store_true", dest="quirks",
+                       help="read official files as the official FOON loader does (a unit without outputs "
+                       "takes in the next one)")
+    g.add_argument("--kitchen", metavar="FILE", help="objects on hand (a kitchen.json or kitchen.txt), or "
+                   "'official' for the official default kitchen of the FOON")
+    g.add_argument("--goals", metavar="FILE", help="goal_nodes.json/.txt giving the full goal objects")
+    g.add_argument("--utensils", metavar="FILE", help="utensils.txt for the course semantics")
+    if profile:
+        g.add_argument("--profile", metavar="FILE", help="robot success rates, motion<TAB>rate lines")
+    if goal != "none":
+        g.add_argument("--goal", required=goal == "one", metavar="LABEL", help="the goal object's label")
+        g.add_argument("--state", action="append", metavar="STATE", help="narrow the goal by a state (repeatable)")
+        g.add_argument("--container", metavar="LABEL", help="narrow the goal by its container")
+    if goal == "many":
+        g.add_argument("--all-goals", action="store_true",
+                       help="every goal of --goals, or else every goal-marked object of the FOON")
+    p.set_defaults(parser=p)
+    p.add_argument("--semantics", default=semantics, choices=SEMANTICS,
+                   help=f"which inputs a unit needs (default: {semantics})")
+    p.add_argument("--json", action="store_true", help="machine-readable output on stdout")
+
+
+def add_method(p: argparse.ArgumentParser, default: str | None = "iddfs") -> None:
+    """The retriever and its options."""
+    from ..retrieval import OBJECTIVES, RETRIEVERS
+
+    g = p.add_argument_group("method")
+    g.add_argument("--method", default=default, choices=list(RETRIEVERS),
+                   help=f"the retriever (default: {default})" if default else
+                   "retrieve a tree with this method (default: none)")
+    g.add_argument("--h2-count", default="paper", choices=H2_COUNTS,
+                   help="Heuristic 2 counting rule (default: the paper's, inputs plus extra ingredients)")
+    g.add_argument("--objective", default="units", choices=OBJECTIVES,
+                   help="what --method ilp minimises (a-b: a first, then b among the a-optimal trees)")
+    g.add_argument("--costs", metavar="FILE", help="motion<TAB>cost table for --objective cost")
+    add_limits(g)
+
+
+def add_limits(p) -> None:
+    p.add_argument("--time-limit", type=positive_float, metavar="S",
+                   help="seconds for the whole query: model, bounds and solves (ilp)")
+    p.add_argument("--mip-gap", type=fraction, metavar="G", help="relative gap at which the solver may stop (ilp)")
+
+
+# -- loading ---------------------------------------------------------------------------------------
+
+def load(args, console: Console, *, need_kitchen: bool = True, need_foon: bool = True):
+    """The :class:`~foon_opt.workspace.Workspace` the options name; notes on what was assumed."""
+    from ..workspace import DataFiles, load_files
+
+    files = DataFiles.choose(getattr(args, "data", None), foon=getattr(args, "foon", None),
+                             kitchen=args.kitchen, goals=args.goals, profile=getattr(args, "profile", None),
+                             utensils=args.utensils)
+    try:
+        ws = load_files(files, semantics=args.semantics, identity=getattr(args, "identity", None),
+                        quirks=getattr(args, "quirks", False), warn=console.quirk, need_kitchen=need_kitchen,
+                        need_foon=need_foon, fmt=getattr(args, "format", "auto"))
+    finally:
+        console.flush()
+    for n in ws.notes:
+        console.note(f"note: {n}")
+    return ws
+
+
+def chosen_goals(args, ws) -> list[int]:
+    """The goal ids the options name: ``--goal`` (narrowed), or ``--all-goals``."""
+    if getattr(args, "all_goals", False):
+        if args.goal:
+            raise InputError("give either --goal LABEL or --all-goals, not both")
+        goals = [ws.foon.object_id[g] for g in ws.all_goals()]
+        if not goals:
+            raise InputError("--all-goals: no goals file given (--goals FILE) and the FOON marks no goal objects")
+        return goals
+    if not args.goal:
+        args.parser.error("give --goal LABEL" + (" or --all-goals" if hasattr(args, "all_goals") else ""))
+    return [ws.goal_id(args.goal, args.state, args.container)]
+
+
+def limits(args):
+    from ..planning.limits import Limits
+
+    return Limits(getattr(args, "time_limit", None), getattr(args, "mip_gap", None))
+
+
+def method_options(args) -> dict:
+    """The retriever's keyword options for ``args.method``."""
+    if args.method == "h2":
+        return {"count": args.h2_count}
+    if args.method == "ilp":
+        from ..io.profile import read_costs
+        return {"objective": args.objective, "limits": limits(args),
+                "costs": read_costs(args.costs) if args.costs else None}
+    return {}
+
+
+def warn_uniform(args, ws, console: Console) -> None:
+    """Say so when a method compares success rates and there are none."""
+    wants_rates = args.method == "h1" or (args.method == "ilp" and "reliability" in args.objective)
+    if wants_rates and ws.profile.uniform:
+        console.note("note: every success rate is 1 (no profile), so this method has no rates to compare")

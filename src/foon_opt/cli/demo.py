@@ -1,0 +1,52 @@
+"""``demo``: a guided run on the embedded models: two dishes, every method, a recipe, a picture."""
+from __future__ import annotations
+
+import tempfile
+from pathlib import Path
+
+from .common import EXIT_OK, Console, dump
+
+EXAMPLE = ("example: foon-opt demo            (pictures in a new temporary folder)\n"
+           "         foon-opt demo --out demo/ --picture png")
+
+
+def add_parsers(sub, fmt) -> None:
+    p = sub.add_parser("demo", help="a guided run on the embedded models: two dishes, every method, pictures",
+                       epilog=EXAMPLE, formatter_class=fmt)
+    p.add_argument("--out", metavar="DIR", help="folder for the pictures (default: a new temporary folder)")
+    p.add_argument("--picture", default="svg", choices=["svg", "png", "pdf", "dot"], help="picture format (svg)")
+    p.add_argument("--json", action="store_true", help="machine-readable output on stdout")
+    p.set_defaults(run=cmd_demo)
+
+
+def cmd_demo(args, console: Console) -> int:
+    from ..present.demo import BEST_RULE, run_demo
+
+    out = Path(args.out) if args.out else Path(tempfile.mkdtemp(prefix="foon-opt-demo-"))
+    out.mkdir(parents=True, exist_ok=True)
+    report = run_demo(out, args.picture)
+    if args.json:
+        dump(report.to_dict())
+        return EXIT_OK
+    yes = {True: "yes", False: "no"}
+    print(f"foon-opt demo: the embedded models/ FOON ({report.foon_units} units), a kitchen of "
+          f"{report.kitchen_objects} objects, {report.semantics} semantics")
+    for dish in report.dishes:
+        print(f"\n== {dish.name}: {dish.goal.describe()}")
+        print(f"  {'method':<16} {'units':>5} {'reliability':>11}  {'strict':<6} {'course':<6} status")
+        for run in dish.runs:
+            r = run.row
+            units = "-" if r["units"] is None else str(r["units"])
+            rel = "-" if r["reliability"] is None else f"{r['reliability']:.4f}"
+            print(f"  {r['method']:<16} {units:>5} {rel:>11}  {yes[r['valid_strict']]:<6} "
+                  f"{yes[r['valid_course']]:<6} {r['status']}")
+        if dish.best is None:
+            print("  no method found a tree")
+            continue
+        print(f"  best ({BEST_RULE}): {dish.best.method}")
+        for line in dish.recipe.lines()[1:]:
+            print("  " + line)
+        pic = dish.picture
+        print(f"  picture: {pic.path}" if pic.complete else f"  picture: {pic.message}")
+    print("\nnext: foon-opt retrieve --goal 'whipped cream' --method ilp --objective reliability --steps")
+    return EXIT_OK

@@ -1,0 +1,279 @@
+"""``render`` (a tree, or one object's neighbourhood, as a picture) and ``export`` (the FOON or
+a tree for other tools)."""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+from ..errors import InputError
+from .common import (
+    EXIT_NO_GRAPHVIZ,
+    EXIT_OK,
+    Console,
+    add_data,
+    add_method,
+    chosen_goals,
+    dump,
+    exit_code,
+    load,
+    method_options,
+    positive_int,
+    worst_exit,
+)
+
+EXAMPLES = {
+    "render": "example:  foon-opt render --goal 'tea cup' --method ilp -o tea.svg\n"
+              "          foon-opt render --tree greek.txt --data $S --goal 'greek salad' -o greek.png\n"
+              "          foon-opt render --around 'mixing bowl' --levels 1 -o bowl.svg\n"
+              "          foon-opt render --data $S --all-goals --method h2 -o pictures/\n"
+              "Without -o the DOT text goes to stdout. Exit 4: Graphviz (the graphviz package or the 'dot'\n"
+              "program) is missing, so the DOT text was written beside the requested file instead.",
+    "export": "example:  foon-opt export --format official -o foon.txt\n"
+              "          foon-opt export --format graphml --data $S -o course.graphml\n"
+              "          foon-opt export --format pddl --goal 'whipped cream' --prune -o pddl/\n"
+              "          foon-opt export --format foon-json --goal macaroni --method ilp -o macaroni.json\n"
+              "Without --method the whole FOON is exported (--prune: only the units relevant to --goal);\n"
+              "with --method, the retrieved tree (--all-goals: one file per goal into the folder -o names).\n"
+              "pddl writes domain.pddl and problem.pddl into a folder, or FILE and FILE-problem.pddl;\n"
+              "without -o everything goes to stdout.",
+}
+
+
+def add_parsers(sub, fmt) -> None:
+    from ..export import FORMATS
+
+    p = sub.add_parser("render", help="draw a task tree (or one object's neighbourhood) with Graphviz",
+                       epilog=EXAMPLES["render"], formatter_class=fmt)
+    add_data(p, goal="many")
+    add_method(p)
+    p.add_argument("--tree", metavar="FILE", help="draw this task-tree file instead of retrieving one")
+    p.add_argument("--around", metavar="LABEL", help="draw the producers and consumers of the objects with this "
+                   "label in the FOON (narrow with --state/--container)")
+    p.add_argument("--levels", type=positive_int, default=1, metavar="N",
+                   help="how many unit levels around --around (1)")
+    p.add_argument("--max-units", type=positive_int, default=60, metavar="N",
+                   help="at most N units around --around (60)")
+    p.add_argument("--rankdir", choices=["TB", "LR", "BT", "RL"],
+                   help="layout direction (default: TB for trees, LR for --around)")
+    p.add_argument("-o", "--output", metavar="FILE", help="out.svg, out.png, out.pdf or out.dot (default: DOT on "
+                   "stdout); with --all-goals a folder")
+    p.set_defaults(run=cmd_render)
+
+    p = sub.add_parser("export", help="write the FOON or a retrieved tree as official text, FOON JSON, GraphML, "
+                       "PDDL or DOT", epilog=EXAMPLES["export"], formatter_class=fmt)
+    p.add_argument("--format", dest="to", required=True, choices=FORMATS, help="what to write")
+    add_data(p, goal="many", format_flag="--foon-format")
+    add_method(p, default=None)
+    p.add_argument("--prune", action="store_true", help="whole FOON: keep only the units relevant to --goal "
+                   "(reachable from the kitchen and on the way to the goal, as the ILP keeps them)")
+    p.add_argument("-o", "--output", metavar="FILE|DIR", help="a file, or a folder (default: stdout)")
+    p.set_defaults(run=cmd_export)
+
+
+def _picture(graph, path, console: Console) -> tuple[int, dict]:
+    """Write ``graph`` where ``path`` says (DOT on stdout without it); the exit status and a report."""
+    from ..present.render import write_picture
+
+    dot = graph.to_dot()
+    if not path:
+        sys.stdout.write(dot)
+        return EXIT_OK, {}
+    outcome = write_picture(dot, path)
+    c = graph.counts()
+    if outcome.message:
+        console.note(f"warning: {outcome.message}")
+    tools = f", {c['tools']} tool use{'s' if c['tools'] != 1 else ''}" if c["tools"] else ""
+    console.note(f"wrote {outcome.path} ({c['motions']} motions, {c['objects']} objects{tools})")
+    report = {"written": str(outcome.path), "format": outcome.format, "complete": outcome.complete,
+              "message": outcome.message, "counts": c}
+    return (EXIT_OK if outcome.complete else EXIT_NO_GRAPHVIZ), report
+
+
+def _result_graph(res, ctx, rankdir):
+    from ..present.render import available_objects, tree_graph
+
+    runs = ", ".join(f"{k} {'yes' if v.valid else 'no'}" for k, v in res.validity.items())
+    title = (f"{res.goal.label}: {res.method}, {res.n_units} units, reliability {res.reliability:.3g} "
+             f"({res.semantics.value} semantics; runs under {runs})")
+    return tree_graph(res.units, goal=res.goal, rates=[ctx.rates[u] for u in res.unit_ids], title=title,
+                      rankdir=rankdir or "TB", available=available_objects(res.units, ctx.kitchen, ctx.semantics))
+
+
+def cmd_render(args, console: Console) -> int:
+    from ..present.render import output_format
+
+    if args.tree and args.around:
+        raise InputError("give only one of --tree FILE and --around LABEL")
+    if args.all_goals:
+        return _render_all(args, console)
+    if args.output:
+        output_format(args.output)                    # a bad suffix stops before any work
+    if args.tree:
+        return _render_tree(args, console)
+    if args.around:
+        return _render_around(args, console)
+    if not args.goal:
+        raise InputError("render needs --goal LABEL (retrieve and draw), --tree FILE, --around LABEL or --all-goals")
+    from ..present.report import result_text
+    from ..retrieval import retrieve
+
+    ws = load(args, console)
+    (gid,) = chosen_goals(args, ws)
+    res = retrieve(ws.context(), gid, args.method, **method_options(args))
+    if not res.status.has_tree:
+        console.note(result_text(res))
+        return exit_code(res.status)
+    if not res.valid:
+        console.note(f"warning: the tree cannot run under {res.semantics.value}: "
+                     f"{res.validity[res.semantics.value].reason}")
+    code, report = _picture(_result_graph(res, ws.context(), args.rankdir), args.output, console)
+    if args.json and args.output:
+        dump({"method": res.method, "status": res.status.value, "units": res.n_units,
+              "reliability": res.reliability, **report})
+    return code
+
+
+def _render_all(args, console: Console) -> int:
+    from ..present.render import write_picture
+    from ..retrieval import retrieve
+    from .retrieve import tree_names
+
+    if not args.output or Path(args.output).suffix:
+        raise InputError("render --all-goals draws one picture per goal: give -o FOLDER/ (a folder name)")
+    out = Path(args.output)
+    out.mkdir(exist_ok=True)
+    ws = load(args, console)
+    goals = chosen_goals(args, ws)
+    statuses = []
+    for gid, name in zip(goals, tree_names(ws.foon, goals, ".svg")):
+        res = retrieve(ws.context(), gid, args.method, **method_options(args))
+        statuses.append(res.status)
+        if res.status.has_tree:
+            outcome = write_picture(_result_graph(res, ws.context(), args.rankdir).to_dot(), out / name)
+            if not outcome.complete:
+                console.note(f"warning: {outcome.message}")
+                return EXIT_NO_GRAPHVIZ
+    console.note(f"wrote {sum(s.has_tree for s in statuses)} pictures to {out}")
+    return worst_exit(statuses)
+
+
+def _render_tree(args, console: Console) -> int:
+    from ..foon import Foon
+    from ..goals import goal_from_file, resolve_goal
+    from ..io.foonfile import read_parsed
+    from ..present.render import available_objects, tree_graph
+    from ..validate import validate
+
+    ws = load(args, console, need_foon=False)
+    units = read_parsed(args.tree).units
+    goal = None
+    if args.goal:
+        goal = (goal_from_file(ws.goals, args.goal, args.state, args.container) if ws.goals is not None
+                else resolve_goal(Foon.from_units(units), args.goal, None, args.state, args.container))
+    note = ""
+    if goal is not None:
+        rep = validate(units, ws.kitchen, goal, args.semantics, ws.utensils)
+        if rep.valid:
+            units = [units[i] for i in rep.order]
+        else:
+            note = f"cannot run under {args.semantics}: {rep.reason}; drawn in file order"
+            console.note(f"warning: the tree {note}")
+    rates = None if ws.profile.uniform else [ws.profile.rate(u) for u in units]
+    title = f"{Path(args.tree).name}: {len(units)} units" + (f" ({note})" if note else "")
+    g = tree_graph(units, goal=goal, rates=rates, title=title, rankdir=args.rankdir or "TB",
+                   available=available_objects(units, ws.kitchen, args.semantics))
+    code, rep = _picture(g, args.output, console)
+    if args.json and args.output:
+        dump({"tree": args.tree, "units": len(units), **rep})
+    return code
+
+
+def _render_around(args, console: Console) -> int:
+    from ..errors import UnknownGoalError
+    from ..goals import narrow
+    from ..present.render import neighbourhood_graph
+
+    ws = load(args, console, need_kitchen=False)
+    foon = ws.foon
+    label = args.around.strip().lower()
+    ids = foon.by_label.get(label)
+    if not ids:
+        raise UnknownGoalError(label, foon.by_label)
+    objs = narrow([foon.objects[i] for i in ids], args.state, args.container)
+    if not objs:
+        raise UnknownGoalError(label, [foon.objects[i].describe() for i in ids],
+                               "No object with that label has those states/container")
+    rates = None if ws.profile.uniform else [ws.profile.rate(u) for u in foon.units]
+    g, hood = neighbourhood_graph(foon, [foon.object_id[o] for o in objs], args.levels, rates,
+                                  args.max_units, args.rankdir or "LR")
+    if hood.truncated:
+        console.note(f"warning: {hood.truncated} more units are within {args.levels} level(s); drew the first "
+                     f"{len(hood.unit_ids)} (raise --max-units)")
+    code, rep = _picture(g, args.output, console)
+    if args.json and args.output:
+        dump({"around": label, "centres": len(hood.centres), "units": len(hood.unit_ids),
+              "left_out": hood.truncated, **rep})
+    return code
+
+
+def cmd_export(args, console: Console) -> int:
+    from ..export import export_texts, relevant_unit_ids, write_export
+    from ..present.report import result_text
+    from ..retrieval import retrieve
+
+    if args.json and not args.output:
+        raise InputError("--json reports the files written: give -o FILE or DIR too")
+    if args.method and not (args.goal or args.all_goals):
+        raise InputError("--method retrieves a tree: give --goal LABEL (or --all-goals) too")
+    if args.prune and (not args.goal or args.method):
+        raise InputError("--prune keeps the units of the whole FOON relevant to --goal: give --goal, not --method")
+    if args.all_goals and (not args.method or not args.output):
+        raise InputError("export --all-goals writes one tree per goal: give --method M and -o FOLDER/")
+    ws = load(args, console)
+    foon, ctx = ws.foon, ws.context()
+    if args.all_goals:
+        from .retrieve import tree_names
+
+        out = Path(args.output)
+        out.mkdir(exist_ok=True)
+        goals, statuses, written = chosen_goals(args, ws), [], []
+        for gid, name in zip(goals, tree_names(foon, goals, "")):
+            res = retrieve(ctx, gid, args.method, **method_options(args))
+            statuses.append(res.status)
+            if res.status.has_tree:
+                texts = export_texts(args.to, foon, res.unit_ids, ctx, gid, [ctx.rates[u] for u in res.unit_ids])
+                # pddl: a folder per goal (domain.pddl, problem.pddl); else NAME.suffix in the folder
+                target = f"{out / name}/" if args.to == "pddl" else out
+                written += write_export(texts, args.to, target, name)
+        console.note(f"wrote {len(written)} files to {out}")
+        if args.json:
+            dump({"format": args.to, "written": [str(w) for w in written]})
+        return worst_exit(statuses)
+    goal = ws.goal_id(args.goal, args.state, args.container) if args.goal else None
+    unit_ids = None
+    what = f"the whole FOON ({foon.n_units} units)"
+    if args.method:
+        res = retrieve(ctx, goal, args.method, **method_options(args))
+        if not res.status.has_tree:
+            console.note(result_text(res))
+            return exit_code(res.status)
+        unit_ids = res.unit_ids
+        what = f"the {res.method} tree ({res.n_units} units, {res.status.value})"
+    elif args.prune:
+        unit_ids = relevant_unit_ids(ctx, goal)
+        what = f"the {len(unit_ids)} units relevant to the goal"
+    rates = [ctx.rates[u] for u in (unit_ids if unit_ids is not None else range(foon.n_units))]
+    texts = export_texts(args.to, foon, unit_ids, ctx, goal, rates)
+    if not args.output:
+        for part, text in texts.items():
+            if part:
+                sys.stdout.write(f";;; {part}.pddl\n")
+            sys.stdout.write(text)
+        return EXIT_OK
+    written = write_export(texts, args.to, args.output, "tree" if args.method else "foon")
+    if args.json:
+        dump({"format": args.to, "what": what, "units": foon.n_units if unit_ids is None else len(unit_ids),
+              "written": [str(w) for w in written]})
+    else:
+        console.note(f"wrote {what} as {args.to}: " + ", ".join(map(str, written)))
+    return EXIT_OK

@@ -1,0 +1,79 @@
+"""``info`` (what a FOON holds) and ``validate`` (can this tree run?)."""
+from __future__ import annotations
+
+from .common import EXIT_NO_TREE, EXIT_OK, Console, add_data, dump
+
+EXAMPLES = {
+    "info": "example: foon-opt info ../shared/foon/course-2021-10/FOON.txt --json\n"
+            "         foon-opt info ../shared/foon/foon-111",
+    "validate": "example: foon-opt validate tree.txt --data ../shared/foon/course-2021-10 --goal macaroni "
+                "--semantics course\n"
+                "         foon-opt validate tree.txt --goal macaroni          (a tree for the embedded models/)",
+}
+
+
+def add_parsers(sub, fmt) -> None:
+    from .common import FOON_FORMATS, IDENTITIES
+
+    p = sub.add_parser("info", help="what a FOON holds", epilog=EXAMPLES["info"], formatter_class=fmt)
+    p.add_argument("files", nargs="+", metavar="FILE", help="FOON files or folders of subgraphs")
+    p.add_argument("--format", default="auto", choices=FOON_FORMATS)
+    p.add_argument("--identity", choices=IDENTITIES, help="how objects are compared (default: the files' rule)")
+    p.add_argument("--official-loader-quirks", action="store_true", dest="quirks",
+                   help="read official files as the official FOON loader does")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(run=cmd_info)
+
+    p = sub.add_parser("validate", help="can this task tree run?", epilog=EXAMPLES["validate"], formatter_class=fmt)
+    p.add_argument("tree", metavar="TREE", help="a task-tree file (course text format, or any FOON format)")
+    add_data(p, semantics="strict")
+    p.set_defaults(run=cmd_validate)
+
+
+def cmd_info(args, console: Console) -> int:
+    from ..analysis.summary import foon_summary
+    from ..io.foonfile import read_foon
+    from ..present.report import info_text
+
+    try:
+        foon = read_foon(args.files, args.format, warn=console.quirk, identity=args.identity, quirks=args.quirks)
+    finally:
+        console.flush()
+    info = foon_summary(foon)
+    if args.json:
+        dump(info)
+    else:
+        print(info_text(info))
+    return EXIT_OK
+
+
+def cmd_validate(args, console: Console) -> int:
+    from ..foon import Foon
+    from ..goals import goal_from_file, resolve_goal
+    from ..io.foonfile import read_parsed
+    from ..present.report import validation_text
+    from ..semantics import Semantics
+    from ..validate import validate
+
+    ws = load_world_for_tree(args, console)
+    units = read_parsed(args.tree).units
+    if ws.goals is not None:
+        goal = goal_from_file(ws.goals, args.goal, args.state, args.container)
+    else:
+        goal = resolve_goal(Foon.from_units(units), args.goal, None, args.state, args.container)
+    reports = {s: validate(units, ws.kitchen, goal, s, ws.utensils) for s in Semantics}
+    main = reports[Semantics.parse(args.semantics)]
+    if args.json:
+        dump({"tree": args.tree, "goal": goal.to_dict(), "semantics": main.semantics.value,
+              "valid": main.valid, "reports": {s.value: r.to_dict() for s, r in reports.items()}})
+    else:
+        print(validation_text(args.tree, units, goal, reports, main))
+    return EXIT_OK if main.valid else EXIT_NO_TREE
+
+
+def load_world_for_tree(args, console: Console):
+    """The data set a tree file is judged against (the tree brings its own units, so no FOON
+    is needed unless the options name one)."""
+    from .common import load
+
+    return load(args, console, need_foon=False)

@@ -1,0 +1,194 @@
+"""``retrieve``: one goal (a report, ``-o`` a tree file, ``--steps`` a recipe, ``--k`` the best
+trees), or every goal in one process (``--all-goals --out-dir DIR``)."""
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+from ..errors import InputError
+from .common import (
+    TREE_FORMATS,
+    Console,
+    add_data,
+    add_method,
+    chosen_goals,
+    dump,
+    exit_code,
+    load,
+    method_options,
+    positive_int,
+    warn_uniform,
+    worst_exit,
+)
+
+EXAMPLE = ("example: foon-opt retrieve --goal macaroni --method ilp --objective reliability -o macaroni.txt\n"
+           "         foon-opt retrieve --goal 'whipped cream' --method h1 --steps\n"
+           "         foon-opt retrieve --data ../shared/foon/course-2021-10 --goal 'greek salad' --method ilp\n"
+           "         foon-opt retrieve --data ../shared/foon/foon-111 --all-goals --method ilp --semantics strict "
+           "--out-dir out --tree-format official")
+SUMMARY_COLUMNS = ("goal", "source", "status", "n_units", "reliability", "seconds", "tree")
+
+
+def add_parsers(sub, fmt) -> None:
+    p = sub.add_parser("retrieve", help="retrieve a task tree for a goal (or for every goal)", epilog=EXAMPLE,
+                       formatter_class=fmt)
+    add_data(p, goal="many")
+    add_method(p)
+    g = p.add_argument_group("output")
+    g.add_argument("-o", "--output", metavar="TREE", help="write the tree to this file")
+    g.add_argument("--tree-format", choices=TREE_FORMATS,
+                   help="the tree file's format (default: the FOON's own: official for official FOONs)")
+    g.add_argument("--out-dir", metavar="DIR", help="with --all-goals: one tree file per goal, summary.json "
+                   "and summary.csv in DIR")
+    g.add_argument("--steps", action="store_true",
+                   help="print the tree as a numbered recipe (kitchen items first, one sentence a step)")
+    g.add_argument("--k", type=positive_int, metavar="N",
+                   help="the N best distinct trees for --objective (ilp; no-good cuts)")
+    p.set_defaults(run=cmd_retrieve)
+
+
+def tree_format(args, foon) -> str:
+    """The tree file format: as asked, else the FOON's own dialect."""
+    return args.tree_format or ("official" if "official" in foon.dialects else "course")
+
+
+def cmd_retrieve(args, console: Console) -> int:
+    if args.all_goals or args.out_dir:
+        return cmd_batch(args, console)
+    from ..io.files import write_atomic
+    from ..io.foonfile import format_tree
+    from ..present.report import result_text, shopping_line
+    from ..retrieval import retrieve
+
+    ws = load(args, console)
+    warn_uniform(args, ws, console)
+    (gid,) = chosen_goals(args, ws)
+    ctx = ws.context()
+    if args.k:
+        return print_alternatives(args, ctx, gid)
+    res = retrieve(ctx, gid, args.method, **method_options(args))
+    recipe = None
+    if args.steps and res.status.has_tree:
+        from ..present.steps import result_recipe
+        recipe = result_recipe(res, ctx)
+    if args.output and res.status.has_tree:
+        write_atomic(args.output, format_tree(res.units, tree_format(args, ws.foon)))
+        console.note(f"wrote {len(res.units)} units to {args.output}")
+    elif args.output:
+        console.note(f"no tree, so {args.output} was not written")
+    shopping = None
+    if res.status.value == "unreachable":
+        from ..analysis import shopping_list
+        shopping = shopping_list(ctx, gid)
+    if args.json:
+        d = res.to_dict()
+        if shopping is not None:
+            d["shopping_list"] = shopping.to_dict()
+        if recipe is not None:
+            d["recipe"] = recipe.to_dict()
+        dump(d)
+    else:
+        print(result_text(res, recipe))
+        if shopping is not None:
+            print(shopping_line(shopping))
+    return exit_code(res.status)
+
+
+def print_alternatives(args, ctx, gid: int) -> int:
+    """``retrieve --k`` and ``pareto``: a numbered list of proved trees."""
+    from ..analysis import k_best, pareto
+    from ..present.report import alternatives_text
+    from .common import limits
+
+    if args.command == "pareto":
+        results = pareto(ctx, gid, limits=limits(args))
+        title = "Pareto front: fewest units against highest reliability"
+    else:
+        if args.method != "ilp":
+            raise InputError("--k needs --method ilp")
+        from ..io.profile import read_costs
+        results = k_best(ctx, gid, args.k, args.objective, limits=limits(args),
+                         costs=read_costs(args.costs) if args.costs else None)
+        title = f"the {args.k} best distinct trees for '{args.objective}'"
+    if args.json:
+        dump({"title": title, "results": [r.to_dict() for r in results]})
+    else:
+        print(alternatives_text(title, results))
+    return exit_code(results[0].status) if results else 1
+
+
+def _slug(text: str) -> str:
+    return re.sub(r"[^a-z0-9]+", "_", text.lower()).strip("_")[:80] or "goal"
+
+
+def tree_names(foon, goals: list[int], suffix: str) -> list[str]:
+    """A file name per goal: the goal's source file (``0001-whipped_cream.txt``), else a slug
+    of its label; names never leave the output folder and never repeat."""
+    names, seen = [], set()
+    for g in goals:
+        obj = foon.objects[g]
+        source = foon.goal_files.get(obj)
+        stem = re.sub(r"[^A-Za-z0-9_.-]+", "_", Path(source).stem).strip("._") if source else ""
+        stem = stem or _slug(obj.label)
+        name, n = stem + suffix, 2
+        while name in seen:
+            name, n = f"{stem}-{n}{suffix}", n + 1
+        seen.add(name)
+        names.append(name)
+    return names
+
+
+def cmd_batch(args, console: Console) -> int:
+    """Every goal in one process: a tree file per goal, ``summary.json`` and ``summary.csv``."""
+    import csv
+    import io
+    import json
+
+    from ..io.files import write_atomic
+    from ..io.foonfile import format_tree
+    from ..present.progress import Progress
+    from ..present.report import batch_text
+    from ..retrieval import retrieve
+
+    if not (args.all_goals and args.out_dir):
+        raise InputError("a batch needs --all-goals and --out-dir DIR together")
+    if args.output or args.k or args.steps:
+        raise InputError("-o, --k and --steps are for one goal; a batch writes its trees to --out-dir")
+    out = Path(args.out_dir)
+    if out.exists() and not out.is_dir():
+        raise InputError(f"--out-dir {out}: not a folder")
+    if not out.parent.is_dir():
+        raise InputError(f"--out-dir {out}: folder {out.parent} does not exist; create it first")
+    out.mkdir(exist_ok=True)
+    ws = load(args, console)
+    warn_uniform(args, ws, console)
+    goals = chosen_goals(args, ws)
+    fmt = tree_format(args, ws.foon)
+    names = tree_names(ws.foon, goals, ".json" if fmt == "json" else ".txt")
+    ctx, options = ws.context(), method_options(args)
+    progress = Progress(len(goals), label="retrieve", quiet=console.quiet or len(goals) < 5)
+    rows, statuses = [], []
+    for gid, name in zip(goals, names):
+        res = retrieve(ctx, gid, args.method, **options)
+        statuses.append(res.status)
+        if res.status.has_tree:
+            write_atomic(out / name, format_tree(res.units, fmt))
+        goal = ws.foon.objects[gid]
+        rows.append({"goal": goal.describe(), "source": ws.foon.goal_files.get(goal) or None,
+                     "status": res.status.value, "n_units": res.n_units if res.status.has_tree else None,
+                     "reliability": res.reliability if res.status.has_tree else None,
+                     "seconds": round(res.seconds, 6), "tree": name if res.status.has_tree else None})
+        progress.step(name)
+    write_atomic(out / "summary.json", json.dumps(rows, indent=2) + "\n")
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=SUMMARY_COLUMNS, lineterminator="\n")
+    w.writeheader()
+    w.writerows({k: ("" if v is None else v) for k, v in r.items()} for r in rows)
+    write_atomic(out / "summary.csv", buf.getvalue())
+    made = sum(s.has_tree for s in statuses)
+    console.note(f"wrote {made} tree files ({fmt}), summary.json and summary.csv to {out}")
+    if args.json:
+        dump(rows)
+    else:
+        print(batch_text(rows))
+    return worst_exit(statuses)

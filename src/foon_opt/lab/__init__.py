@@ -1,0 +1,1 @@
+"""Experiment support: seeded synthetic FOONs and resumable experiment grids."""

@@ -1,0 +1,216 @@
+"""The one simulator of execution on integer ids, and what is built on it.
+
+A plan is a sequence of unit ids. :func:`run` fires units from the objects at hand: either
+in the order given, stopping at the first unit that cannot run, or any unit that can run,
+the lowest id first. Everything else here (validity, an execution order, the units that
+can run, trimming, minimal sub-trees) and the object-level validator
+(:func:`foon_opt.validate.validate`) are answers read off :func:`run`. A unit's own output
+never satisfies its own input: a unit runs only on what was at hand before it.
+"""
+from __future__ import annotations
+
+import heapq
+from collections.abc import Iterable, Sequence
+
+import numpy as np
+
+from .problem import PlanningProblem
+
+__all__ = ["run", "is_valid_plan", "execution_order", "runnable", "trim_plan", "minimal_subtree",
+           "plan_cost"]
+
+
+def run(initial: Sequence[bool], inputs: Sequence[Sequence[int]], outputs: Sequence[Sequence[int]],
+        units: Iterable[int], *, in_order: bool = False) -> tuple[list[int], set[int]]:
+    """Fire ``units`` from the objects ``initial`` marks; the fired units and the objects made.
+
+    Parameters
+    ----------
+    initial : sequence of bool
+        Per object id: at hand before anything runs.
+    inputs, outputs : sequence of sequences of int
+        Per unit id, the objects it needs and the objects it makes.
+    units : iterable of int
+        The plan (unit ids); repeats are run once.
+    in_order : bool
+        True: run them in the order given and stop at the first that cannot run. False: run
+        any unit that can run, the lowest id first, until none can.
+
+    Returns
+    -------
+    (list of int, set of int)
+        The units fired, in firing order, and the objects they made that were not at hand.
+
+    Examples
+    --------
+    >>> ins, outs = [[1], [0]], [[2], [1]]          # unit 0 needs 1, unit 1 makes 1 from 0
+    >>> run([True, False, False], ins, outs, [0, 1])
+    ([1, 0], {1, 2})
+    >>> run([True, False, False], ins, outs, [0, 1], in_order=True)
+    ([], set())
+    """
+    made: set[int] = set()
+    fired: list[int] = []
+    if in_order:
+        for u in dict.fromkeys(units):
+            if not all(initial[o] or o in made for o in inputs[u]):
+                break
+            fired.append(u)
+            made.update(o for o in outputs[u] if not initial[o])
+        return fired, made
+    need: dict[int, int] = {}
+    waiting: dict[int, list[int]] = {}
+    heap: list[int] = []
+    for u in set(units):
+        missing = {o for o in inputs[u] if not initial[o]}
+        need[u] = len(missing)
+        for o in missing:
+            waiting.setdefault(o, []).append(u)
+        if not missing:
+            heap.append(u)
+    heapq.heapify(heap)
+    while heap:
+        u = heapq.heappop(heap)
+        fired.append(u)
+        for o in outputs[u]:
+            if initial[o] or o in made:
+                continue
+            made.add(o)
+            for v in waiting.pop(o, ()):
+                need[v] -= 1
+                if need[v] == 0:
+                    heapq.heappush(heap, v)
+    return fired, made
+
+
+def _lists(problem: PlanningProblem):
+    return problem.initial, problem.unit_input_lists, problem.unit_output_lists
+
+
+def is_valid_plan(problem: PlanningProblem, units) -> bool:
+    """Does executing ``units`` in this order from the kitchen make the goal?
+
+    Examples
+    --------
+    >>> p = PlanningProblem.from_lists(3, [[0], [1]], [[1], [2]], [0], 2)
+    >>> is_valid_plan(p, [0, 1]), is_valid_plan(p, [1, 0])
+    (True, False)
+    """
+    units = [int(u) for u in units]
+    if any(not 0 <= u < problem.n_units for u in units):
+        return False
+    fired, made = run(*_lists(problem), units, in_order=True)
+    return len(fired) == len(set(units)) and bool(problem.initial[problem.goal] or problem.goal in made)
+
+
+def execution_order(problem: PlanningProblem, units) -> list[int] | None:
+    """An execution order of a set of units (lowest id first among those that can run), or
+    ``None`` when some cannot run. Whether the goal is made is not checked.
+
+    Examples
+    --------
+    >>> p = PlanningProblem.from_lists(3, [[0], [1]], [[1], [2]], [0], 2)
+    >>> execution_order(p, [1, 0])
+    [0, 1]
+    """
+    units = {int(u) for u in units}
+    fired, _ = run(*_lists(problem), units)
+    return fired if len(fired) == len(units) else None
+
+
+def runnable(problem: PlanningProblem, units) -> list[int]:
+    """The units of ``units`` that can run from the kitchen, in firing order (lowest id first)."""
+    return run(*_lists(problem), {int(u) for u in units})[0]
+
+
+def trim_plan(problem: PlanningProblem, order: list[int]) -> list[int]:
+    """Drop units of a valid plan that the goal does not need (keeps the order).
+
+    Simulates ``order``, records each object's first achiever, and keeps the first
+    achievers reachable backward from the goal. Never increases a nonnegative cost.
+
+    Examples
+    --------
+    >>> p = PlanningProblem.from_lists(4, [[0], [0], [1]], [[1], [3], [2]], [0], 2)
+    >>> trim_plan(p, [0, 1, 2])
+    [0, 2]
+    """
+    initial, ins, outs = _lists(problem)
+    first: dict[int, int] = {}
+    for u in order:
+        for o in outs[u]:
+            if not initial[o] and o not in first:
+                first[o] = u
+    keep, stack, seen = set(), [problem.goal], {problem.goal}
+    while stack:
+        o = stack.pop()
+        if initial[o]:
+            continue
+        u = first[o]
+        if u in keep:
+            continue
+        keep.add(u)
+        for i in ins[u]:
+            if i not in seen:
+                seen.add(i)
+                stack.append(i)
+    return [u for u in order if u in keep]
+
+
+def minimal_subtree(problem: PlanningProblem, plan: list[int], cost=None) -> list[int]:
+    """An inclusion-minimal valid sub-plan of a valid plan, in an execution order.
+
+    A unit ``u`` is dropped when the units of ``plan`` other than ``u`` that can still run
+    make the goal; the units that then cannot run, or that the goal no longer needs, go too
+    (:func:`trim_plan`). Repeated until no unit can be dropped. The result has no valid
+    proper subset: if ``T'`` inside ``T`` were a valid plan, any ``u`` of ``T`` outside ``T'``
+    would have been dropped, because the units of ``T'`` still run without it. With
+    nonnegative costs it is never dearer than ``plan``.
+
+    Parameters
+    ----------
+    problem : PlanningProblem
+    plan : list of int
+        A valid plan (unit ids).
+    cost : array_like, optional
+        Cost per unit: dearer units are tried first (then later ones).
+
+    Raises
+    ------
+    ValueError
+        ``plan`` is not a valid plan.
+
+    Examples
+    --------
+    >>> # unit 0 makes 1 and 2; unit 1 makes 1 again; goal 3 needs 1 and 2 (unit 2)
+    >>> p = PlanningProblem.from_lists(4, [[0], [0], [1, 2]], [[1, 2], [1], [3]], [0], 3)
+    >>> minimal_subtree(p, [1, 0, 2])
+    [0, 2]
+    """
+    keep = execution_order(problem, plan)
+    if keep is None or not is_valid_plan(problem, keep):
+        raise ValueError("minimal_subtree needs a valid plan (every unit runs, the goal is made)")
+    c = None if cost is None else np.asarray(cost, dtype=float)
+    changed = True
+    while changed:
+        changed = False
+        pos = {u: i for i, u in enumerate(keep)}
+        for u in sorted(keep, key=lambda u: (-(c[u] if c is not None else 0.0), -pos[u])):
+            rest = runnable(problem, [v for v in keep if v != u])
+            if is_valid_plan(problem, rest):
+                keep = trim_plan(problem, rest)
+                changed = True
+                break
+    return keep
+
+
+def plan_cost(unit_cost, units) -> float:
+    """Sum of the costs of the distinct units of a plan.
+
+    Examples
+    --------
+    >>> plan_cost([1.0, 2.0, 4.0], [2, 0, 2])
+    5.0
+    """
+    ids = sorted({int(u) for u in units})
+    return float(np.asarray(unit_cost, dtype=float)[ids].sum()) if ids else 0.0

@@ -1,0 +1,44 @@
+"""When a bound proves a tree optimal: one tolerance, one integrality test, one gap."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+#: Relative tolerance when a tree's cost is compared with a (float) lower bound.
+PROOF_TOL = 1e-6
+
+
+def is_integral(costs) -> bool:
+    """Every cost is a whole number, so an optimum is at least the ceiling of any bound.
+
+    >>> is_integral([1.0, 2.0]), is_integral([0.5])
+    (True, False)
+    """
+    c = np.asarray(costs, dtype=float)
+    return bool(np.all(np.abs(c - np.round(c)) < 1e-9))
+
+
+def closes(value: float, bound: float | None, integral: bool) -> bool:
+    """Does the proved lower bound ``bound`` meet a tree of cost ``value``?
+
+    >>> closes(3.0, 2.4, True), closes(3.0, 2.4, False), closes(3.0, None, True)
+    (True, False, False)
+    """
+    if bound is None:
+        return False
+    if integral:
+        bound = math.ceil(bound - PROOF_TOL * max(1.0, abs(bound)))
+    return value <= bound + PROOF_TOL * max(1.0, abs(bound))
+
+
+def gap(value: float | None, bound: float | None) -> float | None:
+    """``(value - bound) / |value|``, at least 0; ``None`` when either is unknown.
+
+    >>> gap(4.0, 3.0), gap(4.0, None)
+    (0.25, None)
+    """
+    if value is None or bound is None:
+        return None
+    g = max(0.0, (value - bound) / max(abs(value), 1e-9))
+    return 0.0 if g < PROOF_TOL * 10 else g

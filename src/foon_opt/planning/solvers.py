@@ -1,0 +1,257 @@
+"""The one gateway to the solvers: every MIP and LP of foon_opt is solved here.
+
+``solve_mip`` gives the matrices to HiGHS (through cvxpy) or to ``scipy.optimize.milp``;
+``solve_lp`` gives the relaxation to Clarabel's own Python API (no cvxpy needed). Each
+solver's own status is mapped once, here, to an :class:`Outcome`; a solver that fails
+(raises, or answers with a status that is neither a solution, an infeasibility proof nor a
+limit) is an ``ERROR``, and ``solve_mip`` then retries with the other backend before it
+reports one. Solver output never reaches the user's stdout or stderr: the C libraries'
+writes are captured for the duration of a call (the last captured line goes into the
+message when a solver fails). The MIP is never warm-started: HiGHS 1.16 given a MIP start
+through cvxpy's cache mapped it into presolve's space, proved the optimum there and then
+returned the original, worse start as "optimal" (course-2021-10, grilled cheese sandwich).
+"""
+from __future__ import annotations
+
+import contextlib
+import ctypes
+import os
+import sys
+import tempfile
+import time
+import warnings
+from dataclasses import dataclass
+from enum import Enum
+from functools import cache
+from importlib import metadata
+
+import numpy as np
+import scipy.sparse as sp
+
+from .limits import Deadline
+
+__all__ = ["Outcome", "Answer", "solve_mip", "solve_lp", "quiet_output", "version", "BACKENDS"]
+
+
+class Outcome(str, Enum):
+    """What a solver established."""
+
+    OPTIMAL = "optimal"          # solved to its tolerances; ``x`` holds the solution
+    INFEASIBLE = "infeasible"    # proved infeasible
+    LIMIT = "limit"              # stopped at the time limit; ``x`` holds an incumbent, if any
+    ERROR = "error"              # failed: nothing is known
+
+
+@dataclass
+class Answer:
+    """One solver call: its outcome, a point, the proved bound, and who said so."""
+
+    outcome: Outcome
+    x: np.ndarray | None = None
+    bound: float | None = None         # proved lower bound (MIP dual bound, LP dual objective)
+    solver: str = ""
+    version: str = ""
+    seconds: float = 0.0
+    compile_seconds: float = 0.0
+    message: str = ""
+
+
+@cache
+def version(dist: str) -> str:
+    """The installed version of a package (``"unknown"`` when it cannot be found)."""
+    try:
+        return metadata.version(dist)
+    except metadata.PackageNotFoundError:  # pragma: no cover - depends on the install
+        return "unknown"
+
+
+# -- quiet output ------------------------------------------------------------------------------
+
+def _c_fflush() -> None:
+    try:
+        ctypes.CDLL(None).fflush(None)
+    except (OSError, AttributeError):  # pragma: no cover - exotic platforms
+        pass
+
+
+@contextlib.contextmanager
+def quiet_output():
+    """Capture C-level writes to file descriptors 1 and 2 (HiGHS prints its banner on stdout
+    the first time it runs, whatever its options say). Yields a list that holds the
+    captured text afterwards. Not thread-safe: file descriptors are process-wide."""
+    captured: list[str] = []
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (AttributeError, ValueError, OSError):
+            pass
+    try:
+        saved = [os.dup(1), os.dup(2)]
+    except OSError:                  # no descriptor to protect
+        yield captured
+        return
+    with tempfile.TemporaryFile() as sink:
+        try:
+            os.dup2(sink.fileno(), 1)
+            os.dup2(sink.fileno(), 2)
+            yield captured
+        finally:
+            _c_fflush()
+            os.dup2(saved[0], 1)
+            os.dup2(saved[1], 2)
+            for fd in saved:
+                os.close(fd)
+            sink.seek(0)
+            captured.append(sink.read().decode("utf-8", "replace"))
+
+
+def _last_line(captured: list[str]) -> str:
+    lines = [l.strip() for l in "".join(captured).splitlines() if l.strip()]
+    return f" (solver output: {lines[-1][:200]})" if lines else ""
+
+
+# -- MIP backends --------------------------------------------------------------------------------
+
+def _highs(A, b, c, lb, ub, integer, deadline: Deadline) -> Answer:
+    """HiGHS through cvxpy: one variable vector, one sparse block of rows."""
+    t0 = time.perf_counter()
+    name, ver = "HiGHS", version("highspy")
+    try:
+        import cvxpy as cp
+    except ImportError as e:  # pragma: no cover - a dependency
+        return Answer(Outcome.ERROR, solver=name, version=ver, message=f"cvxpy cannot be imported: {e}")
+    kw = {"boolean": (np.flatnonzero(integer),)} if integer.any() else {}
+    z = cp.Variable(A.shape[1], bounds=[lb, ub], **kw)
+    prob = cp.Problem(cp.Minimize(c @ z), [A @ z <= b])
+    opts = {"mip_rel_gap": deadline.mip_gap}
+    captured: list[str] = []
+    try:
+        prob.get_problem_data(cp.HIGHS)          # compile now, to time it apart from the solve
+        t_comp = time.perf_counter() - t0
+        left = deadline.remaining()
+        if left is not None:
+            opts["time_limit"] = left
+        t1 = time.perf_counter()
+        with quiet_output() as captured, warnings.catch_warnings():
+            warnings.simplefilter("ignore", UserWarning)   # "may be inaccurate" on a time limit
+            prob.solve(solver=cp.HIGHS, verbose=False, **opts)
+    except (cp.error.SolverError, ValueError, ArithmeticError) as e:
+        return Answer(Outcome.ERROR, solver=name, version=ver, seconds=time.perf_counter() - t0,
+                      message=f"HiGHS failed: {e}{_last_line(captured)}")
+    seconds = time.perf_counter() - t1
+    info = prob.solver_stats.extra_stats if prob.solver_stats is not None else None
+    bound = getattr(info, "mip_dual_bound", None)
+    bound = float(bound) if bound is not None and np.isfinite(bound) else None
+    # On a time limit cvxpy says user_limit even when HiGHS holds no incumbent (values zeros).
+    has_x = z.value is not None and (info is None or getattr(info, "primal_solution_status", 2) == 2)
+    x = np.asarray(z.value, dtype=float) if has_x else None
+    common = dict(solver=name, version=ver, seconds=seconds, compile_seconds=t_comp)
+    if prob.status == cp.OPTIMAL and x is not None:
+        return Answer(Outcome.OPTIMAL, x, bound, **common)
+    if prob.status in (cp.INFEASIBLE, cp.INFEASIBLE_INACCURATE):
+        return Answer(Outcome.INFEASIBLE, **common, message="HiGHS: infeasible")
+    if prob.status == cp.USER_LIMIT:
+        return Answer(Outcome.LIMIT, x, bound, **common, message="HiGHS: time limit")
+    return Answer(Outcome.ERROR, **common, message=f"HiGHS returned status {prob.status}{_last_line(captured)}")
+
+
+def _scipy(A, b, c, lb, ub, integer, deadline: Deadline) -> Answer:
+    """``scipy.optimize.milp`` (scipy's own build of HiGHS) on the same matrices."""
+    from scipy.optimize import Bounds, LinearConstraint, milp
+
+    name, ver = "scipy.optimize.milp", version("scipy")
+    opts = {"mip_rel_gap": deadline.mip_gap, "disp": False}
+    left = deadline.remaining()
+    if left is not None:
+        opts["time_limit"] = left
+    t0 = time.perf_counter()
+    captured: list[str] = []
+    try:
+        with quiet_output() as captured:
+            res = milp(c, integrality=integer.astype(int), bounds=Bounds(lb, ub),
+                       constraints=LinearConstraint(A, -np.inf, b), options=opts)
+    except (ValueError, ArithmeticError, RuntimeError) as e:
+        return Answer(Outcome.ERROR, solver=name, version=ver, seconds=time.perf_counter() - t0,
+                      message=f"scipy.optimize.milp failed: {e}{_last_line(captured)}")
+    common = dict(solver=name, version=ver, seconds=time.perf_counter() - t0)
+    bound = getattr(res, "mip_dual_bound", None)
+    bound = float(bound) if bound is not None and np.isfinite(bound) else None
+    x = None if res.x is None else np.asarray(res.x, dtype=float)
+    if res.status == 0 and x is not None:
+        return Answer(Outcome.OPTIMAL, x, bound, **common)
+    if res.status == 2:
+        return Answer(Outcome.INFEASIBLE, **common, message=f"scipy: {res.message}")
+    if res.status == 1:
+        return Answer(Outcome.LIMIT, x, bound, **common, message=f"scipy: {res.message}")
+    return Answer(Outcome.ERROR, **common, message=f"scipy.optimize.milp: {res.message}{_last_line(captured)}")
+
+
+#: The MIP backends, by name; ``solve_mip`` tries the one asked for, then the others.
+BACKENDS = {"highs": _highs, "scipy": _scipy}
+
+
+def solve_mip(A: sp.csr_matrix, b: np.ndarray, c: np.ndarray, lb: np.ndarray, ub: np.ndarray,
+              integer: np.ndarray, deadline: Deadline, backend: str = "highs") -> Answer:
+    """``min c @ z  s.t.  A z <= b, lb <= z <= ub, z[integer] integral``.
+
+    A backend that fails is followed by the next one on the same matrices; only when all
+    fail is the answer an ``ERROR``, whose message names every solver, its version and what
+    it said.
+    """
+    if backend not in BACKENDS:
+        raise ValueError(f"unknown MIP backend {backend!r}; choose from {', '.join(BACKENDS)}")
+    failures: list[str] = []
+    spent = compile_s = 0.0
+    for name in [backend] + [k for k in BACKENDS if k != backend]:
+        ans = BACKENDS[name](A, b, c, lb, ub, integer, deadline)
+        spent += ans.seconds
+        compile_s += ans.compile_seconds
+        if ans.outcome is not Outcome.ERROR:
+            if failures:
+                ans.message = "; ".join(failures + [f"solved by {ans.solver} {ans.version}", ans.message]).strip("; ")
+            ans.seconds, ans.compile_seconds = spent, compile_s
+            return ans
+        failures.append(f"{ans.solver} {ans.version} failed: {ans.message}")
+        if deadline.expired():
+            break
+    return Answer(Outcome.ERROR, solver=" and ".join(f.split(" failed")[0] for f in failures), seconds=spent,
+                  compile_seconds=compile_s, message="; ".join(failures))
+
+
+def solve_lp(A: sp.csr_matrix, b: np.ndarray, c: np.ndarray, lb: np.ndarray, ub: np.ndarray,
+             deadline: Deadline) -> Answer:
+    """The LP ``min c @ z  s.t.  A z <= b, lb <= z <= ub`` by Clarabel's own API.
+
+    ``bound`` is the dual objective, a lower bound on the optimum by weak duality (up to
+    Clarabel's tolerances, 1e-8); it is set only when Clarabel reports ``Solved``.
+    """
+    import clarabel
+
+    t0 = time.perf_counter()
+    name, ver = "Clarabel", version("clarabel")
+    n = A.shape[1]
+    eye = sp.identity(n, format="csr")
+    up, lo = np.isfinite(ub), np.isfinite(lb)
+    G = sp.vstack([A, eye[up], -eye[lo]]).tocsc()
+    h = np.concatenate([b, ub[up], -lb[lo]])
+    settings = clarabel.DefaultSettings()
+    settings.verbose = False
+    left = deadline.remaining()
+    if left is not None:
+        settings.time_limit = left
+    try:
+        with quiet_output():
+            sol = clarabel.DefaultSolver(sp.csc_matrix((n, n)), np.asarray(c, dtype=float), G, h,
+                                         [clarabel.NonnegativeConeT(G.shape[0])], settings).solve()
+    except (ValueError, ArithmeticError, RuntimeError) as e:  # pragma: no cover - solver internals
+        return Answer(Outcome.ERROR, solver=name, version=ver, seconds=time.perf_counter() - t0,
+                      message=f"Clarabel failed: {e}")
+    status = str(sol.status)
+    common = dict(solver=name, version=ver, seconds=time.perf_counter() - t0)
+    if status == "Solved":
+        return Answer(Outcome.OPTIMAL, np.asarray(sol.x, dtype=float), float(sol.obj_val_dual), **common)
+    if status == "PrimalInfeasible":
+        return Answer(Outcome.INFEASIBLE, **common, message="Clarabel: infeasible")
+    if status in ("MaxTime", "MaxIterations", "AlmostSolved"):
+        return Answer(Outcome.LIMIT, **common, message=f"Clarabel: {status}")
+    return Answer(Outcome.ERROR, **common, message=f"Clarabel: {status}")

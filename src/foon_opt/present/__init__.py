@@ -1,0 +1,1 @@
+"""Presentation: report text, recipes a person can follow, pictures, progress."""

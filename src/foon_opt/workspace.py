@@ -1,0 +1,295 @@
+"""Load a data set once, then retrieve, validate, compare and draw by goal label.
+
+A data set is a FOON, a kitchen, goals, a robot profile and a utensil list. :func:`load`
+finds them in a folder by their usual names (course-2021-10's layout; a folder of official
+subgraphs, whose kitchen is the official default rule), takes any part given on its own
+instead, and never mixes the embedded ``models/`` into a user's data: a missing profile
+means every rate is 1, a missing kitchen is an error (or the official rule for official
+data), and :attr:`Workspace.notes` says what was assumed.
+
+>>> ws = load("models")
+>>> r = ws.retrieve("tea cup", method="ilp")
+>>> r.status.value, r.n_units
+('optimal', 9)
+"""
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+from .defaults import models_dir
+from .errors import InputError
+from .foon import Foon
+from .goals import resolve_goal
+from .model import FunctionalUnit, ObjectNode
+from .profile import Profile, uniform_profile
+from .retrieval import RETRIEVERS, retrieve
+from .retrieval.context import Context
+from .retrieval.result import Result
+from .semantics import Semantics
+from .validate import ValidationReport, validate
+
+#: ``kitchen=OFFICIAL``: the official FOON code's default kitchen rule on the FOON read.
+OFFICIAL = "official"
+FOON_NAMES = ("FOON.txt", "foon.txt", "FOON.json", "foon.json")
+KITCHEN_NAMES = ("kitchen.json", "kitchen.txt")
+GOAL_NAMES = ("goal_nodes.json", "goal_nodes.txt", "goals.json", "goals.txt")
+PROFILE_NAMES = ("motion.txt", "profile.txt")
+UTENSIL_NAMES = ("utensils.txt",)
+_PARTS = KITCHEN_NAMES + GOAL_NAMES + PROFILE_NAMES + UTENSIL_NAMES
+
+
+def _first(folder: Path, names: Sequence[str]) -> Path | None:
+    return next((folder / n for n in names if (folder / n).is_file()), None)
+
+
+@dataclass(frozen=True)
+class DataFiles:
+    """Where each part of a data set is. ``kitchen`` is a file or :data:`OFFICIAL`."""
+
+    foon: tuple[Path, ...]
+    kitchen: Path | str | None = None
+    goals: Path | None = None
+    profile: Path | None = None
+    utensils: Path | None = None
+    origin: str = "files"
+
+    @classmethod
+    def in_folder(cls, folder: str | Path) -> "DataFiles":
+        """The parts of a data folder by their usual names; ``"models"`` is the embedded demo
+        data wherever foon_opt is installed. A folder without a ``FOON.txt`` is a folder of
+        subgraphs (merged), and its kitchen is the official rule unless it holds a kitchen file."""
+        folder = Path(folder)
+        if str(folder) == "models" and not (folder / "foon.txt").is_file():
+            folder = models_dir()
+        if not folder.is_dir():
+            raise InputError(f"--data {folder}: not a folder; give a folder holding FOON.txt (and kitchen.json, "
+                             "goal_nodes.json, motion.txt, utensils.txt) or a folder of subgraph files")
+        foon = _first(folder, FOON_NAMES)
+        if foon is not None:
+            parts: tuple[Path, ...] = (foon,)
+        else:
+            parts = tuple(sorted(f for f in folder.iterdir() if f.is_file() and f.name not in _PARTS
+                                 and f.suffix.lower() in (".txt", ".json")))
+            if not parts:
+                raise InputError(f"--data {folder}: no FOON.txt and no subgraph files (*.txt, *.json) in it")
+        kitchen = _first(folder, KITCHEN_NAMES) or (OFFICIAL if foon is None else None)
+        return cls(parts, kitchen, _first(folder, GOAL_NAMES), _first(folder, PROFILE_NAMES),
+                   _first(folder, UTENSIL_NAMES), str(folder))
+
+    @classmethod
+    def embedded(cls) -> "DataFiles":
+        """The demo FOON, kitchen, goals, profile and utensils in ``models/``."""
+        m = models_dir()
+        return cls((m / "foon.txt",), m / "kitchen.json", m / "goals.json", m / "profile.txt",
+                   m / "utensils.txt", "models")
+
+    @classmethod
+    def choose(cls, data: str | Path | None = None, *, foon=None, kitchen=None, goals=None, profile=None,
+               utensils=None) -> "DataFiles":
+        """The parts to read. A data folder gives every part it holds and each part given on
+        its own takes its place (a bare name not found here is looked up in the folder). The
+        embedded models are used only when nothing at all is given: a user's data never gets
+        an embedded kitchen, profile, goals or utensils."""
+        given = {"kitchen": kitchen, "goals": goals, "profile": profile, "utensils": utensils}
+        if data is not None:
+            base = cls.in_folder(data)
+            folder = Path(base.origin)
+        elif foon is None and all(v is None for v in given.values()):
+            return cls.embedded()
+        else:
+            base, folder = cls(()), None
+
+        def where(v) -> Path | str:
+            if v == OFFICIAL:
+                return v
+            p = Path(v)
+            if folder is not None and not p.exists() and (folder / p).exists():
+                return folder / p
+            return p
+
+        if foon is not None:
+            paths = [foon] if isinstance(foon, (str, Path)) else list(foon)
+            base = replace(base, foon=tuple(Path(where(p)) for p in paths))
+        return replace(base, **{k: where(v) for k, v in given.items() if v is not None})
+
+
+@dataclass(eq=False)
+class Workspace:
+    """A loaded data set: the FOON, the kitchen, goals, profile and utensils, ready to query.
+
+    Methods take a goal as a label (narrowed by the goals file, ``states`` or ``container``),
+    an :class:`~foon_opt.model.ObjectNode` or an object id.
+    """
+
+    foon: Foon
+    kitchen: frozenset[ObjectNode]
+    goals: list[ObjectNode] | None = None
+    profile: Profile = field(default_factory=uniform_profile)
+    utensils: frozenset[str] = frozenset()
+    semantics: Semantics = Semantics.COURSE
+    notes: list[str] = field(default_factory=list)
+    files: DataFiles | None = None
+
+    def __post_init__(self) -> None:
+        self.semantics = Semantics.parse(self.semantics)
+        self._context = Context(self.foon, self.kitchen, self.profile, self.semantics, self.utensils)
+
+    def __repr__(self) -> str:
+        where = f" from {self.files.origin}" if self.files is not None else ""
+        return (f"<Workspace{where}: {self.foon.n_units} units, {len(self.kitchen)} kitchen objects, "
+                f"{len(self.goals) if self.goals is not None else 0} goals, {self.semantics.value} semantics>")
+
+    def context(self, semantics: Semantics | str | None = None) -> Context:
+        """The retrieval context (under another semantics when asked)."""
+        return self._context if semantics is None else self._context.under(semantics)
+
+    # -- goals -----------------------------------------------------------------------------------
+    def goal_id(self, goal: str | ObjectNode | int, states: Sequence[str] | None = None,
+                container: str | None = None) -> int:
+        """The object id of a goal given as a label, an object or an id."""
+        if isinstance(goal, int):
+            if not 0 <= goal < self.foon.n_objects:
+                raise InputError(f"object id {goal} is not in [0, {self.foon.n_objects})")
+            return goal
+        if isinstance(goal, ObjectNode):
+            gid = self.foon.object_id.get(goal.with_identity(self.foon.identity))
+            if gid is None:
+                raise InputError(f"{goal.describe()} is not an object of this FOON")
+            return gid
+        return self.foon.object_id[resolve_goal(self.foon, goal, self.goals, list(states or ()) or None, container)]
+
+    def goal(self, goal: str | ObjectNode | int, **narrow) -> ObjectNode:
+        """The goal object."""
+        return self.foon.objects[self.goal_id(goal, **narrow)]
+
+    def all_goals(self) -> list[ObjectNode]:
+        """The goals of the goals file that this FOON holds, else the FOON's goal-marked objects."""
+        if self.goals is not None:
+            return [g for g in (g.with_identity(self.foon.identity) for g in self.goals) if g in self.foon.object_id]
+        return list(self.foon.goals)
+
+    # -- queries ---------------------------------------------------------------------------------
+    def retrieve(self, goal, method: str = "ilp", *, semantics: Semantics | str | None = None,
+                 states: Sequence[str] | None = None, container: str | None = None, **options) -> Result:
+        """A task tree for ``goal`` by ``method`` (one of :data:`~foon_opt.retrieval.RETRIEVERS`),
+        validated; ``options`` go to the retriever (``objective``, ``time_limit``, ...)."""
+        if method not in RETRIEVERS:
+            raise InputError(f"unknown method {method!r}; choose from {', '.join(RETRIEVERS)}")
+        return retrieve(self.context(semantics), self.goal_id(goal, states, container), method, **options)
+
+    def validate(self, tree: Result | Sequence[FunctionalUnit] | str | Path, goal=None, *,
+                 semantics: Semantics | str | None = None) -> ValidationReport:
+        """Can ``tree`` (a result, units, or a tree file) run from the kitchen and make ``goal``?"""
+        if isinstance(tree, Result):
+            units, goal = tree.units, tree.goal if goal is None else goal
+        elif isinstance(tree, (str, Path)):
+            from .io.foonfile import read_parsed
+            units = read_parsed(tree).units
+        else:
+            units = list(tree)
+        if goal is None:
+            raise InputError("give the goal the tree should make")
+        return validate(units, self.kitchen, self.goal(goal), semantics or self.semantics, self.utensils)
+
+    def compare(self, goals: Iterable | None = None, methods: Sequence[str] | None = None,
+                trees: dict[str, dict[str, Path]] | None = None, time_limit: float | None = None) -> list:
+        """Rows of :func:`foon_opt.analysis.compare.compare` (``pandas.DataFrame(rows)`` takes them)."""
+        from .analysis.compare import DEFAULT_METHODS, compare
+
+        chosen = [self.goal(g) for g in goals] if goals is not None else self.all_goals()
+        return compare(self._context, chosen, tuple(methods or DEFAULT_METHODS), trees, time_limit)
+
+    def picture(self, what: Result | Sequence[FunctionalUnit], goal=None, *, title: str = ""):
+        """A :class:`~foon_opt.present.render.Graph` of a tree (shown inline in Jupyter);
+        ``.write(path)`` saves it as SVG, PNG, PDF or DOT."""
+        from .present.render import available_objects, tree_graph
+
+        ctx = self._context
+        if isinstance(what, Result):
+            units, goal_obj = what.units, what.goal
+            rates = [ctx.rates[u] for u in what.unit_ids]
+            title = title or f"{what.goal.label}: {what.method}, {what.n_units} units, {what.status.value}"
+        else:
+            units, goal_obj, rates = list(what), (self.goal(goal) if goal is not None else None), None
+        return tree_graph(units, goal=goal_obj, rates=rates, title=title,
+                          available=available_objects(units, ctx.kitchen, ctx.semantics))
+
+    def graph(self, what: Result | Sequence[int] | None = None):
+        """The networkx graph of the FOON, or of a tree (a result or unit ids)."""
+        from .export.graph import foon_graph
+
+        ids = what.unit_ids if isinstance(what, Result) else (None if what is None else list(what))
+        goal = self.foon.object_id[what.goal] if isinstance(what, Result) else None
+        return foon_graph(self.foon, ids, self._context, goal)
+
+
+def load(data: str | Path | None = None, *, foon=None, kitchen=None, goals=None, profile=None, utensils=None,
+         semantics: Semantics | str = Semantics.COURSE, identity: str | None = None, quirks: bool = False,
+         warn: Callable[[str], None] | None = None) -> Workspace:
+    """Load a data set: a folder (``"models"`` for the embedded demo), and/or its parts.
+
+    Parameters
+    ----------
+    data : str or Path, optional
+        A data folder (see :meth:`DataFiles.in_folder`). Without it and without ``foon``,
+        the embedded ``models/``.
+    foon, kitchen, goals, profile, utensils : str or Path, optional
+        Parts given on their own (``kitchen="official"``: the official default kitchen).
+    semantics : {"course", "strict"}
+    identity : {"course", "official"}, optional
+        How objects are compared (default: the FOON files' own rule).
+    quirks : bool
+        Read official files as the official loader does.
+    warn : callable, optional
+        Where data-quirk warnings go (default: stderr).
+
+    Returns
+    -------
+    Workspace
+    """
+    return load_files(DataFiles.choose(data, foon=foon, kitchen=kitchen, goals=goals, profile=profile,
+                                       utensils=utensils), semantics=semantics, identity=identity,
+                      quirks=quirks, warn=warn)
+
+
+def load_files(files: DataFiles, *, semantics: Semantics | str = Semantics.COURSE, identity: str | None = None,
+               quirks: bool = False, warn: Callable[[str], None] | None = None, need_kitchen: bool = True,
+               need_foon: bool = True, fmt: str = "auto") -> Workspace:
+    """Read the parts :class:`DataFiles` names into a :class:`Workspace` (``fmt`` forces the FOON
+    format; without ``need_kitchen`` a missing kitchen is an empty one; without ``need_foon`` a
+    missing FOON is an empty one, for judging a tree file on its own)."""
+    from .io.foonfile import read_foon
+    from .io.kitchen import read_goals, read_kitchen
+    from .io.profile import read_profile, read_utensils
+
+    if not files.foon and need_foon:
+        raise InputError("no FOON given: give --data DIR, or --foon FILE (a FOON file or a folder of subgraphs); "
+                         "with none of the data options the embedded models/ are used")
+    foon = read_foon(list(files.foon), fmt, warn=warn, identity=identity, quirks=quirks) if files.foon \
+        else Foon.from_units([], identity=identity or "course")
+    notes: list[str] = []
+    if files.kitchen == OFFICIAL:
+        kitchen = foon.official_kitchen()
+        notes.append(f"kitchen: the official default rule ({len(kitchen)} objects no unit makes or in raw states)")
+    elif files.kitchen is not None:
+        kitchen = frozenset(read_kitchen(files.kitchen))
+    elif foon.identity == "official" and foon.n_units and need_kitchen:
+        kitchen = foon.official_kitchen()
+        notes.append(f"no kitchen given: the official default rule on this official FOON ({len(kitchen)} objects)")
+    elif need_kitchen:
+        raise InputError("no kitchen given: give --kitchen FILE (a kitchen.json or kitchen.txt), "
+                         "or --kitchen official for the official FOON code's default kitchen"
+                         + ("" if foon.n_units else " (which needs --foon or --data)"))
+    else:
+        kitchen = frozenset()
+    profile = read_profile(files.profile) if files.profile is not None else None
+    if profile is None and need_foon:
+        notes.append("no robot profile: every success rate is 1, so reliabilities are all 1 and Heuristic 1 "
+                     "has no rates to compare (give --profile motion.txt)")
+    utensils = read_utensils(files.utensils) if files.utensils is not None else frozenset()
+    if files.utensils is None and Semantics.parse(semantics) is Semantics.COURSE and files.origin != "models":
+        notes.append("no utensils list: the course utensil convention pairs no objects (give --utensils utensils.txt)")
+    goals = read_goals(files.goals) if files.goals is not None else None
+    return Workspace(foon, kitchen, goals, profile or uniform_profile(), utensils, semantics, notes, files)
