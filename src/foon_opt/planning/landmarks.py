@@ -17,8 +17,10 @@ __all__ = ["zhu_givan", "landmark_bound", "LANDMARK_MAX_UNITS", "LANDMARK_MAX_WO
 #: Models with more units skip the Python-level landmark pass (bitset work grows ~k^2/64;
 #: 0.3 s at 29k units).
 LANDMARK_MAX_UNITS = 200000
-#: Bitset words the landmark pass may touch before it gives up (about a second).
-LANDMARK_MAX_WORK = 3 * 10**8
+#: Bitset words the landmark pass may touch before it gives up (about 0.3 s). On FOON-shaped
+#: models (tens of units) it never gets near; on the uniform 1e4-unit synthetic FOON the full
+#: pass took 2 s and found only the goal itself.
+LANDMARK_MAX_WORK = 5 * 10**7
 
 
 def zhu_givan(n_units: int, m: int, in_unit, in_obj, pair_unit, pair_obj, deadline=None) -> list | None:

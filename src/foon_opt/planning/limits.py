@@ -14,6 +14,8 @@ from dataclasses import dataclass
 DEFAULT_MIP_GAP = 1e-6
 #: The shortest time a solver call is given (solvers refuse a limit of zero).
 MIN_SECONDS = 1e-3
+#: A solver is given the time left less this share of it, at most :data:`SOLVER_MARGIN` seconds.
+SOLVER_SHARE, SOLVER_MARGIN = 0.3, 0.6
 
 
 @dataclass(frozen=True)
@@ -59,6 +61,15 @@ class Deadline:
     def remaining(self) -> float | None:
         """Seconds left (at least :data:`MIN_SECONDS`), or ``None`` without a limit."""
         return None if self.end is None else max(self.end - time.perf_counter(), MIN_SECONDS)
+
+    def for_solver(self) -> float | None:
+        """The time limit to give a solver: what is left, less a margin for the solver's own
+        overrun (HiGHS checks its clock between steps: measured 0.1-0.7 s past its limit on
+        the uniform 1e4-unit synthetic FOON), so that the query keeps its limit."""
+        left = self.remaining()
+        if left is None:
+            return None
+        return max(left - min(SOLVER_MARGIN, SOLVER_SHARE * left), MIN_SECONDS)
 
     def expired(self) -> bool:
         return self.end is not None and time.perf_counter() >= self.end

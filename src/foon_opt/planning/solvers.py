@@ -128,7 +128,7 @@ def _highs(A, b, c, lb, ub, integer, deadline: Deadline) -> Answer:
     try:
         prob.get_problem_data(cp.HIGHS)          # compile now, to time it apart from the solve
         t_comp = time.perf_counter() - t0
-        left = deadline.remaining()
+        left = deadline.for_solver()
         if left is not None:
             opts["time_limit"] = left
         t1 = time.perf_counter()
@@ -161,7 +161,7 @@ def _scipy(A, b, c, lb, ub, integer, deadline: Deadline) -> Answer:
 
     name, ver = "scipy.optimize.milp", version("scipy")
     opts = {"mip_rel_gap": deadline.mip_gap, "disp": False}
-    left = deadline.remaining()
+    left = deadline.for_solver()
     if left is not None:
         opts["time_limit"] = left
     t0 = time.perf_counter()
@@ -188,6 +188,8 @@ def _scipy(A, b, c, lb, ub, integer, deadline: Deadline) -> Answer:
 
 #: The MIP backends, by name; ``solve_mip`` tries the one asked for, then the others.
 BACKENDS = {"highs": _highs, "scipy": _scipy}
+#: Seconds ``import cvxpy`` takes here (measured: 1.0-1.3 s, most of it scipy.stats).
+CVXPY_IMPORT_SECONDS = 1.5
 
 
 def solve_mip(A: sp.csr_matrix, b: np.ndarray, c: np.ndarray, lb: np.ndarray, ub: np.ndarray,
@@ -200,22 +202,31 @@ def solve_mip(A: sp.csr_matrix, b: np.ndarray, c: np.ndarray, lb: np.ndarray, ub
     """
     if backend not in BACKENDS:
         raise ValueError(f"unknown MIP backend {backend!r}; choose from {', '.join(BACKENDS)}")
-    failures: list[str] = []
+    notes: list[str] = []
+    tried: list[str] = []
     spent = compile_s = 0.0
-    for name in [backend] + [k for k in BACKENDS if k != backend]:
+    order = [backend] + [k for k in BACKENDS if k != backend]
+    left = deadline.remaining()
+    if backend == "highs" and "cvxpy" not in sys.modules and left is not None and left < CVXPY_IMPORT_SECONDS:
+        # loading cvxpy alone would spend the time left: scipy's build of HiGHS starts at once
+        order = ["scipy", "highs"]
+        notes.append(f"{left:.2g} s left is too little to load cvxpy, so HiGHS through scipy")
+    for name in order:
         ans = BACKENDS[name](A, b, c, lb, ub, integer, deadline)
         spent += ans.seconds
         compile_s += ans.compile_seconds
+        tried.append(f"{ans.solver} {ans.version}")
         if ans.outcome is not Outcome.ERROR:
-            if failures:
-                ans.message = "; ".join(failures + [f"solved by {ans.solver} {ans.version}", ans.message]).strip("; ")
+            if len(tried) > 1:
+                notes.append(f"solved by {tried[-1]}")
+            ans.message = "; ".join(notes + ([ans.message] if ans.message else []))
             ans.seconds, ans.compile_seconds = spent, compile_s
             return ans
-        failures.append(f"{ans.solver} {ans.version} failed: {ans.message}")
+        notes.append(f"{tried[-1]} failed: {ans.message}")
         if deadline.expired():
             break
-    return Answer(Outcome.ERROR, solver=" and ".join(f.split(" failed")[0] for f in failures), seconds=spent,
-                  compile_seconds=compile_s, message="; ".join(failures))
+    return Answer(Outcome.ERROR, solver=" and ".join(t.split(" ")[0] for t in tried), seconds=spent,
+                  compile_seconds=compile_s, message="; ".join(notes))
 
 
 def solve_lp(A: sp.csr_matrix, b: np.ndarray, c: np.ndarray, lb: np.ndarray, ub: np.ndarray,
@@ -236,7 +247,7 @@ def solve_lp(A: sp.csr_matrix, b: np.ndarray, c: np.ndarray, lb: np.ndarray, ub:
     h = np.concatenate([b, ub[up], -lb[lo]])
     settings = clarabel.DefaultSettings()
     settings.verbose = False
-    left = deadline.remaining()
+    left = deadline.for_solver()
     if left is not None:
         settings.time_limit = left
     try:
