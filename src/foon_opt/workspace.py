@@ -286,8 +286,7 @@ def load_files(files: DataFiles, *, semantics: Semantics | str = Semantics.COURS
         kitchen = frozenset()
     profile = read_profile(files.profile) if files.profile is not None else None
     if profile is None and need_foon:
-        notes.append("no robot profile: every success rate is 1, so reliabilities are all 1 and Heuristic 1 "
-                     "has no rates to compare (give --profile motion.txt)")
+        notes.append("no robot profile: every success rate is 1 (give --profile motion.txt)")
     utensils = read_utensils(files.utensils) if files.utensils is not None else frozenset()
     if files.utensils is None and Semantics.parse(semantics) is Semantics.COURSE and files.origin != "models":
         notes.append("no utensils list: the course utensil convention pairs no objects (give --utensils utensils.txt)")

@@ -23,13 +23,13 @@ from .common import (
 
 EXAMPLES = {
     "render": "example:  foon-opt render --goal 'tea cup' --method ilp -o tea.svg\n"
-              "          foon-opt render --tree greek.txt --data $S --goal 'greek salad' -o greek.png\n"
+              "          foon-opt render --tree greek.txt --data ../shared/foon/course-2021-10 --goal 'greek salad' -o greek.png\n"
               "          foon-opt render --around 'mixing bowl' --levels 1 -o bowl.svg\n"
-              "          foon-opt render --data $S --all-goals --method h2 -o pictures/\n"
+              "          foon-opt render --data ../shared/foon/course-2021-10 --all-goals --method h2 -o pictures/\n"
               "Without -o the DOT text goes to stdout. Exit 4: Graphviz (the graphviz package or the 'dot'\n"
               "program) is missing, so the DOT text was written beside the requested file instead.",
     "export": "example:  foon-opt export --format official -o foon.txt\n"
-              "          foon-opt export --format graphml --data $S -o course.graphml\n"
+              "          foon-opt export --format graphml --data ../shared/foon/course-2021-10 -o course.graphml\n"
               "          foon-opt export --format pddl --goal 'whipped cream' --prune -o pddl/\n"
               "          foon-opt export --format foon-json --goal macaroni --method ilp -o macaroni.json\n"
               "Without --method the whole FOON is exported (--prune: only the units relevant to --goal);\n"

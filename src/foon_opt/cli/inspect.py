@@ -6,9 +6,9 @@ from .common import EXIT_NO_TREE, EXIT_OK, Console, add_data, dump
 EXAMPLES = {
     "info": "example: foon-opt info ../shared/foon/course-2021-10/FOON.txt --json\n"
             "         foon-opt info ../shared/foon/foon-111",
-    "validate": "example: foon-opt validate tree.txt --data ../shared/foon/course-2021-10 --goal macaroni "
-                "--semantics course\n"
-                "         foon-opt validate tree.txt --goal macaroni          (a tree for the embedded models/)",
+    "validate": "example: foon-opt validate macaroni.txt --goal macaroni       (a tree for the embedded models/)\n"
+                "         foon-opt validate greek.txt --data ../shared/foon/course-2021-10 --goal 'greek salad' "
+                "--semantics strict",
 }
 
 

@@ -23,7 +23,8 @@ from .common import (
 
 EXAMPLE = ("example: foon-opt retrieve --goal macaroni --method ilp --objective reliability -o macaroni.txt\n"
            "         foon-opt retrieve --goal 'whipped cream' --method h1 --steps\n"
-           "         foon-opt retrieve --data ../shared/foon/course-2021-10 --goal 'greek salad' --method ilp\n"
+           "         foon-opt retrieve --data ../shared/foon/course-2021-10 --goal 'greek salad' --method ilp "
+           "-o greek.txt\n"
            "         foon-opt retrieve --data ../shared/foon/foon-111 --all-goals --method ilp --semantics strict "
            "--out-dir out --tree-format official")
 SUMMARY_COLUMNS = ("goal", "source", "status", "n_units", "reliability", "seconds", "tree")

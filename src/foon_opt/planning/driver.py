@@ -105,6 +105,11 @@ class Solution:
     def total_seconds(self) -> float:
         return self.build_seconds + self.compile_seconds + self.solve_seconds
 
+    def __repr__(self) -> str:
+        value = "" if self.objective is None else f", objective {self.objective:.6g}"
+        bound = "" if self.best_bound is None else f", bound {self.best_bound:.6g}"
+        return f"<Solution {self.status.value}: {len(self.units)} units{value}{bound}>"
+
     def to_dict(self) -> dict:
         d = dict(self.__dict__)
         d["status"] = self.status.value

@@ -147,6 +147,10 @@ class Recipe:
     steps: list[tuple[str, float | None]] = field(default_factory=list)
     reliability: float | None = None
 
+    def __repr__(self) -> str:
+        goal = self.goal.label if self.goal is not None else "a tree"
+        return f"<Recipe for {goal[:60]!r}: {len(self.steps)} steps, {len(self.kitchen_items)} kitchen items>"
+
     def lines(self) -> list[str]:
         out = []
         if self.goal is not None:

@@ -1,0 +1,60 @@
+"""The Python API for notebooks: load a data folder once, query by goal label, short reprs,
+and the README's API example runs as it is written."""
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import foon_opt
+from conftest import need_shared
+from foon_opt import Status, load
+
+README = Path(__file__).resolve().parents[1] / "README.md"
+
+
+def _api_blocks() -> list[str]:
+    """The ```python blocks of the README's API section."""
+    text = README.read_text(encoding="utf-8")
+    section = text.split("## Python API", 1)[1].split("\n## ", 1)[0]
+    return re.findall(r"```python\n(.*?)```", section, re.S)
+
+
+def test_readme_api_example_runs(monkeypatch):
+    need_shared("foon", "course-2021-10")
+    blocks = _api_blocks()
+    assert blocks, "the README has a Python API section with a python block"
+    monkeypatch.chdir(README.parent)            # the README's paths are relative to the checkout
+    scope: dict = {}
+    for block in blocks:
+        exec(compile(block, str(README), "exec"), scope)   # noqa: S102 - the README's own example
+    assert scope["r"].n_units == 25 and scope["r"].status is Status.OPTIMAL
+
+
+def test_help_lists_the_entry_points():
+    doc = foon_opt.__doc__
+    for name in ("load", "Workspace.retrieve", "Workspace.validate", "Workspace.compare", "RETRIEVERS",
+                 "read_foon", "validate", "foon_graph"):
+        assert name in doc
+
+
+def test_reprs_are_short(course10_ctx):
+    ws = load(need_shared("foon", "course-2021-10"), warn=lambda m: None)
+    res = ws.retrieve("greek salad", method="ilp")
+    rep = ws.validate(res)
+    objects = [ws, ws.foon, ws.context(), res, rep, res.validity, ws.foon.objects[0], ws.foon.units[0],
+               ws.profile, ws.context().rules, ws.context().problem(0), res.goal]
+    for obj in objects:
+        assert len(repr(obj)) < 200, type(obj)
+    assert repr(res).startswith("<Result ilp 'greek salad': optimal, 25 units")
+
+
+def test_workspace_by_label_object_or_id():
+    ws = load("models")
+    a = ws.retrieve("tea cup", method="h2")
+    b = ws.retrieve(a.goal, method="h2")
+    c = ws.retrieve(ws.foon.object_id[a.goal], method="h2")
+    assert a.unit_ids == b.unit_ids == c.unit_ids and a.valid
+    assert str(a) == foon_opt.retrieval.result.result_text(a)          # print(r) as the CLI prints it
+    assert a.to_dict()["status"] == "feasible"
+    g = ws.graph(a)
+    assert g.number_of_nodes() > a.n_units
