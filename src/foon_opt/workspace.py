@@ -21,7 +21,7 @@ from pathlib import Path
 from .defaults import models_dir
 from .errors import InputError
 from .foon import Foon
-from .goals import resolve_goal
+from .goals import GoalPattern, resolve_goal
 from .model import FunctionalUnit, ObjectNode
 from .profile import Profile, uniform_profile
 from .retrieval import RETRIEVERS, retrieve
@@ -172,12 +172,60 @@ class Workspace:
 
     # -- queries ---------------------------------------------------------------------------------
     def retrieve(self, goal, method: str = "ilp", *, semantics: Semantics | str | None = None,
-                 states: Sequence[str] | None = None, container: str | None = None, **options) -> Result:
+                 states: Sequence[str] | None = None, container: str | None = None,
+                 with_: Sequence[str] | str | None = None, without: Sequence[str] | str | None = None,
+                 avoid_motions: Sequence[str] | str | None = None, **options) -> Result:
         """A task tree for ``goal`` by ``method`` (one of :data:`~foon_opt.retrieval.RETRIEVERS`),
-        validated; ``options`` go to the retriever (``objective``, ``time_limit``, ...)."""
+        validated; ``options`` go to the retriever (``objective``, ``time_limit``, ...).
+
+        With ``with_`` or ``without`` (or ``goal`` a :class:`~foon_opt.goals.GoalPattern`) the
+        goal is a pattern: the best tree over every object of the label that contains every
+        ``with_`` and no ``without`` ingredient, and no unit of the tree uses or makes a
+        ``without`` ingredient; ``avoid_motions`` forbids motions (with a plain goal too). The
+        answer is a :class:`~foon_opt.retrieval.variants.VariantResult` (the chosen match and
+        every match considered); ``objective`` also ranks the heuristics' trees.
+
+        >>> ws = load("models")
+        >>> r = ws.retrieve("tea cup", method="ilp", avoid_motions=["stir"])
+        >>> r.status.value
+        'unreachable'
+        """
         if method not in RETRIEVERS:
             raise InputError(f"unknown method {method!r}; choose from {', '.join(RETRIEVERS)}")
-        return retrieve(self.context(semantics), self.goal_id(goal, states, container), method, **options)
+        ctx = self.context(semantics)
+        if isinstance(goal, GoalPattern) or with_ or without or avoid_motions:
+            from .retrieval.avoid import Avoidance
+            from .retrieval.variants import retrieve_variants
+
+            return retrieve_variants(ctx, self.variant_goal(goal, states, container, with_, without), method,
+                                     avoid=Avoidance(motions=avoid_motions or ()), **options)
+        return retrieve(ctx, self.goal_id(goal, states, container), method, **options)
+
+    def variant_goal(self, goal, states=None, container=None, with_=None, without=None) -> GoalPattern | int:
+        """The pattern (``goal`` one already, or a label with ``with_``/``without``), else the one goal id."""
+        if isinstance(goal, GoalPattern):
+            if with_ or without or states or container:
+                raise InputError("give the pattern either as a GoalPattern or as a label with with_/without, not both")
+            return goal
+        if (with_ or without) and isinstance(goal, str):
+            return GoalPattern(goal, tuple([with_] if isinstance(with_, str) else with_ or ()),
+                               tuple([without] if isinstance(without, str) else without or ()), (),
+                               tuple(states or ()), container)
+        if with_ or without:
+            raise InputError("with_/without make a pattern of a goal label; give the goal as a label")
+        return self.goal_id(goal, states, container)
+
+    def compare_variants(self, goal, *, with_=None, without=None, avoid_motions=None,
+                         states: Sequence[str] | None = None, container: str | None = None,
+                         methods: Sequence[str] | None = None, time_limit: float | None = None) -> list:
+        """Every method on every variant of a pattern, side by side: rows of
+        :func:`foon_opt.analysis.compare.compare_variants` (``format_variants(rows)`` prints them)."""
+        from .analysis.compare import DEFAULT_METHODS, compare_variants
+        from .retrieval.avoid import Avoidance
+
+        return compare_variants(self._context, self.variant_goal(goal, states, container, with_, without),
+                                Avoidance(motions=avoid_motions or ()), tuple(methods or DEFAULT_METHODS),
+                                time_limit)
 
     def validate(self, tree: Result | Sequence[FunctionalUnit] | str | Path, goal=None, *,
                  semantics: Semantics | str | None = None) -> ValidationReport:

@@ -61,6 +61,21 @@ def _gaps(n: int, rel: float, valid: bool, opt_units: int | None, opt_rel: float
     return gu, gr
 
 
+def _result_row(goal: str, method: str, res, opt_units: int | None, opt_rel: float | None,
+                semantics: Semantics) -> Row:
+    """A retrieval's row: its tree's scores, validity and gaps to the proved optima given."""
+    has = res.status.has_tree
+    vc, vs = res.validity["course"].valid, res.validity["strict"].valid
+    main = res.validity[semantics.value]
+    why = "" if main.valid else (main.reason or res.message)
+    if main.valid and not vs:
+        why = "strict: " + res.validity["strict"].reason
+    gu, gr = _gaps(res.n_units, res.reliability, has and main.valid, opt_units, opt_rel)
+    return Row(goal, method, res.status.value, res.n_units if has else None, res.reliability if has else None,
+               res.total_inputs if has else None, vc and has, vs and has, why if has else res.message, gu, gr,
+               round(res.seconds * 1e3, 3))
+
+
 def tree_files(folder: str | Path, goals: list[ObjectNode]) -> dict[str, dict[str, Path]]:
     """Group the files of a folder by name prefix: ``output_IDDFS_greek salad.txt`` ->
     ``{"output_IDDFS": {"greek salad": path}}`` for the goals given."""
@@ -119,17 +134,7 @@ def compare(ctx: Context, goals: list[ObjectNode], methods=DEFAULT_METHODS,
                     retrieve(ctx, gid, "ilp", objective=objective, time_limit=time_limit))
             else:
                 res = retrieve(ctx, gid, name)
-            has = res.status.has_tree
-            vc, vs = res.validity["course"].valid, res.validity["strict"].valid
-            main = res.validity[ctx.semantics.value]
-            why = "" if main.valid else (main.reason or res.message)
-            if main.valid and not vs:
-                why = "strict: " + res.validity["strict"].reason
-            gu, gr = _gaps(res.n_units, res.reliability, has and main.valid, opt_units, opt_rel)
-            rows.append(Row(goal.label, m, res.status.value, res.n_units if has else None,
-                            res.reliability if has else None, res.total_inputs if has else None,
-                            vc and has, vs and has, why if has else res.message, gu, gr,
-                            round(res.seconds * 1e3, 3)))
+            rows.append(_result_row(goal.label, m, res, opt_units, opt_rel, ctx.semantics))
         for name, files in (trees or {}).items():
             path = files.get(goal.label)
             if path is None:
@@ -165,13 +170,117 @@ def format_table(rows: list[Row]) -> str:
     return "\n".join(lines)
 
 
-def format_csv(rows: list[Row]) -> str:
+def format_csv(rows: list[Row], columns: list[str] = COLUMNS) -> str:
+    """Rows (of :func:`compare`, or of :func:`compare_variants` with ``VARIANT_COLUMNS``) as CSV."""
     import csv
     import io
 
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
-    w.writerow(COLUMNS)
+    w.writerow(columns)
     for r in rows:
-        w.writerow(["" if getattr(r, c) is None else getattr(r, c) for c in COLUMNS])
+        w.writerow(["" if getattr(r, c) is None else getattr(r, c) for c in columns])
     return buf.getvalue()
+
+
+# -- recipe variants side by side --------------------------------------------------------------------
+
+@dataclass
+class VariantRow(Row):
+    """One (variant, method) cell, or (``variant`` None) the variant a method picks for the pattern;
+    ``goal`` is the variant's object. Gaps are against the proved optimum of the same variant
+    (a pick's: of the whole pattern)."""
+
+    pattern: str = ""
+    variant: int | None = None      # 1-based match number; None: the method's pick over all matches
+    valid: bool = False             # runs under the semantics of the comparison
+    chosen: bool = False            # this method picks this variant
+
+
+def _variant_row(pattern: str, number: int | None, goal: ObjectNode, method: str, res, opt_units, opt_rel,
+                 chosen: bool, main: Semantics) -> VariantRow:
+    row = _result_row(goal.describe(), method, res, opt_units, opt_rel, main)
+    valid = res.status.has_tree and res.validity[main.value].valid
+    return VariantRow(**asdict(row), pattern=pattern, variant=number, valid=valid, chosen=chosen)
+
+
+def compare_variants(ctx: Context, what, avoid=None, methods=DEFAULT_METHODS,
+                     time_limit: float | None = None) -> list[VariantRow]:
+    """Every method on every variant of a pattern (or of the given goal ids), under the same
+    avoidance: per variant its tree and its gap to that variant's proved optimum, then per
+    method the variant it picks and the gap to the pattern's optimum (one model over all
+    matches). Heuristics pick by fewest units, the ILP by its objective."""
+    from ..retrieval.variants import retrieve_variants
+
+    def best(target, objective):
+        return retrieve_variants(ctx, target, "ilp", avoid=avoid, objective=objective, time_limit=time_limit)
+
+    def proved(res, units: bool):
+        if res.status is not Status.OPTIMAL:
+            return None
+        return res.n_units if units else res.reliability
+
+    whole = {o: best(what, o) for o in ("units", "reliability")}
+    name = whole["units"].query
+    variants = whole["units"].variants
+    if not variants:
+        return [_variant_row(name, None, whole["units"].goal, m, whole["units"], None, None, False, ctx.semantics)
+                for m in methods]
+    single = {(v.number, o): best([v.goal_id], o) for v in variants for o in ("units", "reliability")}
+    rows: list[VariantRow] = []
+    for m in methods:
+        method, _, objective = m.partition(":")
+        if method == "ilp":
+            objective = objective or "units"
+            pick = whole.get(objective) or best(what, objective)
+            each = [single.get((v.number, objective)) or best([v.goal_id], objective) for v in variants]
+        else:
+            pick = retrieve_variants(ctx, what, method, avoid=avoid)
+            each = pick.per_match
+        for v, res in zip(variants, each):
+            rows.append(_variant_row(name, v.number, v.goal, m, res, proved(single[(v.number, "units")], True),
+                                     proved(single[(v.number, "reliability")], False), pick.chosen == v.number - 1,
+                                     ctx.semantics))
+        rows.append(_variant_row(name, None, pick.goal, m, pick, proved(whole["units"], True),
+                                 proved(whole["reliability"], False), pick.chosen is not None, ctx.semantics))
+    return rows
+
+
+VARIANT_COLUMNS = ["pattern", "variant", "goal", "method", "status", "units", "reliability", "total_inputs",
+                   "valid", "valid_course", "valid_strict", "gap_units", "gap_reliability", "chosen", "ms", "why_not"]
+
+
+def format_variants(rows: list[VariantRow]) -> str:
+    """Variants side by side: a line per variant, a column per method with its units (``*``: the
+    variant the method picks, ``!``: the tree cannot run, ``-``: no tree), then each pick's gap."""
+    if not rows:
+        return ""
+    methods = list(dict.fromkeys(r.method for r in rows))
+    numbers = sorted({r.variant for r in rows if r.variant is not None})
+    cells = {(r.variant, r.method): r for r in rows}
+
+    def cell(r: VariantRow | None) -> str:
+        if r is None or r.units is None:
+            return "unreach." if r is not None and r.status == "unreachable" else "-"
+        return f"{r.units}{'' if r.valid else '!'}{'*' if r.chosen else ''}"
+
+    goals = {r.variant: r.goal for r in rows if r.variant is not None}
+    number = {g: n for n, g in goals.items()}
+    head = ["#"] + methods
+    table = [head]
+    for n in numbers:
+        table.append([str(n)] + [cell(cells.get((n, m))) for m in methods])
+
+    def pick(p: VariantRow | None) -> str:
+        if p is None or p.units is None:
+            return "-"
+        gap = f" (+{p.gap_units})" if p.gap_units is not None else ""
+        return f"#{number.get(p.goal, '?')}: {p.units}{'' if p.valid else '!'}{gap}"
+
+    table.append(["pick"] + [pick(cells.get((None, m))) for m in methods])
+    widths = [max(len(row[i]) for row in table) for i in range(len(head))]
+    lines = [f"pattern: {rows[0].pattern}"] + [f"  #{n} {goals[n]}" for n in numbers]
+    lines += ["units per variant and method (* the variant the method picks, ! cannot run, - no tree, unreach. "
+              "proved unreachable); pick: the method's variant and units (+ units over the pattern's optimum)"]
+    lines += ["  ".join(v.ljust(w) for v, w in zip(row, widths)).rstrip() for row in table]
+    return "\n".join(lines)

@@ -3,7 +3,7 @@
 An object that no functional unit can make and that the kitchen lacks can still be
 *bought*.  The query "which purchases make the goal reachable, at least cost" is the
 delete-free planning task of :mod:`foon_opt.planning` with one extra action
-per buyable object: a *buy* pseudo-unit with no inputs whose only output is that
+per buyable object (:meth:`foon_opt.retrieval.extend.Extension.buy`): a *buy* pseudo-unit with no inputs whose only output is that
 object, costing its price.  Real units cost nothing in the primary objective and one
 each in a lexicographic second stage, so the answer is
 
@@ -40,10 +40,9 @@ import numpy as np
 from ..errors import InputError
 from ..model import FunctionalUnit, ObjectNode
 from ..planning.bounds import Unreachability, explain_unreachable, forward_reachable
-from ..planning.driver import solve
 from ..planning.limits import Limits
-from ..planning.problem import PlanningProblem
 from ..retrieval.context import Context
+from ..retrieval.extend import Extension
 from ..retrieval.ilp import claim
 from ..retrieval.result import Result, Status, finish
 from ..validate import ValidationReport, validate
@@ -238,18 +237,6 @@ def buy_costs(ctx: Context, objects, costs: Mapping[str, float] | None = None) -
     return np.array(out, dtype=float)
 
 
-def _shopping_problem(ctx: Context, goal: int, buy: np.ndarray) -> PlanningProblem:
-    """The FOON problem plus one input-free unit per buyable object (ids after the FOON's)."""
-    def build() -> PlanningProblem:
-        inputs = list(ctx.needs) + [()] * buy.size
-        outputs = list(ctx.foon.unit_outputs) + [(int(o),) for o in buy]
-        return PlanningProblem.from_lists(ctx.foon.n_objects, inputs, outputs,
-                                          np.flatnonzero(ctx.available).tolist(), goal)
-
-    base = ctx.cached(("shopping", tuple(buy.tolist())), build)
-    return base if base.goal == goal else base.with_goal(goal)
-
-
 def _unit_names(ctx: Context, ids, limit: int = 5) -> str:
     ids = list(ids)
     text = ", ".join(f"{u + 1} ({ctx.foon.units[u].motion})" for u in ids[:limit])
@@ -327,12 +314,14 @@ def shopping_list(ctx: Context, goal: int, costs: Mapping[str, float] | None = N
     why = explain_unreachable(original)
     buy = buyable_objects(ctx, buyable)
     price = buy_costs(ctx, buy, costs)
-    problem = _shopping_problem(ctx, goal, buy)
-    n_real = foon.n_units
-    c1 = np.concatenate([np.zeros(n_real), price])
-    c2 = np.concatenate([np.ones(n_real), np.zeros(buy.size)])
+    ext = Extension(ctx)
+    ext.buy(buy.tolist(), price.tolist())
+    extended = ext.build(goal)
+    # purchase cost first (buy units cost their price, FOON units nothing), then fewest units
+    c1 = extended.vector(np.zeros(foon.n_units))
+    c2 = extended.vector(np.ones(foon.n_units), pseudo=0.0)
     t_build = time.perf_counter() - t0
-    sol = solve(problem, c1, c2, limits or Limits(time_limit, mip_gap))
+    sol = extended.solve(c1, c2, limits or Limits(time_limit, mip_gap))
     seconds = time.perf_counter() - t0
     status = sol.status
     res = ShoppingResult(status, goal_obj, reachable_without_purchases=reachable0,
@@ -349,7 +338,7 @@ def shopping_list(ctx: Context, goal: int, costs: Mapping[str, float] | None = N
                    "solve_s": sol.solve_seconds}
 
     if status is Status.UNREACHABLE:
-        res.still_blocking = still = explain_unreachable(problem)
+        res.still_blocking = still = extended.unreachability()
         parts = [f"proved: no task tree for {goal_obj.describe()} exists even after buying "
                  + (f"any of the {buy.size} buyable objects ({buyable})." if buy.size else
                     f"anything: every object no unit makes ({buyable}) is already in the kitchen "
@@ -371,9 +360,8 @@ def shopping_list(ctx: Context, goal: int, costs: Mapping[str, float] | None = N
         res.message = "no shopping list: " + claim(sol, "purchase cost, then units")
         return res
 
-    bought = sorted((int(buy[u - n_real]) for u in sol.units if u >= n_real),
-                    key=lambda o: foon.objects[o].sort_key)
-    tree_ids = [int(u) for u in sol.units if u < n_real]
+    tree_ids, used = extended.split(sol.units)
+    bought = sorted((p.ref for p in used), key=lambda o: foon.objects[o].sort_key)
     res.purchases = [foon.objects[o] for o in bought]
     res.total_cost = float(sum(price[np.searchsorted(buy, o)] for o in bought)) if bought else 0.0
     kitchen = ctx.kitchen | frozenset(res.purchases)

@@ -7,11 +7,14 @@ from pathlib import Path
 
 from ..errors import InputError
 from .common import Console, add_data, add_limits, chosen_goals, dump, exit_code, load
+from .common import add_variants, asks_variants, chosen_variants
 
 EXAMPLES = {
     "compare": "example: foon-opt compare --data ../shared/foon/course-2021-10 "
                "--trees ../shared/peer-outputs/ryanstapf+FOONSearch --csv\n"
-               "         foon-opt compare --goal 'whipped cream' --method h1 --method ilp:reliability",
+               "         foon-opt compare --goal 'whipped cream' --method h1 --method ilp:reliability\n"
+               "         foon-opt compare --data ../shared/foon/course-2021-10 --goal 'salad bowl' --with avocado "
+               "--without 'black pepper'",
     "explain": "example: foon-opt explain --data models --kitchen kitchen-bare.json --goal macaroni",
     "pareto": "example: foon-opt pareto --goal 'whipped cream'",
 }
@@ -28,6 +31,7 @@ def add_parsers(sub, fmt) -> None:
     p.add_argument("--trees", action="append", default=[], metavar="DIR",
                    help="a folder of tree files named PREFIX<goal label>.txt; each prefix becomes a column")
     add_limits(p)
+    add_variants(p)
     p.add_argument("--csv", action="store_true", help="CSV on stdout")
     p.set_defaults(run=cmd_compare)
 
@@ -54,6 +58,8 @@ def cmd_compare(args, console: Console) -> int:
         tree_files,
     )
 
+    if asks_variants(args):
+        return cmd_compare_variants(args, console)
     ws = load(args, console)
     if args.goal or args.all_goals:
         chosen = [ws.foon.objects[g] for g in chosen_goals(args, ws)]
@@ -84,6 +90,25 @@ def cmd_compare(args, console: Console) -> int:
         sys.stdout.write(format_csv(rows))
     else:
         print(format_table(rows))
+    return 0
+
+
+def cmd_compare_variants(args, console: Console) -> int:
+    """``compare`` with a pattern: every method on every matching object, side by side."""
+    from ..analysis.compare import DEFAULT_METHODS, VARIANT_COLUMNS, compare_variants, format_csv, format_variants
+
+    if args.tree or args.trees:
+        raise InputError("--tree/--trees score files for plain goals; they do not combine with a pattern")
+    ws = load(args, console)
+    tables = [compare_variants(ws.context(), what, avoid, tuple(args.method or DEFAULT_METHODS), args.time_limit)
+              for what, avoid in chosen_variants(args, ws)]
+    rows = [r for t in tables for r in t]
+    if args.json:
+        dump({"semantics": args.semantics, "rows": [r.to_dict() for r in rows]})
+    elif args.csv:
+        sys.stdout.write(format_csv(rows, VARIANT_COLUMNS))
+    else:
+        print("\n\n".join(format_variants(t) for t in tables))
     return 0
 
 

@@ -160,6 +160,62 @@ def add_method(p: argparse.ArgumentParser, default: str | None = "iddfs") -> Non
     add_limits(g)
 
 
+def add_variants(p: argparse.ArgumentParser) -> None:
+    """A goal given as a pattern, and what the whole tree must avoid."""
+    g = p.add_argument_group("recipe variants (a pattern: every object of --goal's label that matches)")
+    g.add_argument("--with", dest="with_", action="append", metavar="ING",
+                   help="the dish must contain this ingredient (repeatable)")
+    g.add_argument("--without", action="append", metavar="ING", help="the dish must not contain it, and no unit "
+                   "of the tree may use or make it or anything containing it (repeatable)")
+    g.add_argument("--avoid-motion", dest="avoid_motions", action="append", metavar="M",
+                   help="no unit of the tree may have this motion (repeatable; works with a plain --goal too)")
+    g.add_argument("--patterns", metavar="FILE", help="a JSON list of patterns {\"label\", \"with\", \"without\", "
+                   "\"avoid_motions\", \"states\", \"container\"}; --goal picks one label's")
+
+
+def asks_variants(args) -> bool:
+    """Is a pattern option given? (Refused with the options that take many goals or trees.)"""
+    if not any(getattr(args, k, None) for k in ("with_", "without", "avoid_motions", "patterns")):
+        return False
+    if getattr(args, "all_goals", False) or getattr(args, "out_dir", None) or getattr(args, "k", None):
+        raise InputError("--with, --without, --avoid-motion and --patterns take one --goal (or a --patterns file); "
+                         "they do not combine with --all-goals, --out-dir or --k")
+    return True
+
+
+def chosen_variants(args, ws) -> list | None:
+    """The pattern queries the options name, as (pattern or goal id, Avoidance) pairs; None when
+    no pattern option is given (a plain goal). ``--avoid-motion`` alone keeps the goal as named
+    (one object) and only restricts the tree."""
+    from ..goals import GoalPattern
+    from ..retrieval.avoid import Avoidance
+    from ..retrieval.variants import read_patterns
+
+    if not asks_variants(args):
+        return None
+    with_, without = args.with_, args.without
+    motions, file = args.avoid_motions or [], args.patterns
+    avoid = Avoidance(motions=motions)
+    if file:
+        if with_ or without:
+            raise InputError("give the pattern either in --patterns FILE or with --with/--without, not both")
+        patterns = read_patterns(file)
+        if args.goal:
+            label = args.goal.strip().lower()
+            picked = [p for p in patterns if p.label == label]
+            if not picked:
+                raise InputError(f"--patterns {file} has no pattern for {args.goal!r}; its labels: "
+                                 + ", ".join(dict.fromkeys(p.label for p in patterns)))
+            patterns = picked
+        return [(p, avoid) for p in patterns]
+    if not args.goal:
+        args.parser.error("give --goal LABEL with --with/--without/--avoid-motion")
+    if with_ or without:
+        return [(GoalPattern(args.goal, tuple(with_ or ()), tuple(without or ()), (), tuple(args.state or ()),
+                             args.container), avoid)]
+    return [(ws.goal_id(args.goal, args.state, args.container), avoid)]
+
+
 def add_limits(p) -> None:
     p.add_argument("--time-limit", type=positive_float, metavar="S",
                    help="seconds for the whole query: model, bounds and solves (ilp)")
@@ -204,6 +260,17 @@ def limits(args):
     from ..planning.limits import Limits
 
     return Limits(getattr(args, "time_limit", None), getattr(args, "mip_gap", None))
+
+
+def variant_options(args) -> dict:
+    """:func:`~foon_opt.retrieval.variants.retrieve_variants`'s options: the method's, and the
+    objective and costs that rank the heuristics' trees too."""
+    from ..io.profile import read_costs
+
+    options = method_options(args)
+    options.setdefault("objective", args.objective)
+    options.setdefault("costs", read_costs(args.costs) if args.costs else None)
+    return options
 
 
 def method_options(args) -> dict:

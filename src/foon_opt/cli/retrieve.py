@@ -11,12 +11,16 @@ from .common import (
     Console,
     add_data,
     add_method,
+    add_variants,
+    asks_variants,
     chosen_goals,
+    chosen_variants,
     dump,
     exit_code,
     load,
     method_options,
     positive_int,
+    variant_options,
     warn_uniform,
     worst_exit,
 )
@@ -24,6 +28,8 @@ from .common import (
 EXAMPLE = ("example: foon-opt retrieve --goal macaroni --method ilp --objective reliability -o macaroni.txt\n"
            "         foon-opt retrieve --goal 'whipped cream' --method h1 --steps\n"
            "         foon-opt retrieve --data ../shared/foon/course-2021-10 --goal 'greek salad' --method ilp\n"
+           "         foon-opt retrieve --data ../shared/foon/course-2021-10 --goal 'salad bowl' --with avocado "
+           "--with salt --without 'black pepper' --method ilp\n"
            "         foon-opt retrieve --data ../shared/foon/foon-111 --all-goals --method ilp --semantics strict "
            "--out-dir out --tree-format official")
 SUMMARY_COLUMNS = ("goal", "source", "status", "n_units", "reliability", "seconds", "tree")
@@ -34,6 +40,7 @@ def add_parsers(sub, fmt) -> None:
                        formatter_class=fmt)
     add_data(p, goal="many")
     add_method(p)
+    add_variants(p)
     g = p.add_argument_group("output")
     g.add_argument("-o", "--output", metavar="TREE", help="write the tree to this file")
     g.add_argument("--tree-format", choices=TREE_FORMATS,
@@ -53,6 +60,8 @@ def tree_format(args, foon) -> str:
 
 
 def cmd_retrieve(args, console: Console) -> int:
+    if asks_variants(args):
+        return cmd_variants(args, console)
     if args.all_goals or args.out_dir:
         return cmd_batch(args, console)
     from ..io.files import write_atomic
@@ -92,6 +101,37 @@ def cmd_retrieve(args, console: Console) -> int:
         if shopping is not None:
             print(shopping_line(shopping))
     return exit_code(res.status)
+
+
+def cmd_variants(args, console: Console) -> int:
+    """A pattern (or a goal with motions to avoid): the best tree over every match, the variants
+    considered, and why none can be made when none can."""
+    from ..io.files import write_atomic
+    from ..io.foonfile import format_tree
+    from ..retrieval.variants import retrieve_variants, variant_text
+
+    ws = load(args, console)
+    warn_uniform(args, ws, console)
+    queries = chosen_variants(args, ws)
+    if args.output and len(queries) > 1:
+        raise InputError(f"-o writes one tree, but the patterns file has {len(queries)} patterns; pick one with --goal")
+    ctx, options = ws.context(), variant_options(args)
+    results = [retrieve_variants(ctx, what, args.method, avoid=avoid, **options) for what, avoid in queries]
+    recipes = [None] * len(results)
+    if args.steps:
+        from ..present.steps import result_recipe
+        recipes = [result_recipe(r, ctx) if r.status.has_tree else None for r in results]
+    if args.output and results[0].status.has_tree:
+        write_atomic(args.output, format_tree(results[0].units, tree_format(args, ws.foon)))
+        console.note(f"wrote {len(results[0].units)} units to {args.output}")
+    elif args.output:
+        console.note(f"no tree, so {args.output} was not written")
+    if args.json:
+        dicts = [dict(r.to_dict(), **({"recipe": rec.to_dict()} if rec else {})) for r, rec in zip(results, recipes)]
+        dump(dicts[0] if len(dicts) == 1 else dicts)
+    else:
+        print("\n\n".join(variant_text(r, rec) for r, rec in zip(results, recipes)))
+    return worst_exit(r.status for r in results)
 
 
 def print_alternatives(args, ctx, gid: int) -> int:
