@@ -105,3 +105,15 @@ def test_the_extended_problem_is_built_once_per_extension():
     a, b = Extension(cx), Extension(cx)
     ga, gb = a.any_of(ids(cx, g, q)), b.any_of(ids(cx, g, q))
     assert a.build(ga).problem.pre is b.build(gb).problem.pre
+
+
+def test_an_alternative_maps_back_to_its_foon_unit():
+    cx = ctx()
+    ext = Extension(cx)
+    ext.alternative(3, 0.25)                               # boiling done by a human, cheaper
+    ep = ext.build(cx.foon.object_id[q])
+    sol = ep.solve(ep.vector(np.ones(cx.foon.n_units)))
+    units, used = ep.split(sol.units)
+    assert sol.objective == pytest.approx(0.25) and units == [3]
+    assert [(u.kind, u.performs) for u in used] == [("human", 3)]
+    assert ep.finish("ilp", cx.foon.object_id[q], sol, 0.0).valid

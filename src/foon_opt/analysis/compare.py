@@ -209,7 +209,15 @@ def compare_variants(ctx: Context, what, avoid=None, methods=DEFAULT_METHODS,
     """Every method on every variant of a pattern (or of the given goal ids), under the same
     avoidance: per variant its tree and its gap to that variant's proved optimum, then per
     method the variant it picks and the gap to the pattern's optimum (one model over all
-    matches). Heuristics pick by fewest units, the ILP by its objective."""
+    matches). Heuristics pick by fewest units, the ILP by its objective.
+
+    >>> from foon_opt.goals import GoalPattern
+    >>> from foon_opt.retrieval.examples import tiny_context
+    >>> ctx, _ = tiny_context()
+    >>> rows = compare_variants(ctx, GoalPattern("bowl", with_=["egg"]), methods=["h2", "ilp"])
+    >>> [(r.variant, r.method, r.units, r.gap_units, r.chosen) for r in rows]
+    [(1, 'h2', 1, 0, True), (None, 'h2', 1, 0, True), (1, 'ilp', 1, 0, True), (None, 'ilp', 1, 0, True)]
+    """
     from ..retrieval.variants import retrieve_variants
 
     def best(target, objective):

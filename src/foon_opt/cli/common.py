@@ -197,8 +197,9 @@ def chosen_variants(args, ws) -> list | None:
     motions, file = args.avoid_motions or [], args.patterns
     avoid = Avoidance(motions=motions)
     if file:
-        if with_ or without:
-            raise InputError("give the pattern either in --patterns FILE or with --with/--without, not both")
+        if with_ or without or args.state or args.container:
+            raise InputError("give the pattern either in --patterns FILE or with --with/--without/--state/"
+                             "--container, not both (a pattern's states and container go in the file)")
         patterns = read_patterns(file)
         if args.goal:
             label = args.goal.strip().lower()

@@ -15,8 +15,11 @@ A question such as "the best tree for *any* of these dishes", "one tree for *all
     an input-free pseudo-unit per object, costing its price.
 ``substitute(have, missing, penalty)``
     a pseudo-unit turning an object on hand into a missing one, at a penalty.
+``alternative(unit, cost)``
+    a FOON unit done another way (by a human instead of the robot, say): the same needs and
+    outputs at its own cost; a plan that uses it maps back to that FOON unit.
 ``add(kind, inputs, outputs, cost)``
-    any other pseudo-unit (a step a human does instead of the robot, say).
+    any other pseudo-unit.
 
 :class:`Extension` collects them on top of a :class:`~foon_opt.retrieval.context.Context`,
 optionally restricted to the allowed FOON units (:mod:`.avoid`); :meth:`Extension.build`
@@ -69,6 +72,9 @@ class Pseudo:
         bought object id, ``(have, missing)`` of a substitution, a FOON unit id.
     label : str
         A few words for reports.
+    performs : int or None
+        The FOON unit this pseudo-unit carries out another way (:meth:`Extension.alternative`);
+        a plan that uses it contains that FOON unit.
     """
 
     kind: str
@@ -77,6 +83,7 @@ class Pseudo:
     cost: float = 0.0
     ref: object = None
     label: str = ""
+    performs: int | None = None
 
 
 class Extension:
@@ -122,13 +129,13 @@ class Extension:
         return self.ctx.foon.n_objects + len(self.virtual) - 1
 
     def add(self, kind: str, inputs: Iterable[int], outputs: Iterable[int], cost: float = 0.0,
-            ref: object = None, label: str = "") -> int:
+            ref: object = None, label: str = "", performs: int | None = None) -> int:
         """Add a pseudo-unit; its index among the pseudo-units."""
         cost = float(cost)
         if not np.isfinite(cost) or cost < 0:
             raise ValueError(f"a pseudo-unit's cost must be finite and nonnegative, got {cost}")
         self.pseudo.append(Pseudo(kind, tuple(int(i) for i in inputs), tuple(int(o) for o in outputs),
-                                  cost, ref, label))
+                                  cost, ref, label, performs))
         return len(self.pseudo) - 1
 
     def any_of(self, objects: Sequence[int], name: str = "any of") -> int:
@@ -154,6 +161,12 @@ class Extension:
         """A pseudo-unit making ``missing`` from ``have`` at ``penalty``."""
         return self.add("substitute", (have,), (missing,), penalty, (int(have), int(missing)))
 
+    def alternative(self, unit: int, cost: float, kind: str = "human", label: str = "") -> int:
+        """FOON unit ``unit`` done another way, at ``cost``: the same needs (under the context's
+        semantics) and outputs; :meth:`Extended.split` maps it back to ``unit``."""
+        unit = int(unit)
+        return self.add(kind, self.ctx.needs[unit], self.ctx.foon.unit_outputs[unit], cost, unit, label, unit)
+
     def build(self, goal: int) -> "Extended":
         """The extended problem for ``goal`` (a FOON or virtual object id). The problem is
         built once per context and extension and shared by every goal."""
@@ -161,6 +174,7 @@ class Extension:
         n_objects = foon.n_objects + len(self.virtual)
         pseudo = tuple(self.pseudo)
         key = ("extended", self.real.tobytes(), len(self.virtual), tuple((p.inputs, p.outputs) for p in pseudo))
+        # only the structure is cached: costs and references live on the Extended, not the problem
 
         def make() -> PlanningProblem:
             needs, outs = ctx.needs, foon.unit_outputs
@@ -237,14 +251,18 @@ class Extended:
         return q.solve(costs, secondary, backend=backend)
 
     def split(self, plan: Iterable[int]) -> tuple[list[int], list[Pseudo]]:
-        """A plan of the extended problem as (FOON unit ids, pseudo-units used), order kept."""
+        """A plan of the extended problem as (FOON unit ids, pseudo-units used), order kept; a
+        pseudo-unit that performs a FOON unit is in both lists."""
         units, used = [], []
         for u in plan:
             u = int(u)
             if u < self.n_real:
                 units.append(int(self.real[u]))
-            else:
-                used.append(self.pseudo[u - self.n_real])
+                continue
+            p = self.pseudo[u - self.n_real]
+            used.append(p)
+            if p.performs is not None:
+                units.append(p.performs)
         return units, used
 
     def reached(self) -> np.ndarray:

@@ -315,7 +315,14 @@ def _per_match(ctx, matches, avoid, method, objective, costs, extra, run, option
 def read_patterns(path) -> list[GoalPattern]:
     """A patterns file: a JSON list of patterns (or ``{"patterns": [...]}``), each
     ``{"label", "with", "without", "avoid_motions", "states", "container"}`` (only ``label``
-    is required; see :class:`~foon_opt.goals.GoalPattern`)."""
+    is required; see :class:`~foon_opt.goals.GoalPattern`).
+
+    >>> import json, pathlib, tempfile
+    >>> f = pathlib.Path(tempfile.mkdtemp()) / "patterns.json"
+    >>> _ = f.write_text(json.dumps([{"label": "salad bowl", "with": ["avocado"], "without": ["black pepper"]}]))
+    >>> read_patterns(f)[0].describe()
+    'salad bowl with avocado; without black pepper'
+    """
     what = 'a JSON list of goal patterns ({"label": ..., "with": [...], "without": [...]})'
     text = read_text(path, what)
     try:
@@ -334,7 +341,13 @@ def read_patterns(path) -> list[GoalPattern]:
 
 def variant_text(res: VariantResult, recipe=None) -> str:
     """The report of a variant retrieval: :func:`~.result.result_text`, with the pattern, the
-    avoidance and every match considered (the chosen one starred) after the status line."""
+    avoidance and every match considered (the chosen one starred) after the status line.
+
+    >>> from foon_opt.retrieval.examples import tiny_context
+    >>> ctx, _ = tiny_context()
+    >>> variant_text(retrieve_variants(ctx, GoalPattern("bowl", with_=["egg"]))).splitlines()[3:6]
+    ['pattern   bowl with egg', 'variants  1 matching object considered; chosen #1', '  * 1. bowl (contains egg)  reachable']
+    """
     lines = result_text(res, recipe).split("\n")
     extra = []
     extra.append(f"{'pattern' if res.pattern is not None else 'asked':<9} {res.query}")
