@@ -177,23 +177,37 @@ def test_motion_avoidance_covers_folded_additions():
 
 
 # -- random small FOONs: the one-model ILP against brute force -------------------------------------------
-LABELS, INGREDIENTS, MOTIONS = ("dish", "a", "x"), ("a", "b", "c"), ("m0", "m1", "m2")
+LABELS, INGREDIENTS, MOTIONS = ("dish", "a", "x", "y"), ("a", "b", "c"), ("m0", "m1", "m2", "m3")
 POOL = [o(lab, ["s"], ing) for lab in LABELS for ing in ((), ("a",), ("b",), ("a", "b"), ("c",))]
+DISHES = [x for x in POOL if x.label == "dish"]
+OTHERS = [x for x in POOL if x.label != "dish"]
 
 
-UNIT = st.builds(lambda ins, motion, outs: U(tuple(ins), motion, tuple(outs)),
-                 st.lists(st.sampled_from(POOL), min_size=1, max_size=3, unique=True), st.sampled_from(MOTIONS),
-                 st.lists(st.sampled_from(POOL), min_size=1, max_size=2, unique=True))
 
 
 @st.composite
 def variant_problems(draw):
-    units = draw(st.lists(UNIT, min_size=1, max_size=7))
-    kitchen = draw(st.lists(st.sampled_from(POOL), min_size=1, max_size=4, unique=True))
-    role = {i: draw(st.sampled_from(["with", "without", "-", "-"])) for i in INGREDIENTS}
+    """Mostly chains from the kitchen: a unit takes what is at hand or made so far (now and then
+    anything), and a unit that makes a dish takes something made first, so that several matches
+    have trees of several units by several routes, some through forbidden units."""
+    kitchen = draw(st.lists(st.sampled_from(OTHERS if draw(st.integers(0, 4)) else POOL), min_size=1,
+                            max_size=4, unique=True))
+    have, made, units = list(kitchen), [], []
+    for _ in range(draw(st.integers(2, 8))):
+        dish = bool(made) and draw(st.integers(0, 2)) == 0
+        first = [draw(st.sampled_from(made))] if dish else []
+        ins = first + draw(st.lists(st.sampled_from(have if draw(st.integers(0, 3)) else POOL), min_size=1 - len(first),
+                                    max_size=2, unique=True))
+        outs = draw(st.lists(st.sampled_from(DISHES if dish else OTHERS if draw(st.integers(0, 3)) else POOL),
+                             min_size=1, max_size=2, unique=True))
+        units.append(U(tuple(dict.fromkeys(ins)), draw(st.sampled_from(MOTIONS)), tuple(outs)))
+        new = [x for x in outs if x not in have]
+        have += new
+        made += new
+    role = {i: draw(st.sampled_from(["-", "-", "with", "without", "-", "-"])) for i in INGREDIENTS}
     pattern = GoalPattern("dish", tuple(i for i, r in role.items() if r == "with"),
                           tuple(i for i, r in role.items() if r == "without"),
-                          tuple(draw(st.lists(st.sampled_from(MOTIONS), max_size=2, unique=True))))
+                          tuple(draw(st.lists(st.sampled_from(MOTIONS), max_size=1))))
     rates = {m: draw(st.sampled_from([0.2, 0.5, 0.9, 1.0])) for m in MOTIONS}
     return units, kitchen, pattern, rates
 
@@ -227,7 +241,7 @@ def _brute_force(foon: Foon, kitchen, pattern: GoalPattern):
 RATES: dict[str, float] = {}
 
 
-@settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(variant_problems())
 def test_one_model_equals_brute_force_over_all_matches(data):
     units, kitchen, pattern, rates = data
