@@ -151,6 +151,20 @@ def test_contradictory_patterns_are_bad_input():
         GoalPattern.from_dict({"label": "salad", "with_out": ["x"]})
 
 
+def test_compare_variants_obeys_the_patterns_avoidance():
+    from foon_opt.analysis.compare import compare_variants, format_variants
+
+    rows = compare_variants(salad_ctx(), GoalPattern("salad", with_=["lettuce"], without=["pepper"]),
+                            methods=["ilp", "h2"])
+    by = {(r.variant, r.method): r for r in rows}
+    assert [by[(n, "ilp")].units for n in (1, 2, None)] == [2, 3, 2]      # tossing with pepper is out
+    assert by[(1, "h2")].units == 2 and by[(1, "h2")].chosen and not by[(2, "ilp")].chosen
+    assert all(r.gap_units == 0 for r in rows if r.variant in (1, None))
+    text = format_variants(rows)
+    assert "#1 salad (contains lettuce)" in text and text.splitlines()[-1].split() == ["pick", "#1:", "2", "(+0)",
+                                                                                      "#1:", "2", "(+0)"]
+
+
 def test_pattern_json_form_round_trips(tmp_path):
     p = GoalPattern("Salad", with_=["lettuce"], without=["pepper"], avoid_motions=["toss"])
     assert GoalPattern.from_dict(json.loads(json.dumps(p.to_dict()))) == p
@@ -283,6 +297,20 @@ def test_course_salad_bowl_without_black_pepper(course10_ctx):
     assert both.n_units == 24 and both.chosen == 0
     peppered = retrieve_variants(ctx, [both.variants[1].goal_id], "ilp")
     assert peppered.status is Status.OPTIMAL and peppered.n_units == 25
+
+
+def test_course_club_sandwich_without_butter(course10_ctx):
+    """The sandwich holds no butter, but its fewest-units tree butters the toast: the allergy
+    costs 6 units; the heuristics' trees under the restriction wait on their own output."""
+    ctx = course10_ctx
+    plain = retrieve_variants(ctx, GoalPattern("club sandwich", states=["ready"]), "ilp")
+    safe = retrieve_variants(ctx, GoalPattern("club sandwich", without=["butter"], states=["ready"]), "ilp")
+    assert plain.status is Status.OPTIMAL and plain.n_units == 14 and any("butter" in n for n in names(plain))
+    assert safe.status is Status.OPTIMAL and safe.n_units == 20 and not any("butter" in n for n in names(safe))
+    for method in ("iddfs", "h1", "h2"):
+        h = retrieve_variants(ctx, GoalPattern("club sandwich", without=["butter"], states=["ready"]), method)
+        assert h.status is Status.FEASIBLE and h.n_units == 19 and not h.valid   # caught by the validator
+        assert "only it makes itself" in h.validity["course"].reason
 
 
 def test_course_one_model_equals_the_best_single_variant(course10_ctx):

@@ -230,6 +230,7 @@ def compare_variants(ctx: Context, what, avoid=None, methods=DEFAULT_METHODS,
 
     whole = {o: best(what, o) for o in ("units", "reliability")}
     name = whole["units"].query
+    avoid = whole["units"].avoid        # the pattern's own avoidance too: each variant alone obeys it
     variants = whole["units"].variants
     if not variants:
         return [_variant_row(name, None, whole["units"].goal, m, whole["units"], None, None, False, ctx.semantics)
