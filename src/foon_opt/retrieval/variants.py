@@ -63,7 +63,12 @@ class Variant:
 
 @dataclass(repr=False)
 class VariantResult(Result):
-    """A :class:`Result` for the chosen match, with the pattern, the avoidance and every match."""
+    """A :class:`Result` for the chosen match, with the pattern, the avoidance and every match.
+
+    ``chosen`` indexes ``variants`` (0-based here; :meth:`to_dict` gives the 1-based ``number``
+    of the chosen variant, as the report does); ``per_match`` holds a heuristic's result for
+    each match (empty for the one-model ILP); ``n_forbidden`` counts the FOON units the
+    avoidance removes."""
 
     pattern: GoalPattern | None = None
     avoid: Avoidance = field(default_factory=Avoidance)
@@ -118,7 +123,7 @@ def why_blocked(ctx: Context, goal: int, avoid: Avoidance) -> str:
     reachable without the avoidance; it removes 1 unit on the way (1 with motion crack); lifting the motion crack alone makes it reachable. Blocking objects (only avoided units make them): bowl (contains egg)
     """
     if not is_reachable(ctx, goal):
-        return "unreachable even without the avoidance: " + unreachable_message(ctx, goal)[1]
+        return ("unreachable even without the avoidance: " if avoid else "") + unreachable_message(ctx, goal)[1]
     forbidden = avoid.forbidden(ctx.foon)
     on_way = [u for u in relevant_units(ctx.problem(goal)).tolist() if forbidden[u]]
     reasons = Counter(avoid.why(ctx.foon.units[u]) for u in on_way)
@@ -214,8 +219,9 @@ def _explain(ctx: Context, variants: list[Variant], avoid: Avoidance) -> str:
         if not v.reachable:
             v.why = why_blocked(ctx, v.goal_id, avoid)
     what = "the matching object" if len(variants) == 1 else f"any of the {len(variants)} matching objects"
-    return (f"proved: no tree for {what} under the avoidance (forward reachability over the allowed units); "
-            "why: see the variants below")
+    under = " under the avoidance (forward reachability over the allowed units)" if avoid else \
+        " (forward reachability from the kitchen)"
+    return f"proved: no tree for {what}{under}; why: see the variants below"
 
 
 def _one_model(ctx, matches, avoid, objective, costs, extra, limits: Limits | None = None,
