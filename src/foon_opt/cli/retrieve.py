@@ -28,15 +28,15 @@ from .common import (
 EXAMPLE = ("example: foon-opt retrieve --goal macaroni --method ilp --objective reliability -o macaroni.txt\n"
            "         foon-opt retrieve --goal 'whipped cream' --method h1 --steps\n"
            "         foon-opt retrieve --data ../shared/foon/course-2021-10 --goal 'greek salad' --method ilp\n"
-           "         foon-opt retrieve --data ../shared/foon/course-2021-10 --goal 'salad bowl' --with avocado "
-           "--with salt --without 'black pepper' --method ilp\n"
            "         foon-opt retrieve --data ../shared/foon/foon-111 --all-goals --method ilp --semantics strict "
            "--out-dir out --tree-format official")
 SUMMARY_COLUMNS = ("goal", "source", "status", "n_units", "reliability", "seconds", "tree")
+VARIANT_EXAMPLE = ("\n         foon-opt retrieve --data ../shared/foon/course-2021-10 --goal 'salad bowl' --with avocado "
+                   "--with salt --without 'black pepper' --method ilp")
 
 
 def add_parsers(sub, fmt) -> None:
-    p = sub.add_parser("retrieve", help="retrieve a task tree for a goal (or for every goal)", epilog=EXAMPLE,
+    p = sub.add_parser("retrieve", help="retrieve a task tree for a goal (or for every goal)", epilog=EXAMPLE + VARIANT_EXAMPLE,
                        formatter_class=fmt)
     add_data(p, goal="many")
     add_method(p)
