@@ -1,61 +1,277 @@
-"""Shared loading and table writing for the experiment scripts (not part of the package)."""
+"""What every experiment script shares (not part of the package): where a run writes, what it
+records about itself, the data sets, tables and plot conventions.
+
+A run writes into ``--out DIR``, by default a new folder ``experiments/runs/<script>-<UTC time>/``;
+the committed results change only with ``--out experiments/results``. Beside its tables and
+plots each run writes ``run.json``: the git commit (and whether the tree was dirty), the SHA-256
+of every data file it read and of every file it wrote, the machine (platform, CPUs, load, Python
+and the solver stack's versions) and the exact command line.
+"""
 from __future__ import annotations
 
+import argparse
+import hashlib
+import io
+import json
+import os
+import platform
+import shlex
+import subprocess
+import sys
+import time
+from datetime import datetime, timezone
 from functools import lru_cache
+from importlib import metadata
 from pathlib import Path
 
-from foon_opt import Context, read_foon, read_goals, read_kitchen, read_profile, read_utensils
+import foon_opt
 from foon_opt.defaults import shared_dir
 from foon_opt.io.files import write_atomic
 
-RESULTS = Path(__file__).resolve().parent / "results"
+HERE = Path(__file__).resolve().parent
+RESULTS = HERE / "results"
+RUNS = HERE / "runs"
+PACKAGES = ("foon-opt", "numpy", "scipy", "highspy", "cvxpy", "clarabel", "networkx", "matplotlib", "dask")
+
+#: One colour per method in every plot (the paper's numbers are drawn hollow in the same colour).
+COLOURS = {"iddfs": "#1f77b4", "iddfs-full": "#17becf", "h1": "#ff7f0e", "h2": "#2ca02c", "ilp": "#9467bd"}
+METHOD_NAMES = {"iddfs": "IDDFS", "iddfs-full": "IDDFS-full", "h1": "H1", "h2": "H2", "ilp": "ILP (proved)"}
+#: Status colours (bench_limits, scaling).
+STATUS_COLOURS = {"optimal": "#2ca02c", "time_limit": "#d62728", "time_limit_no_tree": "#8c564b",
+                  "unreachable": "#7f7f7f", "feasible": "#1f77b4", "solver_error": "#e377c2"}
+
+
+def log(msg: str) -> None:
+    print(msg, file=sys.stderr, flush=True)
+
+
+def sha256(path: str | Path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def git_state() -> dict:
+    """The commit the code is at, and whether tracked or untracked files differ from it."""
+    def git(*args) -> str:
+        return subprocess.run(["git", "-C", str(HERE), *args], capture_output=True, text=True,
+                              timeout=30, check=True).stdout
+    try:
+        commit = git("rev-parse", "HEAD").strip()
+        # porcelain lines are "XY path": the two status letters may be blanks, so no strip()
+        changed = [line[3:] for line in git("status", "--porcelain").splitlines() if line.strip()]
+    except (OSError, subprocess.SubprocessError) as e:
+        return {"commit": None, "dirty": None, "error": str(e)}
+    return {"commit": commit, "branch": git("rev-parse", "--abbrev-ref", "HEAD").strip(), "dirty": bool(changed),
+            "changed_files": changed[:50], "changed_files_total": len(changed)}
+
+
+def machine() -> dict:
+    versions = {}
+    for p in PACKAGES:
+        try:
+            versions[p] = metadata.version(p)
+        except metadata.PackageNotFoundError:
+            versions[p] = None
+    load = os.getloadavg() if hasattr(os, "getloadavg") else None
+    return {"platform": platform.platform(), "machine": platform.machine(), "processor": platform.processor(),
+            "cpu_count": os.cpu_count(), "python": platform.python_version(),
+            "python_implementation": platform.python_implementation(), "versions": versions,
+            "load_average_1_5_15": [round(x, 2) for x in load] if load else None}
+
+
+def utc_now() -> str:
+    return datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+
+
+def add_out_argument(ap: argparse.ArgumentParser) -> None:
+    ap.add_argument("--out", type=Path, help="folder for the results (default: a new folder "
+                    "experiments/runs/<script>-<UTC time>/; the committed results are experiments/results)")
+
+
+def add_grid_arguments(ap: argparse.ArgumentParser, workers: int = 2) -> None:
+    ap.add_argument("--workers", type=int, default=workers, help=f"processes (default {workers})")
+    ap.add_argument("--dask", action="store_true", help="run on a Dask LocalCluster")
+    ap.add_argument("--scheduler", help="run on an existing Dask scheduler at ADDRESS")
+    ap.add_argument("--fresh", action="store_true", help="ignore the journal in --out instead of resuming")
+
+
+class Run:
+    """One run of an experiment script: its output folder and its record (``run.json``).
+
+    >>> import tempfile
+    >>> r = Run("demo", Path(tempfile.mkdtemp()), argv=["--x"])
+    >>> r.write("t.md", "# hi\\n").name, json.loads((r.out / "run.json").read_text())["script"]
+    ('t.md', 'demo')
+    """
+
+    def __init__(self, script: str, out: Path | None = None, argv: list[str] | None = None,
+                 options: dict | None = None):
+        stamp = datetime.now(timezone.utc).strftime("%Y%m%dT%H%M%SZ")
+        if out is None:
+            out = RUNS / f"{script}-{stamp}"
+            n = 1
+            while out.exists():
+                n += 1
+                out = RUNS / f"{script}-{stamp}-{n}"
+        self.out = Path(out)
+        self.out.mkdir(parents=True, exist_ok=True)
+        self.t0 = time.perf_counter()
+        argv = sys.argv[1:] if argv is None else argv
+        self.record = {
+            "script": script, "status": "running", "started_utc": utc_now(), "finished_utc": None,
+            "seconds": None,
+            "command": shlex.join(["python", f"experiments/{script}.py", *argv]),
+            "argv": list(argv), "process_argv": [sys.executable, *sys.argv],
+            "cwd": os.getcwd(), "options": options or {}, "git": git_state(), "machine": machine(),
+            "foon_shared": str(shared_dir()), "data_files": {}, "outputs": {}, "summary": {},
+        }
+        log(f"{script}: writing to {self.out}")
+        self.save()
+
+    def read(self, *paths) -> None:
+        """Record the SHA-256 of data files this run reads."""
+        for p in paths:
+            p = Path(p)
+            if p.is_file():
+                self.record["data_files"][str(p)] = sha256(p)
+
+    def data(self, ws: foon_opt.Workspace) -> foon_opt.Workspace:
+        """Record every file a :class:`~foon_opt.Workspace` was read from; returns it."""
+        f = ws.files
+        if f is not None:
+            self.read(*f.foon, *(p for p in (f.kitchen, f.goals, f.profile, f.utensils)
+                                if p is not None and p != "official"))
+        return ws
+
+    def write(self, name: str, text: str | bytes) -> Path:
+        path = self.out / name
+        write_atomic(path, text)
+        self.record["outputs"][name] = sha256(path)
+        self.save()
+        return path
+
+    def figure(self, fig, name: str, dpi: int = 110) -> Path:
+        """Save a matplotlib figure (atomically: written whole, then renamed)."""
+        buf = io.BytesIO()
+        fig.savefig(buf, format="png", dpi=dpi, bbox_inches="tight")
+        import matplotlib.pyplot as plt
+        plt.close(fig)
+        return self.write(name, buf.getvalue())
+
+    def output(self, name: str) -> Path:
+        """Register a file written by someone else (a grid's CSV)."""
+        path = self.out / name
+        if path.is_file():
+            self.record["outputs"][name] = sha256(path)
+        return path
+
+    def finish(self, **summary) -> None:
+        self.record.update(status="finished", finished_utc=utc_now(), seconds=round(time.perf_counter() - self.t0, 3))
+        self.record["summary"].update(summary)
+        self.record["machine"]["load_average_at_end"] = (
+            [round(x, 2) for x in os.getloadavg()] if hasattr(os, "getloadavg") else None)
+        for name in list(self.record["outputs"]):
+            self.output(name)
+        self.save()
+        log(f"wrote {self.out}")
+
+    def save(self) -> None:
+        write_atomic(self.out / "run.json", json.dumps(self.record, indent=2, sort_keys=False, default=str) + "\n")
+
+
+def start(script: str, args: argparse.Namespace, argv: list[str] | None) -> Run:
+    opts = {k: (str(v) if isinstance(v, Path) else v) for k, v in vars(args).items()}
+    return Run(script, args.out, argv, opts)
+
+
+# ------------------------------------------------------------------------------------ data sets
+COURSE = "course-2021-10"
+FOON111 = "foon-111"
+FOON111_QUIRKS = "foon-111 (official loader)"
+
+
+def shared(*parts: str) -> Path:
+    return shared_dir().joinpath("foon", *parts)
 
 
 @lru_cache(maxsize=None)
-def course(semantics: str = "course"):
-    """course-2021-10: (context, goals); loaded once per process."""
-    d = shared_dir() / "foon" / "course-2021-10"
-    foon = read_foon(d / "FOON.txt", warn=lambda m: None)
-    ctx = Context(foon, frozenset(read_kitchen(d / "kitchen.json")), read_profile(d / "motion.txt"), semantics,
-                  read_utensils(d / "utensils.txt")).prepare()
-    return ctx, read_goals(d / "goal_nodes.json")
+def dataset(name: str, semantics: str | None = None) -> foon_opt.Workspace:
+    """A data set loaded once per process.
+
+    ``course-2021-10``: FOON.txt, kitchen.json, goal_nodes.json (25 goals), motion.txt,
+    utensils.txt; course semantics by default (the paper's).
+    ``foon-111``: the 111 subgraphs merged, read faithfully (2,212 units), official identity,
+    the official default kitchen (815 objects), strict semantics by default; success rates from
+    course-2021-10's motion.txt (motions it lacks get its lowest rate), so that the reliability
+    objective means something.
+    ``foon-111 (official loader)``: the same read as the official loader reads it
+    (``quirks=True``: 2,211 units, kitchen 813).
+    """
+    quiet = dict(warn=lambda m: None)
+    if name == COURSE:
+        return foon_opt.load(shared(COURSE), semantics=semantics or "course", **quiet)
+    if name in (FOON111, FOON111_QUIRKS):
+        return foon_opt.load(shared(FOON111), kitchen="official", profile=shared(COURSE, "motion.txt"),
+                             semantics=semantics or "strict", quirks=name == FOON111_QUIRKS, **quiet)
+    raise ValueError(f"unknown data set {name!r}")
 
 
-@lru_cache(maxsize=None)
-def foon111(semantics: str = "strict"):
-    """foon-111 merged, the official default kitchen, the goal-marked object of each file.
-
-    Rates: course-2021-10's motion.txt (motions it lacks get its lowest rate)."""
-    foon = read_foon(shared_dir() / "foon" / "foon-111", warn=lambda m: None)
-    profile = read_profile(shared_dir() / "foon" / "course-2021-10" / "motion.txt")
-    ctx = Context(foon, foon.official_kitchen(), profile, semantics).prepare()
-    return ctx, list(dict.fromkeys(foon.goals))
+def pick_goals(goals: list, n: int) -> list:
+    """``n`` goals evenly spread over a list (first and last included), in order."""
+    import numpy as np
+    idx = np.unique(np.linspace(0, len(goals) - 1, min(n, len(goals))).astype(int))
+    return [goals[i] for i in idx]
 
 
-def markdown(rows: list[dict], cols: list[str], title: str) -> str:
-    def cell(v):
-        if isinstance(v, float):
-            return f"{v:.4g}"
-        return "" if v is None else str(v)
-    out = [f"# {title}", "", "| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
-    out += ["| " + " | ".join(cell(r.get(c)) for c in cols) + " |" for r in rows]
-    return "\n".join(out) + "\n"
+def goals_of(ws: foon_opt.Workspace) -> list:
+    """The goals file's goals, else the goal-marked objects (foon-111: one per subgraph)."""
+    return ws.all_goals()
 
 
-def write(name: str, text: str) -> Path:
-    path = RESULTS / name
-    write_atomic(path, text)
-    return path
+# ------------------------------------------------------------------------------------ tables
+def cell(v) -> str:
+    if isinstance(v, float):
+        return f"{v:.4g}"
+    return "" if v is None else str(v)
 
 
-def save_figure(fig, name: str) -> Path:
-    """Save a matplotlib figure atomically (to a temporary name, then renamed)."""
-    import os
-    import tempfile
+def markdown_table(rows: list[dict], cols: list[str], header: list[str] | None = None) -> list[str]:
+    out = ["| " + " | ".join(header or cols) + " |", "|" + "---|" * len(cols)]
+    return out + ["| " + " | ".join(cell(r.get(c)) for c in cols) + " |" for r in rows]
 
-    RESULTS.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=RESULTS, suffix=".png")
-    os.close(fd)
-    fig.savefig(tmp, dpi=120, bbox_inches="tight")
-    os.replace(tmp, RESULTS / name)
-    return RESULTS / name
+
+def markdown(rows: list[dict], cols: list[str], title: str, notes: list[str] = ()) -> str:
+    lines = [f"# {title}", ""] + [*notes] + ([""] if notes else []) + markdown_table(rows, cols)
+    return "\n".join(lines) + "\n"
+
+
+def provenance(run: Run) -> str:
+    """A Markdown line on where a table comes from (the rest is in run.json)."""
+    g, m = run.record["git"], run.record["machine"]
+    load = m.get("load_average_1_5_15")
+    v = m["versions"]
+    return (f"Command: `{run.record['command']}`; commit {(g.get('commit') or '?')[:12]}"
+            f"{' (dirty tree)' if g.get('dirty') else ''}; {m['cpu_count']} CPUs"
+            f"{f', load {load[0]:.2f} at start' if load else ''}; Python {m['python']}, numpy {v['numpy']}, "
+            f"scipy {v['scipy']}, highspy {v['highspy']}, cvxpy {v['cvxpy']}, clarabel {v['clarabel']}. "
+            "Data hashes and the machine: `run.json`.")
+
+
+# ------------------------------------------------------------------------------------ plots
+def pyplot():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    plt.rcParams.update({"figure.dpi": 110, "axes.titlesize": 10, "axes.labelsize": 9, "xtick.labelsize": 8,
+                         "ytick.labelsize": 8, "legend.fontsize": 8, "axes.spines.top": False,
+                         "axes.spines.right": False})
+    return plt
+
+
+def legend_outside(fig, handles, labels, ncol: int | None = None, y: float = -0.02) -> None:
+    """One legend for the figure, below the panels, never over the data."""
+    fig.legend(handles, labels, loc="upper center", bbox_to_anchor=(0.5, y), ncol=ncol or min(len(labels), 6),
+               frameon=False)

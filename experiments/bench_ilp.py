@@ -1,6 +1,6 @@
 """Speed and proofs of the ILP retriever: course-2021-10, foon-111 and synthetic FOONs up to 1e5 units.
 
-    python experiments/bench_ilp.py [--repeat N] [--quick]
+    python experiments/bench_ilp.py [--repeat N] [--quick] [--out DIR]
 
 Sections (every timed query runs once as a warm-up, then ``--repeat`` times; medians reported):
 
@@ -9,8 +9,10 @@ Sections (every timed query runs once as a warm-up, then ``--repeat`` times; med
    tree size, proof, build / compile / solve seconds (``Result.timings``), the retriever's own
    seconds and the wall time of ``retrieve`` (with validation); the same for IDDFS, H1 and H2 in
    the same process, and the ratios. Target: all 25 goals in < 0.5 s.
-2. foon-111 merged, the official kitchen, the 111 goal-marked objects, strict and course
-   semantics, objective ``units``: every goal optimal or unreachable. Target: < 5 s per semantics.
+2. foon-111 merged, official identity, the official default kitchen, the 111 goal-marked
+   objects, objective ``units``: the faithful reading (2,212 units, kitchen 815) under strict and
+   course semantics, and the official loader's reading (``quirks=True``: 2,211 units, kitchen
+   813) under strict semantics; every goal optimal or unreachable. Target: < 5 s per reading.
 3. synthetic ``foon_like`` at 1e3, 1e4, 1e5 units (strict semantics, random rates): generation,
    Context and planning-problem build, forward reachability, per-goal pruning and solve
    (``units`` and ``reliability``); the 1e5 queries must be optimal in < 1 s each.
@@ -18,33 +20,28 @@ Sections (every timed query runs once as a warm-up, then ``--repeat`` times; med
 
 ``--quick``: 2 repeats, foon_like up to 1e4, uniform at 1e3 only (3 goals, 5 s).
 
-Writes experiments/results/ilp.csv (one row per query), ilp_instances.csv (one row per
-instance) and ilp.md; progress on stderr, a short summary on stdout. Exit 1 when a status
+Writes ilp.csv (one row per query), ilp_instances.csv (one row per instance), ilp.md and
+run.json into ``--out`` (default: a new folder under experiments/runs/); progress on stderr, a
+short summary on stdout. Exit 1 when a status
 check fails (a goal neither optimal nor unreachable, an invalid tree, an ILP tree larger than a
 valid heuristic tree); time targets are reported, not enforced.
 """
 from __future__ import annotations
 
 import argparse
-import csv
-import io
 import math
-import os
-import platform
 import statistics
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
 
-from foon_opt import Context, Status, read_foon, read_goals, read_kitchen, read_profile, read_utensils, retrieve
-from foon_opt.defaults import shared_dir
-from foon_opt.io.files import write_atomic
-from foon_opt.io.profile import uniform_profile
-from foon_opt.retrieval.bounds import forward_reachable
-from foon_opt.retrieval.ilp import planning_problem
-from foon_opt.synthetic import foon_like, random_profile, uniform
+from _common import COURSE, FOON111, FOON111_QUIRKS, add_out_argument, dataset, provenance, start
+from foon_opt import Context, Status, retrieve
+from foon_opt.lab.grid import rows_to_csv
+from foon_opt.lab.synthetic import foon_like, random_profile, uniform
+from foon_opt.planning.bounds import forward_reachable
+from foon_opt.profile import uniform_profile
 
 HEURISTICS = ("iddfs", "h1", "h2")
 FIELDS = ["section", "instance", "semantics", "objective", "goal", "status", "units", "reliability", "proof",
@@ -148,15 +145,10 @@ def heuristic_columns(ctx, gid, res_ilp, timed=None, key=None, wall=None, where=
     return out
 
 
-def write_results(out: Path, rows, inst, md_lines) -> None:
-    for name, fields, data in (("ilp.csv", FIELDS, rows), ("ilp_instances.csv", INSTANCE_FIELDS, inst)):
-        buf = io.StringIO()
-        w = csv.DictWriter(buf, fieldnames=fields, extrasaction="ignore", lineterminator="\n")
-        w.writeheader()
-        for r in data:
-            w.writerow({k: r.get(k, "") for k in fields})
-        write_atomic(out / name, buf.getvalue())
-    write_atomic(out / "ilp.md", "\n".join(md_lines) + "\n")
+def write_results(run, rows, inst, md_lines) -> None:
+    run.write("ilp.csv", rows_to_csv(rows, FIELDS))
+    run.write("ilp_instances.csv", rows_to_csv(inst, INSTANCE_FIELDS))
+    run.write("ilp.md", "\n".join(md_lines) + "\n")
 
 
 def table(header, rows) -> list[str]:
@@ -165,19 +157,18 @@ def table(header, rows) -> list[str]:
 
 
 # --------------------------------------------------------------------------------------- sections
-def course_section(repeat, rows, inst, md, summary):
-    d = shared_dir() / "foon" / "course-2021-10"
+def course_section(repeat, rows, inst, md, summary, run):
     log("course-2021-10: loading")
     t0 = time.perf_counter()
-    foon = read_foon(d / "FOON.txt", warn=lambda m: None)
+    ws = run.data(dataset(COURSE))
+    foon = ws.foon
     load = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    ctx = Context(foon, frozenset(read_kitchen(d / "kitchen.json")), read_profile(d / "motion.txt"), "course",
-                  read_utensils(d / "utensils.txt")).prepare()
-    planning_problem(ctx, foon.object_id[read_goals(d / "goal_nodes.json")[0]])
-    ctx_s = time.perf_counter() - t0
-    goals = read_goals(d / "goal_nodes.json")
+    goals = ws.all_goals()
     gids = [foon.object_id[g] for g in goals]
+    t0 = time.perf_counter()
+    ctx = ws.context().prepare()
+    ctx.problem(gids[0])
+    ctx_s = time.perf_counter() - t0
     timed = {}
     for obj in ("units", "reliability"):
         timed[obj] = Timed(gids, lambda g, o=obj: retrieve(ctx, g, "ilp", objective=o), repeat, f"course ilp {obj}")
@@ -246,28 +237,27 @@ def course_section(repeat, rows, inst, md, summary):
                    f"H1 {heur_total['h1']:.4f} s, H2 {heur_total['h2']:.4f} s")
 
 
-def foon111_section(repeat, rows, inst, md, summary):
-    d = shared_dir() / "foon" / "foon-111"
-    log("foon-111: loading")
-    t0 = time.perf_counter()
-    foon = read_foon(d, warn=lambda m: None)
-    load = time.perf_counter() - t0
-    kitchen = foon.official_kitchen()
-    goals = list(foon.goals)
-    gids = [foon.object_id[g] for g in goals]
+def foon111_section(repeat, rows, inst, md, summary, run):
     table_rows = []
-    for sem in ("strict", "course"):
+    for reading, sem in ((FOON111, "strict"), (FOON111, "course"), (FOON111_QUIRKS, "strict")):
+        log(f"{reading}: loading")
         t0 = time.perf_counter()
-        ctx = Context(foon, kitchen, uniform_profile(), sem).prepare()
-        planning_problem(ctx, gids[0])
+        ws = run.data(dataset(reading))
+        load = time.perf_counter() - t0
+        foon = ws.foon
+        goals = ws.all_goals()
+        gids = [foon.object_id[g] for g in goals]
+        t0 = time.perf_counter()
+        ctx = ws.context(sem).prepare()
+        ctx.problem(gids[0])
         ctx_s = time.perf_counter() - t0
         keys = list(range(len(gids)))          # goals may repeat an object: key by position
-        t = Timed(keys, lambda i: retrieve(ctx, gids[i], "ilp"), repeat, f"foon-111 {sem}")
+        t = Timed(keys, lambda i: retrieve(ctx, gids[i], "ilp"), repeat, f"{reading} {sem}")
         statuses = [t.last[i].status for i in keys]
         walls = [t.median(i) for i in keys]
         for i in keys:
             res = t.last[i]
-            rows.append(ilp_row("foon-111", "merged", sem, "units", goals[i].describe(), res, walls[i],
+            rows.append(ilp_row(reading, "merged", sem, "units", goals[i].describe(), res, walls[i],
                                 t.median(i, "own"), t.timing(i, "build_s"), t.timing(i, "compile_s"),
                                 t.timing(i, "solve_s")))
         total = med(t.passes)
@@ -278,27 +268,28 @@ def foon111_section(repeat, rows, inst, md, summary):
         for i in keys:
             p = t.last[i].stats.get("proof") or t.last[i].status.value
             proofs[p] = proofs.get(p, 0) + 1
-        inst.append({"section": "foon-111", "instance": "merged ilp units", "n_units": foon.n_units,
+        inst.append({"section": reading, "instance": "merged ilp units", "n_units": foon.n_units,
                      "n_objects": foon.n_objects, "goals_total": len(goals), "goals_queried": len(goals),
                      "semantics": sem, "load_s": f"{load:.3f}", "context_s": f"{ctx_s:.3f}", "optimal": n_opt,
                      "unreachable": n_unr, "other": len(keys) - n_opt - n_unr, "total_s": f"{total:.3f}",
                      "query_median_ms": ms(med(walls)), "query_max_ms": ms(max(walls)),
                      "target": "111 goals < 5 s", "target_met": total < 5})
-        table_rows.append([sem, len(keys), n_opt, n_unr, len(keys) - n_opt - n_unr,
-                           f"{med(sizes):.0f} / {max(sizes)}" if sizes else "",
+        table_rows.append([reading, f"{foon.n_units:,}", len(ws.kitchen), sem, len(keys), n_opt, n_unr,
+                           len(keys) - n_opt - n_unr, f"{med(sizes):.0f} / {max(sizes)}" if sizes else "",
                            ", ".join(f"{k}: {v}" for k, v in sorted(proofs.items())),
                            f"{ctx_s:.3f}", ms(med(walls)), ms(max(walls)), f"{total:.3f}",
                            "met" if total < 5 else "NOT met"])
-        summary.append(f"foon-111 {sem}: {n_opt} optimal, {n_unr} unreachable of {len(keys)}; total {total:.3f} s "
+        summary.append(f"{reading} {sem}: {n_opt} optimal, {n_unr} unreachable of {len(keys)}; total {total:.3f} s "
                        "(target < 5 s)")
-    md += ["## foon-111 merged: 111 goal-marked objects, official kitchen",
+    md += ["## foon-111 merged: 111 goal-marked objects, official identity and default kitchen",
            "",
-           f"{foon.n_units} units, {foon.n_objects} objects, kitchen {len(kitchen)} objects "
-           f"(`Foon.official_kitchen()`); load {load:.3f} s. Objective `units`, uniform rates, no utensil "
-           f"list (course semantics = bare objects free). Medians of {repeat} runs after one warm-up; the "
-           "per-goal rows are in ilp.csv.", ""]
-    md += table(["semantics", "goals", "optimal", "unreachable", "other", "tree units median / max", "proofs",
-                 "context + problem s", "query median ms", "query max ms", "total s", "target < 5 s"], table_rows)
+           "Both readings of the files: the faithful one and the official loader's (`quirks=True`, whose "
+           "output-less unit in 0018 swallows the next unit). Kitchen: the official default rule "
+           "(`kitchen=\"official\"`). Objective `units`; no utensil list (course semantics = bare objects "
+           f"free). Medians of {repeat} runs after one warm-up; the per-goal rows are in ilp.csv.", ""]
+    md += table(["reading", "units", "kitchen", "semantics", "goals", "optimal", "unreachable", "other",
+                 "tree units median / max", "proofs", "context + problem s", "query median ms", "query max ms",
+                 "total s", "target < 5 s"], table_rows)
     md.append("")
 
 
@@ -313,8 +304,7 @@ def synthetic_section(sizes, repeat, rows, inst, md, summary, seed=1, n_goals=10
         ctx = Context(foon, kitchen, random_profile(foon, seed), "strict").prepare()
         ctx_s = time.perf_counter() - t0
         t0 = time.perf_counter()
-        p = planning_problem(ctx, foon.object_id[goals[0]])
-        reached, usable = forward_reachable(p)
+        reached, usable = forward_reachable(ctx.problem(foon.object_id[goals[0]]))
         prob_s = time.perf_counter() - t0
         pick = np.unique(np.linspace(0, len(goals) - 1, min(n_goals, len(goals))).astype(int)).tolist()
         gids = [foon.object_id[goals[i]] for i in pick]
@@ -385,8 +375,7 @@ def uniform_section(plan, rows, inst, md, summary, seed=1):
         gen_s = time.perf_counter() - t0
         t0 = time.perf_counter()
         ctx = Context(foon, kitchen, uniform_profile(), "strict").prepare()
-        p = planning_problem(ctx, foon.object_id[goals[0]])
-        reached, usable = forward_reachable(p)
+        reached, usable = forward_reachable(ctx.problem(foon.object_id[goals[0]]))
         ctx_s = time.perf_counter() - t0
         pick = np.unique(np.linspace(0, len(goals) - 1, min(n_goals, len(goals))).astype(int)).tolist()
         statuses, walls = [], []
@@ -435,36 +424,37 @@ def uniform_section(plan, rows, inst, md, summary, seed=1):
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=7, help="timed runs per query after one warm-up (default 7)")
+    ap.add_argument("--repeat-foon111", type=int, default=3,
+                    help="timed runs per foon-111 query (default 3: its queries solve MIPs of seconds)")
     ap.add_argument("--quick", action="store_true", help="2 repeats, foon_like <= 1e4, uniform 1e3 only")
-    ap.add_argument("--out", default=str(Path(__file__).parent / "results"))
+    add_out_argument(ap)
     args = ap.parse_args(argv)
     repeat = 2 if args.quick and args.repeat == 7 else max(1, args.repeat)
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    run = start("bench_ilp", args, argv)
+    dataset.cache_clear()                    # load times measured here, not in an earlier call
+    CHECKS.clear()
     rows, inst, summary = [], [], []
-    from foon_opt.retrieval.milp import _version
     md = [f"# ILP retriever: speed and proofs ({'quick' if args.quick else 'full'} run, repeat {repeat})", "",
-          f"Python {platform.python_version()}, numpy {np.__version__}, HiGHS (highspy) {_version('highspy')}, "
-          f"cvxpy {_version('cvxpy')}, clarabel {_version('clarabel')}; {os.cpu_count()} CPUs. "
-          "Command: `python experiments/bench_ilp.py" + (" --quick" if args.quick else "") +
-          (f" --repeat {args.repeat}" if args.repeat != 7 else "") + "`.", ""]
+          provenance(run), ""]
     t_all = time.perf_counter()
-    sections = [lambda: course_section(repeat, rows, inst, md, summary),
-                lambda: foon111_section(repeat, rows, inst, md, summary),
-                lambda: synthetic_section([1000, 10_000] if args.quick else [1000, 10_000, 100_000], repeat,
-                                          rows, inst, md, summary),
-                lambda: uniform_section([(1000, 3, 5.0)] if args.quick else [(1000, 5, 10.0), (10_000, 3, 30.0)],
-                                        rows, inst, md, summary)]
-    for run in sections:
-        run()
-        write_results(out, rows, inst, md)     # after each section: a crash keeps what was measured
+    foon_like_sizes = [1000, 10_000] if args.quick else [1000, 10_000, 100_000]
+    uniform_plan = [(1000, 3, 5.0)] if args.quick else [(1000, 5, 10.0), (10_000, 3, 30.0)]
+    sections = [lambda: course_section(repeat, rows, inst, md, summary, run),
+                lambda: foon111_section(min(repeat, max(1, args.repeat_foon111)), rows, inst, md, summary, run),
+                lambda: synthetic_section(foon_like_sizes, repeat, rows, inst, md, summary),
+                lambda: uniform_section(uniform_plan, rows, inst, md, summary)]
+    for section in sections:
+        section()
+        write_results(run, rows, inst, md)     # after each section: a crash keeps what was measured
     md += ["## Checks", "", f"Status checks failed: {len(CHECKS)}" + ("" if not CHECKS else ":"), ""]
     md += [f"- {c}" for c in CHECKS]
     md += ["", f"Whole benchmark: {time.perf_counter() - t_all:.1f} s."]
-    write_results(out, rows, inst, md)
+    write_results(run, rows, inst, md)
+    run.finish(summary=summary, checks_failed=list(CHECKS),
+               synthetic={"foon_like": {"sizes": foon_like_sizes, "seed": 1},
+                          "uniform": [{"units": n, "goals": g, "time_limit": t, "seed": 1} for n, g, t in uniform_plan]})
     print("\n".join(summary))
     print(f"status checks failed: {len(CHECKS)}" + "".join(f"\n  {c}" for c in CHECKS))
-    print(f"wrote {out / 'ilp.csv'}, {out / 'ilp_instances.csv'}, {out / 'ilp.md'}")
     return 1 if CHECKS else 0
 
 

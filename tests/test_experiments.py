@@ -1,0 +1,117 @@
+"""The experiment scripts' plumbing, on tiny runs into temporary folders: where they write,
+what run.json records, declared CSV columns, resume keys that hold every option.
+(Speed is measured by the scripts themselves, never asserted here.)"""
+from __future__ import annotations
+
+import csv
+import importlib
+import json
+import sys
+from pathlib import Path
+
+import pytest
+
+from conftest import need_shared
+
+EXPERIMENTS = Path(__file__).resolve().parents[1] / "experiments"
+pytest.importorskip("matplotlib")
+
+
+@pytest.fixture(scope="module")
+def scripts():
+    sys.path.insert(0, str(EXPERIMENTS))
+    try:
+        yield lambda name: importlib.import_module(name)
+    finally:
+        sys.path.remove(str(EXPERIMENTS))
+
+
+def record(out: Path) -> dict:
+    return json.loads((out / "run.json").read_text())
+
+
+def header(path: Path) -> list[str]:
+    with open(path, newline="") as f:
+        return next(csv.reader(f))
+
+
+def check_record(rec: dict, script: str, outputs: set[str]) -> None:
+    assert rec["script"] == script and rec["status"] == "finished" and rec["seconds"] >= 0
+    assert rec["command"].startswith(f"python experiments/{script}.py")
+    assert len(rec["git"]["commit"]) == 40 and isinstance(rec["git"]["dirty"], bool)
+    m = rec["machine"]
+    assert m["cpu_count"] >= 1 and m["python"] and m["platform"]
+    assert all(m["versions"][p] for p in ("numpy", "scipy", "highspy", "cvxpy", "clarabel"))
+    assert outputs <= set(rec["outputs"]) and all(len(h) == 64 for h in rec["outputs"].values())
+
+
+def test_default_output_is_a_new_folder_never_the_committed_results(scripts, tmp_path, monkeypatch):
+    common = scripts("_common")
+    monkeypatch.setattr(common, "RUNS", tmp_path / "runs")
+    a = common.Run("trial", argv=["--x", "1"])
+    b = common.Run("trial", argv=[])
+    assert a.out != b.out and a.out.parent == b.out.parent == tmp_path / "runs"
+    assert a.out.name.startswith("trial-") and common.RESULTS not in (a.out, a.out.parent)
+    rec = record(a.out)
+    assert rec["status"] == "running" and rec["command"] == "python experiments/trial.py --x 1"
+
+
+def test_scaling_records_its_run_and_resumes_only_the_same_options(scripts, tmp_path):
+    scaling = scripts("scaling")
+    out = tmp_path / "sc"
+    args = ["--sizes", "300", "--variants", "foon_like", "--goals", "1", "--time-limit", "5", "--out", str(out)]
+    assert scaling.main(args) == 0
+    check_record(record(out), "scaling", {"scaling.md", "scaling.png", "scaling.csv"})
+    assert header(out / "scaling.csv") == scaling.COLUMNS
+    rows = list(csv.DictReader(open(out / "scaling.csv")))
+    assert [(r["units"], r["goals"], r["time_limit_s"]) for r in rows] == [("300", "1", "5.0")]
+    # another --goals is another task: measured again, and the old row is not shown under the new options
+    assert scaling.main(args[:5] + ["2"] + args[6:]) == 0
+    rows = list(csv.DictReader(open(out / "scaling.csv")))
+    assert [(r["goals"], r["time_limit_s"]) for r in rows] == [("2", "5.0")]
+    assert header(out / "scaling.csv") == scaling.COLUMNS
+
+
+def test_bench_limits_checks_every_query(scripts, tmp_path):
+    limits = scripts("bench_limits")
+    out = tmp_path / "bl"
+    assert limits.main(["--units", "300", "--seeds", "0", "--goals", "1", "--limits", "1", "--out", str(out)]) == 0
+    check_record(record(out), "bench_limits", {"limits.md", "limits.png", "limits.csv"})
+    assert header(out / "limits.csv") == limits.COLUMNS
+    rows = list(csv.DictReader(open(out / "limits.csv")))
+    assert {r["variant"] for r in rows} == {"uniform", "foon_like"} and len(rows) == 2
+    assert all(r["allowed_s"] == "1.4" and r["within"] in ("True", "False") for r in rows)
+    assert "queries over the allowed time" in (out / "limits.md").read_text()
+
+
+def test_paper_figures_and_gaps_and_retrieval_on_the_course_data(scripts, tmp_path):
+    need_shared("foon", "course-2021-10")
+    pf = scripts("paper_figures")
+    out = tmp_path / "pf"
+    assert pf.main(["--repeat", "2", "--out", str(out)]) == 0
+    rec = record(out)
+    check_record(rec, "paper_figures", {"paper_figures.csv", "paper_fig5.png", "paper_fig6.png"})
+    assert any(p.endswith("course-2021-10/FOON.txt") for p in rec["data_files"])
+    assert all(len(h) == 64 for h in rec["data_files"].values())
+    assert rec["summary"]["fig5_matched"] == "15/15"
+    assert header(out / "paper_figures.csv") == pf.COLUMNS
+
+    gaps = scripts("gaps")
+    out = tmp_path / "gaps"
+    assert gaps.main(["--datasets", "course-2021-10", "--max-goals", "2", "--workers", "1", "--out", str(out)]) == 0
+    check_record(record(out), "gaps", {"gaps.md", "gaps.png", "gaps.csv"})
+    assert header(out / "gaps.csv") == gaps.COLUMNS
+    assert len(list(csv.DictReader(open(out / "gaps.csv")))) == 2
+
+    br = scripts("bench_retrieval")
+    out = tmp_path / "br"
+    assert br.main(["--repeat", "2", "--out", str(out)]) == 0
+    check_record(record(out), "bench_retrieval", {"retrieval.csv", "retrieval.md"})
+    assert header(out / "retrieval.csv") == br.COLUMNS
+
+
+def test_bench_ilp_has_an_out_option(scripts, capsys):
+    bench = scripts("bench_ilp")
+    with pytest.raises(SystemExit) as e:
+        bench.main(["--help"])
+    assert e.value.code == 0 and "--out" in capsys.readouterr().out
