@@ -3,7 +3,8 @@ records about itself, the data sets, tables and plot conventions.
 
 A run writes into ``--out DIR``, by default a new folder ``experiments/runs/<script>-<UTC time>/``;
 the committed results change only with ``--out experiments/results``. Beside its tables and
-plots each run writes ``run.json``: the git commit (and whether the tree was dirty), the SHA-256
+plots each run writes ``<script>.run.json`` (one per script, so that several scripts can share
+``experiments/results``): the git commit (and whether the tree was dirty), the SHA-256
 of every data file it read and of every file it wrote, the machine (platform, CPUs, load, Python
 and the solver stack's versions) and the exact command line.
 """
@@ -99,11 +100,11 @@ def add_grid_arguments(ap: argparse.ArgumentParser, workers: int = 2) -> None:
 
 
 class Run:
-    """One run of an experiment script: its output folder and its record (``run.json``).
+    """One run of an experiment script: its output folder and its record (``<script>.run.json``).
 
     >>> import tempfile
     >>> r = Run("demo", Path(tempfile.mkdtemp()), argv=["--x"])
-    >>> r.write("t.md", "# hi\\n").name, json.loads((r.out / "run.json").read_text())["script"]
+    >>> r.write("t.md", "# hi\\n").name, json.loads((r.out / "demo.run.json").read_text())["script"]
     ('t.md', 'demo')
     """
 
@@ -179,7 +180,8 @@ class Run:
         log(f"wrote {self.out}")
 
     def save(self) -> None:
-        write_atomic(self.out / "run.json", json.dumps(self.record, indent=2, sort_keys=False, default=str) + "\n")
+        text = json.dumps(self.record, indent=2, default=str) + "\n"
+        write_atomic(self.out / f"{self.record['script']}.run.json", text)
 
 
 def start(script: str, args: argparse.Namespace, argv: list[str] | None) -> Run:
@@ -249,7 +251,7 @@ def markdown(rows: list[dict], cols: list[str], title: str, notes: list[str] = (
 
 
 def provenance(run: Run) -> str:
-    """A Markdown line on where a table comes from (the rest is in run.json)."""
+    """A Markdown line on where a table comes from (the rest is in the run's record)."""
     g, m = run.record["git"], run.record["machine"]
     load = m.get("load_average_1_5_15")
     v = m["versions"]
@@ -257,7 +259,7 @@ def provenance(run: Run) -> str:
             f"{' (dirty tree)' if g.get('dirty') else ''}; {m['cpu_count']} CPUs"
             f"{f', load {load[0]:.2f} at start' if load else ''}; Python {m['python']}, numpy {v['numpy']}, "
             f"scipy {v['scipy']}, highspy {v['highspy']}, cvxpy {v['cvxpy']}, clarabel {v['clarabel']}. "
-            "Data hashes and the machine: `run.json`.")
+            f"Data hashes and the machine: `{run.record['script']}.run.json`.")
 
 
 # ------------------------------------------------------------------------------------ plots

@@ -21,7 +21,7 @@ Sections (every timed query runs once as a warm-up, then ``--repeat`` times; med
 ``--quick``: 2 repeats, foon_like up to 1e4, uniform at 1e3 only (3 goals, 5 s).
 
 Writes ilp.csv (one row per query), ilp_instances.csv (one row per instance), ilp.md and
-run.json into ``--out`` (default: a new folder under experiments/runs/); progress on stderr, a
+bench_ilp.run.json into ``--out`` (default: a new folder under experiments/runs/); progress on stderr, a
 short summary on stdout. Exit 1 when a status
 check fails (a goal neither optimal nor unreachable, an invalid tree, an ILP tree larger than a
 valid heuristic tree); time targets are reported, not enforced.
@@ -452,7 +452,8 @@ def main(argv=None) -> int:
     write_results(run, rows, inst, md)
     run.finish(summary=summary, checks_failed=list(CHECKS),
                synthetic={"foon_like": {"sizes": foon_like_sizes, "seed": 1},
-                          "uniform": [{"units": n, "goals": g, "time_limit": t, "seed": 1} for n, g, t in uniform_plan]})
+                          "uniform": [{"units": n, "goals": g, "time_limit": t, "seed": 1}
+                                      for n, g, t in uniform_plan]})
     print("\n".join(summary))
     print(f"status checks failed: {len(CHECKS)}" + "".join(f"\n  {c}" for c in CHECKS))
     return 1 if CHECKS else 0

@@ -21,7 +21,7 @@ noisy, so re-run this on a quiet machine before trusting a violation.
                                        [--variants uniform foon_like] [--out DIR] [--fresh]
 
 Writes limits.csv (one row per query; resumable within one --out folder), limits.md, limits.png
-and run.json.
+and bench_limits.run.json.
 """
 from __future__ import annotations
 
@@ -104,7 +104,8 @@ def summarise(rows: list[dict]) -> list[dict]:
                         "statuses": ", ".join(f"{k} {n}" for k, n in sorted(counts.items())),
                         "median_wall_s": round(statistics.median(walls), 3), "max_wall_s": round(max(walls), 3),
                         "allowed_s": round(allowed(limit), 3), "over": sum(not r["within"] for r in sub),
-                        "time_limit": len(limited), "time_limit_without_bound": sum(not r["has_bound"] for r in limited),
+                        "time_limit": len(limited),
+                        "time_limit_without_bound": sum(not r["has_bound"] for r in limited),
                         "max_load_1min": max(loads) if loads else None})
     return out
 

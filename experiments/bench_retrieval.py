@@ -8,7 +8,7 @@ checked against ours (column ``baseline_units``).
 
     python experiments/bench_retrieval.py [--repeat 200] [--out DIR]
 
-Writes retrieval.csv, retrieval.md and run.json into ``--out`` (default: a new folder under
+Writes retrieval.csv, retrieval.md and bench_retrieval.run.json into ``--out`` (default: a new folder under
 experiments/runs/).
 """
 from __future__ import annotations

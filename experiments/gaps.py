@@ -10,7 +10,7 @@ loader's (``quirks=True``: 2,211 units, kitchen 813).
     python experiments/gaps.py [--out DIR] [--workers 2] [--dask | --scheduler ADDRESS] [--fresh]
 
 Runs as a grid (resumable within one --out folder; results written as they go): gaps.csv
-(one row per goal), gaps.md (the summary), gaps.png, run.json.
+(one row per goal), gaps.md (the summary), gaps.png, gaps.run.json.
 """
 from __future__ import annotations
 

@@ -5,7 +5,7 @@
 On course-2021-10 (course semantics, as the paper), the paper's 5 goals: every method's tree
 size and whether the tree runs (course and strict semantics), the median search time over
 ``--repeat`` runs, and the ILP's proved fewest units. Writes paper_figures.csv, .md,
-paper_fig5.png, paper_fig6.png and run.json into ``--out`` (default: a new folder under
+paper_fig5.png, paper_fig6.png and paper_figures.run.json into ``--out`` (default: a new folder under
 experiments/runs/).
 """
 from __future__ import annotations

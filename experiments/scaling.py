@@ -13,7 +13,7 @@ index it (Context, the goal-independent planning problem), forward reachability,
 ``--sizes 1e3 1e4 1e5 1e6`` adds the 1e6 rows (minutes per instance; the uniform 1e6
 instance needs several GB). Results (written as they go, resumable within one --out folder;
 the resume key is the whole task, every option above included): scaling.csv, scaling.md,
-scaling.png, run.json.
+scaling.png, scaling.run.json.
 """
 from __future__ import annotations
 
@@ -64,7 +64,8 @@ def run_task(task: dict) -> dict:
     return {"variant": task["variant"], "units": task["units"], "seed": task["seed"], "goals": len(results),
             "time_limit_s": task["time_limit_s"], "objective": task["objective"], "objects": ctx.foon.n_objects,
             "generate_s": round(t_gen, 3), "index_s": round(t_index, 3), "problem_s": round(t_problem, 3),
-            "reach_s": round(t_reach, 4), "optimal": st.count(Status.OPTIMAL), "time_limit": st.count(Status.TIME_LIMIT),
+            "reach_s": round(t_reach, 4), "optimal": st.count(Status.OPTIMAL),
+            "time_limit": st.count(Status.TIME_LIMIT),
             "time_limit_no_tree": st.count(Status.TIME_LIMIT_NO_TREE), "unreachable": st.count(Status.UNREACHABLE),
             "other": sum(s not in known for s in st),
             "all_valid": all(r.valid for r in results if r.status.has_tree),

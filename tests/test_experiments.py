@@ -1,5 +1,5 @@
 """The experiment scripts' plumbing, on tiny runs into temporary folders: where they write,
-what run.json records, declared CSV columns, resume keys that hold every option.
+what <script>.run.json records, declared CSV columns, resume keys that hold every option.
 (Speed is measured by the scripts themselves, never asserted here.)"""
 from __future__ import annotations
 
@@ -26,8 +26,8 @@ def scripts():
         sys.path.remove(str(EXPERIMENTS))
 
 
-def record(out: Path) -> dict:
-    return json.loads((out / "run.json").read_text())
+def record(out: Path, script: str) -> dict:
+    return json.loads((out / f"{script}.run.json").read_text())
 
 
 def header(path: Path) -> list[str]:
@@ -52,7 +52,7 @@ def test_default_output_is_a_new_folder_never_the_committed_results(scripts, tmp
     b = common.Run("trial", argv=[])
     assert a.out != b.out and a.out.parent == b.out.parent == tmp_path / "runs"
     assert a.out.name.startswith("trial-") and common.RESULTS not in (a.out, a.out.parent)
-    rec = record(a.out)
+    rec = record(a.out, "trial")
     assert rec["status"] == "running" and rec["command"] == "python experiments/trial.py --x 1"
 
 
@@ -61,7 +61,7 @@ def test_scaling_records_its_run_and_resumes_only_the_same_options(scripts, tmp_
     out = tmp_path / "sc"
     args = ["--sizes", "300", "--variants", "foon_like", "--goals", "1", "--time-limit", "5", "--out", str(out)]
     assert scaling.main(args) == 0
-    check_record(record(out), "scaling", {"scaling.md", "scaling.png", "scaling.csv"})
+    check_record(record(out, "scaling"), "scaling", {"scaling.md", "scaling.png", "scaling.csv"})
     assert header(out / "scaling.csv") == scaling.COLUMNS
     rows = list(csv.DictReader(open(out / "scaling.csv")))
     assert [(r["units"], r["goals"], r["time_limit_s"]) for r in rows] == [("300", "1", "5.0")]
@@ -76,7 +76,7 @@ def test_bench_limits_checks_every_query(scripts, tmp_path):
     limits = scripts("bench_limits")
     out = tmp_path / "bl"
     assert limits.main(["--units", "300", "--seeds", "0", "--goals", "1", "--limits", "1", "--out", str(out)]) == 0
-    check_record(record(out), "bench_limits", {"limits.md", "limits.png", "limits.csv"})
+    check_record(record(out, "bench_limits"), "bench_limits", {"limits.md", "limits.png", "limits.csv"})
     assert header(out / "limits.csv") == limits.COLUMNS
     rows = list(csv.DictReader(open(out / "limits.csv")))
     assert {r["variant"] for r in rows} == {"uniform", "foon_like"} and len(rows) == 2
@@ -89,7 +89,7 @@ def test_paper_figures_and_gaps_and_retrieval_on_the_course_data(scripts, tmp_pa
     pf = scripts("paper_figures")
     out = tmp_path / "pf"
     assert pf.main(["--repeat", "2", "--out", str(out)]) == 0
-    rec = record(out)
+    rec = record(out, "paper_figures")
     check_record(rec, "paper_figures", {"paper_figures.csv", "paper_fig5.png", "paper_fig6.png"})
     assert any(p.endswith("course-2021-10/FOON.txt") for p in rec["data_files"])
     assert all(len(h) == 64 for h in rec["data_files"].values())
@@ -99,14 +99,14 @@ def test_paper_figures_and_gaps_and_retrieval_on_the_course_data(scripts, tmp_pa
     gaps = scripts("gaps")
     out = tmp_path / "gaps"
     assert gaps.main(["--datasets", "course-2021-10", "--max-goals", "2", "--workers", "1", "--out", str(out)]) == 0
-    check_record(record(out), "gaps", {"gaps.md", "gaps.png", "gaps.csv"})
+    check_record(record(out, "gaps"), "gaps", {"gaps.md", "gaps.png", "gaps.csv"})
     assert header(out / "gaps.csv") == gaps.COLUMNS
     assert len(list(csv.DictReader(open(out / "gaps.csv")))) == 2
 
     br = scripts("bench_retrieval")
     out = tmp_path / "br"
     assert br.main(["--repeat", "2", "--out", str(out)]) == 0
-    check_record(record(out), "bench_retrieval", {"retrieval.csv", "retrieval.md"})
+    check_record(record(out, "bench_retrieval"), "bench_retrieval", {"retrieval.csv", "retrieval.md"})
     assert header(out / "retrieval.csv") == br.COLUMNS
 
 
