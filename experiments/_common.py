@@ -65,8 +65,10 @@ def git_state() -> dict:
         changed = [line[3:] for line in git("status", "--porcelain").splitlines() if line.strip()]
     except (OSError, subprocess.SubprocessError) as e:
         return {"commit": None, "dirty": None, "error": str(e)}
+    # results written by an earlier script of the same session are not a change to the code
+    code = [c for c in changed if not c.startswith(("experiments/results/", "experiments/runs/"))]
     return {"commit": commit, "branch": git("rev-parse", "--abbrev-ref", "HEAD").strip(), "dirty": bool(changed),
-            "changed_files": changed[:50], "changed_files_total": len(changed)}
+            "dirty_outside_results": bool(code), "changed_files": changed[:50], "changed_files_total": len(changed)}
 
 
 def machine() -> dict:
@@ -256,7 +258,7 @@ def provenance(run: Run) -> str:
     load = m.get("load_average_1_5_15")
     v = m["versions"]
     return (f"Command: `{run.record['command']}`; commit {(g.get('commit') or '?')[:12]}"
-            f"{' (dirty tree)' if g.get('dirty') else ''}; {m['cpu_count']} CPUs"
+            f"{' (uncommitted code changes)' if g.get('dirty_outside_results') else ''}; {m['cpu_count']} CPUs"
             f"{f', load {load[0]:.2f} at start' if load else ''}; Python {m['python']}, numpy {v['numpy']}, "
             f"scipy {v['scipy']}, highspy {v['highspy']}, cvxpy {v['cvxpy']}, clarabel {v['clarabel']}. "
             f"Data hashes and the machine: `{run.record['script']}.run.json`.")
