@@ -89,8 +89,12 @@ def fig5(plt, rows):
     handles += [Patch(fill=False, edgecolor="k", linestyle="--", linewidth=1.2),
                 Patch(facecolor="#bbbbbb", hatch="xx", edgecolor="k"),
                 Line2D([], [], marker="$✗$", color="#d62728", linestyle="", markersize=9)]
-    labels += ["paper's Fig. 5 (dashed outline)", "tree cannot run (validator, course semantics)", "cannot run"]
-    fig.legend(handles[:-1], labels[:-1], loc="upper left", bbox_to_anchor=(1.0, 0.9), frameon=False)
+    labels += ["paper's Fig. 5 (dashed outline)", "✗ hatched: the tree cannot run\n(validator, course semantics)"]
+    fig.legend(handles[:-1], labels, loc="upper left", bbox_to_anchor=(1.0, 0.9), frameon=False)
+    strict_only = [f"{r['goal']} {METHOD_NAMES[r['method']]}" for r in rows if r["runs_course"] and not r["runs_strict"]]
+    if strict_only:
+        fig.text(0.01, -0.03, "Run under course semantics only, not strict: " + ", ".join(strict_only) + ".",
+                 fontsize=7, ha="left")
     fig.tight_layout()
     return fig
 
