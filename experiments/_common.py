@@ -111,7 +111,7 @@ class Run:
     """
 
     def __init__(self, script: str, out: Path | None = None, argv: list[str] | None = None,
-                 options: dict | None = None):
+                 options: dict | None = None, resumes: bool = False):
         stamp = datetime.now(timezone.utc).strftime("%Y%m%dT%H%M%SZ")
         if out is None:
             out = RUNS / f"{script}-{stamp}"
@@ -131,6 +131,15 @@ class Run:
             "cwd": os.getcwd(), "options": options or {}, "git": git_state(), "machine": machine(),
             "foon_shared": str(shared_dir()), "data_files": {}, "outputs": {}, "summary": {},
         }
+        earlier = self.out / f"{script}.run.json"
+        if resumes and earlier.is_file():
+            # rows resumed from the journal were measured by the earlier runs: keep their records
+            try:
+                old = json.loads(earlier.read_text(encoding="utf-8"))
+                self.record["earlier_runs"] = [{k: v for k, v in old.items() if k != "earlier_runs"},
+                                               *old.get("earlier_runs", [])]
+            except (ValueError, AttributeError):
+                log(f"warning: {earlier} is not a run record; its history is not kept")
         log(f"{script}: writing to {self.out}")
         self.save()
 
@@ -187,8 +196,10 @@ class Run:
 
 
 def start(script: str, args: argparse.Namespace, argv: list[str] | None) -> Run:
+    """The run of a script from its parsed options; a grid script without ``--fresh`` resumes its
+    journal in ``--out``, and then keeps the earlier runs' records in ``earlier_runs``."""
     opts = {k: (str(v) if isinstance(v, Path) else v) for k, v in vars(args).items()}
-    return Run(script, args.out, argv, opts)
+    return Run(script, args.out, argv, opts, resumes=getattr(args, "fresh", True) is False)
 
 
 # ------------------------------------------------------------------------------------ data sets

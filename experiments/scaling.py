@@ -116,8 +116,8 @@ def plot(plt, rows, variants, limit):
             ax.annotate(f"{hits}/{n} hit\nthe limit" if hits else f"{n}/{n} proved", (x, y), textcoords="offset points",
                         xytext=(0, 9), ha="center", fontsize=6.5, color=VARIANT_COLOURS[v])
     ax.axhline(limit, color="k", lw=0.8, ls="--")
-    ax.annotate(f"time limit {limit:g} s", (0.02, limit), xycoords=("axes fraction", "data"), xytext=(0, -10),
-                textcoords="offset points", fontsize=7, ha="left")
+    ax.annotate(f"time limit {limit:g} s", (0.98, limit), xycoords=("axes fraction", "data"), xytext=(0, -10),
+                textcoords="offset points", fontsize=7, ha="right")
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_ylim(top=limit * 10)               # room for the labels above the slowest queries

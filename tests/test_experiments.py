@@ -70,6 +70,8 @@ def test_scaling_records_its_run_and_resumes_only_the_same_options(scripts, tmp_
     rows = list(csv.DictReader(open(out / "scaling.csv")))
     assert [(r["goals"], r["time_limit_s"]) for r in rows] == [("2", "5.0")]
     assert header(out / "scaling.csv") == scaling.COLUMNS
+    rec = record(out, "scaling")                       # a resumed run keeps the record of the one before
+    assert rec["options"]["goals"] == 2 and rec["earlier_runs"][0]["options"]["goals"] == 1
 
 
 def test_bench_limits_checks_every_query(scripts, tmp_path):
