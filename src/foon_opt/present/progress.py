@@ -5,12 +5,14 @@ import sys
 
 
 class Progress:
-    """``label [#####.....] done/total key``, redrawn in place; a newline when complete."""
+    """``label [#####.....] done/total key``, redrawn in place; a newline when complete. Drawn
+    only on a terminal, so that logs of long runs do not fill with redraws."""
 
     def __init__(self, total: int, done: int = 0, label: str = "", stream=None, quiet: bool = False):
         self.total, self.done, self.label = total, done, label
         self.stream = sys.stderr if stream is None else stream
-        self.quiet = quiet
+        isatty = getattr(self.stream, "isatty", None)
+        self.quiet = quiet or not (isatty and isatty())
 
     def step(self, key: str = "") -> None:
         self.done += 1
