@@ -31,11 +31,10 @@ from foon_opt import (
 from foon_opt.defaults import default_paths
 from foon_opt.model import FunctionalUnit as U
 from foon_opt.model import ObjectNode
+from foon_opt.present.around import neighbourhood, neighbourhood_graph
 from foon_opt.present.render import (
     COLOURS,
     available_objects,
-    neighbourhood,
-    neighbourhood_graph,
     object_detail,
     tree_graph,
     write_picture,

@@ -201,20 +201,44 @@ class Workspace:
         chosen = [self.goal(g) for g in goals] if goals is not None else self.all_goals()
         return compare(self._context, chosen, tuple(methods or DEFAULT_METHODS), trees, time_limit)
 
-    def picture(self, what: Result | Sequence[FunctionalUnit], goal=None, *, title: str = ""):
-        """A :class:`~foon_opt.present.render.Graph` of a tree (shown inline in Jupyter);
-        ``.write(path)`` saves it as SVG, PNG, PDF or DOT."""
-        from .present.render import available_objects, tree_graph
+    def picture(self, what: Result | Sequence[FunctionalUnit], goal=None, *, title: str = "",
+                layout: str = "auto", rankdir: str = "TB"):
+        """A :class:`~foon_opt.present.render.Graph` of a tree: shown inline in Jupyter (SVG, when
+        Graphviz is installed), ``.write(path)`` saves it as SVG, PNG, PDF or DOT, ``.to_dot()`` is
+        the Graphviz text. Units that cannot run are drawn dark red with the validator's reason.
+
+        Parameters
+        ----------
+        what : Result or sequence of FunctionalUnit
+            A retrieval result, or units in execution order (then ``goal`` names the goal).
+        goal : str, ObjectNode or int, optional
+        title : str, optional
+        layout : {"auto", "plain", "panels"}
+            ``auto``: sub-dish panels for trees of more than 15 units.
+        rankdir : {"TB", "LR", "BT", "RL"}
+
+        Examples
+        --------
+        >>> ws = load("models")
+        >>> g = ws.picture(ws.retrieve("tea cup", method="ilp"))
+        >>> g.counts()["motions"]
+        9
+        """
+        from .present.render import available_objects, result_graph, tree_graph
 
         ctx = self._context
         if isinstance(what, Result):
-            units, goal_obj = what.units, what.goal
-            rates = [ctx.rates[u] for u in what.unit_ids]
-            title = title or f"{what.goal.label}: {what.method}, {what.n_units} units, {what.status.value}"
-        else:
-            units, goal_obj, rates = list(what), (self.goal(goal) if goal is not None else None), None
-        return tree_graph(units, goal=goal_obj, rates=rates, title=title,
-                          available=available_objects(units, ctx.kitchen, ctx.semantics))
+            return result_graph(what, ctx, title or None, rankdir, layout)
+        units, goal_obj = list(what), (self.goal(goal) if goal is not None else None)
+        report = None
+        if goal_obj is not None:
+            report = validate(units, ctx.kitchen, goal_obj, ctx.semantics, ctx.utensils)
+            if report.valid:
+                units, report = [units[i] for i in report.order], None
+        rates = None if self.profile.uniform else [self.profile.rate(u) for u in units]
+        return tree_graph(units, goal=goal_obj, rates=rates, title=title, rankdir=rankdir,
+                          available=available_objects(units, ctx.kitchen, ctx.semantics), report=report,
+                          layout=layout)
 
     def graph(self, what: Result | Sequence[int] | None = None):
         """The networkx graph of the FOON, or of a tree (a result or unit ids)."""

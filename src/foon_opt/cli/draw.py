@@ -51,10 +51,14 @@ def add_parsers(sub, fmt) -> None:
                    "label in the FOON (narrow with --state/--container)")
     p.add_argument("--levels", type=positive_int, default=1, metavar="N",
                    help="how many unit levels around --around (1)")
-    p.add_argument("--max-units", type=positive_int, default=60, metavar="N",
-                   help="at most N units around --around (60)")
+    p.add_argument("--max-units", type=positive_int, default=12, metavar="N",
+                   help="at most N units around --around (12: about a screen); what is left out is said in the "
+                        "picture and on stderr")
     p.add_argument("--rankdir", choices=["TB", "LR", "BT", "RL"],
                    help="layout direction (default: TB for trees, LR for --around)")
+    p.add_argument("--layout", choices=["auto", "plain", "panels"], default="auto",
+                   help="trees: 'panels' frames each sub-dish and packs the frames in rows that fit a 1600 px "
+                        "screen; 'plain' draws one graph; 'auto' (default) uses panels above 15 units")
     p.add_argument("-o", "--output", metavar="FILE", help="out.svg, out.png, out.pdf or out.dot (default: DOT on "
                    "stdout); with --all-goals a folder")
     p.set_defaults(run=cmd_render)
@@ -74,7 +78,7 @@ def _picture(graph, path, console: Console) -> tuple[int, dict]:
     """Write ``graph`` where ``path`` says (DOT on stdout without it); the exit status and a report."""
     from ..present.render import write_picture
 
-    dot = graph.to_dot()
+    dot = graph.to_dot(measure=True)          # panels sized by Graphviz itself when it is installed
     if not path:
         sys.stdout.write(dot)
         return EXIT_OK, {}
@@ -89,14 +93,10 @@ def _picture(graph, path, console: Console) -> tuple[int, dict]:
     return (EXIT_OK if outcome.complete else EXIT_NO_GRAPHVIZ), report
 
 
-def _result_graph(res, ctx, rankdir):
-    from ..present.render import available_objects, tree_graph
+def _result_graph(res, ctx, args):
+    from ..present.render import result_graph
 
-    runs = ", ".join(f"{k} {'yes' if v.valid else 'no'}" for k, v in res.validity.items())
-    title = (f"{res.goal.label}: {res.method}, {res.n_units} units, reliability {res.reliability:.3g} "
-             f"({res.semantics.value} semantics; runs under {runs})")
-    return tree_graph(res.units, goal=res.goal, rates=[ctx.rates[u] for u in res.unit_ids], title=title,
-                      rankdir=rankdir or "TB", available=available_objects(res.units, ctx.kitchen, ctx.semantics))
+    return result_graph(res, ctx, rankdir=args.rankdir or "TB", layout=args.layout)
 
 
 def cmd_render(args, console: Console) -> int:
@@ -126,7 +126,7 @@ def cmd_render(args, console: Console) -> int:
     if not res.valid:
         console.note(f"warning: the tree cannot run under {res.semantics.value}: "
                      f"{res.validity[res.semantics.value].reason}")
-    code, report = _picture(_result_graph(res, ws.context(), args.rankdir), args.output, console)
+    code, report = _picture(_result_graph(res, ws.context(), args), args.output, console)
     if args.json and args.output:
         dump({"method": res.method, "status": res.status.value, "units": res.n_units,
               "reliability": res.reliability, **report})
@@ -149,7 +149,7 @@ def _render_all(args, console: Console) -> int:
         res = retrieve(ws.context(), gid, args.method, **method_options(args))
         statuses.append(res.status)
         if res.status.has_tree:
-            outcome = write_picture(_result_graph(res, ws.context(), args.rankdir).to_dot(), out / name)
+            outcome = write_picture(_result_graph(res, ws.context(), args).to_dot(measure=True), out / name)
             if not outcome.complete:
                 console.note(f"warning: {outcome.message}")
                 return EXIT_NO_GRAPHVIZ
@@ -170,18 +170,19 @@ def _render_tree(args, console: Console) -> int:
     if args.goal:
         goal = (goal_from_file(ws.goals, args.goal, args.state, args.container) if ws.goals is not None
                 else resolve_goal(Foon.from_units(units), args.goal, None, args.state, args.container))
-    note = ""
+    note, rep = "", None
     if goal is not None:
         rep = validate(units, ws.kitchen, goal, args.semantics, ws.utensils)
         if rep.valid:
             units = [units[i] for i in rep.order]
+            rep = None
         else:
-            note = f"cannot run under {args.semantics}: {rep.reason}; drawn in file order"
-            console.note(f"warning: the tree {note}")
+            note = "drawn in file order"
+            console.note(f"warning: the tree cannot run under {args.semantics}: {rep.reason}")
     rates = None if ws.profile.uniform else [ws.profile.rate(u) for u in units]
     title = f"{Path(args.tree).name}: {len(units)} units" + (f" ({note})" if note else "")
     g = tree_graph(units, goal=goal, rates=rates, title=title, rankdir=args.rankdir or "TB",
-                   available=available_objects(units, ws.kitchen, args.semantics))
+                   available=available_objects(units, ws.kitchen, args.semantics), report=rep, layout=args.layout)
     code, rep = _picture(g, args.output, console)
     if args.json and args.output:
         dump({"tree": args.tree, "units": len(units), **rep})
@@ -191,7 +192,7 @@ def _render_tree(args, console: Console) -> int:
 def _render_around(args, console: Console) -> int:
     from ..errors import UnknownGoalError
     from ..goals import narrow
-    from ..present.render import neighbourhood_graph
+    from ..present.around import neighbourhood_graph
 
     ws = load(args, console, need_kitchen=False)
     foon = ws.foon
@@ -207,8 +208,7 @@ def _render_around(args, console: Console) -> int:
     g, hood = neighbourhood_graph(foon, [foon.object_id[o] for o in objs], args.levels, rates,
                                   args.max_units, args.rankdir or "LR")
     if hood.truncated:
-        console.note(f"warning: {hood.truncated} more units are within {args.levels} level(s); drew the first "
-                     f"{len(hood.unit_ids)} (raise --max-units)")
+        console.note(f"warning: drew {len(hood.unit_ids)} units; {hood.summary(foon)}")
     code, rep = _picture(g, args.output, console)
     if args.json and args.output:
         dump({"around": label, "centres": len(hood.centres), "units": len(hood.unit_ids),

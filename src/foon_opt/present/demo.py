@@ -78,7 +78,7 @@ def run_demo(out_dir: str | Path, fmt: str = "svg", semantics: str = "course") -
     from ..io.profile import read_profile, read_utensils
     from ..retrieval import RETRIEVERS, retrieve
     from ..retrieval.context import Context
-    from .render import available_objects, tree_graph, write_picture
+    from .render import result_graph
     from .steps import result_recipe
 
     d = default_paths()
@@ -100,9 +100,8 @@ def run_demo(out_dir: str | Path, fmt: str = "svg", semantics: str = "course") -
             res = dish.best.result
             title = (f"{name}: best of {len(dish.runs)} runs = {dish.best.method}, {res.n_units} units, "
                      f"reliability {res.reliability:.3f}")
-            g = tree_graph(res.units, goal=goal, rates=[ctx.rates[u] for u in res.unit_ids], title=title,
-                           available=available_objects(res.units, ctx.kitchen, ctx.semantics))
-            dish.picture = write_picture(g.to_dot(), out_dir / f"{name.replace(' ', '-')}.{fmt}")
+            g = result_graph(res, ctx, title)
+            dish.picture = g.write(out_dir / f"{name.replace(' ', '-')}.{fmt}")
             dish.recipe = result_recipe(res, ctx)
         dishes.append(dish)
     return DemoReport(foon.n_units, len(ctx.kitchen), ctx.semantics.value, dishes, out_dir)

@@ -1,4 +1,4 @@
-"""Graphviz pictures of task trees and FOON neighbourhoods, drawn as the paper's Fig. 1-2.
+"""Graphviz pictures of task trees, drawn as the paper's Fig. 1-2.
 
 Object nodes are ellipses, motion nodes red boxes with the step number and the success
 rate. Objects the tree starts from are green, objects a unit makes are blue, the goal is
@@ -6,118 +6,134 @@ blue with a double border; an object made by one unit and used by the next is dr
 An object a unit takes and gives back unchanged (a tool: ``knife``, ``spoon``) is drawn as
 a small dashed node beside that one unit, so that tools do not tie the picture in knots.
 Labels are compact: the object's label on one line, its states, ingredients and
-container below in a smaller font.
+container below in a smaller font. A unit that cannot run (in a cycle, waiting on its own
+output, or missing an input) is dark red with the validator's reason in its box; a
+missing input is a red dashed node. Trees of more than
+:data:`~foon_opt.present.layout.PANEL_TREES` units are drawn as panels of sub-dishes
+(:mod:`~foon_opt.present.panels`) so that they read at screen width.
 
 The DOT text is built here without any dependency; pictures (SVG, PNG, PDF) come from the
 ``graphviz`` Python package and the ``dot`` binary, imported only when a picture is asked
 for. When either is missing the DOT file is still written and the caller is told how to
-finish the job.
+finish the job; when ``dot`` fails, :class:`GraphvizError` carries its message.
 
 >>> from foon_opt.retrieval.examples import tiny_context
 >>> ctx, goal = tiny_context()
 >>> g = tree_graph(ctx.foon.units[:2], goal=ctx.foon.objects[goal], rates=[0.3, 0.9])
 >>> g.counts()
-{'motions': 2, 'objects': 4, 'start': 2, 'made': 2, 'tools': 0, 'edges': 5}
+{'motions': 2, 'objects': 4, 'start': 2, 'made': 2, 'tools': 0, 'edges': 5, 'alerts': 0}
+>>> repr(g)
+'<Graph: 2 motions, 4 objects, plain layout>'
 """
 from __future__ import annotations
 
-import html
 import textwrap
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..errors import InputError
+from ..errors import InputError, OutputError
 from ..io.files import write_atomic
 from ..model import FunctionalUnit, ObjectNode
 from ..semantics import Rules
+from .dottext import clip
+from .layout import COLOURS, LAYOUTS, PANEL_TREES, ROW_WIDTH, SMALL, Node, plain_dot
+from .panels import Panel, cut_panels, drawn_width, panel_dot, tree_width
+from .panels import measure as measure_panels
 
-# The paper's colours: green input objects, red motion nodes, blue output objects.
-COLOURS = {
-    "start": ("#c8e6c9", "#2e7d32"),      # fill, border: an object the tree starts from
-    "made": ("#bbdefb", "#1565c0"),       # an object some unit of the drawing makes
-    "byproduct": ("#e3f2fd", "#90a4ae"),  # made, but used by no unit of the drawing (and not the goal)
-    "goal": ("#64b5f6", "#0d47a1"),
-    "centre": ("#ffe082", "#ff8f00"),     # the object a neighbourhood is drawn around
-    "tool": ("#e8f5e9", "#66bb6a"),       # taken and given back unchanged by one unit
-    "motion": ("#ef9a9a", "#c62828"),
-}
+__all__ = ["COLOURS", "Graph", "GraphvizError", "Node", "RenderOutcome", "available_objects", "mark_problems",
+           "object_detail", "output_format", "result_graph", "tree_graph", "write_picture"]
 PICTURE_FORMATS = ("svg", "png", "pdf")
 WRAP = 34          # characters per line of the small detail text
+SCREEN = 1600      # px: a plain picture wider than this is drawn as panels (layout "auto")
+LEGEND = ("green: from the kitchen · dashed: tool · red: motion (step, success rate) · blue: made · "
+          "pale: by-product · double border: goal")
 
 
-@dataclass
-class Node:
-    id: str
-    kind: str                      # start | made | byproduct | goal | centre | tool | motion
-    title: str
-    detail: list[str] = field(default_factory=list)
-    tooltip: str = ""
+class GraphvizError(OutputError):
+    """Graphviz's ``dot`` could not draw a picture; the message holds what it said."""
 
 
 @dataclass
 class Graph:
-    """A drawing: nodes, edges and a caption; :meth:`to_dot` gives the Graphviz text."""
+    """A drawing: nodes, edges and a caption; :meth:`to_dot` gives the Graphviz text.
+
+    In Jupyter a Graph shows itself as SVG (when Graphviz is installed); :meth:`write`
+    saves it as SVG, PNG, PDF or DOT.
+    """
 
     nodes: list[Node] = field(default_factory=list)
     edges: list[tuple[str, str, str]] = field(default_factory=list)     # (tail, head, kind: in | out | tool)
     caption: str = ""
     rankdir: str = "TB"
+    numbered: bool = False          # motions in execution order (a task tree), so panels can be cut
+    layout: str = "auto"            # auto | plain | panels
+    goal_title: str = ""
+    compact: bool = False           # plain layout in the panels' style (boxes, smaller fonts): neighbourhoods
 
     def counts(self) -> dict[str, int]:
         kinds = [n.kind for n in self.nodes]
         return {"motions": kinds.count("motion"),
-                "objects": sum(k in ("start", "made", "byproduct", "goal", "centre") for k in kinds),
+                "objects": sum(k in ("start", "made", "byproduct", "goal", "centre", "missing") for k in kinds),
                 "start": kinds.count("start"),
                 "made": kinds.count("made") + kinds.count("byproduct") + kinds.count("goal"),
-                "tools": kinds.count("tool"), "edges": len(self.edges)}
+                "tools": kinds.count("tool"), "edges": len(self.edges),
+                "alerts": sum(bool(n.alert) and n.kind == "motion" for n in self.nodes)}
 
-    def to_dot(self) -> str:
-        out = ["digraph foon {",
-               f'  graph [rankdir={self.rankdir}, nodesep=0.18, ranksep=0.32, fontname="Helvetica", '
-               f'fontsize=12, labelloc=t, label={_html_caption(self.caption)}];',
-               '  node [fontname="Helvetica", fontsize=11, style=filled, margin="0.06,0.03", height=0.3];',
-               '  edge [color="#555555", arrowsize=0.6];']
-        for n in self.nodes:
-            fill, line = COLOURS[n.kind]
-            attrs = {"label": _html_label(n), "fillcolor": f'"{fill}"', "color": f'"{line}"'}
-            if n.tooltip:
-                attrs["tooltip"] = '"' + n.tooltip.replace("\\", "\\\\").replace('"', '\\"') + '"'
-            if n.kind == "motion":
-                attrs.update(shape="box", style='"filled,rounded"', penwidth="1.5")
-            elif n.kind == "tool":
-                attrs.update(shape="ellipse", style='"filled,dashed"', fontsize="9")
-            elif n.kind == "byproduct":
-                attrs.update(shape="ellipse", fontcolor='"#607d8b"')
-            else:
-                attrs.update(shape="ellipse")
-            if n.kind in ("goal", "centre"):
-                attrs.update(peripheries="2", penwidth="2")
-            out.append(f"  {n.id} [" + ", ".join(f"{k}={v}" for k, v in attrs.items()) + "];")
-        for tail, head, kind in self.edges:
-            if kind == "tool":
-                out.append(f'  {tail} -> {head} [style=dashed, color="#66bb6a"];')
-            else:
-                out.append(f"  {tail} -> {head};")
-        out.append("}")
-        return "\n".join(out) + "\n"
+    def panels(self, measure: bool = False) -> list[Panel]:
+        """The panels this drawing is laid out in (empty: the plain layout). ``measure``: size
+        them with Graphviz (when installed) instead of estimating from the label lengths."""
+        if self.layout not in LAYOUTS:
+            raise InputError(f"unknown layout {self.layout!r}; choose from {', '.join(LAYOUTS)}")
+        if self.layout == "plain" or not self.numbered:
+            return []
+        if self.layout == "auto" and sum(n.kind == "motion" for n in self.nodes) <= PANEL_TREES:
+            # a small tree stays plain unless its plain picture is wider than the screen
+            width = drawn_width(plain_dot(self.nodes, self.edges, "", self.rankdir, True)) if measure else None
+            if (width if width is not None else tree_width(self.nodes, self.edges)) <= SCREEN:
+                return []
+        best: list[Panel] = []
+        for small in (SMALL, 0):            # too wide with small branches kept in: every branch its own panel
+            found = cut_panels(self.nodes, self.edges, self.goal_title, 1 if self.layout == "panels" else 2, small)
+            if measure:
+                measure_panels(found)
+            if found and (not best or max(p.width for p in found) < max(p.width for p in best)):
+                best = found
+            if best and max(p.width for p in best) <= ROW_WIDTH:
+                break
+        return best
 
+    def to_dot(self, measure: bool = False) -> str:
+        """The Graphviz text; ``measure``: lay panels out by the widths Graphviz draws (needs it installed)."""
+        panels = self.panels(measure)
+        if panels:
+            return panel_dot(panels, self.caption, self.rankdir)
+        return plain_dot(self.nodes, self.edges, self.caption, self.rankdir, self.numbered, self.compact)
 
-def _esc(text: str) -> str:
-    return html.escape(text, quote=False)
+    def __repr__(self) -> str:
+        c = self.counts()
+        head = clip(self.caption.split("\n", 1)[0], 80) if self.caption and not self.caption.startswith("green") else ""
+        return (f"<Graph: {c['motions']} motions, {c['objects']} objects, {'panels' if self.panels() else 'plain'} "
+                f"layout" + (f": {head}" if head else "") + ">")
 
+    def write(self, path: str | Path) -> "RenderOutcome":
+        """Save as ``path`` says (.svg, .png, .pdf or .dot); see :func:`write_picture`."""
+        return write_picture(self.to_dot(measure=output_format(path) != "dot"), path)
 
-def _html_label(n: Node) -> str:
-    head = f"<b>{_esc(n.title)}</b>" if n.kind == "motion" else _esc(n.title)
-    if not n.detail:
-        return f"<{head}>"
-    size = 8 if n.kind == "tool" else 9
-    small = "<br/>".join(_esc(line) for line in n.detail)
-    return f'<{head}<br/><font point-size="{size}" color="#333333">{small}</font>>'
+    def svg(self) -> str:
+        """The picture as SVG text (needs Graphviz: the graphviz package and the dot program)."""
+        return _pipe(self.to_dot(measure=True), "svg", "the picture").decode("utf-8")
 
-
-def _html_caption(text: str) -> str:
-    return "<" + "<br/>".join(_esc(line) for line in text.split("\n")) + ">" if text else '""'
+    def _repr_svg_(self) -> str | None:
+        """Jupyter's inline picture; None (so Jupyter shows the repr) when Graphviz is missing."""
+        try:
+            import graphviz
+        except ImportError:
+            return None
+        try:
+            return self.svg()
+        except graphviz.ExecutableNotFound:
+            return None
 
 
 def object_detail(o: ObjectNode, max_lines: int = 2) -> list[str]:
@@ -131,6 +147,7 @@ def object_detail(o: ObjectNode, max_lines: int = 2) -> list[str]:
     """
     head = list(o.states) + ([f"in [{o.container}]"] if o.container else [])
     lines = textwrap.wrap("; ".join(head), WRAP, break_long_words=False) if head else []
+    lines = lines[:max_lines]
     if o.ingredients:
         room = max(max_lines - len(lines), 1)
         items = list(o.ingredients)
@@ -139,7 +156,7 @@ def object_detail(o: ObjectNode, max_lines: int = 2) -> list[str]:
             wrapped = textwrap.wrap("{" + ", ".join(items[:n]) + more + "}", WRAP, break_long_words=False)
             if len(wrapped) <= room:
                 break
-        lines += wrapped
+        lines += wrapped[:room]
     return lines
 
 
@@ -148,9 +165,9 @@ def _motion_node(nid: str, unit: FunctionalUnit, step: int | None, rate: float |
     return Node(nid, "motion", title, [f"{rate:.2f}"] if rate is not None else [], unit.describe())
 
 
-def _draw(units: Sequence[FunctionalUnit], *, steps: Sequence[int | None], rates: Sequence[float | None],
-          highlight: dict[ObjectNode, str], caption: str, rankdir: str,
-          available: frozenset[ObjectNode] | set[ObjectNode] | None = None, sequential: bool = False) -> Graph:
+def draw_units(units: Sequence[FunctionalUnit], *, steps: Sequence[int | None], rates: Sequence[float | None],
+               highlight: dict[ObjectNode, str], caption: str, rankdir: str,
+               available: frozenset[ObjectNode] | set[ObjectNode] | None = None, sequential: bool = False) -> Graph:
     """One node per object, a unit's unchanged in-out objects (and bare tools used several
     times) as tool nodes of their own.
 
@@ -165,13 +182,13 @@ def _draw(units: Sequence[FunctionalUnit], *, steps: Sequence[int | None], rates
     for u in units:
         for o in set(u.inputs):
             uses[o] = uses.get(o, 0) + 1
-    g = Graph(caption=caption, rankdir=rankdir)
+    g = Graph(caption=caption, rankdir=rankdir, numbered=sequential)
     node_of: dict[ObjectNode, Node] = {}
     count = 0
 
     def new_node(o: ObjectNode, kind: str) -> Node:
         nonlocal count
-        n = Node(f"o{count}", highlight.get(o) or kind, o.label, object_detail(o), o.describe())
+        n = Node(f"o{count}", highlight.get(o) or kind, o.label, object_detail(o), o.describe(), o)
         count += 1
         node_of[o] = n
         g.nodes.append(n)
@@ -203,7 +220,7 @@ def _draw(units: Sequence[FunctionalUnit], *, steps: Sequence[int | None], rates
         for j, o in enumerate(dict.fromkeys(u.inputs)):
             if tool(o, kept):
                 t = f"t{i}_{j}"
-                g.nodes.append(Node(t, "tool", o.label, object_detail(o), o.describe()))
+                g.nodes.append(Node(t, "tool", o.label, object_detail(o), o.describe(), o))
                 g.edges.append((t, m, "tool"))
             else:
                 g.edges.append((source(o), m, "in"))
@@ -217,21 +234,62 @@ def _draw(units: Sequence[FunctionalUnit], *, steps: Sequence[int | None], rates
     return g
 
 
+def mark_problems(g: Graph, report) -> str:
+    """Draw the validator's problems (``report``: a ValidationReport of the units in the order drawn)
+    into ``g``: units in a cycle, waiting on their own output or missing an input dark red with the
+    reason, a missing input as a red dashed node. Returns the caption line (empty: it runs)."""
+    if report is None or report.valid:
+        return ""
+    motions = [n for n in g.nodes if n.kind == "motion"]
+    by_id = {n.id: n for n in g.nodes}
+
+    def add(n: Node, text: str) -> None:
+        n.alert = f"{n.alert}; {text}" if n.alert and text not in n.alert else (n.alert or text)
+
+    for p in report.problems:
+        kind = getattr(p.kind, "value", p.kind)
+        units = [i for i in p.units if 0 <= i < len(motions)]
+        if kind == "cycle":
+            ring = " -> ".join(str(i + 1) for i in units + units[:1])
+            for i in units:
+                add(motions[i], f"cycle: steps {ring}")
+        elif kind in ("needs_own_output", "missing"):
+            for i in units:
+                for obj in p.objects:
+                    what = obj.label if len(obj.describe()) > 40 else obj.describe()
+                    add(motions[i], f"needs {what}, which only it makes" if kind == "needs_own_output"
+                        else f"needs {what}: missing")
+                    for tail, head, _ in g.edges:
+                        n = by_id[tail]
+                        if head == motions[i].id and n.obj == obj:
+                            if kind == "missing":
+                                n.kind, n.alert = "missing", "not in the kitchen, made by no unit"
+                            else:
+                                n.alert = "only the unit taking it makes it"
+    first = report.problems[0].message if report.problems else "the goal is never made"
+    more = len(report.problems) - 1
+    return f"cannot run under {report.semantics.value}: {first}" + (f" (and {more} more)" if more > 0 else "")
+
+
 def tree_graph(units: Sequence[FunctionalUnit], goal: ObjectNode | None = None,
                rates: Sequence[float] | None = None, title: str = "", rankdir: str = "TB",
-               numbered: bool = True, available: frozenset[ObjectNode] | set[ObjectNode] | None = None
-               ) -> Graph:
+               numbered: bool = True, available: frozenset[ObjectNode] | set[ObjectNode] | None = None,
+               report=None, layout: str = "auto") -> Graph:
     """A task tree as a :class:`Graph`; ``units`` in execution order (numbered steps), unless
     ``numbered=False`` (any set of units, e.g. a whole FOON: one node per object).
-    ``available``: the kitchen and the objects free under the semantics."""
+    ``available``: the kitchen and the objects free under the semantics. ``report``: the
+    validator's report on ``units`` in this order (its problems are drawn in red).
+    ``layout``: ``auto`` (panels for trees of more than 15 units), ``plain`` or ``panels``."""
     units = list(units)
     highlight = {goal: "goal"} if goal is not None else {}
-    legend = ("green: from the kitchen · dashed: tool · red: motion (step, success rate) · blue: made · "
-              "pale: by-product · double border: goal")
     steps = list(range(1, len(units) + 1)) if numbered else [None] * len(units)
-    return _draw(units, steps=steps, rates=list(rates) if rates is not None else [None] * len(units),
-                 highlight=highlight, caption="\n".join(filter(None, [title, legend])), rankdir=rankdir,
-                 available=available, sequential=numbered)
+    g = draw_units(units, steps=steps, rates=list(rates) if rates is not None else [None] * len(units),
+                   highlight=highlight, caption="", rankdir=rankdir, available=available, sequential=numbered)
+    g.layout, g.goal_title = layout, goal.label if goal is not None else ""
+    problem = mark_problems(g, report)
+    legend = LEGEND + (" · dark red: cannot run (the reason in its box) · red dashed: missing" if problem else "")
+    g.caption = "\n".join(filter(None, [title, problem, legend]))
+    return g
 
 
 def available_objects(units: Iterable[FunctionalUnit], kitchen: Iterable[ObjectNode],
@@ -241,62 +299,26 @@ def available_objects(units: Iterable[FunctionalUnit], kitchen: Iterable[ObjectN
     return frozenset(kitchen) | {o for u in units for o in u.inputs if rules.is_free(o)}
 
 
-@dataclass
-class Neighbourhood:
-    unit_ids: list[int]
-    centres: list[int]
-    truncated: int = 0          # units left out by max_units
+def result_graph(res, ctx, title: str | None = None, rankdir: str = "TB", layout: str = "auto") -> Graph:
+    """The picture of a retrieval result: rates from ``ctx``, a default title, and, when the
+    tree cannot run, the validator's problems (re-judged on the units in the order drawn).
 
+    >>> from foon_opt.retrieval.examples import tiny_context
+    >>> from foon_opt.retrieval import retrieve
+    >>> ctx, goal = tiny_context()
+    >>> result_graph(retrieve(ctx, goal, "ilp"), ctx).counts()["motions"]
+    2
+    """
+    from ..validate import validate
 
-def neighbourhood(foon, centres: Iterable[int], levels: int = 1, max_units: int = 60) -> Neighbourhood:
-    """Units within ``levels`` steps of the centre objects: their producers and consumers,
-    then the producers and consumers of those units' objects, and so on (breadth first,
-    in FOON order; at most ``max_units``)."""
-    if levels < 1:
-        raise InputError("--levels must be at least 1")
-    centres = list(dict.fromkeys(centres))
-    chosen: dict[int, None] = {}
-    frontier = list(centres)
-    seen_objects = set(frontier)
-    truncated = 0
-    for _ in range(levels):
-        nxt: list[int] = []
-        for o in frontier:
-            for u in sorted(set(foon.producers[o]) | set(foon.consumers[o])):
-                if u in chosen:
-                    continue
-                if len(chosen) >= max_units:
-                    truncated += 1
-                    continue
-                chosen[u] = None
-                for x in foon.unit_inputs[u] + foon.unit_outputs[u]:
-                    if x not in seen_objects:
-                        seen_objects.add(x)
-                        nxt.append(x)
-        frontier = nxt
-    return Neighbourhood(sorted(chosen), centres, truncated)
-
-
-def neighbourhood_graph(foon, centres: Iterable[int], levels: int = 1, rates: Sequence[float] | None = None,
-                        max_units: int = 60, rankdir: str = "LR") -> tuple[Graph, Neighbourhood]:
-    """The producers and consumers of one object (or several) in a universal FOON, ``levels`` deep."""
-    hood = neighbourhood(foon, centres, levels, max_units)
-    units = [foon.units[u] for u in hood.unit_ids]
-    highlight = {foon.objects[c]: "centre" for c in hood.centres}
-    names = ", ".join(foon.objects[c].describe() for c in hood.centres[:3])
-    if len(hood.centres) > 3:
-        names += f" and {len(hood.centres) - 3} more"
-    title = f"around {names}: {len(units)} units, {levels} level{'s' if levels != 1 else ''}"
-    if hood.truncated:
-        title += f" ({hood.truncated} more units left out; raise --max-units)"
-    legend = ("yellow: centre · red: motion (FOON unit number, success rate) · blue: made by a drawn unit · "
-              "green: made by none · dashed: tool · pale: used by none")
-    g = _draw(units, steps=[None] * len(units),
-              rates=[rates[u] for u in hood.unit_ids] if rates is not None else [None] * len(units),
-              highlight=highlight, caption=title + "\n" + legend, rankdir=rankdir)
-    for node, u in zip((n for n in g.nodes if n.kind == "motion"), hood.unit_ids):
-        node.title = f"#{u + 1} {node.title}"
-    return g, hood
+    if title is None:
+        runs = ", ".join(f"{k} {'yes' if v.valid else 'no'}" for k, v in res.validity.items())
+        title = (f"{res.goal.label}: {res.method}, {res.n_units} units, reliability {res.reliability:.3g} "
+                 f"({res.semantics.value} semantics; runs under {runs})")
+    report = None if res.valid else validate(res.units, ctx.kitchen, res.goal, res.semantics, ctx.utensils)
+    return tree_graph(res.units, goal=res.goal, rates=[ctx.rates[u] for u in res.unit_ids], title=title,
+                      rankdir=rankdir, available=available_objects(res.units, ctx.kitchen, ctx.semantics),
+                      report=report, layout=layout)
 
 
 # -- writing pictures ---------------------------------------------------------------------------
@@ -318,11 +340,29 @@ def output_format(path: str | Path) -> str:
     raise InputError(f"cannot tell the picture format from {str(path)!r}; end the name with .svg, .png, .pdf or .dot")
 
 
+def _pipe(dot: str, fmt: str, what: str) -> bytes:
+    """``dot -T fmt`` on the text; a failure (or no output) is a :class:`GraphvizError` with dot's message."""
+    import graphviz
+
+    try:
+        data = graphviz.Source(dot).pipe(format=fmt, quiet=True)
+    except graphviz.CalledProcessError as e:
+        said = (e.stderr or b"").decode("utf-8", "replace").strip() if isinstance(e.stderr, bytes) else str(e.stderr)
+        raise GraphvizError(f"Graphviz's dot could not draw {what} (exit {e.returncode}): "
+                            f"{clip(said or 'no message', 600)}; write -o FILE.dot to keep the DOT text") from None
+    if not data:
+        raise GraphvizError(f"Graphviz's dot drew nothing for {what} (no output and no error); "
+                            "write -o FILE.dot to keep the DOT text")
+    return data
+
+
 def write_picture(dot: str, path: str | Path) -> RenderOutcome:
     """Write ``dot`` as the file ``path`` names (.svg, .png, .pdf or .dot).
 
     Without the ``graphviz`` package or the ``dot`` binary, the DOT text goes to
-    ``path`` with the suffix ``.dot`` and the outcome says what to install.
+    ``path`` with the suffix ``.dot`` and the outcome says what to install. When ``dot``
+    fails, :class:`GraphvizError` (a FoonError: exit 2 on the command line) says why and
+    nothing is written.
     """
     path = Path(path)
     fmt = output_format(path)
@@ -338,7 +378,7 @@ def write_picture(dot: str, path: str | Path) -> RenderOutcome:
                              f"the graphviz Python package is not installed (pip install 'foon-opt[render]'), "
                              f"so {path} was not drawn; wrote the DOT text to {fallback} instead")
     try:
-        data = graphviz.Source(dot).pipe(format=fmt)
+        data = _pipe(dot, fmt, str(path))
     except graphviz.ExecutableNotFound:
         write_atomic(fallback, dot)
         return RenderOutcome(fallback, "dot", False,

@@ -1,0 +1,316 @@
+"""The *panels* layout of a large task tree (see :mod:`~foon_opt.present.layout`): sub-dishes
+as framed panels packed in rows, so that a 35-unit tree reads at 1600 px screen width.
+
+>>> from foon_opt.present.layout import Node
+>>> nodes = [Node("m0", "motion", "1. cut"), Node("a", "start", "a"), Node("b", "goal", "b")]
+>>> cut_panels(nodes, [("a", "m0", "in"), ("m0", "b", "out")], min_units=1)[0].steps
+[1]
+"""
+from __future__ import annotations
+
+import json
+from collections import Counter
+from collections.abc import Sequence
+from dataclasses import dataclass, field, replace
+
+from .dottext import html_text
+from .layout import (
+    NEAR,
+    PANEL_UNITS,
+    ROW_WIDTH,
+    SMALL,
+    TRUNK_UNITS,
+    Node,
+    Tree,
+    alert_edges,
+    edge_line,
+    header,
+    node_line,
+    spine,
+    tree_of,
+)
+
+PX = 96 / 72             # pixels per point in Graphviz's PNG output
+
+
+@dataclass
+class Panel:
+    """One framed sub-dish: its title, step numbers (1-based), nodes and edges, estimated width in px."""
+
+    title: str
+    steps: list[int]
+    nodes: list[Node] = field(default_factory=list)
+    edges: list[tuple[str, str, str]] = field(default_factory=list)
+    width: float = 0.0
+
+
+def _subtree(t: Tree, top: str) -> list[str]:
+    out, stack = [], [top]
+    while stack:
+        m = stack.pop()
+        out.append(m)
+        stack += t.children[m]
+    return out
+
+
+def _split(t: Tree, root: str, small: int) -> list[list[str]]:
+    """Groups of units: the trunk from ``root`` (in segments), its branches, recursively."""
+    groups: list[list[str]] = []
+    stack = [root]
+    while stack:
+        top = stack.pop()
+        trunk = [top]
+        while t.children[trunk[-1]]:
+            trunk.append(max(t.children[trunk[-1]], key=lambda c: (t.size[c], t.index[c])))
+        merges = [i for i, m in enumerate(trunk) if len(t.children[m]) >= 2]
+        if merges:                          # the tail below the last merge is a branch like the others
+            trunk = trunk[: merges[-1] + 1]
+        on_trunk = set(trunk)
+        segments = [trunk[i:i + TRUNK_UNITS] for i in range(0, len(trunk), TRUNK_UNITS)]
+        for seg in segments:
+            group = list(seg)
+            for m in seg:
+                for c in t.children[m]:
+                    if c in on_trunk:
+                        continue
+                    if t.size[c] <= small:
+                        group += _subtree(t, c)
+                    elif t.size[c] <= PANEL_UNITS:
+                        groups.append(_subtree(t, c))
+                    else:
+                        stack.append(c)
+            groups.append(group)
+    return groups
+
+
+def _width(n: Node) -> float:
+    """A node's width in points, from its text (Helvetica: about 0.55 em a character)."""
+    if n.kind == "link":
+        return 10 + max([55] + [5.0 * (min(len(a), 48) + len(b) + 2) for a, b in n.rows])
+    title = min(len(n.title), 60) * (6.0 if n.kind == "motion" else 5.5)
+    small = max([min(len(d), 60) * 4.6 for d in n.detail + [n.note]] + [0])
+    if n.alert:
+        small = max(small, 34 * 4.6)
+    return max(54.0, title + 12, small + 12)
+
+
+def _steps_text(steps: list[int]) -> str:
+    runs: list[list[int]] = []
+    for s in steps:
+        if runs and s == runs[-1][-1] + 1:
+            runs[-1].append(s)
+        else:
+            runs.append([s])
+    parts = [f"{r[0]}" if len(r) == 1 else f"{r[0]}-{r[-1]}" if len(r) > 2 else f"{r[0]}, {r[1]}" for r in runs]
+    return ("step " if len(steps) == 1 else "steps ") + ", ".join(parts)
+
+
+def cut_panels(nodes: Sequence[Node], edges, goal_title: str = "", min_units: int = 2,
+               small: int = SMALL) -> list[Panel]:
+    """The panels of a drawing whose motions are in execution order (empty when it gives fewer than
+    ``min_units``); a branch of at most ``small`` units stays in the panel it feeds."""
+    t = tree_of(nodes, edges)
+    if not t.motions:
+        return []
+    by_id = {n.id: n for n in nodes}
+    roots = [m for m in t.motions if t.parent[m] is None]
+    groups = [g for r in reversed(roots) for g in _split(t, r, small)]
+    if len(groups) < min_units:
+        return []
+    owner: dict[str, int] = {}
+    for k, group in enumerate(groups):
+        for m in group:
+            owner[m] = k
+    producers: dict[str, list[str]] = {}
+    for a, b, kind in edges:
+        if kind == "out":
+            producers.setdefault(b, []).append(a)
+        elif kind == "tool":
+            owner[a] = owner[b]
+    panels = [Panel("", sorted(t.index[m] + 1 for m in group)) for group in groups]
+    placed: dict[tuple[str, int], str] = {}         # (node id, panel) -> the id drawn in that panel
+    drawn_once: set[str] = set()
+    links: dict[str, list[tuple[str, str]]] = {}    # consumer motion -> rows of its "from earlier" box
+    goes_to: dict[str, list[int]] = {}
+
+    def here(nid: str, k: int) -> str:
+        """The node ``nid`` in panel ``k`` (a copy when another panel has it already)."""
+        drawn = placed.get((nid, k))
+        if drawn is None:
+            drawn = f"{nid}p{k}" if nid in drawn_once else nid
+            drawn_once.add(nid)
+            placed[(nid, k)] = drawn
+            panels[k].nodes.append(by_id[nid] if drawn == nid else replace(by_id[nid], id=drawn))
+        return drawn
+
+    def provider(obj: str, user: str) -> str | None:
+        """The unit whose copy of ``obj`` ``user`` takes: the last one to make it before, else the first."""
+        ps = producers.get(obj)
+        if not ps:
+            return None
+        before = [p for p in ps if t.index[p] < t.index[user]]
+        return max(before, key=t.index.__getitem__) if before else ps[0]
+
+    for m in t.motions:
+        here(m, owner[m])
+    for a, b, kind in edges:
+        if kind == "out":
+            panels[owner[a]].edges.append((a, here(b, owner[a]), kind))
+            continue
+        k = owner[b]
+        p = provider(a, b) if kind == "in" else None
+        if p is None:
+            panels[k].edges.append((here(a, k), b, kind))
+            continue
+        source = here(a, owner[p])
+        if owner[p] == k and (t.parent[p] == b or t.level[b] - t.level[p] <= NEAR):
+            panels[k].edges.append((source, b, kind))
+        else:
+            n = by_id[a]
+            links.setdefault(b, []).append((" · ".join([n.title] + n.detail[:1]), f"step {t.index[p] + 1}"))
+            goes_to.setdefault(source, []).append(t.index[b] + 1)
+    for m, rows in links.items():
+        k = owner[m]
+        panels[k].nodes.append(Node(f"in_{m}", "link", "from earlier steps", rows=rows,
+                                    tooltip="; ".join(f"{a} (made in {b})" for a, b in rows)))
+        panels[k].edges.append((f"in_{m}", m, "in"))
+    for panel in panels:
+        for i, n in enumerate(panel.nodes):
+            if n.id in goes_to:
+                steps = sorted(set(goes_to[n.id]))
+                shown = ", ".join(map(str, steps[:4])) + (", …" if len(steps) > 4 else "")
+                panel.nodes[i] = replace(n, note=f"to step{'s' if len(steps) > 1 else ''} {shown}")
+    goal = next((a for a, b, kind in edges if kind == "out" and by_id[b].kind == "goal"), t.motions[-1])
+    for k, (panel, group) in enumerate(zip(panels, groups)):
+        made = Counter(n.title for n in panel.nodes if n.kind in ("made", "byproduct", "goal")) or Counter(
+            n.title for n in panel.nodes if n.obj is not None) or Counter(["steps"])
+        panel.title = goal_title if goal in group and goal_title else made.most_common(1)[0][0]
+        panel.width = _panel_width(t, panel, set(group))
+    mine = owner[goal]                        # the goal's panel comes last, the others as they finish
+    return sorted((p for k, p in enumerate(panels) if k != mine), key=lambda p: max(p.steps)) + [panels[mine]]
+
+
+def _panel_width(t: Tree, panel: Panel, units: set[str]) -> float:
+    """A tidy-tree estimate of the panel's width in pixels: a unit is as wide as its inputs side by side."""
+    width = {n.id: _width(n) for n in panel.nodes}
+    outs: dict[str, list[str]] = {}
+    ins: dict[str, list[str]] = {}
+    for a, b, _ in panel.edges:
+        if a in units:
+            outs.setdefault(a, []).append(b)
+        if b in units:
+            ins.setdefault(b, []).append(a)
+    below: dict[str, float] = {}
+    for m in t.motions:                       # children first: they come earlier
+        if m not in units:
+            continue
+        kids = [c for c in t.children[m] if c in units]
+        row = sum(width[a] + 9 for a in ins.get(m, []))
+        above = sum(max(below[c], sum(width[x] + 9 for x in outs.get(c, []))) + 9 for c in kids)
+        below[m] = max(width[m], row, above)
+    best = max([max(below[m], sum(width[x] + 9 for x in outs.get(m, []))) for m in below]
+               + [8 * len(panel.title) + 70])
+    return (best + 24) * PX
+
+
+def _top(panel: Panel) -> str:
+    """The node at the top of a panel: the first input of its unit farthest from the panel's last unit."""
+    motions = [n.id for n in panel.nodes if n.kind == "motion"]
+    users = {a: b for a, b, k in panel.edges if b in motions and a not in motions}
+    made = {b: a for a, b, k in panel.edges if a in motions}
+    nxt = {m: users[o] for o, m in made.items() if o in users}          # unit -> a unit taking its output
+    depth: dict[str, int] = {}
+    for m in motions:
+        seen, x = set(), m
+        while x in nxt and x not in seen:
+            seen.add(x)
+            x = nxt[x]
+        depth[m] = len(seen)
+    first = max(motions, key=lambda m: (depth[m], -motions.index(m)))
+    inputs = [a for a, b, k in panel.edges if b == first and a not in motions]
+    return inputs[0] if inputs else first
+
+
+def tree_width(nodes: Sequence[Node], edges) -> float:
+    """An estimate of the plain picture's width in px (the whole tree as one panel)."""
+    t = tree_of(nodes, edges)
+    return _panel_width(t, Panel("", [], list(nodes), list(edges)), set(t.motions))
+
+
+def pack_rows(widths: Sequence[float], budget: float = ROW_WIDTH) -> list[list[int]]:
+    """Panels in order, as many to a row as fit in ``budget`` px.
+
+    >>> pack_rows([400, 500, 700, 1600, 200])
+    [[0, 1], [2], [3], [4]]
+    """
+    rows: list[list[int]] = [[]]
+    used = 0.0
+    for k, w in enumerate(widths):
+        if rows[-1] and used + w > budget:
+            rows.append([])
+            used = 0.0
+        rows[-1].append(k)
+        used += w + 24
+    return rows
+
+
+def panel_dot(panels: Sequence[Panel], caption: str, rankdir: str = "TB", anchors: bool = True) -> str:
+    """The DOT text of panels packed in rows of at most :data:`ROW_WIDTH` px (``anchors=False``:
+    every panel on its own, to be measured)."""
+    rows = pack_rows([p.width for p in panels]) if anchors else []
+    out = header(caption, rankdir, True, pack=anchors)
+    all_nodes = [n for p in panels for n in p.nodes]
+    all_edges = [e for p in panels for e in p.edges]
+    red = alert_edges(all_nodes, all_edges)
+    heavy = spine(all_nodes, all_edges)
+    for k, p in enumerate(panels):
+        label = f'<<b>{html_text(p.title)}</b>  <font point-size="9">{_steps_text(p.steps)}</font>>'
+        out.append(f'  subgraph cluster_p{k} {{')
+        out.append(f'    label={label}; style="rounded"; color="#bdbdbd"; bgcolor="#fcfcfc"; fontsize=11; '
+                   f'margin=10;')
+        out += ["    " + node_line(n, compact=True) for n in p.nodes]
+        out += ["    " + edge_line(a, b, kind, (a, b) in red, "weight=6" if (a, b) in heavy else "")
+                for a, b, kind in p.edges]
+        out.append("  }")
+    for r, row in enumerate(rows):
+        # an invisible anchor above the top of each panel of a row makes the row one component
+        # (Graphviz packs the rows one under the other, in order) and starts its panels on one rank
+        if len(row) > 1:
+            out.append(f'  row{r} [shape=point, style=invis, width=0, height=0, label="", ordering=out];')
+            out += [f"  row{r} -> {_top(panels[k])} [style=invis];" for k in row]
+    return "\n".join(out + ["}"]) + "\n"
+
+
+def graphviz_json(dot: str) -> dict | None:
+    """Graphviz's layout of ``dot`` (``dot -Tjson``), or None when Graphviz is missing or fails."""
+    try:
+        import graphviz
+    except ImportError:
+        return None
+    try:
+        return json.loads(graphviz.Source(dot).pipe(format="json", quiet=True))
+    except (graphviz.ExecutableNotFound, graphviz.CalledProcessError, ValueError):
+        return None
+
+
+def _box_width(bb: str) -> float:
+    x0, _, x1, _ = (float(v) for v in bb.split(","))
+    return (x1 - x0) * PX
+
+
+def measure(panels: Sequence[Panel]) -> bool:
+    """Replace the estimated widths by the ones Graphviz draws (one ``dot`` run); False without Graphviz."""
+    layout = graphviz_json(panel_dot(panels, "", anchors=False))
+    if layout is None:
+        return False
+    for o in layout.get("objects", []):
+        name = o.get("name", "")
+        if name.startswith("cluster_p") and "bb" in o:
+            panels[int(name[len("cluster_p"):])].width = _box_width(o["bb"])
+    return True
+
+
+def drawn_width(dot: str) -> float | None:
+    """The width in px of the picture Graphviz draws from ``dot`` (None without Graphviz)."""
+    layout = graphviz_json(dot)
+    return _box_width(layout["bb"]) if layout and "bb" in layout else None
