@@ -270,9 +270,12 @@ def test_greek_salad_h1_35_units(course10_ctx, course10, tmp_path):
     assert not any(n.title == "knife" and n.kind == "start" for n in g.nodes)
     assert all(len(n.detail) <= 2 for n in g.nodes)
     need_graphviz()
-    out = write_picture(g.to_dot(), tmp_path / "greek.svg")
+    dot = g.to_dot()
+    out = write_picture(dot, tmp_path / "greek.svg")
     n, text = svg_node_count(out.path)
-    assert out.complete and n == len(g.nodes) and "35. pour" in text
+    # panels: copies of kitchen objects and "from earlier steps" boxes besides (row anchors are invisible)
+    drawn = sum(len(p.nodes) for p in g.panels())
+    assert out.complete and n == drawn > len(g.nodes) and "35. pour" in text
 
 
 # -- the render subcommand ------------------------------------------------------------------------

@@ -76,7 +76,7 @@ def add_parsers(sub, fmt) -> None:
 
 def _picture(graph, path, console: Console) -> tuple[int, dict]:
     """Write ``graph`` where ``path`` says (DOT on stdout without it); the exit status and a report."""
-    from ..present.render import write_picture
+    from ..present.picture import write_picture
 
     dot = graph.to_dot(measure=True)          # panels sized by Graphviz itself when it is installed
     if not path:
@@ -100,7 +100,7 @@ def _result_graph(res, ctx, args):
 
 
 def cmd_render(args, console: Console) -> int:
-    from ..present.render import output_format
+    from ..present.picture import output_format
 
     if args.tree and args.around:
         raise InputError("give only one of --tree FILE and --around LABEL")
@@ -134,7 +134,7 @@ def cmd_render(args, console: Console) -> int:
 
 
 def _render_all(args, console: Console) -> int:
-    from ..present.render import write_picture
+    from ..present.picture import write_picture
     from ..retrieval import retrieve
     from .retrieve import tree_names
 

@@ -37,7 +37,7 @@ class Dish:
     goal: object                      # ObjectNode
     runs: list[Run] = field(default_factory=list)
     best: Run | None = None
-    picture: object = None            # render.RenderOutcome
+    picture: object = None            # picture.RenderOutcome
     recipe: object = None             # steps.Recipe
 
 

@@ -18,8 +18,8 @@ DOT text or reach the SVG as markup, so every piece of text is shown in its *vis
 'egg\\\\x0a#x\\\\x00'
 >>> html_text('<script>"a" & b</script>')
 '&lt;script&gt;"a" &amp; b&lt;/script&gt;'
->>> dot_string('say "hi"; rankdir=LR \\\\N &lt;')
-'"say \\\\"hi\\\\"; rankdir=LR \\\\\\\\N &amp;lt;"'
+>>> print(dot_string('say "hi"; rankdir=LR &lt;'))
+"say \\"hi\\"; rankdir=LR &amp;lt;"
 """
 from __future__ import annotations
 
@@ -68,8 +68,8 @@ def html_text(text: str, limit: int = LINE_CHARS) -> str:
 def tooltip_text(text: str) -> str:
     """The visible form of a tooltip, cut at :data:`TOOLTIP_CHARS` with a note of how much was left out.
 
-    >>> tooltip_text("y" * 5000)[-60:]
-    'yyyyyyyyyy… (cut here: 3,000 more characters; Graphviz limit)'
+    >>> tooltip_text("y" * 5000)[-55:]
+    'yyyy… (cut here: 3,000 more characters; Graphviz limit)'
     """
     text = visible(text)
     if len(text) <= TOOLTIP_CHARS:

@@ -19,7 +19,6 @@ Only this module writes node and edge attributes; every text goes through
 """
 from __future__ import annotations
 
-from collections import Counter
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 

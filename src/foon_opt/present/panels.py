@@ -8,7 +8,6 @@ as framed panels packed in rows, so that a 35-unit tree reads at 1600 px screen 
 """
 from __future__ import annotations
 
-import json
 from collections import Counter
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
@@ -29,6 +28,7 @@ from .layout import (
     spine,
     tree_of,
 )
+from .picture import graphviz_json
 
 PX = 96 / 72             # pixels per point in Graphviz's PNG output
 
@@ -279,18 +279,6 @@ def panel_dot(panels: Sequence[Panel], caption: str, rankdir: str = "TB", anchor
             out.append(f'  row{r} [shape=point, style=invis, width=0, height=0, label="", ordering=out];')
             out += [f"  row{r} -> {_top(panels[k])} [style=invis];" for k in row]
     return "\n".join(out + ["}"]) + "\n"
-
-
-def graphviz_json(dot: str) -> dict | None:
-    """Graphviz's layout of ``dot`` (``dot -Tjson``), or None when Graphviz is missing or fails."""
-    try:
-        import graphviz
-    except ImportError:
-        return None
-    try:
-        return json.loads(graphviz.Source(dot).pipe(format="json", quiet=True))
-    except (graphviz.ExecutableNotFound, graphviz.CalledProcessError, ValueError):
-        return None
 
 
 def _box_width(bb: str) -> float:

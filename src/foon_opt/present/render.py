@@ -32,26 +32,27 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..errors import InputError, OutputError
-from ..io.files import write_atomic
+from ..errors import InputError
 from ..model import FunctionalUnit, ObjectNode
 from ..semantics import Rules
-from .dottext import clip
+from .dottext import clip, visible
 from .layout import COLOURS, LAYOUTS, PANEL_TREES, ROW_WIDTH, SMALL, Node, plain_dot
 from .panels import Panel, cut_panels, drawn_width, panel_dot, tree_width
 from .panels import measure as measure_panels
+from .picture import (
+    GraphvizError,
+    RenderOutcome,
+    output_format,
+    pipe_dot,
+    write_picture,
+)
 
 __all__ = ["COLOURS", "Graph", "GraphvizError", "Node", "RenderOutcome", "available_objects", "mark_problems",
            "object_detail", "output_format", "result_graph", "tree_graph", "write_picture"]
-PICTURE_FORMATS = ("svg", "png", "pdf")
 WRAP = 34          # characters per line of the small detail text
 SCREEN = 1600      # px: a plain picture wider than this is drawn as panels (layout "auto")
 LEGEND = ("green: from the kitchen · dashed: tool · red: motion (step, success rate) · blue: made · "
           "pale: by-product · double border: goal")
-
-
-class GraphvizError(OutputError):
-    """Graphviz's ``dot`` could not draw a picture; the message holds what it said."""
 
 
 @dataclass
@@ -116,13 +117,13 @@ class Graph:
         return (f"<Graph: {c['motions']} motions, {c['objects']} objects, {'panels' if self.panels() else 'plain'} "
                 f"layout" + (f": {head}" if head else "") + ">")
 
-    def write(self, path: str | Path) -> "RenderOutcome":
+    def write(self, path: str | Path) -> RenderOutcome:
         """Save as ``path`` says (.svg, .png, .pdf or .dot); see :func:`write_picture`."""
         return write_picture(self.to_dot(measure=output_format(path) != "dot"), path)
 
     def svg(self) -> str:
         """The picture as SVG text (needs Graphviz: the graphviz package and the dot program)."""
-        return _pipe(self.to_dot(measure=True), "svg", "the picture").decode("utf-8")
+        return pipe_dot(self.to_dot(measure=True), "svg", "the picture").decode("utf-8")
 
     def _repr_svg_(self) -> str | None:
         """Jupyter's inline picture; None (so Jupyter shows the repr) when Graphviz is missing."""
@@ -145,12 +146,13 @@ def object_detail(o: ObjectNode, max_lines: int = 2) -> list[str]:
     >>> object_detail(ObjectNode.make("bowl", ["mixed"], list("abcdefghijklmnopqrstuvwxyz"), "fridge"))
     ['mixed; in [fridge]', '{a, b, c, d, e, f, g, h, +18 more}']
     """
-    head = list(o.states) + ([f"in [{o.container}]"] if o.container else [])
+    # visible first: wrapping would turn a newline or tab inside a state into a space
+    head = [visible(s) for s in o.states] + ([f"in [{visible(o.container)}]"] if o.container else [])
     lines = textwrap.wrap("; ".join(head), WRAP, break_long_words=False) if head else []
     lines = lines[:max_lines]
     if o.ingredients:
         room = max(max_lines - len(lines), 1)
-        items = list(o.ingredients)
+        items = [visible(i) for i in o.ingredients]
         for n in range(len(items), 0, -1):
             more = f", +{len(items) - n} more" if n < len(items) else ""
             wrapped = textwrap.wrap("{" + ", ".join(items[:n]) + more + "}", WRAP, break_long_words=False)
@@ -319,71 +321,3 @@ def result_graph(res, ctx, title: str | None = None, rankdir: str = "TB", layout
     return tree_graph(res.units, goal=res.goal, rates=[ctx.rates[u] for u in res.unit_ids], title=title,
                       rankdir=rankdir, available=available_objects(res.units, ctx.kitchen, ctx.semantics),
                       report=report, layout=layout)
-
-
-# -- writing pictures ---------------------------------------------------------------------------
-
-@dataclass
-class RenderOutcome:
-    path: Path                  # the file actually written
-    format: str                 # svg | png | pdf | dot
-    complete: bool              # False: a picture was asked for but only DOT could be written
-    message: str = ""
-
-
-def output_format(path: str | Path) -> str:
-    suffix = Path(path).suffix.lower().lstrip(".")
-    if suffix in ("dot", "gv"):
-        return "dot"
-    if suffix in PICTURE_FORMATS:
-        return suffix
-    raise InputError(f"cannot tell the picture format from {str(path)!r}; end the name with .svg, .png, .pdf or .dot")
-
-
-def _pipe(dot: str, fmt: str, what: str) -> bytes:
-    """``dot -T fmt`` on the text; a failure (or no output) is a :class:`GraphvizError` with dot's message."""
-    import graphviz
-
-    try:
-        data = graphviz.Source(dot).pipe(format=fmt, quiet=True)
-    except graphviz.CalledProcessError as e:
-        said = (e.stderr or b"").decode("utf-8", "replace").strip() if isinstance(e.stderr, bytes) else str(e.stderr)
-        raise GraphvizError(f"Graphviz's dot could not draw {what} (exit {e.returncode}): "
-                            f"{clip(said or 'no message', 600)}; write -o FILE.dot to keep the DOT text") from None
-    if not data:
-        raise GraphvizError(f"Graphviz's dot drew nothing for {what} (no output and no error); "
-                            "write -o FILE.dot to keep the DOT text")
-    return data
-
-
-def write_picture(dot: str, path: str | Path) -> RenderOutcome:
-    """Write ``dot`` as the file ``path`` names (.svg, .png, .pdf or .dot).
-
-    Without the ``graphviz`` package or the ``dot`` binary, the DOT text goes to
-    ``path`` with the suffix ``.dot`` and the outcome says what to install. When ``dot``
-    fails, :class:`GraphvizError` (a FoonError: exit 2 on the command line) says why and
-    nothing is written.
-    """
-    path = Path(path)
-    fmt = output_format(path)
-    if fmt == "dot":
-        write_atomic(path, dot)
-        return RenderOutcome(path, "dot", True)
-    fallback = path.with_suffix(".dot")
-    try:
-        import graphviz
-    except ImportError:
-        write_atomic(fallback, dot)
-        return RenderOutcome(fallback, "dot", False,
-                             f"the graphviz Python package is not installed (pip install 'foon-opt[render]'), "
-                             f"so {path} was not drawn; wrote the DOT text to {fallback} instead")
-    try:
-        data = _pipe(dot, fmt, str(path))
-    except graphviz.ExecutableNotFound:
-        write_atomic(fallback, dot)
-        return RenderOutcome(fallback, "dot", False,
-                             f"Graphviz's 'dot' program was not found on PATH, so {path} was not drawn; wrote the "
-                             f"DOT text to {fallback} instead. Install Graphviz (apt-get install graphviz, brew install "
-                             f"graphviz) and run: dot -T{fmt} {fallback} -o {path}")
-    write_atomic(path, data)
-    return RenderOutcome(path, fmt, True)

@@ -1,0 +1,376 @@
+"""Pictures that read at screen width, trees that cannot run drawn in red, neighbourhoods
+with a cap, hostile labels, Graphviz failures and the Jupyter side of a Graph.
+
+Sizes are measured on the real PNG (its header), labels on the SVG parsed back, so what is
+asserted is what a reader sees.
+"""
+from __future__ import annotations
+
+import re
+import sys
+import xml.etree.ElementTree as ET
+
+import pytest
+from cases import CASES
+from conftest import need_shared
+from conftest import run_cli as run
+from test_render import need_graphviz
+
+from foon_opt import resolve_goal, retrieve
+from foon_opt.errors import FoonError
+from foon_opt.foon import Foon
+from foon_opt.model import FunctionalUnit as U
+from foon_opt.model import ObjectNode
+from foon_opt.present.around import neighbourhood, neighbourhood_graph
+from foon_opt.present.dottext import LINE_CHARS, TOOLTIP_CHARS, clip, dot_string, tooltip_text, visible
+from foon_opt.present.layout import COLOURS
+from foon_opt.present.panels import cut_panels, pack_rows
+from foon_opt.present.picture import GraphvizError, write_picture
+from foon_opt.present.render import Graph, object_detail, result_graph, tree_graph
+from foon_opt.validate import validate
+from foon_opt.workspace import load
+
+o = ObjectNode.make
+SVG = "{http://www.w3.org/2000/svg}"
+XLINK = "{http://www.w3.org/1999/xlink}"
+SCREEN = 1600
+
+
+def png_size(path) -> tuple[int, int]:
+    data = path.read_bytes()[:24]
+    assert data[:8] == b"\x89PNG\r\n\x1a\n"
+    return int.from_bytes(data[16:20], "big"), int.from_bytes(data[20:24], "big")
+
+
+def svg_texts(svg: str | bytes) -> tuple[list[str], list[str]]:
+    """Every text line and every tooltip of an SVG (Graphviz keeps runs of spaces as NBSP)."""
+    root = ET.fromstring(svg)
+    texts = [(t.text or "").replace("\xa0", " ") for t in root.iter(f"{SVG}text")]
+    tips = [(a.get(f"{XLINK}title") or "").replace("\xa0", " ") for a in root.iter(f"{SVG}a")]
+    return texts, tips
+
+
+def course_tree(ctx, goals, label, method):
+    goal = resolve_goal(ctx.foon, label, goals)
+    return retrieve(ctx, ctx.foon.object_id[goal], method)
+
+
+# -- panels ------------------------------------------------------------------------------------------
+
+def _branchy():
+    """Three vegetables cut (two steps each) and put into one bowl, then mixed: 9 units."""
+    units, bowl = [], o("bowl", ["empty"])
+    for veg in ("tomato", "onion", "cucumber"):
+        whole, cut, diced = o(veg, ["whole"]), o(veg, ["sliced"]), o(veg, ["diced"])
+        units += [U((whole, o("knife")), "slice", (cut,)), U((cut, o("knife")), "dice", (diced,))]
+    filled = bowl
+    for veg in ("tomato", "onion", "cucumber"):
+        nxt = o("bowl", ingredients=sorted({veg} | set(filled.ingredients)))
+        units.append(U((filled, o(veg, ["diced"])), "add", (nxt,)))
+        filled = nxt
+    salad = o("salad", ["mixed"])
+    return units + [U((filled,), "mix", (salad,))], salad
+
+
+def test_panels_cut_a_tree_into_its_sub_dishes():
+    units, salad = _branchy()
+    g = tree_graph(units, goal=salad, layout="panels")
+    panels = g.panels()
+    # the trunk (the bowl filling up) ends where the last branch joins it: the first filling goes
+    # with the tomato; panels in the order they finish, the goal's last
+    assert [p.title for p in panels] == ["onion", "cucumber", "tomato", "salad"]
+    assert [p.steps for p in panels] == [[3, 4], [5, 6], [1, 2, 7], [8, 9, 10]]
+    # every unit is drawn once, in the panel of its sub-dish
+    motions = [n.title for p in panels for n in p.nodes if n.kind == "motion"]
+    assert sorted(motions, key=lambda t: int(t.split(".")[0])) == [n.title for n in g.nodes if n.kind == "motion"]
+    # a sub-dish's result says where it goes; the unit taking it lists it under its step number
+    onion = next(n for n in panels[0].nodes if n.title == "onion" and n.detail == ["diced"])
+    assert onion.note == "to step 8"
+    box = next(n for n in panels[3].nodes if n.kind == "link" and any("onion" in a for a, _ in n.rows))
+    assert box.rows == [("bowl · {tomato}", "step 7"), ("onion · diced", "step 4")]
+    dot = g.to_dot()
+    assert dot.count("subgraph cluster_p") == 4 and "from earlier steps" in dot
+    assert "<b>tomato</b>" in dot and "steps 1, 2, 7" in dot and "steps 8-10" in dot
+
+
+def test_small_trees_stay_plain_and_layout_can_be_forced():
+    units, salad = _branchy()
+    assert tree_graph(units, goal=salad).panels() == []                 # 10 units: plain
+    assert "cluster" not in tree_graph(units, goal=salad).to_dot()
+    assert "cluster" not in tree_graph(units, goal=salad, layout="plain").to_dot()
+    with pytest.raises(FoonError, match="unknown layout"):
+        tree_graph(units, goal=salad, layout="grid").to_dot()
+    # a whole FOON (units in no execution order) is never cut
+    assert tree_graph(units, numbered=False, layout="panels").panels() == []
+
+
+def test_rows_fill_the_width_in_order():
+    assert pack_rows([400, 500, 700, 1600, 200]) == [[0, 1], [2], [3], [4]]
+    assert pack_rows([300] * 5) == [[0, 1, 2, 3], [4]]
+    assert pack_rows([]) == [[]]
+
+
+def test_the_main_line_is_heavy():
+    """The edges from a unit's largest sub-tree into it weigh more, so the line runs straight."""
+    units, salad = _branchy()
+    dot = tree_graph(units, goal=salad).to_dot()
+    heavy = [line for line in dot.splitlines() if "weight=6" in line]
+    assert heavy and all("->" in line for line in heavy)
+
+
+def test_greek_salad_h1_fits_a_1600_px_screen(course10_ctx, course10, tmp_path):
+    """The 35-unit tree: 4208x2116 px in one graph, now panels that fit the screen at 100 %."""
+    need_graphviz()
+    res = course_tree(course10_ctx, course10[2], "greek salad", "h1")
+    assert res.n_units == 35
+    g = result_graph(res, course10_ctx)
+    out = g.write(tmp_path / "greek.png")
+    width, height = png_size(out.path)
+    assert width <= SCREEN and height < 4000, (width, height)
+    svg = g.svg()
+    texts, _ = svg_texts(svg)
+    steps = [t for t in texts if re.fullmatch(r"\d+\. .+", t)]
+    assert sorted(int(t.split(".")[0]) for t in steps) == list(range(1, 36))      # every unit once
+    panels = g.panels(measure=True)
+    assert len(panels) >= 5 and panels[-1].title == "greek salad"
+    assert all(p.width <= 1500 for p in panels)
+    # fonts: 10 pt titles, 8 pt details (13 px and 11 px at 96 dpi): legible at 100 % zoom
+    assert 'fontsize=10' in g.to_dot() and 'point-size="8"' in g.to_dot()
+
+
+@pytest.mark.parametrize("goal, method", [("beef stroganoff", "h2"), ("coleslaw", "h1"), ("shrimp mango salad", "h1"),
+                                          ("cocktail", "h1")])
+def test_large_course_trees_fit_the_screen(course10_ctx, course10, tmp_path, goal, method):
+    need_graphviz()
+    g = result_graph(course_tree(course10_ctx, course10[2], goal, method), course10_ctx)
+    width, _ = png_size(g.write(tmp_path / "t.png").path)
+    assert width <= SCREEN
+
+
+def test_every_edge_is_drawn_or_listed(course10_ctx, course10):
+    """Panels lose nothing: each input of each unit is an edge in its panel or a row of its box."""
+    res = course_tree(course10_ctx, course10[2], "greek salad", "h1")
+    g = result_graph(res, course10_ctx)
+    panels = g.panels()
+    by_id = {n.id: n for p in panels for n in p.nodes}
+    drawn = {(by_id[a].tooltip, b) for p in panels for a, b, _ in p.edges if by_id[a].kind != "link"}
+    listed = {(row[0], b) for p in panels for a, b, _ in p.edges if by_id[a].kind == "link" for row in by_id[a].rows}
+    original = {n.id: n for n in g.nodes}
+    for a, b, kind in g.edges:
+        if b.startswith("m"):
+            n = original[a]
+            assert (n.tooltip, b) in drawn or (" · ".join([n.title] + n.detail[:1]), b) in listed, (n.tooltip, b)
+
+
+# -- trees that cannot run -------------------------------------------------------------------------------
+
+def test_a_missing_input_is_red():
+    a, b, g_ = o("a", ["raw"]), o("b", ["raw"]), o("g", ["done"])
+    units = [U((a, b), "mix", (g_,))]
+    rep = validate(units, [a], g_, "course")
+    g = tree_graph(units, goal=g_, report=rep)
+    missing = [n for n in g.nodes if n.kind == "missing"]
+    assert [n.title for n in missing] == ["b"] and "not in the kitchen" in missing[0].alert
+    motion = next(n for n in g.nodes if n.kind == "motion")
+    assert "needs b (raw): missing" in motion.alert and g.counts()["alerts"] == 1
+    dot = g.to_dot()
+    assert f'fillcolor="{COLOURS["alert"][0]}"' in dot and "cannot run under course" in dot
+    assert f'color="{COLOURS["missing"][1]}"' in dot and "penwidth=2.2" in dot           # the red edge
+
+
+def test_a_cycle_is_red_with_its_steps():
+    case = CASES[0]                      # p needs q, q needs p
+    units = case.units[:2]
+    goal = next(x for u in units for x in u.outputs)
+    rep = validate(units, case.kitchen, goal, "course")
+    assert any(p.kind.value == "cycle" for p in rep.problems)
+    g = tree_graph(units, goal=goal, report=rep)
+    alerts = [n.alert for n in g.nodes if n.kind == "motion" and n.alert]
+    assert len(alerts) == 2 and all("cycle: steps" in a for a in alerts)
+    assert "cannot run under course: units wait on each other in a cycle" in g.caption
+
+
+def test_course_trees_that_cannot_run(course10_ctx, course10):
+    """macaroni by H1: three units in a cycle; whipped cream by H1: units that need their own output."""
+    mac = result_graph(course_tree(course10_ctx, course10[2], "macaroni", "h1"), course10_ctx)
+    red = {n.title: n.alert for n in mac.nodes if n.kind == "motion" and n.alert}
+    assert set(red) == {"2. pick-and-place", "3. pour", "4. remove"}
+    assert all(a == "cycle: steps 2 -> 4 -> 3 -> 2" for a in red.values())
+    cream = result_graph(course_tree(course10_ctx, course10[2], "whipped cream", "h1"), course10_ctx)
+    red = {n.title: n.alert for n in cream.nodes if n.kind == "motion" and n.alert}
+    assert "4. pour and blend" in red and "which only it makes" in red["4. pour and blend"]
+    assert any("only the unit taking it makes it" in n.alert for n in cream.nodes if n.kind != "motion")
+    assert "cannot run under course" in cream.caption
+    # a tree that runs has no red at all
+    ok = result_graph(course_tree(course10_ctx, course10[2], "macaroni", "ilp"), course10_ctx)
+    assert ok.counts()["alerts"] == 0 and "cannot run" not in ok.to_dot()
+
+
+def test_cli_render_of_trees_that_cannot_run_warns_and_draws_red(capsys, tmp_path):
+    d = need_shared("foon", "course-2021-10")
+    rc, out, err = run(capsys, "render", "--data", d, "--goal", "macaroni", "--method", "h1", "-o", tmp_path / "m.dot")
+    assert rc == 0 and "warning: the tree cannot run under course: units wait on each other" in err
+    assert (tmp_path / "m.dot").read_text().count(f'fillcolor="{COLOURS["alert"][0]}"') == 3
+    tree = tmp_path / "mac.txt"
+    run(capsys, "retrieve", "--data", d, "--goal", "macaroni", "--method", "h1", "-o", tree, "--quiet")
+    rc, out, err = run(capsys, "render", "--tree", tree, "--data", d, "--goal", "macaroni", "-o", tmp_path / "t.dot")
+    dot = (tmp_path / "t.dot").read_text()
+    assert rc == 0 and "warning: the tree cannot run" in err and "drawn in file order" in dot
+    assert dot.count(f'fillcolor="{COLOURS["alert"][0]}"') == 3 and "cycle: steps 2 -&gt; 4 -&gt; 3 -&gt; 2" in dot
+
+
+# -- neighbourhoods ----------------------------------------------------------------------------------
+
+def test_neighbourhood_prefers_specific_objects_and_counts_what_it_leaves_out():
+    c, s, hub = o("c", ["done"]), o("s", ["special"]), o("bowl", ["empty"])
+    units = [U((hub, s), "make", (c,)), U((o("x"),), "prepare", (s,))]
+    units += [U((hub, o(f"i{k}")), "fill", (o(f"j{k}"),)) for k in range(5)]
+    foon = Foon.from_units(units)
+    centre = foon.object_id[c]
+    hood = neighbourhood(foon, [centre], levels=2, max_units=2)
+    assert hood.unit_ids == [0, 1]                  # through s (one producer) before the bowl (six users)
+    assert hood.truncated == 5 and hood.left_out == [(foon.object_id[hub], 5)]
+    assert hood.summary(foon) == ("5 more units within 2 levels left out (5 through bowl (empty)); "
+                                  "raise --max-units to draw them")
+    g, _ = neighbourhood_graph(foon, [centre], levels=2, max_units=2)
+    assert "5 more units within 2 levels left out" in g.caption and g.compact
+    with pytest.raises(FoonError):
+        neighbourhood(foon, [centre], levels=1, max_units=0)
+
+
+def test_cli_around_is_capped_with_a_note(capsys, tmp_path):
+    need_graphviz()
+    d = need_shared("foon", "course-2021-10")
+    out = tmp_path / "around.png"
+    rc, _, err = run(capsys, "render", "--data", d, "--around", "whipped cream", "--levels", "2", "-o", out)
+    assert rc == 0 and "warning: drew 12 units; " in err and "left out (" in err and "through bowl (empty)" in err
+    width, height = png_size(out)
+    assert width * height < 4837 * 7436 / 10                 # a tenth of the area it had
+    rc, _, _ = run(capsys, "render", "--data", d, "--around", "whipped cream", "--levels", "2", "-o", tmp_path / "a.svg")
+    texts, _ = svg_texts((tmp_path / "a.svg").read_bytes())
+    assert rc == 0 and any("more units within 2 levels left out" in t for t in texts)
+
+
+# -- hostile labels ---------------------------------------------------------------------------------------
+
+HOSTILE = ["egg\n#x", "a\rb", "\x00nul", "\x1besc", "f\x0cf", "v\x0bt", "tab\there", '"; rankdir=LR; x="',
+           "<script>alert(1)</script>", "&amp; &lt; &#38; & &#x0;", "\\N \\G \\L \\n \\", "}{][", "'quoted'",
+           "x" * 10_000, "\ud800 lone", "a\udfffb", "tomato 🍅", "\u202eRTL", "ls\u2028ps\u2029", "d\x7fel",
+           "n\x85el", "\ufffe\uffff", "spaced  out", "<b>bold</b>", "]]>", "<!-- c -->", "a;b,c=d", '\\"', "<<>>",
+           "%s {0}", "-> m0"]
+
+
+@pytest.mark.parametrize("label", HOSTILE, ids=lambda s: repr(s[:12]))
+def test_hostile_labels_cannot_break_the_dot_text(label):
+    a, b = o(label, [label], [label], label), o("out", [label])
+    g = tree_graph([U((a,), label, (b,))], goal=b, title=label)
+    dot = g.to_dot()
+    # the text itself: no raw control character, every quoted string closed, no string too long
+    assert not re.search("[\x00-\x08\x0b-\x1f\x7f-\x9f\ud800-\udfff]", dot)
+    assert max(len(line) for line in dot.splitlines()) < 16_000
+    assert len(re.findall(r"^  \w+ \[label=", dot, re.M)) == len(g.nodes)
+    assert dot_string(label).startswith('"') and not re.search(r'(?<!\\)"', dot_string(label)[1:-1])
+
+
+@pytest.mark.parametrize("label", HOSTILE, ids=lambda s: repr(s[:12]))
+def test_hostile_labels_come_back_from_the_svg(label):
+    """dot parses the text, and every label shows as its visible form (control characters as \\xNN)."""
+    need_graphviz()
+    a, b = o(label, [label], [label], label), o("out", [label])
+    g = tree_graph([U((a,), label, (b,))], goal=b, title=label)
+    texts, tips = svg_texts(g.svg())
+    assert clip(a.label) in texts                              # the object's label
+    assert clip(f"1. {label}") in texts                        # the motion
+    assert all(clip(line) in texts for line in object_detail(a) + object_detail(b))       # states, contents
+    assert any(line.startswith(clip(label, 150)[:40]) for line in texts)                 # the title
+    assert tooltip_text(a.describe()) in tips                  # the whole object, in its tooltip
+    assert all(len(t) <= TOOLTIP_CHARS + 80 for t in tips)
+    if len(a.describe()) > TOOLTIP_CHARS:
+        assert any("more characters; Graphviz limit" in t for t in tips)
+
+
+def test_visible_forms_are_documented():
+    assert visible("a\x00b\x1b\n") == "a\\x00b\\x1b\\x0a"
+    assert visible("\ud800") == "\\ud800" and visible("ok é 🍅") == "ok é 🍅"
+    assert clip("y" * 100) == "y" * (LINE_CHARS - 1) + "…"
+    assert tooltip_text("z" * 20_000).endswith("… (cut here: 18,000 more characters; Graphviz limit)")
+    # "\N" would be the node's name in Graphviz: the backslash is written so that it stays a backslash
+    assert dot_string("\\N") == '"' + "\\" * 4 + 'N"'
+
+
+def test_a_16384_character_tooltip_is_drawn(tmp_path):
+    need_graphviz()
+    big = o("bowl", ingredients=[f"ingredient {i}" for i in range(2000)])          # describe(): ~30,000 chars
+    g = tree_graph([U((big,), "stir", (o("soup", ["hot"]),))])
+    out = g.write(tmp_path / "big.svg")
+    _, tips = svg_texts(out.path.read_bytes())
+    assert out.complete and any(t.endswith("more characters; Graphviz limit)") for t in tips)
+
+
+# -- Graphviz failures ---------------------------------------------------------------------------------
+
+def test_a_graphviz_failure_is_a_clear_error(tmp_path):
+    need_graphviz()
+    with pytest.raises(GraphvizError, match=r"could not draw .*bad\.svg \(exit 1\): .*not well-formed") as e:
+        write_picture("digraph { a [label=<x\x1by>]; }", tmp_path / "bad.svg")
+    assert isinstance(e.value, FoonError) and not (tmp_path / "bad.svg").exists()
+
+
+def test_no_output_from_graphviz_is_an_error(tmp_path, monkeypatch):
+    graphviz = pytest.importorskip("graphviz")
+    monkeypatch.setattr(graphviz.Source, "pipe", lambda self, **kw: b"")
+    with pytest.raises(GraphvizError, match="drew nothing"):
+        write_picture("digraph { a; }", tmp_path / "x.png")
+    assert not (tmp_path / "x.png").exists()
+
+
+def test_cli_graphviz_failure_exits_2_without_a_traceback(capsys, tmp_path, monkeypatch):
+    need_graphviz()
+    monkeypatch.setattr(Graph, "to_dot", lambda self, measure=False: "digraph { a [label=<\x0c>]; }")
+    rc, out, err = run(capsys, "render", "--goal", "tea cup", "-o", tmp_path / "tea.svg")
+    assert rc == 2 and err.startswith("error: Graphviz's dot could not draw") and "Traceback" not in err
+    assert "not well-formed" in err and not (tmp_path / "tea.svg").exists()
+
+
+# -- Jupyter --------------------------------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def models_ws():
+    return load("models")
+
+
+def test_graph_shows_inline_in_jupyter(models_ws):
+    need_graphviz()
+    g = models_ws.picture(models_ws.retrieve("tea cup", method="ilp"))
+    svg = g._repr_svg_()
+    assert svg.lstrip().startswith("<?xml") and "<svg" in svg and "9. stir" in svg
+    assert len(repr(g)) < 200 and repr(g).startswith("<Graph: 9 motions")
+
+
+def test_graph_without_graphviz_falls_back_to_text(models_ws, monkeypatch, tmp_path):
+    g = models_ws.picture(models_ws.retrieve("tea cup", method="ilp"))
+    monkeypatch.setitem(sys.modules, "graphviz", None)               # import graphviz -> ImportError
+    assert g._repr_svg_() is None
+    monkeypatch.delitem(sys.modules, "graphviz")
+    pytest.importorskip("graphviz")
+    monkeypatch.setenv("PATH", str(tmp_path / "nothing-here"))        # the package, but no dot program
+    assert g._repr_svg_() is None
+
+
+def test_graph_write_saves_every_format(models_ws, tmp_path):
+    need_graphviz()
+    g = models_ws.picture(models_ws.retrieve("whipped cream", method="ilp"))
+    magic = {"svg": b"<?xml", "png": b"\x89PNG", "pdf": b"%PDF", "dot": b"digraph foon {"}
+    for fmt, head in magic.items():
+        out = g.write(tmp_path / f"cream.{fmt}")
+        assert out.complete and out.format == fmt and out.path.read_bytes().startswith(head)
+    with pytest.raises(FoonError, match=r"\.svg, \.png"):
+        g.write(tmp_path / "cream.jpg")
+
+
+def test_picture_of_units_validates_them(models_ws):
+    res = models_ws.retrieve("tea cup", method="ilp")
+    g = models_ws.picture(list(reversed(res.units)), goal="tea cup")       # put back in an order that runs
+    assert [n.title for n in g.nodes if n.kind == "motion"][0] == "1. turn on" and g.counts()["alerts"] == 0
+    broken = models_ws.picture(res.units[1:], goal="tea cup")             # the faucet is never turned on
+    assert broken.counts()["alerts"] >= 1 and "cannot run" in broken.caption
