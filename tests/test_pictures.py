@@ -24,7 +24,7 @@ from foon_opt.model import ObjectNode
 from foon_opt.present.around import neighbourhood, neighbourhood_graph
 from foon_opt.present.dottext import LINE_CHARS, TOOLTIP_CHARS, clip, dot_string, tooltip_text, visible
 from foon_opt.present.layout import COLOURS
-from foon_opt.present.panels import cut_panels, pack_rows
+from foon_opt.present.panels import pack_rows, row_text
 from foon_opt.present.picture import GraphvizError, write_picture
 from foon_opt.present.render import Graph, object_detail, result_graph, tree_graph
 from foon_opt.validate import validate
@@ -147,19 +147,50 @@ def test_large_course_trees_fit_the_screen(course10_ctx, course10, tmp_path, goa
     assert width <= SCREEN
 
 
-def test_every_edge_is_drawn_or_listed(course10_ctx, course10):
-    """Panels lose nothing: each input of each unit is an edge in its panel or a row of its box."""
-    res = course_tree(course10_ctx, course10[2], "greek salad", "h1")
-    g = result_graph(res, course10_ctx)
+def assert_nothing_lost(g: Graph) -> None:
+    """Panels lose nothing: each edge of the drawing is an edge of a panel or a row of a box."""
     panels = g.panels()
     by_id = {n.id: n for p in panels for n in p.nodes}
-    drawn = {(by_id[a].tooltip, b) for p in panels for a, b, _ in p.edges if by_id[a].kind != "link"}
-    listed = {(row[0], b) for p in panels for a, b, _ in p.edges if by_id[a].kind == "link" for row in by_id[a].rows}
+    seen = set()
+    for p in panels:
+        for a, b, _ in p.edges:
+            if by_id[a].kind in ("link", "kitchen"):
+                seen |= {(row, b) for row, _ in by_id[a].rows}
+            elif by_id[b].kind == "onward":
+                seen |= {(a, row) for row, _ in by_id[b].rows}
+            else:
+                seen.add((by_id[a].tooltip if not a.startswith("m") else a,
+                          by_id[b].tooltip if not b.startswith("m") else b))
     original = {n.id: n for n in g.nodes}
-    for a, b, kind in g.edges:
+    for a, b, _ in g.edges:
         if b.startswith("m"):
             n = original[a]
-            assert (n.tooltip, b) in drawn or (" · ".join([n.title] + n.detail[:1]), b) in listed, (n.tooltip, b)
+            assert (n.tooltip, b) in seen or (row_text(n), b) in seen, (n.tooltip, b)
+        else:
+            n = original[b]
+            assert (a, n.tooltip) in seen or (a, row_text(n)) in seen, (a, n.tooltip)
+
+
+def test_every_edge_is_drawn_or_listed(course10_ctx, course10):
+    res = course_tree(course10_ctx, course10[2], "greek salad", "h1")
+    assert_nothing_lost(result_graph(res, course10_ctx))
+
+
+def test_many_kitchen_inputs_and_left_overs_go_in_boxes():
+    kitchen = [o(f"spice {i}", ["ground"]) for i in range(6)]
+    made = [o(f"part {i}", ["mixed"]) for i in range(6)]
+    soup = o("soup", ["hot"])
+    g = tree_graph([U(tuple(kitchen), "mix", tuple(made)), U((made[0],), "cook", (soup,))], goal=soup,
+                   layout="panels")
+    (panel,) = g.panels()
+    kinds = [n.kind for n in panel.nodes]
+    assert kinds.count("kitchen") == 1 and kinds.count("start") == 0 and kinds.count("onward") == 1
+    box = next(n for n in panel.nodes if n.kind == "kitchen")
+    assert box.title == "from the kitchen" and [r for r, _ in box.rows] == [f"spice {i} · ground" for i in range(6)]
+    later = next(n for n in panel.nodes if n.kind == "onward")
+    assert later.rows == [(f"part {i} · mixed", "left over") for i in range(1, 6)]
+    assert_nothing_lost(g)
+    assert "from the kitchen" in g.to_dot()
 
 
 # -- trees that cannot run -------------------------------------------------------------------------------

@@ -237,7 +237,7 @@ class Workspace:
                 units, report = [units[i] for i in report.order], None
         rates = None if self.profile.uniform else [self.profile.rate(u) for u in units]
         return tree_graph(units, goal=goal_obj, rates=rates, title=title, rankdir=rankdir,
-                          available=available_objects(units, ctx.kitchen, ctx.semantics), report=report,
+                          available=available_objects(units, ctx.kitchen, ctx.semantics, ctx.utensils), report=report,
                           layout=layout)
 
     def graph(self, what: Result | Sequence[int] | None = None):

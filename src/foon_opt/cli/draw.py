@@ -182,7 +182,8 @@ def _render_tree(args, console: Console) -> int:
     rates = None if ws.profile.uniform else [ws.profile.rate(u) for u in units]
     title = f"{Path(args.tree).name}: {len(units)} units" + (f" ({note})" if note else "")
     g = tree_graph(units, goal=goal, rates=rates, title=title, rankdir=args.rankdir or "TB",
-                   available=available_objects(units, ws.kitchen, args.semantics), report=rep, layout=args.layout)
+                   available=available_objects(units, ws.kitchen, args.semantics, ws.utensils), report=rep,
+                   layout=args.layout)
     code, rep = _picture(g, args.output, console)
     if args.json and args.output:
         dump({"tree": args.tree, "units": len(units), **rep})

@@ -34,6 +34,8 @@ COLOURS = {
     "tool": ("#e8f5e9", "#66bb6a"),       # taken and given back unchanged by one unit
     "motion": ("#ef9a9a", "#c62828"),
     "link": ("#e3f2fd", "#1565c0"),       # panels: inputs made in another panel or far up this one
+    "kitchen": ("#c8e6c9", "#2e7d32"),    # panels: the many kitchen inputs of one unit, in one box
+    "onward": ("#bbdefb", "#1565c0"),     # panels: the many outputs of one unit used only elsewhere, in one box
     "missing": ("#ffffff", "#b71c1c"),    # an input neither in the kitchen nor made by the tree
     "alert": ("#c62828", "#7f0000"),      # a unit that cannot run (cycle, needs its own output, missing input)
 }
@@ -44,7 +46,9 @@ TRUNK_UNITS = 12         # the goal's panel holds at most this many units of its
 ROW_WIDTH = 1500         # pixels per row of panels (a 1600 px screen, with margins)
 SMALL = 1                # a branch of this many units stays in the panel it feeds
 NEAR = 2                 # an input made at most this many levels up the same panel keeps its edge
+BOXED = 4                # panels: more kitchen inputs (or outputs for later panels) of one unit go in one box
 LAYOUTS = ("auto", "plain", "panels")
+BOXES = ("link", "kitchen", "onward")   # nodes that list several objects, one a row
 
 
 @dataclass
@@ -57,7 +61,7 @@ class Node:
     obj: object = None             # the ObjectNode drawn (None for motions and links)
     alert: str = ""                # why this unit cannot run, or why this input is missing (drawn in red)
     note: str = ""                 # one small line (panels: where a made object goes)
-    rows: list[tuple[str, str]] = field(default_factory=list)     # link: (object text, "step N")
+    rows: list[tuple[str, str]] = field(default_factory=list)     # boxes: (object text, "step N" or a note)
 
 
 @dataclass
@@ -101,10 +105,10 @@ def tree_of(nodes: Sequence[Node], edges) -> Tree:
 # -- nodes and edges --------------------------------------------------------------------------------
 
 def _label(n: Node, compact: bool) -> str:
-    if n.kind == "link":
-        head = '<font point-size="8"><i>from earlier steps</i></font>'
-        rows = "".join(f'<tr><td align="left">{html_text(t, 48)}</td><td align="right"><b>{html_text(s)}</b>'
-                       f'</td></tr>' for t, s in n.rows)
+    if n.kind in BOXES:
+        head = f'<font point-size="8"><i>{html_text(n.title)}</i></font>'
+        rows = "".join(f'<tr><td align="left">{html_text(t, 48)}</td><td align="right">'
+                       + (f"<b>{html_text(s)}</b>" if s else " ") + "</td></tr>" for t, s in n.rows)
         return (f'<<table border="0" cellborder="0" cellspacing="0" cellpadding="1"><tr><td colspan="2">{head}'
                 f'</td></tr>{rows}</table>>')
     text = html_text(n.title)
@@ -142,8 +146,9 @@ def node_line(n: Node, compact: bool = False) -> str:
             attrs["fontcolor"] = '"#ffffff"'
     elif n.kind == "tool":
         attrs.update(shape="ellipse", style='"filled,dashed"', fontsize="8" if compact else "9")
-    elif n.kind == "link":
-        attrs.update(shape="box", style='"filled,dotted,rounded"', margin='"0.04,0.02"')
+    elif n.kind in BOXES:
+        line = "dotted," if n.kind == "link" else ""
+        attrs.update(shape="box", style=f'"filled,{line}rounded"', margin='"0.04,0.02"')
     elif n.kind == "missing":
         attrs.update(shape="box" if compact else "ellipse", style='"filled,dashed,rounded"', penwidth="2.5")
     else:

@@ -14,6 +14,8 @@ from dataclasses import dataclass, field, replace
 
 from .dottext import html_text
 from .layout import (
+    BOXED,
+    BOXES,
     NEAR,
     PANEL_UNITS,
     ROW_WIDTH,
@@ -53,7 +55,7 @@ def _subtree(t: Tree, top: str) -> list[str]:
     return out
 
 
-def _split(t: Tree, root: str, small: int) -> list[list[str]]:
+def _split(t: Tree, root: str, small: int, most: int = PANEL_UNITS, trunk_most: int = TRUNK_UNITS) -> list[list[str]]:
     """Groups of units: the trunk from ``root`` (in segments), its branches, recursively."""
     groups: list[list[str]] = []
     stack = [root]
@@ -66,7 +68,7 @@ def _split(t: Tree, root: str, small: int) -> list[list[str]]:
         if merges:                          # the tail below the last merge is a branch like the others
             trunk = trunk[: merges[-1] + 1]
         on_trunk = set(trunk)
-        segments = [trunk[i:i + TRUNK_UNITS] for i in range(0, len(trunk), TRUNK_UNITS)]
+        segments = [trunk[i:i + trunk_most] for i in range(0, len(trunk), trunk_most)]
         for seg in segments:
             group = list(seg)
             for m in seg:
@@ -75,7 +77,7 @@ def _split(t: Tree, root: str, small: int) -> list[list[str]]:
                         continue
                     if t.size[c] <= small:
                         group += _subtree(t, c)
-                    elif t.size[c] <= PANEL_UNITS:
+                    elif t.size[c] <= most:
                         groups.append(_subtree(t, c))
                     else:
                         stack.append(c)
@@ -85,7 +87,7 @@ def _split(t: Tree, root: str, small: int) -> list[list[str]]:
 
 def _width(n: Node) -> float:
     """A node's width in points, from its text (Helvetica: about 0.55 em a character)."""
-    if n.kind == "link":
+    if n.kind in BOXES:
         return 10 + max([55] + [5.0 * (min(len(a), 48) + len(b) + 2) for a, b in n.rows])
     title = min(len(n.title), 60) * (6.0 if n.kind == "motion" else 5.5)
     small = max([min(len(d), 60) * 4.6 for d in n.detail + [n.note]] + [0])
@@ -106,15 +108,16 @@ def _steps_text(steps: list[int]) -> str:
 
 
 def cut_panels(nodes: Sequence[Node], edges, goal_title: str = "", min_units: int = 2,
-               small: int = SMALL) -> list[Panel]:
+               small: int = SMALL, most: int = PANEL_UNITS, trunk_most: int = TRUNK_UNITS) -> list[Panel]:
     """The panels of a drawing whose motions are in execution order (empty when it gives fewer than
-    ``min_units``); a branch of at most ``small`` units stays in the panel it feeds."""
+    ``min_units``); a branch of at most ``small`` units stays in the panel it feeds, one of more than
+    ``most`` is cut again, a trunk is wrapped every ``trunk_most`` units."""
     t = tree_of(nodes, edges)
     if not t.motions:
         return []
     by_id = {n.id: n for n in nodes}
     roots = [m for m in t.motions if t.parent[m] is None]
-    groups = [g for r in reversed(roots) for g in _split(t, r, small)]
+    groups = [g for r in reversed(roots) for g in _split(t, r, small, most, trunk_most)]
     if len(groups) < min_units:
         return []
     owner: dict[str, int] = {}
@@ -167,11 +170,13 @@ def cut_panels(nodes: Sequence[Node], edges, goal_title: str = "", min_units: in
             panels[k].edges.append((source, b, kind))
         else:
             n = by_id[a]
-            links.setdefault(b, []).append((" · ".join([n.title] + n.detail[:1]), f"step {t.index[p] + 1}"))
+            links.setdefault(b, []).append((row_text(n), f"step {t.index[p] + 1}"))
             goes_to.setdefault(source, []).append(t.index[b] + 1)
     for m, rows in links.items():
         k = owner[m]
-        panels[k].nodes.append(Node(f"in_{m}", "link", "from earlier steps", rows=rows,
+        # in a tree that cannot run (drawn in file order) an input may come from a later step
+        later = any(int(step.split()[-1]) > t.index[m] + 1 for _, step in rows)
+        panels[k].nodes.append(Node(f"in_{m}", "link", "from other steps" if later else "from earlier steps", rows=rows,
                                     tooltip="; ".join(f"{a} (made in {b})" for a, b in rows)))
         panels[k].edges.append((f"in_{m}", m, "in"))
     for panel in panels:
@@ -180,6 +185,8 @@ def cut_panels(nodes: Sequence[Node], edges, goal_title: str = "", min_units: in
                 steps = sorted(set(goes_to[n.id]))
                 shown = ", ".join(map(str, steps[:4])) + (", …" if len(steps) > 4 else "")
                 panel.nodes[i] = replace(n, note=f"to step{'s' if len(steps) > 1 else ''} {shown}")
+    for panel in panels:
+        _boxes(panel)
     goal = next((a for a, b, kind in edges if kind == "out" and by_id[b].kind == "goal"), t.motions[-1])
     for k, (panel, group) in enumerate(zip(panels, groups)):
         made = Counter(n.title for n in panel.nodes if n.kind in ("made", "byproduct", "goal")) or Counter(
@@ -188,6 +195,35 @@ def cut_panels(nodes: Sequence[Node], edges, goal_title: str = "", min_units: in
         panel.width = _panel_width(t, panel, set(group))
     mine = owner[goal]                        # the goal's panel comes last, the others as they finish
     return sorted((p for k, p in enumerate(panels) if k != mine), key=lambda p: max(p.steps)) + [panels[mine]]
+
+
+def row_text(n: Node) -> str:
+    """An object as one row of a box: its label and the first line under it."""
+    return " · ".join([n.title] + n.detail[:1])
+
+
+def _boxes(panel: Panel) -> None:
+    """A unit with more than :data:`BOXED` kitchen inputs lists them in one green box, and one with
+    more than :data:`BOXED` outputs that no unit of the panel takes lists those in one blue box."""
+    node = {n.id: n for n in panel.nodes}
+    out_deg = Counter(a for a, _, _ in panel.edges)
+    in_deg = Counter(b for _, b, _ in panel.edges)
+    for m in [n.id for n in panel.nodes if n.kind == "motion"]:
+        kit = [a for a, b, k in panel.edges if b == m and k == "in" and node[a].kind == "start"
+               and not node[a].alert and out_deg[a] == 1]
+        later = [b for a, b, k in panel.edges if a == m and k == "out" and node[b].kind in ("made", "byproduct")
+                 and not node[b].alert and not out_deg[b] and in_deg[b] == 1]
+        for ids, box in ((kit, Node(f"kit_{m}", "kitchen", "from the kitchen")),
+                         (later, Node(f"made_{m}", "onward", "made here for later steps"))):
+            if len(ids) <= BOXED:
+                continue
+            box.rows = [(row_text(node[i]), node[i].note or ("" if box.kind == "kitchen" else "left over"))
+                        for i in ids]
+            box.tooltip = "; ".join(node[i].tooltip for i in ids)
+            gone = set(ids)
+            panel.nodes = [n for n in panel.nodes if n.id not in gone] + [box]
+            panel.edges = [e for e in panel.edges if e[0] not in gone and e[1] not in gone]
+            panel.edges.append((box.id, m, "in") if box.kind == "kitchen" else (m, box.id, "out"))
 
 
 def _panel_width(t: Tree, panel: Panel, units: set[str]) -> float:

@@ -50,7 +50,8 @@ def pipe_dot(dot: str, fmt: str, what: str) -> bytes:
     try:
         data = graphviz.Source(dot).pipe(format=fmt, quiet=True)
     except graphviz.CalledProcessError as e:
-        said = (e.stderr or b"").decode("utf-8", "replace").strip() if isinstance(e.stderr, bytes) else str(e.stderr)
+        said = (e.stderr or b"").decode("utf-8", "replace") if isinstance(e.stderr, bytes) else str(e.stderr or "")
+        said = " | ".join(line.strip() for line in said.splitlines() if line.strip())
         raise GraphvizError(f"Graphviz's dot could not draw {what} (exit {e.returncode}): "
                             f"{clip(said or 'no message', 600)}; write -o FILE.dot to keep the DOT text") from None
     if not data:

@@ -36,7 +36,17 @@ from ..errors import InputError
 from ..model import FunctionalUnit, ObjectNode
 from ..semantics import Rules
 from .dottext import clip, visible
-from .layout import COLOURS, LAYOUTS, PANEL_TREES, ROW_WIDTH, SMALL, Node, plain_dot
+from .layout import (
+    COLOURS,
+    LAYOUTS,
+    PANEL_TREES,
+    PANEL_UNITS,
+    ROW_WIDTH,
+    SMALL,
+    TRUNK_UNITS,
+    Node,
+    plain_dot,
+)
 from .panels import Panel, cut_panels, drawn_width, panel_dot, tree_width
 from .panels import measure as measure_panels
 from .picture import (
@@ -94,8 +104,10 @@ class Graph:
             if (width if width is not None else tree_width(self.nodes, self.edges)) <= SCREEN:
                 return []
         best: list[Panel] = []
-        for small in (SMALL, 0):            # too wide with small branches kept in: every branch its own panel
-            found = cut_panels(self.nodes, self.edges, self.goal_title, 1 if self.layout == "panels" else 2, small)
+        # a panel still too wide: every branch its own panel, then smaller panels and a shorter trunk
+        for small, most, trunk_most in ((SMALL, PANEL_UNITS, TRUNK_UNITS), (0, PANEL_UNITS, TRUNK_UNITS), (0, 4, 5)):
+            found = cut_panels(self.nodes, self.edges, self.goal_title, 1 if self.layout == "panels" else 2, small,
+                               most, trunk_most)
             if measure:
                 measure_panels(found)
             if found and (not best or max(p.width for p in found) < max(p.width for p in best)):
@@ -294,11 +306,14 @@ def tree_graph(units: Sequence[FunctionalUnit], goal: ObjectNode | None = None,
     return g
 
 
-def available_objects(units: Iterable[FunctionalUnit], kitchen: Iterable[ObjectNode],
-                      semantics="course") -> frozenset[ObjectNode]:
-    """The kitchen plus the inputs of ``units`` that are free under ``semantics`` (bare tools, course)."""
-    rules = Rules(semantics)
-    return frozenset(kitchen) | {o for u in units for o in u.inputs if rules.is_free(o)}
+def available_objects(units: Iterable[FunctionalUnit], kitchen: Iterable[ObjectNode], semantics="course",
+                      utensils: Iterable[str] = ()) -> frozenset[ObjectNode]:
+    """The kitchen, the inputs of ``units`` that are free under ``semantics`` (bare tools, course)
+    and those no unit needs (a utensil holding the object it is paired with, course convention)."""
+    rules = Rules(semantics, frozenset(utensils))
+    units = list(units)
+    needed = {o for u in units for o in rules.needed_inputs(u)}
+    return frozenset(kitchen) | {o for u in units for o in u.inputs if rules.is_free(o) or o not in needed}
 
 
 def result_graph(res, ctx, title: str | None = None, rankdir: str = "TB", layout: str = "auto") -> Graph:
@@ -319,5 +334,5 @@ def result_graph(res, ctx, title: str | None = None, rankdir: str = "TB", layout
                  f"({res.semantics.value} semantics; runs under {runs})")
     report = None if res.valid else validate(res.units, ctx.kitchen, res.goal, res.semantics, ctx.utensils)
     return tree_graph(res.units, goal=res.goal, rates=[ctx.rates[u] for u in res.unit_ids], title=title,
-                      rankdir=rankdir, available=available_objects(res.units, ctx.kitchen, ctx.semantics),
+                      rankdir=rankdir, available=available_objects(res.units, ctx.kitchen, ctx.semantics, ctx.utensils),
                       report=report, layout=layout)
