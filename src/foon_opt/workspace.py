@@ -214,7 +214,7 @@ class Workspace:
         goal : str, ObjectNode or int, optional
         title : str, optional
         layout : {"auto", "plain", "panels"}
-            ``auto``: sub-dish panels for trees of more than 15 units.
+            ``auto``: sub-dish panels when the plain picture would be wider than 1600 px.
         rankdir : {"TB", "LR", "BT", "RL"}
 
         Examples

@@ -58,7 +58,8 @@ def add_parsers(sub, fmt) -> None:
                    help="layout direction (default: TB for trees, LR for --around)")
     p.add_argument("--layout", choices=["auto", "plain", "panels"], default="auto",
                    help="trees: 'panels' frames each sub-dish and packs the frames in rows that fit a 1600 px "
-                        "screen; 'plain' draws one graph; 'auto' (default) uses panels above 15 units")
+                        "screen; 'plain' draws one graph; 'auto' (default) uses panels when the plain picture would be "
+                        "wider than 1600 px")
     p.add_argument("-o", "--output", metavar="FILE", help="out.svg, out.png, out.pdf or out.dot (default: DOT on "
                    "stdout); with --all-goals a folder")
     p.set_defaults(run=cmd_render)

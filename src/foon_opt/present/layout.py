@@ -41,7 +41,6 @@ COLOURS = {
 }
 ALERT_TEXT = "#b71c1c"
 PANEL_UNITS = 9          # a branch with more units is cut into panels of its own
-PANEL_TREES = 15         # trees with more units than this are drawn as panels (layout "auto")
 TRUNK_UNITS = 12         # the goal's panel holds at most this many units of its trunk (longer: wrapped)
 ROW_WIDTH = 1500         # pixels per row of panels (a 1600 px screen, with margins)
 SMALL = 1                # a branch of this many units stays in the panel it feeds

@@ -8,9 +8,8 @@ a small dashed node beside that one unit, so that tools do not tie the picture i
 Labels are compact: the object's label on one line, its states, ingredients and
 container below in a smaller font. A unit that cannot run (in a cycle, waiting on its own
 output, or missing an input) is dark red with the validator's reason in its box; a
-missing input is a red dashed node. Trees of more than
-:data:`~foon_opt.present.layout.PANEL_TREES` units are drawn as panels of sub-dishes
-(:mod:`~foon_opt.present.panels`) so that they read at screen width.
+missing input is a red dashed node. A tree whose plain picture would be wider than a
+1600 px screen is drawn as panels of sub-dishes (:mod:`~foon_opt.present.panels`).
 
 The DOT text is built here without any dependency; pictures (SVG, PNG, PDF) come from the
 ``graphviz`` Python package and the ``dot`` binary, imported only when a picture is asked
@@ -39,7 +38,6 @@ from .dottext import clip, visible
 from .layout import (
     COLOURS,
     LAYOUTS,
-    PANEL_TREES,
     PANEL_UNITS,
     ROW_WIDTH,
     SMALL,
@@ -98,8 +96,8 @@ class Graph:
             raise InputError(f"unknown layout {self.layout!r}; choose from {', '.join(LAYOUTS)}")
         if self.layout == "plain" or not self.numbered:
             return []
-        if self.layout == "auto" and sum(n.kind == "motion" for n in self.nodes) <= PANEL_TREES:
-            # a small tree stays plain unless its plain picture is wider than the screen
+        if self.layout == "auto":
+            # a tree stays plain unless its plain picture is wider than the screen
             width = drawn_width(plain_dot(self.nodes, self.edges, "", self.rankdir, True)) if measure else None
             if (width if width is not None else tree_width(self.nodes, self.edges)) <= SCREEN:
                 return []
@@ -293,7 +291,8 @@ def tree_graph(units: Sequence[FunctionalUnit], goal: ObjectNode | None = None,
     ``numbered=False`` (any set of units, e.g. a whole FOON: one node per object).
     ``available``: the kitchen and the objects free under the semantics. ``report``: the
     validator's report on ``units`` in this order (its problems are drawn in red).
-    ``layout``: ``auto`` (panels for trees of more than 15 units), ``plain`` or ``panels``."""
+    ``layout``: ``auto`` (panels when the plain picture would be wider than 1600 px), ``plain`` or
+    ``panels``."""
     units = list(units)
     highlight = {goal: "goal"} if goal is not None else {}
     steps = list(range(1, len(units) + 1)) if numbered else [None] * len(units)

@@ -4,8 +4,19 @@ from __future__ import annotations
 import numpy as np
 
 from ...model import RELATION, ObjectNode, StateLine
-from .spec import (CONTAINERS, EXOTIC, INGREDIENTS, MOTIONS, TOOLS, Spec, Synthetic, SyntheticArrays, check_size,
-                   csr, labels)
+from .spec import (
+    CONTAINERS,
+    EXOTIC,
+    INGREDIENTS,
+    MOTIONS,
+    TOOLS,
+    Spec,
+    Synthetic,
+    SyntheticArrays,
+    check_size,
+    csr,
+    labels,
+)
 
 
 # ----------------------------------------------------------------------------- foon_like

@@ -10,8 +10,6 @@ from ...foon import Foon
 from ...model import FunctionalUnit, ObjectNode
 from ...profile import Profile
 
-
-
 #: Motion names of the synthetic units (real FOON motions); ``wash`` is added by :func:`foon_like`.
 MOTIONS = ("pick-and-place", "pour", "chop", "slice", "dice", "mix", "stir", "beat", "whisk",
            "fry", "boil", "simmer", "bake", "grill", "season", "sprinkle", "spread", "knead",
