@@ -241,14 +241,31 @@ class Extended:
         return self.vector(c1), (self.vector(c2) if c2 is not None else None)
 
     # -- solving and mapping back ----------------------------------------------------------------
-    def solve(self, costs, secondary=None, limits: Limits | Deadline | None = None, *, backend: str = "highs"
-              ) -> Solution:
+    def solve(self, costs, secondary=None, limits: Limits | Deadline | None = None, *, backend: str = "highs",
+              rows: Sequence[tuple[Sequence[float], float]] = ()) -> Solution:
         """The planning core's staged solve (bounds, LP, MIP) of the extended problem; ``scipy``
-        as backend solves the same matrices by :func:`scipy.optimize.milp` without shortcuts."""
+        as backend solves the same matrices by :func:`scipy.optimize.milp` without shortcuts.
+
+        ``rows`` are budgets ``sum_u w_u x_u <= rhs``, each ``w`` one weight per unit of the
+        extended problem (:meth:`vector` makes them: "at most B FOON units" is
+        ``(vector(ones, pseudo=0), B)``); they become rows over the model's unit variables."""
         q = Query(self.problem, limits)
+        dense = []
+        for w, rhs in rows:
+            w = np.asarray(w, dtype=float)
+            if w.shape != (self.problem.n_units,):
+                raise ValueError(f"a row needs one weight per unit of the extended problem ({self.problem.n_units})")
+            if q.model is not None:
+                dense.append((q.model.cost_row(w), float(rhs)))
         if backend == "scipy":
-            return q.solve(costs, secondary, use_bounds=False, lp="never", backend="scipy")
-        return q.solve(costs, secondary, backend=backend)
+            return q.solve(costs, secondary, rows=dense, use_bounds=False, lp="never", backend="scipy")
+        return q.solve(costs, secondary, rows=dense, backend=backend)
+
+    def kind_vector(self, kinds: Iterable[str], weight: float = 1.0) -> np.ndarray:
+        """A weight per unit of the extended problem: ``weight`` on the pseudo-units of the given
+        kinds, 0 elsewhere (a row counting, say, the human steps)."""
+        kinds = set(kinds)
+        return np.concatenate([np.zeros(self.n_real), [weight if p.kind in kinds else 0.0 for p in self.pseudo]])
 
     def split(self, plan: Iterable[int]) -> tuple[list[int], list[Pseudo]]:
         """A plan of the extended problem as (FOON unit ids, pseudo-units used), order kept; a
