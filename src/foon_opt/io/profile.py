@@ -77,3 +77,49 @@ def read_costs(path: str | Path) -> dict[str, float]:
     if not out:
         raise ParseError(p, None, "no costs found; expected 'motion<TAB>cost' lines")
     return out
+
+
+HUMAN_WHAT = "a human-cost table: 'motion<TAB>cost' or 'motion<TAB>cost<TAB>rate' lines, '*' for the default"
+
+
+def read_human_costs(path: str | Path) -> tuple[dict[str, float], dict[str, float]]:
+    """A human's cost per motion, and optionally the human's success rate: ``motion<TAB>cost``
+    or ``motion<TAB>cost<TAB>rate`` lines (cost >= 0, rate in (0, 1]); ``*`` sets the default
+    of either. A motion without a rate (and no ``*`` rate) is done by a human with rate 1.
+
+    Returns
+    -------
+    (costs, rates) : tuple of dict
+        By motion name (``*`` for the defaults).
+
+    >>> import pathlib, tempfile
+    >>> f = pathlib.Path(tempfile.mkdtemp()) / "human.txt"
+    >>> _ = f.write_text("*\\t5\\nslice\\t1\\t0.95\\n")
+    >>> read_human_costs(f)
+    ({'*': 5.0, 'slice': 1.0}, {'slice': 0.95})
+    """
+    p = str(path)
+    costs: dict[str, float] = {}
+    rates: dict[str, float] = {}
+    for no, raw in enumerate(read_text(path, HUMAN_WHAT).split("\n"), 1):
+        line = raw.strip()
+        if not line or line.startswith("#"):
+            continue
+        fields = [f.strip() for f in line.split("\t") if f.strip()]
+        if len(fields) not in (2, 3):
+            raise ParseError(p, no, f"expected 'motion<TAB>cost' or 'motion<TAB>cost<TAB>rate', got {line[:50]!r}")
+        motion = fields[0].lower().rstrip("*").strip() or "*"
+        try:
+            cost = float(fields[1])
+        except ValueError:
+            raise ParseError(p, no, f"expected a human cost (a number >= 0), got {fields[1]!r}") from None
+        if not (cost >= 0 and math.isfinite(cost)):
+            raise ParseError(p, no, f"human cost {fields[1]} must be a finite number >= 0")
+        if motion in costs and costs[motion] != cost:
+            raise ParseError(p, no, f"motion {motion!r} is given two human costs; keep one line per motion")
+        costs[motion] = cost
+        if len(fields) == 3:
+            rates[motion] = _rate(fields[2], p, no)
+    if not costs:
+        raise ParseError(p, None, f"no human costs found; expected {HUMAN_WHAT}")
+    return costs, rates
