@@ -227,6 +227,72 @@ class Workspace:
                                 Avoidance(motions=avoid_motions or ()), tuple(methods or DEFAULT_METHODS),
                                 time_limit)
 
+    # -- beyond the paper: meals, menus, a human sharing the work, substitutes ---------------------
+    def meal(self, goals: Iterable, method: str = "ilp", **options):
+        """One tree that makes every goal (shared units paid once): a
+        :class:`~foon_opt.retrieval.meal.MealResult` with the saving against the separate trees.
+
+        >>> ws = load("models")
+        >>> m = ws.meal(["tea cup", "whipped cream"])
+        >>> m.status.value, m.n_units, m.separate_total - m.value == m.saving
+        ('optimal', 12, True)
+        """
+        from .retrieval.meal import retrieve_meal
+
+        return retrieve_meal(self._context, [self.goal_id(g) for g in goals], method, **options)
+
+    def menu(self, dishes: int | None = None, max_units: int | None = None, goals: Iterable | None = None,
+             **options):
+        """Which dishes (``goals``, default every goal of the goals file) can be made, and the best
+        ``dishes`` of them within ``max_units`` units: a :class:`~foon_opt.analysis.menu.MenuResult`."""
+        from .analysis.menu import menu
+
+        ids = [self.goal_id(g) for g in goals] if goals is not None else \
+            [self.foon.object_id[g] for g in self.all_goals()]
+        return menu(self._context, ids, dishes, max_units, **options)
+
+    def human_costs(self, costs) -> "object":
+        """A :class:`~foon_opt.analysis.assignment.HumanCosts` from a file path, a dict of costs per
+        motion (``*`` the default), or one already made."""
+        from .analysis.assignment import HumanCosts
+
+        if isinstance(costs, HumanCosts):
+            return costs
+        if isinstance(costs, dict):
+            return HumanCosts(dict(costs))
+        return HumanCosts.read(costs)
+
+    def assign(self, goal, human_costs, *, max_human: int | None = None, min_reliability: float | None = None,
+               **options):
+        """The tree and who does each step, chosen together (``max_human`` human steps at most:
+        the most reliable; ``min_reliability``: the least human cost): an
+        :class:`~foon_opt.analysis.assignment.AssignedResult`.
+
+        >>> ws = load("models")
+        >>> r = ws.assign("whipped cream", {"*": 1.0}, max_human=1)
+        >>> r.status.value, r.human_steps
+        ('optimal', 1)
+        """
+        from .analysis.assignment import assign
+
+        return assign(self._context, self.goal_id(goal), self.human_costs(human_costs), max_human=max_human,
+                      min_reliability=min_reliability, **options)
+
+    def human_pareto(self, goal, human_costs, **options) -> list:
+        """The Pareto front of human cost against reliability (each point proved)."""
+        from .analysis.assignment import human_pareto
+
+        return human_pareto(self._context, self.goal_id(goal), self.human_costs(human_costs), **options)
+
+    def with_substitutes(self, goal, substitutes, **options):
+        """The best tree when kitchen objects may stand in for missing ones (``substitutes``: a
+        file of ``object<TAB>substitute<TAB>penalty`` lines or ``(object, substitute, penalty)``
+        triples): a :class:`~foon_opt.analysis.substitutes.SubstituteResult`."""
+        from .analysis.substitutes import read_substitutes, retrieve_with_substitutes
+
+        rules = read_substitutes(substitutes) if isinstance(substitutes, (str, Path)) else substitutes
+        return retrieve_with_substitutes(self._context, self.goal_id(goal), rules, **options)
+
     def validate(self, tree: Result | Sequence[FunctionalUnit] | str | Path, goal=None, *,
                  semantics: Semantics | str | None = None) -> ValidationReport:
         """Can ``tree`` (a result, units, or a tree file) run from the kitchen and make ``goal``?"""
@@ -255,13 +321,16 @@ class Workspace:
         from .present.render import available_objects, tree_graph
 
         ctx = self._context
+        notes = None
         if isinstance(what, Result):
             units, goal_obj = what.units, what.goal
-            rates = [ctx.rates[u] for u in what.unit_ids]
+            shared = getattr(what, "assignment", None)
+            rates = [what.rates[u] for u in what.unit_ids] if shared else [ctx.rates[u] for u in what.unit_ids]
+            notes = [shared.get(u, "robot") for u in what.unit_ids] if shared else None
             title = title or f"{what.goal.label}: {what.method}, {what.n_units} units, {what.status.value}"
         else:
             units, goal_obj, rates = list(what), (self.goal(goal) if goal is not None else None), None
-        return tree_graph(units, goal=goal_obj, rates=rates, title=title,
+        return tree_graph(units, goal=goal_obj, rates=rates, title=title, notes=notes,
                           available=available_objects(units, ctx.kitchen, ctx.semantics))
 
     def graph(self, what: Result | Sequence[int] | None = None):

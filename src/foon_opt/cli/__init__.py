@@ -10,10 +10,10 @@ import argparse
 import os
 import sys
 
-from . import analyse, demo, draw, inspect, retrieve
+from . import analyse, beyond, demo, draw, inspect, retrieve
 from .common import EXIT_BAD_INPUT, Console
 
-GROUPS = (inspect, retrieve, analyse, draw, demo)
+GROUPS = (inspect, retrieve, analyse, beyond, draw, demo)
 
 
 def _version() -> str:

@@ -15,8 +15,12 @@ EXAMPLES = {
                "         foon-opt compare --goal 'whipped cream' --method h1 --method ilp:reliability\n"
                "         foon-opt compare --data ../shared/foon/course-2021-10 --goal 'salad bowl' --with avocado "
                "--without 'black pepper'",
-    "explain": "example: foon-opt explain --data models --kitchen kitchen-bare.json --goal macaroni",
-    "pareto": "example: foon-opt pareto --goal 'whipped cream'",
+    "explain": "example: foon-opt explain --data models --kitchen kitchen-bare.json --goal macaroni\n"
+               "         foon-opt explain --data models --kitchen kitchen-bare.json --goal macaroni "
+               "--substitutes SUBS.txt",
+    "pareto": "example: foon-opt pareto --goal 'whipped cream'\n"
+              "         foon-opt pareto --data ../shared/foon/course-2021-10 --goal macaroni --human "
+              "models/human-costs-course.txt",
 }
 
 
@@ -45,6 +49,11 @@ def add_parsers(sub, fmt) -> None:
                            help="object<TAB>price lines (label or full description); default 1 each")
             p.add_argument("--buyable", default="leaves", choices=["leaves", "unproduced"],
                            help="leaves: objects no unit makes; unproduced: also objects only self-loop units make")
+            p.add_argument("--substitutes", metavar="FILE", help="object<TAB>substitute<TAB>penalty lines: also the "
+                           "best tree when kitchen objects may stand in for missing ones")
+        else:
+            p.add_argument("--human", metavar="FILE", dest="human_costs", help="the front of human cost against "
+                           "reliability instead, with this human-cost table (motion<TAB>cost[<TAB>rate])")
         p.set_defaults(run=run)
 
 
@@ -119,7 +128,27 @@ def cmd_pareto(args, console: Console) -> int:
     if ws.profile.uniform:
         console.note("note: every success rate is 1 (no profile): the front is one point")
     (gid,) = chosen_goals(args, ws)
+    if args.human_costs:
+        return print_human_front(args, ws.context(), gid)
     return print_alternatives(args, ws.context(), gid)
+
+
+def print_human_front(args, ctx, gid: int) -> int:
+    """``pareto --human FILE``: human cost against reliability, each point proved."""
+    from ..analysis.assignment import HumanCosts, assignment_text, human_pareto
+    from .common import limits
+
+    points = human_pareto(ctx, gid, HumanCosts.read(args.human_costs), limits=limits(args))
+    title = "Pareto front: human cost against reliability (tree and assignment chosen together)"
+    if args.json:
+        dump({"title": title, "results": [r.to_dict() for r in points]})
+    else:
+        table = [f"{'#':>3} {'human cost':>10} {'reliability':>12} {'units':>5} {'human steps':>11}  status"]
+        table += [f"{i:>3} {r.human_cost:>10g} {r.reliability:>12.4g} {r.n_units:>5} {r.human_steps:>11}  "
+                  f"{r.status.value}" for i, r in enumerate(points, 1)]
+        print("\n".join([title] + table) + "\n")
+        print("\n\n".join(f"#{i} " + assignment_text(r) for i, r in enumerate(points, 1)))
+    return exit_code(points[0].status) if points else 1
 
 
 def cmd_explain(args, console: Console) -> int:
@@ -133,9 +162,15 @@ def cmd_explain(args, console: Console) -> int:
     goal = ws.foon.objects[gid]
     prices = read_costs(args.prices) if args.prices else None
     shop = shopping_list(ws.context(), gid, prices, buyable=args.buyable, limits=limits(args))
+    sub = None
+    if args.substitutes:
+        from ..analysis.substitutes import read_substitutes, retrieve_with_substitutes
+
+        sub = retrieve_with_substitutes(ws.context(), gid, read_substitutes(args.substitutes), limits=limits(args))
+    code = exit_code(shop.status) if sub is None else min(exit_code(shop.status), exit_code(sub.status))
     if args.json:
-        dump(shop.to_dict())
-        return exit_code(shop.status)
+        dump(dict(shop.to_dict(), **({"substitutes": sub.to_dict()} if sub is not None else {})))
+        return code
     print(f"goal      {goal.describe()}")
     print(f"status    {shop.status.value}: {shop.message}")
     if shop.reachable_without_purchases:
@@ -154,4 +189,9 @@ def cmd_explain(args, console: Console) -> int:
     if shop.tree is not None and shop.tree.units:
         print("\nthe tree that then works:")
         print(result_text(shop.tree))
-    return exit_code(shop.status)
+    if sub is not None:
+        from ..analysis.substitutes import substitute_text
+
+        print("\nor with substitutes instead of buying (fewest units plus the penalties):")
+        print(substitute_text(sub))
+    return code

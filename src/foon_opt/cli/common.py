@@ -105,6 +105,8 @@ def _number(convert, ok, what: str):
 positive_float = _number(float, lambda v: math.isfinite(v) and v > 0, "a positive number of seconds")
 positive_int = _number(int, lambda v: v >= 1, "a whole number of at least 1")
 fraction = _number(float, lambda v: math.isfinite(v) and 0 <= v < 1, "a number in [0, 1)")
+nonnegative_int = _number(int, lambda v: v >= 0, "a whole number of at least 0")
+probability = _number(float, lambda v: math.isfinite(v) and 0 < v <= 1, "a number in (0, 1]")
 
 
 # -- option groups ---------------------------------------------------------------------------------
@@ -131,17 +133,74 @@ def add_data(p: argparse.ArgumentParser, *, foon: bool = True, goal: str = "one"
     g.add_argument("--utensils", metavar="FILE", help="utensils.txt for the course semantics")
     if profile:
         g.add_argument("--profile", metavar="FILE", help="robot success rates, motion<TAB>rate lines")
-    if goal != "none":
+    if goal == "many":
+        g.add_argument("--goal", action=GoalAction, metavar="LABEL", help="the goal object's label (repeat it for "
+                       "a meal: one tree that makes every goal)")
+    elif goal != "none":
         g.add_argument("--goal", required=goal == "one", metavar="LABEL", help="the goal object's label")
+    if goal != "none":
         g.add_argument("--state", action="append", metavar="STATE", help="narrow the goal by a state (repeatable)")
         g.add_argument("--container", metavar="LABEL", help="narrow the goal by its container")
     if goal == "many":
         g.add_argument("--all-goals", action="store_true",
                        help="every goal of --goals, or else every goal-marked object of the FOON")
+        g.add_argument("--all-of", action="store_true", dest="all_of",
+                       help="a meal of every goal of --goals: one tree that makes them all")
     p.set_defaults(parser=p)
     p.add_argument("--semantics", default=semantics, choices=SEMANTICS,
                    help=f"which inputs a unit needs (default: {semantics})")
     p.add_argument("--json", action="store_true", help="machine-readable output on stdout")
+
+
+class GoalAction(argparse.Action):
+    """``--goal`` given once or more: ``args.goal`` is the first label, ``args.goal_list`` all of
+    them (several make a meal)."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        if getattr(namespace, "goal_list", None) is None:
+            namespace.goal_list = []
+        namespace.goal_list.append(values)
+        namespace.goal = namespace.goal_list[0]
+
+
+def add_beyond(p: argparse.ArgumentParser, *, human: bool = True, substitutes: bool = True) -> None:
+    """A human sharing the work, and substitutes for what the kitchen lacks (``--method ilp``)."""
+    g = p.add_argument_group("robot and human, substitutes (exact: --method ilp)")
+    if human:
+        g.add_argument("--human-costs", metavar="FILE", help="a human's cost per motion: motion<TAB>cost lines, "
+                       "'*' for the default, an optional third column the human's success rate (else 1)")
+        g.add_argument("--max-human", type=nonnegative_int, metavar="H",
+                       help="the most reliable tree with at most H steps done by the human")
+        g.add_argument("--min-reliability", type=probability, metavar="R",
+                       help="the least human cost with reliability at least R")
+    if substitutes:
+        g.add_argument("--substitutes", metavar="FILE", help="object<TAB>substitute<TAB>penalty lines: a kitchen "
+                       "object may stand in for one the kitchen lacks, the penalty added to the objective")
+
+
+def asks_human(args) -> bool:
+    """Is a human option given? (``--max-human``/``--min-reliability`` need ``--human-costs``.)"""
+    given = getattr(args, "max_human", None) is not None or getattr(args, "min_reliability", None) is not None
+    if given and not getattr(args, "human_costs", None):
+        raise InputError("--max-human and --min-reliability need --human-costs FILE (motion<TAB>cost lines)")
+    return bool(getattr(args, "human_costs", None))
+
+
+def meal_goals(args, ws) -> list[int] | None:
+    """The goal ids of a meal (``--goal`` repeated, or ``--goals FILE --all-of``); None for one goal."""
+    labels = getattr(args, "goal_list", None) or []
+    if getattr(args, "all_of", False):
+        if labels:
+            raise InputError("give either several --goal LABEL or --all-of (every goal of --goals), not both")
+        goals = [ws.foon.object_id[g] for g in ws.all_goals()]
+        if not goals:
+            raise InputError("--all-of: no goals file given (--goals FILE) and the FOON marks no goal objects")
+        return goals
+    if len(labels) < 2:
+        return None
+    if getattr(args, "state", None) or getattr(args, "container", None):
+        raise InputError("--state and --container narrow one goal; a meal's goals come from --goals FILE")
+    return [ws.goal_id(label) for label in labels]
 
 
 def add_method(p: argparse.ArgumentParser, default: str | None = "iddfs") -> None:

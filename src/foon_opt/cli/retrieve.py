@@ -9,15 +9,18 @@ from ..errors import InputError
 from .common import (
     TREE_FORMATS,
     Console,
+    add_beyond,
     add_data,
     add_method,
     add_variants,
+    asks_human,
     asks_variants,
     chosen_goals,
     chosen_variants,
     dump,
     exit_code,
     load,
+    meal_goals,
     method_options,
     positive_int,
     variant_options,
@@ -32,16 +35,23 @@ EXAMPLE = ("example: foon-opt retrieve --goal macaroni --method ilp --objective 
            "         foon-opt retrieve --data ../shared/foon/foon-111 --all-goals --method ilp --semantics strict "
            "--out-dir out --tree-format official")
 SUMMARY_COLUMNS = ("goal", "source", "status", "n_units", "reliability", "seconds", "tree")
+BEYOND_EXAMPLE = ("\n         foon-opt retrieve --data ../shared/foon/course-2021-10 --goal 'shrimp mango salad' "
+                  "--goal vinaigrette --method ilp"
+                  "\n         foon-opt retrieve --data ../shared/foon/course-2021-10 --goal macaroni --method ilp "
+                  "--human-costs models/human-costs-course.txt --max-human 1 --steps"
+                  "\n         foon-opt retrieve --data ../shared/foon/course-2021-10 --goal vinaigrette --method ilp "
+                  "--substitutes models/substitutes-course.txt")
 VARIANT_EXAMPLE = ("\n         foon-opt retrieve --data ../shared/foon/course-2021-10 --goal 'salad bowl' --with avocado "
                    "--with salt --without 'black pepper' --method ilp")
 
 
 def add_parsers(sub, fmt) -> None:
-    p = sub.add_parser("retrieve", help="retrieve a task tree for a goal (or for every goal)", epilog=EXAMPLE + VARIANT_EXAMPLE,
+    p = sub.add_parser("retrieve", help="retrieve a task tree for a goal (or for every goal)", epilog=EXAMPLE + VARIANT_EXAMPLE + BEYOND_EXAMPLE,
                        formatter_class=fmt)
     add_data(p, goal="many")
     add_method(p)
     add_variants(p)
+    add_beyond(p)
     g = p.add_argument_group("output")
     g.add_argument("-o", "--output", metavar="TREE", help="write the tree to this file")
     g.add_argument("--tree-format", choices=TREE_FORMATS,
@@ -61,6 +71,16 @@ def tree_format(args, foon) -> str:
 
 
 def cmd_retrieve(args, console: Console) -> int:
+    beyond = [name for name, on in (("a meal", bool(args.all_of or len(getattr(args, "goal_list", None) or []) > 1)),
+                                    ("--human-costs", asks_human(args)), ("--substitutes", bool(args.substitutes)))
+              if on]
+    if len(beyond) > 1 or (beyond and (asks_variants(args) or args.all_goals or args.out_dir or args.k)):
+        raise InputError(f"{' and '.join(beyond) or beyond[0]} cannot be combined with each other, with a pattern, "
+                         "--all-goals, --out-dir or --k; ask one question at a time")
+    if beyond:
+        from .beyond import cmd_assign, cmd_meal, cmd_substitutes
+        return {"a meal": cmd_meal, "--human-costs": cmd_assign, "--substitutes": cmd_substitutes}[beyond[0]](
+            args, console)
     if asks_variants(args):
         return cmd_variants(args, console)
     if args.all_goals or args.out_dir:

@@ -30,28 +30,49 @@ from .pddl import (
 FORMATS = ("official", "foon-json", "graphml", "pddl", "dot")
 SUFFIX = {"official": ".txt", "foon-json": ".json", "graphml": ".graphml", "pddl": ".pddl", "dot": ".dot"}
 
-__all__ = ["FORMATS", "export_texts", "write_export", "foon_graph", "format_graphml", "format_pddl",
+__all__ = ["FORMATS", "export_texts", "write_export", "who_header", "foon_graph", "format_graphml", "format_pddl",
            "action_name", "unit_of_action", "relevant_unit_ids", "plan_with_pyperplan"]
 
 
+def who_header(who: Sequence[str], units: Sequence, comment: str = "#") -> str:
+    """Comment lines saying who does each step of a tree (read back as a header, ignored by readers).
+
+    >>> from foon_opt.model import FunctionalUnit as U, ObjectNode as O
+    >>> print(who_header(["human"], [U((O.make("egg"),), "crack", (O.make("egg", ["cracked"]),))]), end="")
+    # who does each step (foon_opt): 1 by the human, 0 by the robot
+    #   step 1 crack: human
+    """
+    if not who:
+        return ""
+    n = sum(w == "human" for w in who)
+    lines = [f"{comment} who does each step (foon_opt): {n} by the human, {len(who) - n} by the robot"]
+    lines += [f"{comment}   step {i} {u.motion}: {w}" for i, (w, u) in enumerate(zip(who, units), 1)]
+    return "\n".join(lines) + "\n"
+
+
 def export_texts(fmt: str, foon: Foon, unit_ids: Sequence[int] | None = None, ctx=None,
-                 goal: int | None = None, rates: Sequence[float] | None = None) -> dict[str, str]:
-    """The text(s) of one export: ``{"": text}``, or ``{"domain": .., "problem": ..}`` for PDDL."""
+                 goal: int | None = None, rates: Sequence[float] | None = None,
+                 who: Sequence[str] | None = None) -> dict[str, str]:
+    """The text(s) of one export: ``{"": text}``, or ``{"domain": .., "problem": ..}`` for PDDL.
+    ``who`` (one ``"robot"``/``"human"`` per unit of a tree) says who does each step: a comment
+    header in official text and PDDL, a ``who`` attribute in GraphML, the motion node's title in
+    DOT (FOON JSON has no place for it and is left as is)."""
     units = [foon.units[u] for u in (range(foon.n_units) if unit_ids is None else unit_ids)]
+    who = list(who) if who is not None and unit_ids is not None else None
     if fmt == "official":
-        return {"": format_official(units)}
+        return {"": (who_header(who, units) if who else "") + format_official(units)}
     if fmt == "foon-json":
         return {"": format_foon_api_json(units, foon.sources if unit_ids is None else ())}
     if fmt == "graphml":
-        return {"": format_graphml(foon, unit_ids, ctx, goal)}
+        return {"": format_graphml(foon, unit_ids, ctx, goal, who)}
     if fmt == "pddl":
         if ctx is None or goal is None:
             raise InputError("a PDDL problem needs a goal: give --goal LABEL")
         dom, prob = format_pddl(ctx, goal, unit_ids)
-        return {"domain": dom, "problem": prob}
+        return {"domain": (who_header(who, units, ";") if who else "") + dom, "problem": prob}
     if fmt == "dot":
         g = tree_graph(units, goal=foon.objects[goal] if goal is not None else None,
-                       rates=rates, numbered=unit_ids is not None)
+                       rates=rates, numbered=unit_ids is not None, notes=who)
         return {"": g.to_dot()}
     raise InputError(f"unknown export format {fmt!r}; choose from {', '.join(FORMATS)}")
 

@@ -10,11 +10,13 @@ from collections.abc import Sequence
 from ..foon import Foon
 
 
-def foon_graph(foon: Foon, unit_ids: Sequence[int] | None = None, ctx=None, goal: int | None = None):
+def foon_graph(foon: Foon, unit_ids: Sequence[int] | None = None, ctx=None, goal: int | None = None,
+               who: Sequence[str] | None = None):
     """A networkx DiGraph: object nodes ``oN`` and unit nodes ``uN`` (FOON ids), edges object -> unit
     (``role="input"``) and unit -> object (``role="output"``). Every attribute is a string, number or
     bool. With ``ctx`` (a :class:`~foon_opt.retrieval.context.Context`) units get their success
-    rate, objects whether they are available at the start, input edges whether the unit needs them.
+    rate, objects whether they are available at the start, input edges whether the unit needs them;
+    with ``who`` (one per unit of ``unit_ids``) units say who does them.
     """
     import networkx as nx
 
@@ -43,6 +45,8 @@ def foon_graph(foon: Foon, unit_ids: Sequence[int] | None = None, ctx=None, goal
             attrs["step"] = step
         if ctx is not None:
             attrs["success_rate"] = float(ctx.rates[u])
+        if who is not None:
+            attrs["who"] = who[step - 1]
         g.add_node(f"u{u}", **attrs)
         for o in foon.unit_inputs[u]:
             edge = {"role": "input"}
@@ -56,7 +60,8 @@ def foon_graph(foon: Foon, unit_ids: Sequence[int] | None = None, ctx=None, goal
     return g
 
 
-def format_graphml(foon: Foon, unit_ids: Sequence[int] | None = None, ctx=None, goal: int | None = None) -> str:
+def format_graphml(foon: Foon, unit_ids: Sequence[int] | None = None, ctx=None, goal: int | None = None,
+                   who: Sequence[str] | None = None) -> str:
     import networkx as nx
 
-    return "\n".join(nx.generate_graphml(foon_graph(foon, unit_ids, ctx, goal))) + "\n"
+    return "\n".join(nx.generate_graphml(foon_graph(foon, unit_ids, ctx, goal, who))) + "\n"

@@ -143,14 +143,17 @@ def object_detail(o: ObjectNode, max_lines: int = 2) -> list[str]:
     return lines
 
 
-def _motion_node(nid: str, unit: FunctionalUnit, step: int | None, rate: float | None) -> Node:
+def _motion_node(nid: str, unit: FunctionalUnit, step: int | None, rate: float | None, note: str | None = None
+                 ) -> Node:
     title = f"{step}. {unit.motion}" if step is not None else unit.motion
+    title += f" ({note})" if note else ""        # e.g. who does the step
     return Node(nid, "motion", title, [f"{rate:.2f}"] if rate is not None else [], unit.describe())
 
 
 def _draw(units: Sequence[FunctionalUnit], *, steps: Sequence[int | None], rates: Sequence[float | None],
           highlight: dict[ObjectNode, str], caption: str, rankdir: str,
-          available: frozenset[ObjectNode] | set[ObjectNode] | None = None, sequential: bool = False) -> Graph:
+          available: frozenset[ObjectNode] | set[ObjectNode] | None = None, sequential: bool = False,
+          notes: Sequence[str | None] | None = None) -> Graph:
     """One node per object, a unit's unchanged in-out objects (and bare tools used several
     times) as tool nodes of their own.
 
@@ -198,7 +201,7 @@ def _draw(units: Sequence[FunctionalUnit], *, steps: Sequence[int | None], rates
 
     for i, u in enumerate(units):
         m = f"m{i}"
-        g.nodes.append(_motion_node(m, u, steps[i], rates[i]))
+        g.nodes.append(_motion_node(m, u, steps[i], rates[i], notes[i] if notes is not None else None))
         kept = set(u.inputs) & set(u.outputs)
         for j, o in enumerate(dict.fromkeys(u.inputs)):
             if tool(o, kept):
@@ -219,11 +222,12 @@ def _draw(units: Sequence[FunctionalUnit], *, steps: Sequence[int | None], rates
 
 def tree_graph(units: Sequence[FunctionalUnit], goal: ObjectNode | None = None,
                rates: Sequence[float] | None = None, title: str = "", rankdir: str = "TB",
-               numbered: bool = True, available: frozenset[ObjectNode] | set[ObjectNode] | None = None
-               ) -> Graph:
+               numbered: bool = True, available: frozenset[ObjectNode] | set[ObjectNode] | None = None,
+               notes: Sequence[str | None] | None = None) -> Graph:
     """A task tree as a :class:`Graph`; ``units`` in execution order (numbered steps), unless
     ``numbered=False`` (any set of units, e.g. a whole FOON: one node per object).
-    ``available``: the kitchen and the objects free under the semantics."""
+    ``available``: the kitchen and the objects free under the semantics; ``notes``: a word per
+    unit shown after its motion (who does the step)."""
     units = list(units)
     highlight = {goal: "goal"} if goal is not None else {}
     legend = ("green: from the kitchen · dashed: tool · red: motion (step, success rate) · blue: made · "
@@ -231,7 +235,7 @@ def tree_graph(units: Sequence[FunctionalUnit], goal: ObjectNode | None = None,
     steps = list(range(1, len(units) + 1)) if numbered else [None] * len(units)
     return _draw(units, steps=steps, rates=list(rates) if rates is not None else [None] * len(units),
                  highlight=highlight, caption="\n".join(filter(None, [title, legend])), rankdir=rankdir,
-                 available=available, sequential=numbered)
+                 available=available, sequential=numbered, notes=notes)
 
 
 def available_objects(units: Iterable[FunctionalUnit], kitchen: Iterable[ObjectNode],

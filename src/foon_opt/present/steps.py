@@ -146,6 +146,9 @@ class Recipe:
     missing: list[ObjectNode] = field(default_factory=list)          # needed, neither at hand nor made before
     steps: list[tuple[str, float | None]] = field(default_factory=list)
     reliability: float | None = None
+    who: list[str] = field(default_factory=list)                     # per step: robot or human (when shared)
+    stand_ins: dict[ObjectNode, ObjectNode] = field(default_factory=dict)   # kitchen item -> what it stands in for
+    title: str = ""                                                  # instead of "To make <goal>" (a meal)
 
     def __repr__(self) -> str:
         goal = self.goal.label if self.goal is not None else "a tree"
@@ -153,10 +156,15 @@ class Recipe:
 
     def lines(self) -> list[str]:
         out = []
-        if self.goal is not None:
-            out.append(f"To make {self.goal.describe()} ({len(self.steps)} steps, {self.semantics.value} semantics)")
+        if self.title or self.goal is not None:
+            what = self.title or self.goal.describe()
+            out.append(f"To make {what} ({len(self.steps)} steps, {self.semantics.value} semantics)")
+        if self.who:
+            n = sum(w == "human" for w in self.who)
+            out.append(f"Shared work: {n} step{'s' if n != 1 else ''} by the human, {len(self.who) - n} by the robot")
         out.append("From the kitchen:" if self.kitchen_items else "From the kitchen: nothing")
-        out += [f"  - {o.describe()}" for o in self.kitchen_items]
+        out += [f"  - {self.stand_ins[o].describe()} (standing in for {o.describe()})" if o in self.stand_ins
+                else f"  - {o.describe()}" for o in self.kitchen_items]
         if self.tools:
             out.append("Tools taken as at hand (no state given): " + ", ".join(o.label for o in self.tools))
         if self.missing:
@@ -167,7 +175,8 @@ class Recipe:
             out.append("  nothing to do: the goal is already in the kitchen")
         width = len(str(len(self.steps)))
         for i, (text, rate) in enumerate(self.steps, 1):
-            out.append(f"  {i:>{width}}. {text}" + (f"; success {rate:.2f}" if rate is not None else ""))
+            who = f"[{self.who[i - 1]}] " if self.who else ""
+            out.append(f"  {i:>{width}}. {who}{text}" + (f"; success {rate:.2f}" if rate is not None else ""))
         if self.reliability is not None and self.steps:
             out.append(f"All steps succeed with probability {self.reliability:.3g}.")
         return out
@@ -179,8 +188,10 @@ class Recipe:
         return {"goal": self.goal.to_dict() if self.goal else None, "semantics": self.semantics.value,
                 "kitchen": [o.to_dict() for o in self.kitchen_items], "tools": [o.to_dict() for o in self.tools],
                 "missing": [o.to_dict() for o in self.missing],
-                "steps": [{"step": i, "text": t, "success": r} for i, (t, r) in enumerate(self.steps, 1)],
-                "reliability": self.reliability}
+                "steps": [{"step": i, "text": t, "success": r, **({"who": self.who[i - 1]} if self.who else {})}
+                          for i, (t, r) in enumerate(self.steps, 1)],
+                "stand_ins": [{"uses": k.to_dict(), "for": o.to_dict()} for o, k in self.stand_ins.items()],
+                "reliability": self.reliability, **({"title": self.title} if self.title else {})}
 
 
 def recipe(units: Sequence[FunctionalUnit], kitchen: Iterable[ObjectNode], goal: ObjectNode | None = None,
@@ -224,6 +235,23 @@ def recipe(units: Sequence[FunctionalUnit], kitchen: Iterable[ObjectNode], goal:
 
 
 def result_recipe(res, ctx) -> Recipe:
-    """The recipe of a retrieval :class:`~foon_opt.retrieval.result.Result` (its units are in execution order)."""
-    rates = [ctx.rates[u] for u in res.unit_ids]
-    return recipe(res.units, ctx.kitchen, res.goal, ctx.semantics, ctx.utensils, rates)
+    """The recipe of a retrieval :class:`~foon_opt.retrieval.result.Result` (its units are in execution order).
+
+    A result whose steps are shared (an ``assignment``, see :mod:`foon_opt.analysis.assignment`)
+    says who does each step, with that one's success rate; one with stand-ins (``used``
+    substitutions) lists the kitchen object that stands in; a meal (``goals``) names every dish."""
+    assignment = getattr(res, "assignment", None)
+    if assignment:
+        rates = [res.rates[u] for u in res.unit_ids]
+    else:
+        rates = [ctx.rates[u] for u in res.unit_ids]
+    used = getattr(res, "used", None) or []
+    kitchen = set(ctx.kitchen) | {s.missing for s in used}
+    rec = recipe(res.units, kitchen, res.goal, ctx.semantics, ctx.utensils, rates)
+    if assignment:
+        rec.who = [assignment.get(u, "robot") for u in res.unit_ids]
+    rec.stand_ins = {s.missing: s.have for s in used}
+    goals = getattr(res, "goals", None) or []
+    if len(goals) > 1:
+        rec.title = _join([g.label for g in goals])
+    return rec
