@@ -1,0 +1,94 @@
+"""The menu: which dishes can be made, the best M within a unit budget, against brute force."""
+from __future__ import annotations
+
+import pytest
+from brute import DISHES, reached, small_foons, subsets
+from cases import c, k, p, q
+from conftest import need_shared, run_cli
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from foon_opt import Context, Foon, Status
+from foon_opt.analysis.menu import menu, menu_text
+from foon_opt.errors import InputError
+from foon_opt.model import FunctionalUnit as U
+from foon_opt.model import ObjectNode
+
+o = ObjectNode.make
+x, w = o("x", ["raw"]), o("w", ["w"])
+# k -> c (cut); c -> p (cook); c -> q (fry); x -> w (stir; x is not in the kitchen)
+UNITS = [U((k,), "cut", (c,)), U((c,), "cook", (p,)), U((c,), "fry", (q,)), U((x,), "stir", (w,))]
+
+
+def ctx() -> Context:
+    return Context(Foon.from_units(UNITS), frozenset({k}), None, "strict")
+
+
+def test_makeable_dishes_and_the_best_pair():
+    cx = ctx()
+    ids = [cx.foon.object_id[d] for d in (p, q, w, c)]
+    r = menu(cx, ids, dishes=2)
+    assert [d.makeable for d in r.dishes] == [True, True, False, True]
+    assert r.status is Status.OPTIMAL and r.tree.n_units == 2 and r.tree.valid
+    assert {d.goal for d in r.chosen} in ({p, c}, {q, c})       # c is on the way of both
+    r = menu(cx, ids, dishes=3)
+    assert r.status is Status.OPTIMAL and r.tree.n_units == 3 and {d.goal for d in r.chosen} == {p, q, c}
+    r = menu(cx, ids, dishes=4)
+    assert r.status is Status.UNREACHABLE and "only 3 of the 4" in r.message
+
+
+def test_the_most_dishes_within_a_budget():
+    cx = ctx()
+    ids = [cx.foon.object_id[d] for d in (p, q, w, c)]
+    r = menu(cx, ids, max_units=2)
+    assert r.status is Status.OPTIMAL and r.wanted == 2 and r.tree.n_units <= 2
+    assert [(m, v) for m, v, _ in r.curve] == [(1, 1.0), (2, 2.0), (3, None)] and "3 do not fit" in r.message
+    r = menu(cx, ids, dishes=3, max_units=2)
+    assert r.status is Status.UNREACHABLE and "at most 2 units" in r.message
+    assert "cannot be made (proved)" in menu_text(r)
+
+
+def test_bad_menus_are_refused():
+    cx = ctx()
+    for kw in ({}, {"dishes": 0}, {"max_units": -1}):
+        with pytest.raises(InputError):
+            menu(cx, [0], **kw)
+
+
+@settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(small_foons(), st.integers(0, 5), st.integers(1, 3))
+def test_the_best_set_equals_brute_force(data, budget, m):
+    units, kitchen, _ = data
+    foon = Foon.from_units(units)
+    cx = Context(foon, kitchen, None, "strict")
+    dishes = [d for d in DISHES + [foon.objects[-1]] if d in foon.object_id]
+    dishes = list(dict.fromkeys(dishes))
+    ids = [foon.object_id[d] for d in dishes]
+    best = next((len(s) for s in subsets(foon.n_units, budget)
+                 if sum(d in reached(foon.units, kitchen, s) for d in dishes) >= m), None)
+    r = menu(cx, ids, dishes=m, max_units=budget)
+    if best is None:
+        assert r.status is Status.UNREACHABLE and r.tree is None
+        return
+    assert r.status is Status.OPTIMAL and r.tree.n_units == best and r.tree.valid
+    assert len(r.chosen) >= m and {d.goal for d in r.chosen} <= reached(foon.units, kitchen, r.tree.unit_ids)
+
+
+def test_course_menu_of_three_and_within_forty_units():
+    import foon_opt
+
+    ws = foon_opt.load(need_shared("foon", "course-2021-10"), warn=lambda m: None)
+    r = ws.menu(dishes=3)
+    assert r.status is Status.OPTIMAL and len(r.makeable) == 23 and r.tree.n_units == 5
+    r = ws.menu(max_units=40)
+    assert r.status is Status.OPTIMAL and r.wanted == 6 and r.tree.n_units == 30
+    assert [v for _, v, _ in r.curve] == [1, 2, 5, 10, 19, 30, None]
+
+
+def test_cli_menu(capsys):
+    rc, out, _ = run_cli(capsys, "menu", "--dishes", "2", "--steps")
+    assert rc == 0 and "dishes can be made" in out and "To make" in out
+    rc, out, _ = run_cli(capsys, "menu", "--max-units", "10", "--json")
+    assert rc == 0 and '"curve"' in out
+    rc, _, err = run_cli(capsys, "menu")
+    assert rc == 2 and "--dishes" in err
