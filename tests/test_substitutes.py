@@ -87,8 +87,10 @@ def test_penalised_optimum_equals_brute_force(data, raw_rules):
     cx = Context(foon, kitchen, None, "strict")
     goal = next((d for d in DISHES if d in foon.object_id), foon.objects[-1])
     subs = substitutions(cx, rules)
-    # independently: each possible stand-in, written out from the rule (same states, label swapped)
-    expected = {(x, swap(x, a, b)) for x in foon.objects if x not in kitchen for a, b, _ in rules
+    # independently: each possible stand-in, written out from the rule (same states, label swapped),
+    # for the objects no set of units makes from the kitchen
+    makeable = reached(foon.units, kitchen, range(foon.n_units))
+    expected = {(x, swap(x, a, b)) for x in foon.objects if x not in makeable for a, b, _ in rules
                 if swap(x, a, b) in kitchen}
     assert {(s.missing, s.have) for s in subs} == expected
     best = None

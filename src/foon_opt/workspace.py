@@ -243,24 +243,20 @@ class Workspace:
 
     def menu(self, dishes: int | None = None, max_units: int | None = None, goals: Iterable | None = None,
              **options):
-        """Which dishes (``goals``, default every goal of the goals file) can be made, and the best
-        ``dishes`` of them within ``max_units`` units: a :class:`~foon_opt.analysis.menu.MenuResult`."""
+        """Which ``goals`` (default: the goals file's) can be made, and the best ``dishes`` of them within
+        ``max_units`` units: a :class:`~foon_opt.analysis.menu.MenuResult`."""
         from .analysis.menu import menu
 
         ids = [self.goal_id(g) for g in goals] if goals is not None else \
             [self.foon.object_id[g] for g in self.all_goals()]
         return menu(self._context, ids, dishes, max_units, **options)
 
-    def human_costs(self, costs) -> "object":
-        """A :class:`~foon_opt.analysis.assignment.HumanCosts` from a file path, a dict of costs per
-        motion (``*`` the default), or one already made."""
+    def human_costs(self, costs):
+        """:class:`~foon_opt.analysis.assignment.HumanCosts` from a file, a dict by motion (``*``: default) or itself."""
         from .analysis.assignment import HumanCosts
 
-        if isinstance(costs, HumanCosts):
-            return costs
-        if isinstance(costs, dict):
-            return HumanCosts(dict(costs))
-        return HumanCosts.read(costs)
+        return costs if isinstance(costs, HumanCosts) else HumanCosts(dict(costs)) if isinstance(costs, dict) \
+            else HumanCosts.read(costs)
 
     def assign(self, goal, human_costs, *, max_human: int | None = None, min_reliability: float | None = None,
                **options):

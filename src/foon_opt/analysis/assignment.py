@@ -43,6 +43,7 @@ from ..planning.status import Status
 from ..retrieval.context import Context
 from ..retrieval.extend import Extension
 from ..retrieval.ilp import claim, solution_stats
+from ..retrieval.meal import tree_lines
 from ..retrieval.result import Result, finish
 from ..retrieval.unreachable import unreachable_message
 
@@ -312,20 +313,6 @@ def assignment_text(res: AssignedResult, recipe=None) -> str:
     """
     lines = [f"method    {res.method} ({res.semantics.value} semantics): tree and assignment chosen together",
              f"goal      {res.goal.describe()}", f"status    {res.status.value}: {res.message}"]
-    if res.status.has_tree:
-        lines.append(f"units     {res.n_units} ({res.human_steps} by the human, {res.n_units - res.human_steps} by "
-                     f"the robot)   reliability {res.reliability:.6g}   human cost {res.human_cost:g}")
-        for name, rep in res.validity.items():
-            lines.append(f"valid     {name:<7} " + ("yes" if rep.valid else f"NO: {rep.reason}"))
-        lines.append("")
-        if recipe is not None:
-            lines += recipe.lines()
-        else:
-            for step, (u, unit) in enumerate(zip(res.unit_ids, res.units), 1):
-                ins = ", ".join(o.describe() for o in unit.inputs)
-                outs = ", ".join(o.describe() for o in unit.outputs)
-                lines.append(f"  {step:>3}. [{res.who(u)} {res.rates[u]:.2f}] {unit.motion}: {ins} -> {outs}")
-    elif res.blockers:
-        lines.append("blocking objects:")
-        lines += [f"  - {b.describe()}" for b in res.blockers]
-    return "\n".join(lines)
+    head = (f"units     {res.n_units} ({res.human_steps} by the human, {res.n_units - res.human_steps} by the robot)"
+            f"   reliability {res.reliability:.6g}   human cost {res.human_cost:g}")
+    return "\n".join(lines + tree_lines(res, recipe, head, lambda u: f"{res.who(u)} {res.rates[u]:.2f}"))

@@ -13,8 +13,9 @@ under the semantics).
 
 Each possible substitution is a pseudo-unit of the planning problem
 (:meth:`~foon_opt.retrieval.extend.Extension.substitute`): its input is the stand-in, its
-output the missing object (any object of the FOON the kitchen lacks: the stand-in makes it a
-leaf of the tree, taken from the kitchen instead of made), its cost the penalty, added to the objective (a penalty of 1 weighs as much as one unit under ``units``).
+output the missing object (an object the kitchen lacks and no tree can make from it: a leaf
+the kitchen should hold, or an object only such leaves lead to; the stand-in makes it a leaf of
+the tree), its cost the penalty, added to the objective (a penalty of 1 weighs as much as one unit under ``units``).
 The optimum is proved as any retrieval's; the tree is validated on the real FOON from the
 kitchen plus the objects stood in for, and the report names every substitution used.
 
@@ -35,8 +36,9 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError, ParseError
-from ..io.files import read_text
+from ..io.profile import nonnegative, table_rows
 from ..model import INGREDIENTS, RELATION, ObjectNode, StateLine
+from ..planning.bounds import forward_reachable
 from ..planning.limits import Limits
 from ..planning.plans import plan_cost
 from ..planning.status import Status
@@ -96,19 +98,10 @@ def read_substitutes(path) -> list[Rule]:
     """
     p = str(path)
     rules = []
-    for no, raw in enumerate(read_text(path, WHAT).split("\n"), 1):
-        line = raw.strip()
-        if not line or line.startswith("#"):
-            continue
-        parts = [f.strip() for f in line.split("\t") if f.strip()]
+    for no, parts, line in table_rows(path, WHAT):
         if len(parts) != 3:
             raise ParseError(p, no, f"expected 'object<TAB>substitute<TAB>penalty', got {line[:60]!r}")
-        try:
-            penalty = float(parts[2])
-        except ValueError:
-            raise ParseError(p, no, f"expected a penalty (a number >= 0), got {parts[2]!r}") from None
-        if not (penalty >= 0 and math.isfinite(penalty)):
-            raise ParseError(p, no, f"penalty {parts[2]} must be a finite number >= 0")
+        penalty = nonnegative(parts[2], p, no, "penalty")
         if parts[0].lower() == parts[1].lower():
             raise ParseError(p, no, f"{parts[0]!r} cannot stand in for itself")
         rules.append(Rule(parts[0].lower(), parts[1].lower(), penalty, f"{Path(p).name}:{no}"))
@@ -155,12 +148,24 @@ def swap(obj: ObjectNode, a: str, b: str) -> ObjectNode | None:
     return ObjectNode(b if obj.label == a else obj.label, lines, obj.identity) if hit else None
 
 
+def missing_objects(ctx: Context) -> np.ndarray:
+    """Object ids the kitchen lacks and no tree can make from it (forward reachability): what a
+    stand-in may replace. An object some tree can make is never replaced, so a substitution fills
+    a gap and never shortens a tree that already runs.
+
+    >>> from foon_opt.retrieval.examples import tiny_context
+    >>> missing_objects(tiny_context()[0]).tolist()
+    []
+    """
+    reached, _ = forward_reachable(ctx.problem(0))
+    return np.flatnonzero(~ctx.available & ~reached[: ctx.foon.n_objects])
+
+
 def substitutions(ctx: Context, rules: Iterable[Rule], targets: Sequence[int] | None = None) -> list[Substitution]:
-    """Every stand-in the rules allow for the objects the kitchen lacks (``targets``, default:
-    every object of the FOON not at hand; a stand-in makes it a leaf of the tree), in target
-    order, then rule order."""
+    """Every stand-in the rules allow for the missing objects (``targets``, default
+    :func:`missing_objects`), in target order, then rule order."""
     rules = as_rules(rules)
-    targets = np.flatnonzero(~ctx.available).tolist() if targets is None else list(targets)
+    targets = missing_objects(ctx).tolist() if targets is None else list(targets)
     foon = ctx.foon
     by_text = {o.describe(): o for o in ctx.kitchen}
     at_hand = set(ctx.kitchen)

@@ -13,14 +13,16 @@ EXAMPLES = {
     "compare": "example: foon-opt compare --data ../shared/foon/course-2021-10 "
                "--trees ../shared/peer-outputs/ryanstapf+FOONSearch --csv\n"
                "         foon-opt compare --goal 'whipped cream' --method h1 --method ilp:reliability\n"
+               "         foon-opt compare --data ../shared/foon/course-2021-10 --goal 'shrimp mango salad' "
+               "--goal vinaigrette\n"
                "         foon-opt compare --data ../shared/foon/course-2021-10 --goal 'salad bowl' --with avocado "
                "--without 'black pepper'",
     "explain": "example: foon-opt explain --data models --kitchen kitchen-bare.json --goal macaroni\n"
                "         foon-opt explain --data models --kitchen kitchen-bare.json --goal macaroni "
-               "--substitutes SUBS.txt",
+               "--substitutes substitutes-course.txt",
     "pareto": "example: foon-opt pareto --goal 'whipped cream'\n"
               "         foon-opt pareto --data ../shared/foon/course-2021-10 --goal macaroni --human "
-              "models/human-costs-course.txt",
+              "human-costs-course.txt",
 }
 
 
@@ -69,6 +71,8 @@ def cmd_compare(args, console: Console) -> int:
 
     if asks_variants(args):
         return cmd_compare_variants(args, console)
+    if args.all_of or len(getattr(args, "goal_list", None) or []) > 1:
+        return cmd_compare_meal(args, console)
     ws = load(args, console)
     if args.goal or args.all_goals:
         chosen = [ws.foon.objects[g] for g in chosen_goals(args, ws)]
@@ -99,6 +103,26 @@ def cmd_compare(args, console: Console) -> int:
         sys.stdout.write(format_csv(rows))
     else:
         print(format_table(rows))
+    return 0
+
+
+def cmd_compare_meal(args, console: Console) -> int:
+    """``compare --goal A --goal B`` (or ``--all-of``): every method's tree for the whole meal."""
+    from ..analysis.compare import format_csv
+    from ..analysis.meals import DEFAULT_MEAL_METHODS, MEAL_COLUMNS, compare_meal, format_meal
+    from .common import meal_goals
+
+    if args.tree or args.trees:
+        raise InputError("--tree/--trees score files for single goals; they do not combine with a meal")
+    ws = load(args, console)
+    rows = compare_meal(ws.context(), meal_goals(args, ws), tuple(args.method or DEFAULT_MEAL_METHODS),
+                        args.time_limit)
+    if args.json:
+        dump({"semantics": args.semantics, "rows": [r.to_dict() for r in rows]})
+    elif args.csv:
+        sys.stdout.write(format_csv(rows, MEAL_COLUMNS))
+    else:
+        print(format_meal(rows))
     return 0
 
 
@@ -138,7 +162,9 @@ def print_human_front(args, ctx, gid: int) -> int:
     from ..analysis.assignment import HumanCosts, assignment_text, human_pareto
     from .common import limits
 
-    points = human_pareto(ctx, gid, HumanCosts.read(args.human_costs), limits=limits(args))
+    from .common import data_file
+
+    points = human_pareto(ctx, gid, HumanCosts.read(data_file(args, args.human_costs)), limits=limits(args))
     title = "Pareto front: human cost against reliability (tree and assignment chosen together)"
     if args.json:
         dump({"title": title, "results": [r.to_dict() for r in points]})
@@ -166,7 +192,10 @@ def cmd_explain(args, console: Console) -> int:
     if args.substitutes:
         from ..analysis.substitutes import read_substitutes, retrieve_with_substitutes
 
-        sub = retrieve_with_substitutes(ws.context(), gid, read_substitutes(args.substitutes), limits=limits(args))
+        from .common import data_file
+
+        sub = retrieve_with_substitutes(ws.context(), gid, read_substitutes(data_file(args, args.substitutes)),
+                                        limits=limits(args))
     code = exit_code(shop.status) if sub is None else min(exit_code(shop.status), exit_code(sub.status))
     if args.json:
         dump(dict(shop.to_dict(), **({"substitutes": sub.to_dict()} if sub is not None else {})))

@@ -8,6 +8,7 @@ from .common import (
     Console,
     add_data,
     add_limits,
+    data_file,
     dump,
     exit_code,
     limits,
@@ -53,7 +54,7 @@ def _ilp_only(args, what: str) -> None:
 def _write_tree(args, console: Console, ws, res, header: str = "") -> None:
     from ..io.files import write_atomic
     from ..io.foonfile import format_tree
-    from .retrieve import tree_format
+    from .common import tree_format
 
     if not args.output:
         return
@@ -114,7 +115,7 @@ def cmd_assign(args, console: Console) -> int:
         console.note("note: every robot success rate is 1 (no profile), so a human step never adds reliability")
     (gid,) = chosen_goals(args, ws)
     ctx = ws.context()
-    res = assign(ctx, gid, HumanCosts.read(args.human_costs), max_human=args.max_human,
+    res = assign(ctx, gid, HumanCosts.read(data_file(args, args.human_costs)), max_human=args.max_human,
                  min_reliability=args.min_reliability, limits=limits(args))
     _write_tree(args, console, ws, res, who_header([res.who(u) for u in res.unit_ids], res.units))
     recipe = _recipe(args, res, ctx)
@@ -130,7 +131,8 @@ def cmd_substitutes(args, console: Console) -> int:
     ws = load(args, console)
     (gid,) = chosen_goals(args, ws)
     ctx = ws.context()
-    res = retrieve_with_substitutes(ctx, gid, read_substitutes(args.substitutes), objective=args.objective,
+    res = retrieve_with_substitutes(ctx, gid, read_substitutes(data_file(args, args.substitutes)),
+                                    objective=args.objective,
                                     costs=_costs(args), limits=limits(args))
     _write_tree(args, console, ws, res)
     recipe = _recipe(args, res, ctx)

@@ -186,6 +186,28 @@ def asks_human(args) -> bool:
     return bool(getattr(args, "human_costs", None))
 
 
+def retrieve_one(args, ctx, gid: int):
+    """One goal's tree as the options ask: by ``--method``, or with ``--human-costs`` the tree and who
+    does each step chosen together (an :class:`~foon_opt.analysis.assignment.AssignedResult`)."""
+    if not asks_human(args):
+        from ..retrieval import retrieve
+        return retrieve(ctx, gid, args.method, **method_options(args))
+    from ..analysis.assignment import HumanCosts, assign
+
+    if args.method != "ilp":
+        raise InputError("choosing the tree and who does each step is an exact model: use --method ilp")
+    return assign(ctx, gid, HumanCosts.read(data_file(args, args.human_costs)), max_human=args.max_human,
+                  min_reliability=args.min_reliability, limits=limits(args))
+
+
+def step_rates(res, ctx) -> tuple[list[float], list[str] | None]:
+    """The success rate of whoever does each step, and who (None when the robot does them all)."""
+    shared = getattr(res, "assignment", None)
+    if shared:
+        return [res.rates[u] for u in res.unit_ids], [shared.get(u, "robot") for u in res.unit_ids]
+    return [ctx.rates[u] for u in res.unit_ids], None
+
+
 def meal_goals(args, ws) -> list[int] | None:
     """The goal ids of a meal (``--goal`` repeated, or ``--goals FILE --all-of``); None for one goal."""
     labels = getattr(args, "goal_list", None) or []
@@ -314,6 +336,28 @@ def chosen_goals(args, ws) -> list[int]:
     if not args.goal:
         args.parser.error("give --goal LABEL" + (" or --all-goals" if hasattr(args, "all_goals") else ""))
     return [ws.goal_id(args.goal, args.state, args.container)]
+
+
+def data_file(args, path: str | None) -> str | None:
+    """A file option's path: as given when it exists, else the same name in the ``--data`` folder,
+    else in the embedded ``models/`` (``--human-costs human-costs-course.txt`` works anywhere)."""
+    from pathlib import Path
+
+    from ..defaults import models_dir
+
+    if path is None or Path(path).exists():
+        return path
+    for folder in (getattr(args, "data", None), models_dir()):
+        if folder is not None and str(folder) != "models" and (Path(folder) / path).is_file():
+            return str(Path(folder) / path)
+    if (models_dir() / Path(path).name).is_file() and Path(path).parent.name == "models":
+        return str(models_dir() / Path(path).name)
+    return path
+
+
+def tree_format(args, foon) -> str:
+    """The tree file format: as asked, else the FOON's own dialect."""
+    return args.tree_format or ("official" if "official" in foon.dialects else "course")
 
 
 def limits(args):

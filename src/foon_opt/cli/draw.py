@@ -10,6 +10,7 @@ from .common import (
     EXIT_NO_GRAPHVIZ,
     EXIT_OK,
     Console,
+    add_beyond,
     add_data,
     add_method,
     chosen_goals,
@@ -18,6 +19,8 @@ from .common import (
     load,
     method_options,
     positive_int,
+    retrieve_one,
+    step_rates,
     worst_exit,
 )
 
@@ -26,6 +29,8 @@ EXAMPLES = {
               "          foon-opt render --tree greek.txt --data ../shared/foon/course-2021-10 --goal 'greek salad' -o greek.png\n"
               "          foon-opt render --around 'mixing bowl' --levels 1 -o bowl.svg\n"
               "          foon-opt render --data ../shared/foon/course-2021-10 --all-goals --method h2 -o pictures/\n"
+              "          foon-opt render --data ../shared/foon/course-2021-10 --goal macaroni --method ilp "
+              "--human-costs human-costs-course.txt --max-human 2 -o macaroni.svg\n"
               "Without -o the DOT text goes to stdout. Exit 4: Graphviz (the graphviz package or the 'dot'\n"
               "program) is missing, so the DOT text was written beside the requested file instead.",
     "export": "example:  foon-opt export --format official -o foon.txt\n"
@@ -57,6 +62,7 @@ def add_parsers(sub, fmt) -> None:
                    help="layout direction (default: TB for trees, LR for --around)")
     p.add_argument("-o", "--output", metavar="FILE", help="out.svg, out.png, out.pdf or out.dot (default: DOT on "
                    "stdout); with --all-goals a folder")
+    add_beyond(p, substitutes=False)
     p.set_defaults(run=cmd_render)
 
     p = sub.add_parser("export", help="write the FOON or a retrieved tree as official text, FOON JSON, GraphML, "
@@ -67,6 +73,7 @@ def add_parsers(sub, fmt) -> None:
     p.add_argument("--prune", action="store_true", help="whole FOON: keep only the units relevant to --goal "
                    "(reachable from the kitchen and on the way to the goal, as the ILP keeps them)")
     p.add_argument("-o", "--output", metavar="FILE|DIR", help="a file, or a folder (default: stdout)")
+    add_beyond(p, substitutes=False)
     p.set_defaults(run=cmd_export)
 
 
@@ -95,7 +102,10 @@ def _result_graph(res, ctx, rankdir):
     runs = ", ".join(f"{k} {'yes' if v.valid else 'no'}" for k, v in res.validity.items())
     title = (f"{res.goal.label}: {res.method}, {res.n_units} units, reliability {res.reliability:.3g} "
              f"({res.semantics.value} semantics; runs under {runs})")
-    return tree_graph(res.units, goal=res.goal, rates=[ctx.rates[u] for u in res.unit_ids], title=title,
+    rates, who = step_rates(res, ctx)
+    if who:
+        title += f"; {who.count('human')} steps by the human"
+    return tree_graph(res.units, goal=res.goal, rates=rates, title=title, notes=who,
                       rankdir=rankdir or "TB", available=available_objects(res.units, ctx.kitchen, ctx.semantics))
 
 
@@ -115,11 +125,10 @@ def cmd_render(args, console: Console) -> int:
     if not args.goal:
         raise InputError("render needs --goal LABEL (retrieve and draw), --tree FILE, --around LABEL or --all-goals")
     from ..present.report import result_text
-    from ..retrieval import retrieve
 
     ws = load(args, console)
     (gid,) = chosen_goals(args, ws)
-    res = retrieve(ws.context(), gid, args.method, **method_options(args))
+    res = retrieve_one(args, ws.context(), gid)
     if not res.status.has_tree:
         console.note(result_text(res))
         return exit_code(res.status)
@@ -252,18 +261,21 @@ def cmd_export(args, console: Console) -> int:
     goal = ws.goal_id(args.goal, args.state, args.container) if args.goal else None
     unit_ids = None
     what = f"the whole FOON ({foon.n_units} units)"
+    who = None
     if args.method:
-        res = retrieve(ctx, goal, args.method, **method_options(args))
+        res = retrieve_one(args, ctx, goal)
         if not res.status.has_tree:
             console.note(result_text(res))
             return exit_code(res.status)
         unit_ids = res.unit_ids
         what = f"the {res.method} tree ({res.n_units} units, {res.status.value})"
+        rates, who = step_rates(res, ctx)
     elif args.prune:
         unit_ids = relevant_unit_ids(ctx, goal)
         what = f"the {len(unit_ids)} units relevant to the goal"
-    rates = [ctx.rates[u] for u in (unit_ids if unit_ids is not None else range(foon.n_units))]
-    texts = export_texts(args.to, foon, unit_ids, ctx, goal, rates)
+    if who is None:
+        rates = [ctx.rates[u] for u in (unit_ids if unit_ids is not None else range(foon.n_units))]
+    texts = export_texts(args.to, foon, unit_ids, ctx, goal, rates, who)
     if not args.output:
         for part, text in texts.items():
             if part:

@@ -20,9 +20,9 @@ from .common import (
     dump,
     exit_code,
     load,
-    meal_goals,
     method_options,
     positive_int,
+    tree_format,
     variant_options,
     warn_uniform,
     worst_exit,
@@ -38,9 +38,9 @@ SUMMARY_COLUMNS = ("goal", "source", "status", "n_units", "reliability", "second
 BEYOND_EXAMPLE = ("\n         foon-opt retrieve --data ../shared/foon/course-2021-10 --goal 'shrimp mango salad' "
                   "--goal vinaigrette --method ilp"
                   "\n         foon-opt retrieve --data ../shared/foon/course-2021-10 --goal macaroni --method ilp "
-                  "--human-costs models/human-costs-course.txt --max-human 1 --steps"
+                  "--human-costs human-costs-course.txt --max-human 1 --steps"
                   "\n         foon-opt retrieve --data ../shared/foon/course-2021-10 --goal vinaigrette --method ilp "
-                  "--substitutes models/substitutes-course.txt")
+                  "--substitutes substitutes-course.txt")
 VARIANT_EXAMPLE = ("\n         foon-opt retrieve --data ../shared/foon/course-2021-10 --goal 'salad bowl' --with avocado "
                    "--with salt --without 'black pepper' --method ilp")
 
@@ -63,11 +63,6 @@ def add_parsers(sub, fmt) -> None:
     g.add_argument("--k", type=positive_int, metavar="N",
                    help="the N best distinct trees for --objective (ilp; no-good cuts)")
     p.set_defaults(run=cmd_retrieve)
-
-
-def tree_format(args, foon) -> str:
-    """The tree file format: as asked, else the FOON's own dialect."""
-    return args.tree_format or ("official" if "official" in foon.dialects else "course")
 
 
 def cmd_retrieve(args, console: Console) -> int:

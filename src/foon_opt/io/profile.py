@@ -56,28 +56,36 @@ def read_utensils(path: str | Path) -> frozenset[str]:
     return frozenset(l.strip().lower() for l in text.split("\n") if l.strip() and not l.startswith("#"))
 
 
+def table_rows(path: str | Path, what: str):
+    """``(line number, TAB-separated fields, line)`` of a table file, blank and ``#`` lines skipped."""
+    for no, raw in enumerate(read_text(path, what).split("\n"), 1):
+        line = raw.strip()
+        if line and not line.startswith("#"):
+            yield no, [f.strip() for f in line.split("\t") if f.strip()], line
+
+
+def nonnegative(text: str, path: str, no: int, what: str = "cost") -> float:
+    """A finite number >= 0 from a table cell, or a ParseError naming the line."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise ParseError(path, no, f"expected a {what} (a number >= 0), got {text!r}") from None
+    if not (value >= 0 and math.isfinite(value)):
+        raise ParseError(path, no, f"{what} {text} must be a finite number >= 0")
+    return value
+
+
 def read_costs(path: str | Path) -> dict[str, float]:
     """A cost table per motion: ``motion<TAB>cost`` lines (cost >= 0), ``*<TAB>cost`` as default."""
     p = str(path)
     out: dict[str, float] = {}
-    for no, raw in enumerate(read_text(path, "a cost table: 'motion<TAB>cost' lines").split("\n"), 1):
-        line = raw.strip()
-        if not line or line.startswith("#"):
-            continue
-        fields = [f.strip() for f in line.split("\t") if f.strip()]
+    for no, fields, line in table_rows(path, "a cost table: 'motion<TAB>cost' lines"):
         if len(fields) != 2:
             raise ParseError(p, no, f"expected 'motion<TAB>cost', got {line[:50]!r}")
-        try:
-            cost = float(fields[1])
-        except ValueError:
-            raise ParseError(p, no, f"expected a cost (a number >= 0), got {fields[1]!r}") from None
-        if not (cost >= 0 and math.isfinite(cost)):
-            raise ParseError(p, no, f"cost {fields[1]} must be a finite number >= 0")
-        out[fields[0].lower().rstrip("*").strip() or "*"] = cost
+        out[fields[0].lower().rstrip("*").strip() or "*"] = nonnegative(fields[1], p, no)
     if not out:
         raise ParseError(p, None, "no costs found; expected 'motion<TAB>cost' lines")
     return out
-
 
 HUMAN_WHAT = "a human-cost table: 'motion<TAB>cost' or 'motion<TAB>cost<TAB>rate' lines, '*' for the default"
 
@@ -101,20 +109,11 @@ def read_human_costs(path: str | Path) -> tuple[dict[str, float], dict[str, floa
     p = str(path)
     costs: dict[str, float] = {}
     rates: dict[str, float] = {}
-    for no, raw in enumerate(read_text(path, HUMAN_WHAT).split("\n"), 1):
-        line = raw.strip()
-        if not line or line.startswith("#"):
-            continue
-        fields = [f.strip() for f in line.split("\t") if f.strip()]
+    for no, fields, line in table_rows(path, HUMAN_WHAT):
         if len(fields) not in (2, 3):
             raise ParseError(p, no, f"expected 'motion<TAB>cost' or 'motion<TAB>cost<TAB>rate', got {line[:50]!r}")
         motion = fields[0].lower().rstrip("*").strip() or "*"
-        try:
-            cost = float(fields[1])
-        except ValueError:
-            raise ParseError(p, no, f"expected a human cost (a number >= 0), got {fields[1]!r}") from None
-        if not (cost >= 0 and math.isfinite(cost)):
-            raise ParseError(p, no, f"human cost {fields[1]} must be a finite number >= 0")
+        cost = nonnegative(fields[1], p, no, "human cost")
         if motion in costs and costs[motion] != cost:
             raise ParseError(p, no, f"motion {motion!r} is given two human costs; keep one line per motion")
         costs[motion] = cost

@@ -35,7 +35,7 @@ from .ilp import claim, objective_costs, retrieve_ilp, solution_stats
 from .result import Result, Validity, finish
 from .unreachable import is_reachable, unreachable_message
 
-__all__ = ["MealResult", "retrieve_meal", "meal_text", "serving"]
+__all__ = ["MealResult", "retrieve_meal", "meal_text", "serving", "tree_lines"]
 
 
 @dataclass(repr=False)
@@ -273,22 +273,21 @@ def meal_text(res: MealResult, recipe=None) -> str:
         vals = " + ".join(f"{v:g}" for v in values)
         lines.append(f"  separate trees {vals} = {res.separate_total:g}; the meal {res.value:g}: saves "
                      f"{res.saving:g}" + (" (proved)" if res.saving_proved else " (not proved optimal)"))
-    if res.status.has_tree:
-        lines.append(f"units     {res.n_units}   reliability {res.reliability:.6g}   total inputs "
-                     f"{res.total_inputs}   shared by several goals {len(res.shared)}")
-        for name, rep in res.validity.items():
-            lines.append(f"valid     {name:<7} " + ("yes, every goal is made" if rep.valid else f"NO: {rep.reason}"))
-        lines.append("")
-        if recipe is not None:
-            lines += recipe.lines()
-        else:
-            for step, (u, unit) in enumerate(zip(res.unit_ids, res.units), 1):
-                goals = " ".join(str(i + 1) for i in res.serves.get(u, []))
-                ins = ", ".join(o.describe() for o in unit.inputs)
-                outs = ", ".join(o.describe() for o in unit.outputs)
-                lines.append(f"  {step:>3}. [{goals}] {unit.motion}: {ins} -> {outs}")
-    elif res.blockers:
-        lines.append("blocking objects:")
-        lines += [f"  - {b.describe()}" for b in res.blockers]
-    return "\n".join(lines)
+    head = (f"units     {res.n_units}   reliability {res.reliability:.6g}   total inputs {res.total_inputs}   "
+            f"shared by several goals {len(res.shared)}")
+    return "\n".join(lines + tree_lines(res, recipe, head, lambda u: " ".join(str(i + 1) for i in res.serves.get(u, [])),
+                                         "yes, every goal is made"))
 
+
+def tree_lines(res: Result, recipe, head: str, tag, runs: str = "yes") -> list[str]:
+    """The part of a report after the status line: ``head`` (the units line), the verdict under each
+    semantics, then the recipe or one line a step (``[tag(unit id)] motion: inputs -> outputs``), or,
+    without a tree, the blocking objects."""
+    if not res.status.has_tree:
+        return (["blocking objects:"] + [f"  - {b.describe()}" for b in res.blockers]) if res.blockers else []
+    lines = [head] + [f"valid     {name:<7} " + (runs if rep.valid else f"NO: {rep.reason}")
+                      for name, rep in res.validity.items()] + [""]
+    if recipe is not None:
+        return lines + recipe.lines()
+    return lines + [f"  {step:>3}. [{tag(u)}] {unit.describe()}"
+                    for step, (u, unit) in enumerate(zip(res.unit_ids, res.units), 1)]
