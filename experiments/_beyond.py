@@ -74,7 +74,7 @@ def record(folder: Path, name: str, started: float, headline: dict) -> None:
         except metadata.PackageNotFoundError:
             versions[dist] = None
     rec = {"experiment": name, "command": " ".join([Path(sys.argv[0]).name, *sys.argv[1:]]),
-           "commit": git("rev-parse", "HEAD"), "dirty": bool(git("status", "--porcelain")),
+           "commit": git("rev-parse", "HEAD"), "dirty": bool(git("status", "--porcelain", "--untracked-files=no")),
            "started": time.strftime("%Y-%m-%dT%H:%M:%S", time.localtime(started)),
            "seconds": round(time.time() - started, 1), "python": sys.version.split()[0],
            "machine": {"system": platform.system(), "processor": platform.machine(), "node": platform.node()},
