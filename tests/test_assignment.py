@@ -190,3 +190,14 @@ def test_cli_human(capsys, tmp_path):
     assert rc == 2 and "--human-costs" in err
     rc, _, err = run_cli(capsys, "retrieve", "--goal", "whipped cream", "--human-costs", h)
     assert rc == 2 and "--method ilp" in err
+
+
+def test_cli_render_and_export_say_who_does_each_step(capsys, tmp_path):
+    h = tmp_path / "h.txt"
+    h.write_text("*\t1\n")
+    rc, out, _ = run_cli(capsys, "render", "--goal", "whipped cream", "--method", "ilp", "--human-costs", h,
+                         "--max-human", "1")
+    assert rc == 0 and "(human)" in out and "steps by the human" in out
+    rc, out, _ = run_cli(capsys, "export", "--format", "official", "--goal", "whipped cream", "--method", "ilp",
+                         "--human-costs", h, "--max-human", "1")
+    assert rc == 0 and out.startswith("# who does each step (foon_opt): 1 by the human")

@@ -125,3 +125,17 @@ def test_cli_meal_and_all_of(capsys, tmp_path):
     assert rc in (0, 1) and (tmp_path / "meal.txt").exists() == (rc == 0)
     rc, _, err = run_cli(capsys, "retrieve", "--goal", "tea cup", "--goal", "whipped cream", "--k", "2")
     assert rc == 2 and "one question at a time" in err
+
+
+def test_compare_a_meal_shows_each_methods_gap(capsys):
+    from foon_opt.analysis.meals import compare_meal, format_meal
+
+    cx = ctx()
+    rows = compare_meal(cx, ids(cx, g, p), ["h1", "h2", "ilp"])
+    best = next(r for r in rows if r.method == "ilp")
+    assert best.status == "optimal" and best.gap_units == 0 and best.valid
+    assert all(r.gap_units is None or r.gap_units >= 0 for r in rows)
+    assert "gap_units" in format_meal(rows)
+    rc, out, _ = run_cli(capsys, "compare", "--goal", "tea cup", "--goal", "whipped cream", "--method", "h2",
+                         "--method", "ilp", "--csv")
+    assert rc == 0 and out.startswith("meal,method,status") and "ilp,optimal" in out
