@@ -326,6 +326,9 @@ def load(args, console: Console, *, need_kitchen: bool = True, need_foon: bool =
 
 def chosen_goals(args, ws) -> list[int]:
     """The goal ids the options name: ``--goal`` (narrowed), or ``--all-goals``."""
+    if len(getattr(args, "goal_list", None) or []) > 1 or getattr(args, "all_of", False):
+        raise InputError("several --goal (or --all-of) make a meal, which retrieve and compare take; here give one "
+                         "--goal LABEL")
     if getattr(args, "all_goals", False):
         if args.goal:
             raise InputError("give either --goal LABEL or --all-goals, not both")
