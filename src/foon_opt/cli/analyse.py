@@ -13,10 +13,16 @@ EXAMPLES = {
     "compare": "example: foon-opt compare --data ../shared/foon/course-2021-10 "
                "--trees ../shared/peer-outputs/ryanstapf+FOONSearch --csv\n"
                "         foon-opt compare --goal 'whipped cream' --method h1 --method ilp:reliability\n"
+               "         foon-opt compare --data ../shared/foon/course-2021-10 --goal 'shrimp mango salad' "
+               "--goal vinaigrette\n"
                "         foon-opt compare --data ../shared/foon/course-2021-10 --goal 'salad bowl' --with avocado "
                "--without 'black pepper'",
-    "explain": "example: foon-opt explain --data models --kitchen kitchen-bare.json --goal macaroni",
-    "pareto": "example: foon-opt pareto --goal 'whipped cream'",
+    "explain": "example: foon-opt explain --data models --kitchen kitchen-bare.json --goal macaroni\n"
+               "         foon-opt explain --data models --kitchen kitchen-bare.json --goal macaroni "
+               "--substitutes substitutes-course.txt",
+    "pareto": "example: foon-opt pareto --goal 'whipped cream'\n"
+              "         foon-opt pareto --data ../shared/foon/course-2021-10 --goal macaroni --human "
+              "human-costs-course.txt",
 }
 
 
@@ -45,6 +51,11 @@ def add_parsers(sub, fmt) -> None:
                            help="object<TAB>price lines (label or full description); default 1 each")
             p.add_argument("--buyable", default="leaves", choices=["leaves", "unproduced"],
                            help="leaves: objects no unit makes; unproduced: also objects only self-loop units make")
+            p.add_argument("--substitutes", metavar="FILE", help="object<TAB>substitute<TAB>penalty lines: also the "
+                           "best tree when kitchen objects may stand in for missing ones")
+        else:
+            p.add_argument("--human", metavar="FILE", dest="human_costs", help="the front of human cost against "
+                           "reliability instead, with this human-cost table (motion<TAB>cost[<TAB>rate])")
         p.set_defaults(run=run)
 
 
@@ -60,6 +71,8 @@ def cmd_compare(args, console: Console) -> int:
 
     if asks_variants(args):
         return cmd_compare_variants(args, console)
+    if args.all_of or len(getattr(args, "goal_list", None) or []) > 1:
+        return cmd_compare_meal(args, console)
     ws = load(args, console)
     if args.goal or args.all_goals:
         chosen = [ws.foon.objects[g] for g in chosen_goals(args, ws)]
@@ -93,6 +106,26 @@ def cmd_compare(args, console: Console) -> int:
     return 0
 
 
+def cmd_compare_meal(args, console: Console) -> int:
+    """``compare --goal A --goal B`` (or ``--all-of``): every method's tree for the whole meal."""
+    from ..analysis.compare import format_csv
+    from ..analysis.meals import DEFAULT_MEAL_METHODS, MEAL_COLUMNS, compare_meal, format_meal
+    from .common import meal_goals
+
+    if args.tree or args.trees:
+        raise InputError("--tree/--trees score files for single goals; they do not combine with a meal")
+    ws = load(args, console)
+    rows = compare_meal(ws.context(), meal_goals(args, ws), tuple(args.method or DEFAULT_MEAL_METHODS),
+                        args.time_limit)
+    if args.json:
+        dump({"semantics": args.semantics, "rows": [r.to_dict() for r in rows]})
+    elif args.csv:
+        sys.stdout.write(format_csv(rows, MEAL_COLUMNS))
+    else:
+        print(format_meal(rows))
+    return 0
+
+
 def cmd_compare_variants(args, console: Console) -> int:
     """``compare`` with a pattern: every method on every matching object, side by side."""
     from ..analysis.compare import DEFAULT_METHODS, VARIANT_COLUMNS, compare_variants, format_csv, format_variants
@@ -119,7 +152,29 @@ def cmd_pareto(args, console: Console) -> int:
     if ws.profile.uniform:
         console.note("note: every success rate is 1 (no profile): the front is one point")
     (gid,) = chosen_goals(args, ws)
+    if args.human_costs:
+        return print_human_front(args, ws.context(), gid)
     return print_alternatives(args, ws.context(), gid)
+
+
+def print_human_front(args, ctx, gid: int) -> int:
+    """``pareto --human FILE``: human cost against reliability, each point proved."""
+    from ..analysis.assignment import HumanCosts, assignment_text, human_pareto
+    from .common import limits
+
+    from .common import data_file
+
+    points = human_pareto(ctx, gid, HumanCosts.read(data_file(args, args.human_costs)), limits=limits(args))
+    title = "Pareto front: human cost against reliability (tree and assignment chosen together)"
+    if args.json:
+        dump({"title": title, "results": [r.to_dict() for r in points]})
+    else:
+        table = [f"{'#':>3} {'human cost':>10} {'reliability':>12} {'units':>5} {'human steps':>11}  status"]
+        table += [f"{i:>3} {r.human_cost:>10g} {r.reliability:>12.4g} {r.n_units:>5} {r.human_steps:>11}  "
+                  f"{r.status.value}" for i, r in enumerate(points, 1)]
+        print("\n".join([title] + table) + "\n")
+        print("\n\n".join(f"#{i} " + assignment_text(r) for i, r in enumerate(points, 1)))
+    return exit_code(points[0].status) if points else 1
 
 
 def cmd_explain(args, console: Console) -> int:
@@ -133,9 +188,18 @@ def cmd_explain(args, console: Console) -> int:
     goal = ws.foon.objects[gid]
     prices = read_costs(args.prices) if args.prices else None
     shop = shopping_list(ws.context(), gid, prices, buyable=args.buyable, limits=limits(args))
+    sub = None
+    if args.substitutes:
+        from ..analysis.substitutes import read_substitutes, retrieve_with_substitutes
+
+        from .common import data_file
+
+        sub = retrieve_with_substitutes(ws.context(), gid, read_substitutes(data_file(args, args.substitutes)),
+                                        limits=limits(args))
+    code = exit_code(shop.status) if sub is None else min(exit_code(shop.status), exit_code(sub.status))
     if args.json:
-        dump(shop.to_dict())
-        return exit_code(shop.status)
+        dump(dict(shop.to_dict(), **({"substitutes": sub.to_dict()} if sub is not None else {})))
+        return code
     print(f"goal      {goal.describe()}")
     print(f"status    {shop.status.value}: {shop.message}")
     if shop.reachable_without_purchases:
@@ -154,4 +218,9 @@ def cmd_explain(args, console: Console) -> int:
     if shop.tree is not None and shop.tree.units:
         print("\nthe tree that then works:")
         print(result_text(shop.tree))
-    return exit_code(shop.status)
+    if sub is not None:
+        from ..analysis.substitutes import substitute_text
+
+        print("\nor with substitutes instead of buying (fewest units plus the penalties):")
+        print(substitute_text(sub))
+    return code

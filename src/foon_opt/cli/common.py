@@ -105,6 +105,8 @@ def _number(convert, ok, what: str):
 positive_float = _number(float, lambda v: math.isfinite(v) and v > 0, "a positive number of seconds")
 positive_int = _number(int, lambda v: v >= 1, "a whole number of at least 1")
 fraction = _number(float, lambda v: math.isfinite(v) and 0 <= v < 1, "a number in [0, 1)")
+nonnegative_int = _number(int, lambda v: v >= 0, "a whole number of at least 0")
+probability = _number(float, lambda v: math.isfinite(v) and 0 < v <= 1, "a number in (0, 1]")
 
 
 # -- option groups ---------------------------------------------------------------------------------
@@ -131,17 +133,96 @@ def add_data(p: argparse.ArgumentParser, *, foon: bool = True, goal: str = "one"
     g.add_argument("--utensils", metavar="FILE", help="utensils.txt for the course semantics")
     if profile:
         g.add_argument("--profile", metavar="FILE", help="robot success rates, motion<TAB>rate lines")
-    if goal != "none":
+    if goal == "many":
+        g.add_argument("--goal", action=GoalAction, metavar="LABEL", help="the goal object's label (repeat it for "
+                       "a meal: one tree that makes every goal)")
+    elif goal != "none":
         g.add_argument("--goal", required=goal == "one", metavar="LABEL", help="the goal object's label")
+    if goal != "none":
         g.add_argument("--state", action="append", metavar="STATE", help="narrow the goal by a state (repeatable)")
         g.add_argument("--container", metavar="LABEL", help="narrow the goal by its container")
     if goal == "many":
         g.add_argument("--all-goals", action="store_true",
                        help="every goal of --goals, or else every goal-marked object of the FOON")
+        g.add_argument("--all-of", action="store_true", dest="all_of",
+                       help="a meal of every goal of --goals: one tree that makes them all")
     p.set_defaults(parser=p)
     p.add_argument("--semantics", default=semantics, choices=SEMANTICS,
                    help=f"which inputs a unit needs (default: {semantics})")
     p.add_argument("--json", action="store_true", help="machine-readable output on stdout")
+
+
+class GoalAction(argparse.Action):
+    """``--goal`` given once or more: ``args.goal`` is the first label, ``args.goal_list`` all of
+    them (several make a meal)."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        if getattr(namespace, "goal_list", None) is None:
+            namespace.goal_list = []
+        namespace.goal_list.append(values)
+        namespace.goal = namespace.goal_list[0]
+
+
+def add_beyond(p: argparse.ArgumentParser, *, human: bool = True, substitutes: bool = True) -> None:
+    """A human sharing the work, and substitutes for what the kitchen lacks (``--method ilp``)."""
+    g = p.add_argument_group("robot and human, substitutes (exact: --method ilp)")
+    if human:
+        g.add_argument("--human-costs", metavar="FILE", help="a human's cost per motion: motion<TAB>cost lines, "
+                       "'*' for the default, an optional third column the human's success rate (else 1)")
+        g.add_argument("--max-human", type=nonnegative_int, metavar="H",
+                       help="the most reliable tree with at most H steps done by the human")
+        g.add_argument("--min-reliability", type=probability, metavar="R",
+                       help="the least human cost with reliability at least R")
+    if substitutes:
+        g.add_argument("--substitutes", metavar="FILE", help="object<TAB>substitute<TAB>penalty lines: a kitchen "
+                       "object may stand in for one the kitchen lacks, the penalty added to the objective")
+
+
+def asks_human(args) -> bool:
+    """Is a human option given? (``--max-human``/``--min-reliability`` need ``--human-costs``.)"""
+    given = getattr(args, "max_human", None) is not None or getattr(args, "min_reliability", None) is not None
+    if given and not getattr(args, "human_costs", None):
+        raise InputError("--max-human and --min-reliability need --human-costs FILE (motion<TAB>cost lines)")
+    return bool(getattr(args, "human_costs", None))
+
+
+def retrieve_one(args, ctx, gid: int):
+    """One goal's tree as the options ask: by ``--method``, or with ``--human-costs`` the tree and who
+    does each step chosen together (an :class:`~foon_opt.analysis.assignment.AssignedResult`)."""
+    if not asks_human(args):
+        from ..retrieval import retrieve
+        return retrieve(ctx, gid, args.method, **method_options(args))
+    from ..analysis.assignment import HumanCosts, assign
+
+    if args.method != "ilp":
+        raise InputError("choosing the tree and who does each step is an exact model: use --method ilp")
+    return assign(ctx, gid, HumanCosts.read(data_file(args, args.human_costs)), max_human=args.max_human,
+                  min_reliability=args.min_reliability, limits=limits(args))
+
+
+def step_rates(res, ctx) -> tuple[list[float], list[str] | None]:
+    """The success rate of whoever does each step, and who (None when the robot does them all)."""
+    shared = getattr(res, "assignment", None)
+    if shared:
+        return [res.rates[u] for u in res.unit_ids], [shared.get(u, "robot") for u in res.unit_ids]
+    return [ctx.rates[u] for u in res.unit_ids], None
+
+
+def meal_goals(args, ws) -> list[int] | None:
+    """The goal ids of a meal (``--goal`` repeated, or ``--goals FILE --all-of``); None for one goal."""
+    labels = getattr(args, "goal_list", None) or []
+    if getattr(args, "all_of", False):
+        if labels:
+            raise InputError("give either several --goal LABEL or --all-of (every goal of --goals), not both")
+        goals = [ws.foon.object_id[g] for g in ws.all_goals()]
+        if not goals:
+            raise InputError("--all-of: no goals file given (--goals FILE) and the FOON marks no goal objects")
+        return goals
+    if len(labels) < 2:
+        return None
+    if getattr(args, "state", None) or getattr(args, "container", None):
+        raise InputError("--state and --container narrow one goal; a meal's goals come from --goals FILE")
+    return [ws.goal_id(label) for label in labels]
 
 
 def add_method(p: argparse.ArgumentParser, default: str | None = "iddfs") -> None:
@@ -245,6 +326,9 @@ def load(args, console: Console, *, need_kitchen: bool = True, need_foon: bool =
 
 def chosen_goals(args, ws) -> list[int]:
     """The goal ids the options name: ``--goal`` (narrowed), or ``--all-goals``."""
+    if len(getattr(args, "goal_list", None) or []) > 1 or getattr(args, "all_of", False):
+        raise InputError("several --goal (or --all-of) make a meal, which retrieve and compare take; here give one "
+                         "--goal LABEL")
     if getattr(args, "all_goals", False):
         if args.goal:
             raise InputError("give either --goal LABEL or --all-goals, not both")
@@ -255,6 +339,28 @@ def chosen_goals(args, ws) -> list[int]:
     if not args.goal:
         args.parser.error("give --goal LABEL" + (" or --all-goals" if hasattr(args, "all_goals") else ""))
     return [ws.goal_id(args.goal, args.state, args.container)]
+
+
+def data_file(args, path: str | None) -> str | None:
+    """A file option's path: as given when it exists, else the same name in the ``--data`` folder,
+    else in the embedded ``models/`` (``--human-costs human-costs-course.txt`` works anywhere)."""
+    from pathlib import Path
+
+    from ..defaults import models_dir
+
+    if path is None or Path(path).exists():
+        return path
+    for folder in (getattr(args, "data", None), models_dir()):
+        if folder is not None and str(folder) != "models" and (Path(folder) / path).is_file():
+            return str(Path(folder) / path)
+    if (models_dir() / Path(path).name).is_file() and Path(path).parent.name == "models":
+        return str(models_dir() / Path(path).name)
+    return path
+
+
+def tree_format(args, foon) -> str:
+    """The tree file format: as asked, else the FOON's own dialect."""
+    return args.tree_format or ("official" if "official" in foon.dialects else "course")
 
 
 def limits(args):

@@ -172,14 +172,17 @@ def object_detail(o: ObjectNode, max_lines: int = 2) -> list[str]:
     return lines
 
 
-def _motion_node(nid: str, unit: FunctionalUnit, step: int | None, rate: float | None) -> Node:
+def _motion_node(nid: str, unit: FunctionalUnit, step: int | None, rate: float | None, note: str | None = None
+                 ) -> Node:
     title = f"{step}. {unit.motion}" if step is not None else unit.motion
+    title += f" ({note})" if note else ""        # e.g. who does the step
     return Node(nid, "motion", title, [f"{rate:.2f}"] if rate is not None else [], unit.describe())
 
 
 def draw_units(units: Sequence[FunctionalUnit], *, steps: Sequence[int | None], rates: Sequence[float | None],
                highlight: dict[ObjectNode, str], caption: str, rankdir: str,
-               available: frozenset[ObjectNode] | set[ObjectNode] | None = None, sequential: bool = False) -> Graph:
+               available: frozenset[ObjectNode] | set[ObjectNode] | None = None, sequential: bool = False,
+               notes: Sequence[str | None] | None = None) -> Graph:
     """One node per object, a unit's unchanged in-out objects (and bare tools used several
     times) as tool nodes of their own.
 
@@ -227,7 +230,7 @@ def draw_units(units: Sequence[FunctionalUnit], *, steps: Sequence[int | None], 
 
     for i, u in enumerate(units):
         m = f"m{i}"
-        g.nodes.append(_motion_node(m, u, steps[i], rates[i]))
+        g.nodes.append(_motion_node(m, u, steps[i], rates[i], notes[i] if notes is not None else None))
         kept = set(u.inputs) & set(u.outputs)
         for j, o in enumerate(dict.fromkeys(u.inputs)):
             if tool(o, kept):
@@ -286,18 +289,19 @@ def mark_problems(g: Graph, report) -> str:
 def tree_graph(units: Sequence[FunctionalUnit], goal: ObjectNode | None = None,
                rates: Sequence[float] | None = None, title: str = "", rankdir: str = "TB",
                numbered: bool = True, available: frozenset[ObjectNode] | set[ObjectNode] | None = None,
-               report=None, layout: str = "auto") -> Graph:
+               report=None, layout: str = "auto", notes: Sequence[str | None] | None = None) -> Graph:
     """A task tree as a :class:`Graph`; ``units`` in execution order (numbered steps), unless
     ``numbered=False`` (any set of units, e.g. a whole FOON: one node per object).
     ``available``: the kitchen and the objects free under the semantics. ``report``: the
     validator's report on ``units`` in this order (its problems are drawn in red).
     ``layout``: ``auto`` (panels when the plain picture would be wider than 1600 px), ``plain`` or
-    ``panels``."""
+    ``panels``. ``notes``: a word per unit shown after its motion (who does the step)."""
     units = list(units)
     highlight = {goal: "goal"} if goal is not None else {}
     steps = list(range(1, len(units) + 1)) if numbered else [None] * len(units)
     g = draw_units(units, steps=steps, rates=list(rates) if rates is not None else [None] * len(units),
-                   highlight=highlight, caption="", rankdir=rankdir, available=available, sequential=numbered)
+                   highlight=highlight, caption="", rankdir=rankdir, available=available, sequential=numbered,
+                   notes=notes)
     g.layout, g.goal_title = layout, goal.label if goal is not None else ""
     problem = mark_problems(g, report)
     legend = LEGEND + (" · dark red: cannot run (the reason in its box) · red dashed: missing" if problem else "")
@@ -315,9 +319,11 @@ def available_objects(units: Iterable[FunctionalUnit], kitchen: Iterable[ObjectN
     return frozenset(kitchen) | {o for u in units for o in u.inputs if rules.is_free(o) or o not in needed}
 
 
-def result_graph(res, ctx, title: str | None = None, rankdir: str = "TB", layout: str = "auto") -> Graph:
-    """The picture of a retrieval result: rates from ``ctx``, a default title, and, when the
-    tree cannot run, the validator's problems (re-judged on the units in the order drawn).
+def result_graph(res, ctx, title: str | None = None, rankdir: str = "TB", layout: str = "auto",
+                 rates: Sequence[float] | None = None, notes: Sequence[str | None] | None = None) -> Graph:
+    """The picture of a retrieval result: rates from ``ctx`` (or ``rates``, one per step), a
+    default title, who does each step (``notes``), and, when the tree cannot run, the
+    validator's problems (re-judged on the units in the order drawn).
 
     >>> from foon_opt.retrieval.examples import tiny_context
     >>> from foon_opt.retrieval import retrieve
@@ -331,7 +337,10 @@ def result_graph(res, ctx, title: str | None = None, rankdir: str = "TB", layout
         runs = ", ".join(f"{k} {'yes' if v.valid else 'no'}" for k, v in res.validity.items())
         title = (f"{res.goal.label}: {res.method}, {res.n_units} units, reliability {res.reliability:.3g} "
                  f"({res.semantics.value} semantics; runs under {runs})")
+        if notes and "human" in notes:
+            title += f"; {list(notes).count('human')} steps by the human"
     report = None if res.valid else validate(res.units, ctx.kitchen, res.goal, res.semantics, ctx.utensils)
-    return tree_graph(res.units, goal=res.goal, rates=[ctx.rates[u] for u in res.unit_ids], title=title,
-                      rankdir=rankdir, available=available_objects(res.units, ctx.kitchen, ctx.semantics, ctx.utensils),
-                      report=report, layout=layout)
+    rates = [ctx.rates[u] for u in res.unit_ids] if rates is None else list(rates)
+    return tree_graph(res.units, goal=res.goal, rates=rates, title=title, rankdir=rankdir,
+                      available=available_objects(res.units, ctx.kitchen, ctx.semantics, ctx.utensils),
+                      report=report, layout=layout, notes=notes)

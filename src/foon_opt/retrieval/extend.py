@@ -48,6 +48,7 @@ from ..planning.bounds import Unreachability, explain_unreachable, forward_reach
 from ..planning.driver import Query, Solution
 from ..planning.limits import Deadline, Limits
 from ..planning.problem import PlanningProblem
+from ..planning.status import Status
 from .context import Context
 from .ilp import objective_costs
 from .result import Result, finish
@@ -241,14 +242,41 @@ class Extended:
         return self.vector(c1), (self.vector(c2) if c2 is not None else None)
 
     # -- solving and mapping back ----------------------------------------------------------------
-    def solve(self, costs, secondary=None, limits: Limits | Deadline | None = None, *, backend: str = "highs"
-              ) -> Solution:
+    def solve(self, costs, secondary=None, limits: Limits | Deadline | None = None, *, backend: str = "highs",
+              rows: Sequence[tuple[Sequence[float], float]] = ()) -> Solution:
         """The planning core's staged solve (bounds, LP, MIP) of the extended problem; ``scipy``
-        as backend solves the same matrices by :func:`scipy.optimize.milp` without shortcuts."""
+        as backend solves the same matrices by :func:`scipy.optimize.milp` without shortcuts.
+
+        ``rows`` are budgets ``sum_u w_u x_u <= rhs``, each ``w`` one weight per unit of the
+        extended problem (:meth:`vector` makes them: "at most B FOON units" is
+        ``(vector(ones, pseudo=0), B)``); they become rows over the model's unit variables."""
         q = Query(self.problem, limits)
+        dense = []
+        for w, rhs in rows:
+            w = np.asarray(w, dtype=float)
+            if w.shape != (self.problem.n_units,):
+                raise ValueError(f"a row needs one weight per unit of the extended problem ({self.problem.n_units})")
+            if q.model is not None:
+                dense.append((q.model.cost_row(w), float(rhs)))
         if backend == "scipy":
-            return q.solve(costs, secondary, use_bounds=False, lp="never", backend="scipy")
-        return q.solve(costs, secondary, backend=backend)
+            return q.solve(costs, secondary, rows=dense, use_bounds=False, lp="never", backend="scipy")
+        sol = q.solve(costs, secondary, rows=dense, backend=backend)
+        if dense and q.reachable and (sol.status is Status.UNREACHABLE or "infeasible" in sol.message):
+            # HiGHS 1.16 through cvxpy was seen to call a feasible model with budget rows
+            # infeasible (macaroni, human costs: reliability >= 0.5 and a human-cost cap of 3.5);
+            # an infeasibility the rows cause is asked of scipy's HiGHS build as well
+            again = Query(self.problem, q.deadline).solve(costs, secondary, rows=dense, backend="scipy")
+            if again.status is not Status.SOLVER_ERROR and again.status is not sol.status:
+                again.message = "; ".join(filter(None, [f"HiGHS (cvxpy) said infeasible, scipy.optimize.milp "
+                                                        f"was asked again ({sol.message})", again.message]))
+                return again
+        return sol
+
+    def kind_vector(self, kinds: Iterable[str], weight: float = 1.0) -> np.ndarray:
+        """A weight per unit of the extended problem: ``weight`` on the pseudo-units of the given
+        kinds, 0 elsewhere (a row counting, say, the human steps)."""
+        kinds = set(kinds)
+        return np.concatenate([np.zeros(self.n_real), [weight if p.kind in kinds else 0.0 for p in self.pseudo]])
 
     def split(self, plan: Iterable[int]) -> tuple[list[int], list[Pseudo]]:
         """A plan of the extended problem as (FOON unit ids, pseudo-units used), order kept; a
