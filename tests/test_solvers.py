@@ -88,3 +88,20 @@ def test_limits_refuse_nonsense():
             Limits(bad)
     with pytest.raises(ValueError, match="MIP gap"):
         Limits(None, 1.5)
+
+
+def test_an_infeasibility_claim_is_confirmed_by_the_other_backend(monkeypatch):
+    ctx, goal = _shared_case()
+
+    def says_infeasible(*args, **kwargs) -> Answer:
+        return Answer(Outcome.INFEASIBLE, solver="HiGHS", version="test", message="made to say infeasible")
+
+    monkeypatch.setitem(solvers.BACKENDS, "highs", says_infeasible)
+    sol = Query(ctx.problem(goal)).solve(np.ones(ctx.foon.n_units), use_bounds=False)
+    assert sol.status is Status.OPTIMAL and sol.units and "did not agree" in sol.message
+    monkeypatch.setitem(solvers.BACKENDS, "scipy", _fail("scipy"))
+    sol = Query(ctx.problem(goal)).solve(np.ones(ctx.foon.n_units), use_bounds=False)
+    assert sol.status is Status.SOLVER_ERROR and "could not confirm" in sol.message
+    monkeypatch.setitem(solvers.BACKENDS, "scipy", says_infeasible)
+    sol = Query(ctx.problem(goal)).solve(np.ones(ctx.foon.n_units), use_bounds=False)
+    assert sol.status is Status.UNREACHABLE          # both builds agree: the proof stands

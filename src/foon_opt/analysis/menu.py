@@ -140,12 +140,6 @@ def _choose(ctx: Context, dishes: list[int], m: int, budget: int | None, c1, lim
     b = np.concatenate([model.b, rhs])
     cz = model.objective_vector(extended.vector(c1))
     ans = solve_mip(A, b, cz, model.lb, model.ub, model.integrality, q.deadline, backend)
-    if ans.outcome is Outcome.INFEASIBLE and backend == "highs":
-        # a second opinion (see Extended.solve: HiGHS through cvxpy once called a feasible model
-        # with extra rows infeasible); proved infeasible only when both builds agree
-        again = solve_mip(A, b, cz, model.lb, model.ub, model.integrality, q.deadline, "scipy")
-        if again.outcome is not Outcome.ERROR:
-            ans = again
     made = list(at_hand)
     if ans.x is not None and np.all(np.isfinite(ans.x)):
         made += [int(model.objects[p]) for p in inside if ans.x[r.start + p] > 0.5]

@@ -198,7 +198,8 @@ def solve_mip(A: sp.csr_matrix, b: np.ndarray, c: np.ndarray, lb: np.ndarray, ub
 
     A backend that fails is followed by the next one on the same matrices; only when all
     fail is the answer an ``ERROR``, whose message names every solver, its version and what
-    it said.
+    it said. An ``INFEASIBLE`` is confirmed by the next backend: a proof only when both say
+    so, the other's answer when it finds a point, an ``ERROR`` when it cannot tell.
     """
     if backend not in BACKENDS:
         raise ValueError(f"unknown MIP backend {backend!r}; choose from {', '.join(BACKENDS)}")
@@ -211,11 +212,30 @@ def solve_mip(A: sp.csr_matrix, b: np.ndarray, c: np.ndarray, lb: np.ndarray, ub
         # loading cvxpy alone would spend the time left: scipy's build of HiGHS starts at once
         order = ["scipy", "highs"]
         notes.append(f"{left:.2g} s left is too little to load cvxpy, so HiGHS through scipy")
-    for name in order:
+    for i, name in enumerate(order):
         ans = BACKENDS[name](A, b, c, lb, ub, integer, deadline)
         spent += ans.seconds
         compile_s += ans.compile_seconds
         tried.append(f"{ans.solver} {ans.version}")
+        if ans.outcome is Outcome.INFEASIBLE and i + 1 < len(order):
+            # An infeasibility claim is confirmed by the other build before it counts as a proof:
+            # HiGHS 1.16 through cvxpy called a feasible model with budget rows infeasible
+            # (course-2021-10 macaroni, reliability >= 0.5 and a human-cost cap of 3.5).
+            other = BACKENDS[order[i + 1]](A, b, c, lb, ub, integer, deadline)
+            spent += other.seconds
+            tried.append(f"{other.solver} {other.version}")
+            if other.outcome is Outcome.INFEASIBLE:
+                ans.message = f"infeasible, confirmed by {tried[-1]}"
+            elif other.outcome is Outcome.ERROR:
+                ans = Answer(Outcome.ERROR, solver=ans.solver, version=ans.version,
+                             message=f"{tried[-2]} said infeasible and {tried[-1]} could not confirm it: "
+                                     f"{other.message}")
+            else:
+                other.message = "; ".join(filter(None, [f"{tried[-2]} said infeasible; {tried[-1]} did not "
+                                                        "agree and its answer is used", other.message]))
+                ans = other
+            ans.seconds, ans.compile_seconds = spent, compile_s
+            return ans
         if ans.outcome is not Outcome.ERROR:
             if len(tried) > 1:
                 notes.append(f"solved by {tried[-1]}")

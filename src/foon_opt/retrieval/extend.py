@@ -48,7 +48,6 @@ from ..planning.bounds import Unreachability, explain_unreachable, forward_reach
 from ..planning.driver import Query, Solution
 from ..planning.limits import Deadline, Limits
 from ..planning.problem import PlanningProblem
-from ..planning.status import Status
 from .context import Context
 from .ilp import objective_costs
 from .result import Result, finish
@@ -260,17 +259,7 @@ class Extended:
                 dense.append((q.model.cost_row(w), float(rhs)))
         if backend == "scipy":
             return q.solve(costs, secondary, rows=dense, use_bounds=False, lp="never", backend="scipy")
-        sol = q.solve(costs, secondary, rows=dense, backend=backend)
-        if dense and q.reachable and (sol.status is Status.UNREACHABLE or "infeasible" in sol.message):
-            # HiGHS 1.16 through cvxpy was seen to call a feasible model with budget rows
-            # infeasible (macaroni, human costs: reliability >= 0.5 and a human-cost cap of 3.5);
-            # an infeasibility the rows cause is asked of scipy's HiGHS build as well
-            again = Query(self.problem, q.deadline).solve(costs, secondary, rows=dense, backend="scipy")
-            if again.status is not Status.SOLVER_ERROR and again.status is not sol.status:
-                again.message = "; ".join(filter(None, [f"HiGHS (cvxpy) said infeasible, scipy.optimize.milp "
-                                                        f"was asked again ({sol.message})", again.message]))
-                return again
-        return sol
+        return q.solve(costs, secondary, rows=dense, backend=backend)
 
     def kind_vector(self, kinds: Iterable[str], weight: float = 1.0) -> np.ndarray:
         """A weight per unit of the extended problem: ``weight`` on the pseudo-units of the given
