@@ -43,20 +43,106 @@ def build_parser() -> argparse.ArgumentParser:
     return ap
 
 
+class _Stdout:
+    """``sys.stdout`` for one command: writes pass through until the stream fails, then the
+    rest of the result is counted, not written, so the command still finishes its other work
+    (files it writes) and :func:`main` can say what was lost.
+
+    Three ways stdout fails. A reader that went away (``foon-opt ... | head``: EPIPE) took what
+    it wanted: the rest is dropped quietly and the exit status stays the command's own, as
+    with ``head`` itself. A closed descriptor (``foon-opt ... >&-``; Python then has no
+    ``sys.stdout`` at all) or a failing one (``> /dev/full``: ENOSPC, EIO) loses the result:
+    :func:`main` prints an ``error:`` line on stderr and exits 2.
+    """
+
+    def __init__(self, stream, closed: bool = False):
+        self.stream = stream
+        self.broken = "standard output is closed" if closed or stream is None else ""
+        self.pipe_gone = False
+        self.lost = 0
+
+    def _failed(self, e: OSError) -> None:
+        if isinstance(e, BrokenPipeError):
+            self.pipe_gone = True
+        elif not self.broken:
+            self.broken = f"cannot write to standard output ({e.strerror or e})"
+        # Later flushes (at interpreter exit too) must not fail again: point fd 1 at /dev/null.
+        _occupy(1, force=True)
+
+    def write(self, text: str) -> int:
+        if self.broken or self.pipe_gone:
+            self.lost += len(text)
+            return len(text)
+        try:
+            return self.stream.write(text)
+        except OSError as e:
+            self._failed(e)
+            self.lost += len(text)
+            return len(text)
+
+    def flush(self) -> None:
+        if self.broken or self.pipe_gone:
+            return
+        try:
+            self.stream.flush()
+        except OSError as e:
+            self._failed(e)
+            self.lost += 1            # something buffered is gone
+
+    def isatty(self) -> bool:
+        return not (self.broken or self.pipe_gone) and self.stream.isatty()
+
+    def __getattr__(self, name):      # encoding, fileno, ... of the real stream
+        return getattr(self.stream, name)
+
+
+def _occupy(fd: int, force: bool = False) -> bool:
+    """Put /dev/null on descriptor ``fd`` when it is closed (or always, with ``force``), so that
+    no file opened later gets 0, 1 or 2 and receives output meant for the terminal. True when
+    ``fd`` was closed."""
+    try:
+        os.fstat(fd)
+        closed = False
+    except OSError:
+        closed = True
+    if closed or force:
+        null = os.open(os.devnull, os.O_RDWR)
+        if null != fd:
+            os.dup2(null, fd)
+            os.close(null)
+    return closed
+
+
 def main(argv: list[str] | None = None) -> int:
     from ..errors import FoonError
+    from ..io.files import Unwritable
 
-    args = build_parser().parse_args(argv)
-    console = Console(getattr(args, "quiet", False))
+    stdin_closed, stdout_closed, stderr_closed = (_occupy(fd) for fd in (0, 1, 2))
+    if sys.stderr is None or stderr_closed:     # print(file=None) would go to stdout
+        sys.stderr = open(os.devnull, "w")
+    real_stdout = sys.stdout
+    out = _Stdout(real_stdout, stdout_closed)
+    sys.stdout = out
     try:
-        return args.run(args, console)
-    except BrokenPipeError:
-        # The reader went away (``| head``): say so once, and keep Python quiet at exit.
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        return 0
-    except FoonError as e:
-        print(f"error: {e}", file=sys.stderr)
-        return EXIT_BAD_INPUT
+        args = build_parser().parse_args(argv)
+        console = Console(getattr(args, "quiet", False))
+        try:
+            code = args.run(args, console)
+        except Unwritable as e:
+            where = getattr(args, "output", None) or getattr(args, "out_dir", None) or "standard output"
+            print(f"error: {where}: {e}", file=sys.stderr)
+            code = EXIT_BAD_INPUT
+        except FoonError as e:
+            print(f"error: {e}", file=sys.stderr)
+            code = EXIT_BAD_INPUT
+        out.flush()
+        if out.broken and out.lost:
+            print(f"error: {out.broken}: the result ({out.lost:,} characters) was not written; redirect "
+                  "standard output to a file (or give -o FILE where the command takes one)", file=sys.stderr)
+            return EXIT_BAD_INPUT
+        return code
+    finally:
+        sys.stdout = real_stdout
 
 
 if __name__ == "__main__":

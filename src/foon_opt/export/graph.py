@@ -2,12 +2,28 @@
 
 Objects and units are the nodes of a bipartite directed graph; GraphML cannot hold lists, so
 states and ingredients are flattened to ``"a; b"`` strings.
+
+GraphML is XML 1.0, which cannot hold NUL, ESC or most other control characters at all, and
+whose readers turn a CR into a line feed. Rather than write a file no XML parser accepts, or
+encode labels in a way other tools would show as escapes, :func:`format_graphml` refuses a
+graph with such a label (naming the node) before anything is written; every other label
+(TAB, line feed, quotes, ``<``, ``&``, any Unicode text) is escaped by the XML writer and
+reads back the same.
 """
 from __future__ import annotations
 
+import re
 from collections.abc import Sequence
 
 from ..foon import Foon
+from ..io.files import Unwritable
+
+# Characters XML 1.0 cannot hold, and CR, which XML readers turn into a line feed.
+_NOT_XML = re.compile("[^\t\n\x20-\ud7ff\ue000-\ufffd\U00010000-\U0010ffff]")
+
+
+class GraphMLError(Unwritable):
+    """A label GraphML cannot hold; raised before anything is written (the caller names the file)."""
 
 
 def foon_graph(foon: Foon, unit_ids: Sequence[int] | None = None, ctx=None, goal: int | None = None):
@@ -56,7 +72,44 @@ def foon_graph(foon: Foon, unit_ids: Sequence[int] | None = None, ctx=None, goal
     return g
 
 
+def check_xml_text(g) -> None:
+    """Raise :class:`GraphMLError` naming the first node, edge or graph attribute of ``g`` that
+    XML cannot hold as it is (see the module notes)."""
+    def bad(attrs: dict) -> tuple[str, str] | None:
+        for key, value in attrs.items():
+            if isinstance(value, str) and _NOT_XML.search(value):
+                return key, value
+        return None
+
+    def fail(what: str, key: str, value: str) -> None:
+        ch = _NOT_XML.search(value).group()
+        raise GraphMLError(f"cannot write {what} as GraphML: its {key} {value[:80]!r} holds {ch!r}, which XML "
+                           "cannot hold (or turns into a line feed); nothing was written (FOON JSON holds any "
+                           "label: --format foon-json)")
+
+    hit = bad(g.graph)
+    if hit:
+        fail("the graph", *hit)
+    for node, attrs in g.nodes(data=True):
+        hit = bad(attrs)
+        if hit:
+            fail(f"node {node} ({attrs.get('kind', '')} {attrs.get('label', '')[:60]!r})", *hit)
+    for a, b, attrs in g.edges(data=True):
+        hit = bad(attrs)
+        if hit:
+            fail(f"the edge {a} -> {b}", *hit)
+
+
 def format_graphml(foon: Foon, unit_ids: Sequence[int] | None = None, ctx=None, goal: int | None = None) -> str:
+    """GraphML text of :func:`foon_graph`; a label XML cannot hold raises :class:`GraphMLError`.
+
+    >>> from foon_opt.retrieval.examples import tiny_context
+    >>> ctx, goal = tiny_context()
+    >>> format_graphml(ctx.foon).count("<node ")
+    7
+    """
     import networkx as nx
 
-    return "\n".join(nx.generate_graphml(foon_graph(foon, unit_ids, ctx, goal))) + "\n"
+    g = foon_graph(foon, unit_ids, ctx, goal)
+    check_xml_text(g)
+    return "\n".join(nx.generate_graphml(g)) + "\n"

@@ -21,7 +21,19 @@ def _slug(text: str) -> str:
 
 
 def _comment(text: str) -> str:
-    return text.replace("\n", " ")
+    """Free text for a ``;`` comment that cannot end it or carry structure: printable ASCII
+    only, every other character written as a Python-style escape (``\\r``, ``\\x1b``,
+    ``\\u00e9``), so no line break of any PDDL reader's definition (CR, LF, VT, FF, NEL,
+    U+2028, ...) reaches the file, and the file is ASCII whatever encoding a planner assumes.
+
+    >>> _comment("stir\\r:parameters () ; é")
+    'stir\\\\r:parameters () ; \\\\xe9'
+    """
+    out = text.encode("ascii", "backslashreplace").decode("ascii")
+    return _CONTROL.sub(lambda m: repr(m.group())[1:-1], out)
+
+
+_CONTROL = re.compile(r"[\x00-\x1f\x7f]")
 
 
 def action_name(foon: Foon, u: int) -> str:
@@ -42,8 +54,12 @@ def format_pddl(ctx, goal: int, unit_ids: Sequence[int] | None = None, domain_na
     """(domain, problem) PDDL text for reaching object ``goal`` with the units ``unit_ids``
     (default all) under the context's semantics. Units without outputs are left out (they can
     never help); a unit's own output never satisfies its own input, as in every retriever.
+
+    No label can carry structure into the PDDL: names are ids and slugs (``u12-pick-and-place``,
+    ``have-o3``), and labels appear only in comments, as printable ASCII (:func:`_comment`).
     """
     foon = ctx.foon
+    domain_name = _slug(domain_name)
     sem: Semantics = ctx.semantics
     ids = [u for u in (range(foon.n_units) if unit_ids is None else unit_ids) if foon.unit_outputs[u]]
     needs = ctx.needs

@@ -1,36 +1,226 @@
 """Files in and out: every reader gets its text here, every writer writes through here.
 
-Reading checks what every reader needs (exists, is a file, is text); writing is atomic, so
-a reader never sees a half-written file.
+Reading checks what every reader needs, so that no input can trap the program: a regular
+file (or ``-``, standard input), at most :func:`max_input_bytes` long, UTF-8 text without
+NUL bytes. A FIFO, a device (``/dev/zero``) or a socket is refused at once, before it is
+opened for reading, so nothing blocks and nothing reads forever. :func:`parse_json` is the
+one JSON parser of the readers: too deep nesting, lone surrogates and oversized numbers
+become errors naming the file and the line. Writing is atomic, so a reader never sees a
+half-written file.
 """
 from __future__ import annotations
 
+import json
 import os
+import re
 import stat
+import sys
 import tempfile
 from pathlib import Path
 
 from ..errors import OutputError, ParseError
 
+STDIN = "-"
+#: The default input size limit; ``FOON_OPT_MAX_INPUT_MB`` (a number of MiB) changes it.
+MAX_INPUT_MB = 512
+_KINDS = ((stat.S_ISFIFO, "a FIFO (named pipe)"), (stat.S_ISCHR, "a character device"),
+          (stat.S_ISBLK, "a block device"), (stat.S_ISSOCK, "a socket"))
+
+
+class Unwritable(OutputError):
+    """A result its output format cannot hold (a label with a line break in a text format, say),
+    found before anything was written. The message names the object; the caller that knows
+    the target (a file, standard output) adds it."""
+
+
+def source_name(path: str | Path) -> str:
+    """The name messages use for an input: the path, or ``<stdin>`` for ``-``."""
+    return "<stdin>" if str(path) == STDIN else str(path)
+
+
+def max_input_bytes() -> int:
+    """The largest input file read: ``FOON_OPT_MAX_INPUT_MB`` MiB (default 512)."""
+    raw = os.environ.get("FOON_OPT_MAX_INPUT_MB", "").strip()
+    try:
+        mb = float(raw) if raw else MAX_INPUT_MB
+    except ValueError:
+        mb = MAX_INPUT_MB
+    if not mb > 0 or mb != mb:
+        mb = MAX_INPUT_MB
+    return int(mb * 1024 * 1024)
+
+
+def _too_big(name: str, size: str, cap: int, what: str) -> ParseError:
+    return ParseError(name, None, f"{size} is more than the input limit of {cap / 2 ** 20:g} MiB; expected {what} "
+                                  "(set FOON_OPT_MAX_INPUT_MB to a larger number of MiB to read it)")
+
+
+def _read_bytes(path: str | Path, what: str) -> bytes:
+    cap = max_input_bytes()
+    if str(path) == STDIN:
+        stream = getattr(sys.stdin, "buffer", None)
+        if stream is None:
+            raise ParseError("<stdin>", None, f"standard input is closed; expected {what}")
+        data = stream.read(cap + 1)
+        if len(data) > cap:
+            raise _too_big("<stdin>", "standard input", cap, what)
+        return data
+    p = str(path)
+    try:
+        st = os.stat(p)                   # follows symlinks; never opens the file
+    except FileNotFoundError:
+        raise ParseError(p, None, f"no such file; expected {what}") from None
+    except OSError as e:
+        raise ParseError(p, None, f"cannot read it ({e.strerror or e}); expected {what}") from None
+    if stat.S_ISDIR(st.st_mode):
+        raise ParseError(p, None, f"is a folder; expected {what}")
+    if not stat.S_ISREG(st.st_mode):
+        kind = next((name for test, name in _KINDS if test(st.st_mode)), "not a regular file")
+        raise ParseError(p, None, f"is {kind}, not a regular file; expected {what} (save it to a file, "
+                                  "or pass - to read standard input)")
+    if st.st_size > cap:
+        raise _too_big(p, f"{st.st_size:,} bytes", cap, what)
+    try:
+        # O_NONBLOCK: if the path became a FIFO since the stat, opening it does not wait for a writer.
+        fd = os.open(p, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0))
+    except OSError as e:
+        raise ParseError(p, None, f"cannot read it ({e.strerror or e}); expected {what}") from None
+    with os.fdopen(fd, "rb") as f:
+        if not stat.S_ISREG(os.fstat(f.fileno()).st_mode):
+            raise ParseError(p, None, f"is not a regular file; expected {what}")
+        try:
+            data = f.read(cap + 1)
+        except OSError as e:
+            raise ParseError(p, None, f"cannot read it ({e.strerror or e}); expected {what}") from None
+    if len(data) > cap:
+        raise _too_big(p, "the file", cap, what)
+    return data
+
 
 def read_text(path: str | Path, what: str) -> str:
-    """Return the file's text with line ends normalised; refuse empty and binary files."""
-    p = Path(path)
-    if not p.exists():
-        raise ParseError(str(p), None, f"no such file; expected {what}")
-    if p.is_dir():
-        raise ParseError(str(p), None, f"is a folder; expected {what}")
-    data = p.read_bytes()
-    if b"\x00" in data[:8192]:
-        raise ParseError(str(p), None, f"binary file (NUL bytes); expected {what} as text")
+    """Return the text of a regular file (or of standard input for ``-``) with line ends
+    normalised to LF.
+
+    Refused, with a :class:`~foon_opt.errors.ParseError` naming the file and saying what was
+    expected (``what``): a missing file, a folder, a FIFO, device or socket, a file larger
+    than :func:`max_input_bytes`, a NUL byte anywhere (the message gives its line), text that
+    is not UTF-8 (its line), an empty file.
+
+    >>> read_text("/dev/zero", "a FOON file")
+    Traceback (most recent call last):
+    ...
+    foon_opt.errors.ParseError: /dev/zero: is a character device, not a regular file; expected a FOON file (save it to a file, or pass - to read standard input)
+    """
+    name = source_name(path)
+    data = _read_bytes(path, what)
+    nul = data.find(b"\x00")
+    if nul >= 0:
+        line = data.count(b"\n", 0, nul) + 1
+        hint = " (UTF-16? save it as UTF-8)" if data[:2] in (b"\xff\xfe", b"\xfe\xff") else ""
+        raise ParseError(name, None, f"binary file (NUL bytes); expected {what} as text{hint} (the first "
+                                     f"NUL byte is on line {line})")
     try:
         text = data.decode("utf-8-sig")
     except UnicodeDecodeError as e:
         line = data[: e.start].count(b"\n") + 1
-        raise ParseError(str(p), line, f"not UTF-8 text (byte {e.start}); expected {what}") from None
+        raise ParseError(name, line, f"not UTF-8 text (byte {e.start}); expected {what}") from None
     if not text.strip():
-        raise ParseError(str(p), None, f"empty file; expected {what}")
+        raise ParseError(name, None, f"empty file; expected {what}")
     return text.replace("\r\n", "\n").replace("\r", "\n")
+
+
+# -- JSON ----------------------------------------------------------------------------------------
+
+_STRING = re.compile(r'"[^"\\]*(?:\\.[^"\\]*)*"')
+_SURROGATE = re.compile(r"(\\+)u([dD][89abAB][0-9a-fA-F]{2}|[dD][c-fC-F][0-9a-fA-F]{2})")
+_BRACKET = re.compile(r"[\[\]{}]")
+_LONG_NUMBER = re.compile(r"\d{4000,}")
+_CONSTANT = re.compile(r"-?\b(?:NaN|Infinity)\b")
+
+
+def _blank_strings(text: str) -> str:
+    """``text`` with the inside of every JSON string blanked, positions and lines kept."""
+    return _STRING.sub(lambda m: '"' + " " * (len(m.group()) - 2) + '"', text)
+
+
+def _line_of(text: str, pos: int) -> int:
+    return text.count("\n", 0, pos) + 1
+
+
+def _deepest(text: str) -> tuple[int, int]:
+    """The greatest nesting depth of JSON text and where it is first reached (strings blanked)."""
+    depth = best = where = 0
+    for m in _BRACKET.finditer(_blank_strings(text)):
+        if m.group() in "[{":
+            depth += 1
+            if depth > best:
+                best, where = depth, m.start()
+        else:
+            depth -= 1
+    return best, where
+
+
+def _lone_surrogate(text: str) -> int | None:
+    """The position of a ``\\uD800``-``\\uDFFF`` escape that is not half of a pair, or None."""
+    if "\\u" not in text:
+        return None
+    hits = [(m.start(2) - 1, m.group(2).lower()) for m in _SURROGATE.finditer(text) if len(m.group(1)) % 2]
+    for k, (pos, code) in enumerate(hits):
+        high = code[1] in "89ab"
+        if high:
+            nxt = hits[k + 1] if k + 1 < len(hits) else None
+            if nxt is None or nxt[0] != pos + 6 or nxt[1][1] in "89ab":
+                return pos - 1
+        else:
+            prev = hits[k - 1] if k else None
+            if prev is None or prev[0] != pos - 6 or prev[1][1] not in "89ab":
+                return pos - 1
+    return None
+
+
+def parse_json(text: str, path: str, what: str):
+    r"""``json.loads`` for the readers: every way JSON text can fail is a ParseError naming
+    ``path`` and, where there is one, the line.
+
+    Refused besides invalid JSON: nesting deeper than the parser can go (about 1,000 levels),
+    a ``\uD800`` escape that is half of a surrogate pair (no writer could write it), a
+    number of more than 4,300 digits, ``NaN`` and ``Infinity``.
+
+    >>> parse_json('[{"label": "egg"}]', "k.json", "a kitchen")
+    [{'label': 'egg'}]
+    >>> parse_json('["\\ud800"]', "k.json", "a kitchen")
+    Traceback (most recent call last):
+    ...
+    foon_opt.errors.ParseError: k.json:1: a lone surrogate '\\ud800' (half of a UTF-16 pair) is not text; expected a kitchen
+    """
+    bad = _lone_surrogate(text)
+    if bad is not None:
+        raise ParseError(path, _line_of(text, bad), f"a lone surrogate {text[bad:bad + 6]!r} (half of a UTF-16 pair) "
+                                                    f"is not text; expected {what}")
+
+    def constant(name: str):
+        raise ValueError(name)
+
+    try:
+        return json.loads(text, parse_constant=constant)
+    except json.JSONDecodeError as e:
+        raise ParseError(path, e.lineno, f"invalid JSON ({e.msg}, column {e.colno}); expected {what}") from None
+    except RecursionError:
+        # The C parser stops at the interpreter's recursion limit (about 1,000 levels) and says
+        # so cleanly; no reader walks parsed JSON recursively, so shallower nesting is safe.
+        depth, where = _deepest(text)
+        raise ParseError(path, _line_of(text, where), f"JSON nested {depth:,} levels deep, too deep to read "
+                                                      f"(FOON JSON needs 6); expected {what}") from None
+    except ValueError as e:  # a number too long to convert, NaN, Infinity
+        bare = _blank_strings(text)
+        long, const = _LONG_NUMBER.search(bare), _CONSTANT.search(bare)
+        if long is not None:
+            line, why = _line_of(text, long.start()), f"a number of {len(long.group()):,} digits is too long"
+        elif const is not None:
+            line, why = _line_of(text, const.start()), f"{const.group()} is not a JSON number"
+        else:
+            line, why = None, str(e)
+        raise ParseError(path, line, f"{why}; expected {what}") from None
 
 
 def write_atomic(path: str | Path, data: str | bytes) -> None:

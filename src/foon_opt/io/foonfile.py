@@ -8,9 +8,11 @@ from pathlib import Path
 from ..errors import InputError, ParseError
 from ..foon import Foon
 from ..model import IDENTITIES, FunctionalUnit
-from .files import write_atomic
-from .jsonfmt import format_foon_api_json, read_foon_json
-from .text import ParsedFoon, format_course, format_official, read_foon_text
+from .files import read_text, source_name, write_atomic
+from .jsonfmt import WHAT as JSON_WHAT
+from .jsonfmt import format_foon_api_json, parse_foon_json
+from .text import WHAT as TEXT_WHAT
+from .text import ParsedFoon, format_course, format_official, parse_lines
 
 FORMATS = ("auto", "course", "official", "fig3", "json")
 _SUFFIXES = (".txt", ".foon", ".json")
@@ -18,17 +20,20 @@ _SUFFIXES = (".txt", ".foon", ".json")
 
 def read_parsed(path: str | Path, fmt: str = "auto", identity: str | None = None,
                 quirks: bool = False) -> ParsedFoon:
-    """Parse one FOON file (text dialects or JSON); ``identity`` overrides the format's rule."""
+    """Parse one FOON file (text dialects or JSON), or standard input for ``-``; ``identity``
+    overrides the format's rule."""
     p = Path(path)
     if fmt not in FORMATS:
         raise InputError(f"unknown format {fmt!r}; choose from {', '.join(FORMATS)}")
     if identity is not None and identity not in IDENTITIES:
         raise InputError(f"unknown identity {identity!r}; choose from {', '.join(IDENTITIES)}")
+    name = source_name(p)
     if fmt == "json" or (fmt == "auto" and p.suffix.lower() == ".json"):
-        return read_foon_json(p, identity)
-    if fmt == "auto" and p.is_file() and p.read_bytes()[:64].lstrip()[:1] in (b"[", b"{"):
-        return read_foon_json(p, identity)
-    return read_foon_text(p, fmt, identity, quirks)
+        return parse_foon_json(read_text(p, JSON_WHAT), name, identity)
+    text = read_text(p, TEXT_WHAT)           # read once: never a second open (stdin, a changed file)
+    if fmt == "auto" and text.lstrip()[:1] in ("[", "{"):
+        return parse_foon_json(text, name, identity)
+    return parse_lines(text, name, "auto" if fmt == "auto" else fmt, identity=identity, quirks=quirks)
 
 
 def subgraph_files(folder: Path) -> list[Path]:

@@ -31,7 +31,7 @@ from ..model import (
     ObjectNode,
     StateLine,
 )
-from .files import read_text, write_atomic
+from .files import parse_json, read_text, source_name, write_atomic
 from .text import IdTable, ParsedFoon
 
 LAYOUTS = ("foon_api", "list")
@@ -46,7 +46,13 @@ class ShapeError(ValueError):
 
 
 def _describe(value: object) -> str:
-    text = json.dumps(value, ensure_ascii=False) if not isinstance(value, str) else repr(value)
+    """A short description of a JSON value for messages (never walks a nested value)."""
+    if isinstance(value, list):
+        return f"a list of {len(value)} item{'s' if len(value) != 1 else ''}" if value else "[]"
+    if isinstance(value, dict):
+        keys = ", ".join(repr(k) for k in list(value)[:4]) + (", ..." if len(value) > 4 else "")
+        return f"an object with keys {keys}" if value else "{}"
+    text = repr(value) if isinstance(value, str) else json.dumps(value)
     return text if len(text) <= 60 else text[:57] + "..."
 
 
@@ -117,7 +123,9 @@ def _api_node(node: dict, where: str) -> tuple[ObjectNode, bool | None]:
     """A FOON_API node as the lines of an official text object: every state in order, a
     relative object as ``word [x]``, the ingredients on the ``contains`` state (or on the
     state whose relative object is ``{..}``), the object's id kept."""
-    label = _string(node, "object_label", where)
+    label = _string(node, "object_label", where).strip()
+    if not label:
+        raise ShapeError(f"{where}expected 'object_label' to name the object, got an empty string")
     raw_states = node.get("object_states")
     if raw_states is None:
         raw_states = []
@@ -133,6 +141,8 @@ def _api_node(node: dict, where: str) -> tuple[ObjectNode, bool | None]:
         if not isinstance(st, dict):
             raise ShapeError(f"{at}expected a state {{\"state_label\": ...}}, got {_describe(st)}")
         word = _string(st, "state_label", at).strip().lower()
+        if not word:
+            raise ShapeError(f"{at}expected 'state_label' to name a state, got an empty string")
         rel = _string(st, "relative_object", at, required=False)
         rel = rel.strip() if rel else ""
         sid = st.get("state_id") if isinstance(st.get("state_id"), int) else None
@@ -234,10 +244,7 @@ def parse_foon_json(text: str, path: str, identity: str | None = None) -> Parsed
 
     Objects are compared under ``identity``; by default ``course`` for the bare list (the
     json-subgraphs revision keeps one container) and ``official`` for the FOON_API layout."""
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as e:
-        raise ParseError(path, e.lineno, f"invalid JSON ({e.msg}, column {e.colno}); expected {WHAT}") from None
+    data = parse_json(text, path, WHAT)
     header: list[str] = []
     if isinstance(data, list):
         dialect, raw_units = "json", data
@@ -280,7 +287,7 @@ def parse_foon_json(text: str, path: str, identity: str | None = None) -> Parsed
 
 def read_foon_json(path: str | Path, identity: str | None = None) -> ParsedFoon:
     """Read a FOON JSON file; ``dialect`` is ``"json"`` (bare list) or ``"foon_api_json"``."""
-    return parse_foon_json(read_text(path, WHAT), str(path), identity)
+    return parse_foon_json(read_text(path, WHAT), source_name(path), identity)
 
 
 # -- writers -------------------------------------------------------------------------------

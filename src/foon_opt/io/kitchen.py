@@ -2,14 +2,16 @@
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 from ..errors import ParseError
 from ..model import ObjectNode
-from .files import read_text
+from .files import parse_json, read_text, source_name
 from .jsonfmt import ShapeError, node_from_dict
 from .text import parse_lines
 
+_SPACED = re.compile(r" {2,}|\s*[{\[]|^[OS]\d* ")
 OBJECTS = "a list of objects (JSON like kitchen.json, O/S lines like kitchen.txt, or one label a line)"
 
 
@@ -38,10 +40,7 @@ def _item_lines(text: str) -> list[int]:
 
 
 def _json_objects(text: str, path: str) -> list[ObjectNode]:
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as e:
-        raise ParseError(path, e.lineno, f"invalid JSON ({e.msg}, column {e.colno}); expected {OBJECTS}") from None
+    data = parse_json(text, path, OBJECTS)
     top_list = isinstance(data, list)
     if isinstance(data, dict):
         data = data.get("objects", data.get("kitchen", data.get("goals")))
@@ -61,7 +60,7 @@ def _json_objects(text: str, path: str) -> list[ObjectNode]:
             if top_list:
                 try:
                     line = _item_lines(text)[i]
-                except (ValueError, IndexError):
+                except (ValueError, IndexError, RecursionError):
                     line = None
             raise ParseError(path, line, f"item {i}: {e.message}") from None
     return out
@@ -75,6 +74,10 @@ def _plain_objects(text: str, path: str) -> list[ObjectNode]:
         if not line or line.startswith("#"):
             continue
         label, *rest = [f.strip() for f in line.split("\t")]
+        if _SPACED.search(label):
+            # real labels never hold "  ", "{" or "[": an editor turned the TABs into spaces
+            raise ParseError(path, no, f"fields must be separated by TAB, got {line[:60]!r} (spaces where TABs "
+                                       "belong?); expected label<TAB>states<TAB>{ingredients}<TAB>[container]")
         states, ingredients, container = [], [], None
         for f in rest:
             if f.startswith("{") or f.startswith("["):
@@ -97,14 +100,14 @@ def _plain_objects(text: str, path: str) -> list[ObjectNode]:
 def read_objects(path: str | Path) -> list[ObjectNode]:
     """Read a kitchen or a goal list in any supported layout (detected from the content)."""
     text = read_text(path, OBJECTS)
-    p = str(path)
+    p = source_name(path)
     head = text.lstrip()[:1]
     if head in "[{" or Path(p).suffix.lower() == ".json":
         return _json_objects(text, p)
     first = next((l for l in text.split("\n") if l.strip() and not l.lstrip().startswith("#")), None)
     if first is None:
         raise ParseError(p, None, f"only comments, no objects; expected {OBJECTS}")
-    if first.split("\t")[0].rstrip("0123456789") in ("O", "S") and "\t" in first:
+    if re.match(r"[OS]\d*\s", first.lstrip()):      # O/S lines (with spaces for TABs: parse_lines says so)
         return parse_lines(text, p, objects_only=True).objects
     return _plain_objects(text, p)
 

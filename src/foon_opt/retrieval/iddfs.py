@@ -1,77 +1,186 @@
 """Algorithm 1 of the paper: iterative deepening depth-first search for a task tree.
 
+Both searches are iterative (no recursion, so no recursion limit on long chains) and linear
+in the size of the FOON: the paper's answer, the tree of the smallest depth bound that works,
+is found without trying every bound from 1 (which is quadratic on an ``n``-unit chain).
+
 References
 ----------
 S. Bondalapati, "Task Tree Retrieval for Robotic Cooking", Algorithm 1.
 R. E. Korf, "Depth-first iterative-deepening: an optimal admissible tree search",
 Artificial Intelligence 27 (1985).
+D. E. Knuth, "A generalization of Dijkstra's algorithm", Information Processing Letters 6 (1977).
 """
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import NamedTuple
+
 from .context import Context
-from .unreachable import is_reachable
+
+
+class Pass(NamedTuple):
+    """One depth-first pass of the paper's search at one bound."""
+
+    post: list[int]       # the chosen units in post-order
+    dead: list[int]       # objects reached with depth left that no unit makes and the kitchen lacks
+    missed: bool          # an object not in the kitchen was reached with no depth left
+    expanded: int
+    deepest: int          # the largest depth (bound - depth left) at which an object not in the kitchen was reached
+
+    @property
+    def success(self) -> bool:
+        return not self.dead and not self.missed
+
+
+def first_producer_pass(avail: Sequence[bool], producers: Sequence[Sequence[int]],
+                        needs: Sequence[Sequence[int]], goal: int, depth: int) -> Pass:
+    """The paper's program at one depth bound: one producer per object (the first in FOON
+    order), inputs explored depth first with a visited mark, and the bound cut at depth 0.
+
+    >>> first_producer_pass([True, False], [[], [0]], [(0,)], 1, 1)
+    Pass(post=[0], dead=[], missed=False, expanded=1, deepest=0)
+    """
+    visited: set[int] = set()
+    in_tree: set[int] = set()
+    post: list[int] = []
+    dead: list[int] = []
+    missed = False
+    expanded = 0
+    least = depth                  # the least depth left at which an object not in the kitchen was popped
+    # Explicit stack of (object, remaining depth, unit or -1 when the unit is closed).
+    stack: list[tuple[int, int, int]] = [(goal, depth, -1)]
+    while stack:
+        o, d, closing = stack.pop()
+        if closing >= 0:
+            post.append(closing)
+            continue
+        if not avail[o] and d < least:
+            least = d
+        if d == 0:
+            missed = missed or not avail[o]
+            continue
+        if o in visited:
+            continue
+        visited.add(o)
+        if avail[o]:
+            continue
+        expanded += 1
+        cands = producers[o]
+        if not cands:
+            dead.append(o)
+            continue
+        u = cands[0]
+        if u in in_tree:
+            continue
+        in_tree.add(u)
+        stack.append((o, d, u))
+        stack.extend((n, d - 1, -1) for n in reversed(needs[u]))
+    return Pass(post, dead, missed, expanded, depth - least)
 
 
 def iddfs(ctx: Context, goal: int, max_depth: int | None = None) -> tuple[list[int] | None, dict, list[int]]:
     """The paper's Algorithm 1, as its program runs it.
 
     For every object not in the kitchen the search selects one producing unit, the first
-    in FOON order; inputs are explored depth first with a visited mark, and the depth
-    bound grows from 1 until every object reached at depth 0 is in the kitchen. This is
-    the rule that gives the paper's Fig. 5. The tree comes back in post-order (inputs'
-    units before the unit that uses them).
+    in FOON order; inputs are explored depth first with a visited mark, and the answer is
+    the tree of the smallest depth bound at which every object reached at depth 0 is in
+    the kitchen. This is the rule that gives the paper's Fig. 5. The tree comes back in
+    post-order (inputs' units before the unit that uses them).
 
-    Returns ``(unit ids or None, stats, dead objects)``; dead objects are inputs on the
-    chosen path that no unit makes and the kitchen lacks.
+    The paper's program tries the bounds 1, 2, 3, ... (quadratic on a long chain); this one
+    makes one unbounded pass and reads the smallest bound off it (see the comment in the
+    code), so ``stats["bounds_tried"]`` is 1. When the pass meets objects no unit makes, no
+    bound succeeds; the dead objects named are all those the first-producer choices reach
+    (the paper's loop names those of the first bound that meets one).
+
+    Returns ``(unit ids or None, stats, dead objects)``.
 
     >>> from foon_opt.retrieval.examples import tiny_context
     >>> ctx, goal = tiny_context()
-    >>> iddfs(ctx, goal)[0]
-    [0, 1]
+    >>> iddfs(ctx, goal)[0], iddfs(ctx, goal)[1]["depth"]
+    ([0, 1], 2)
     """
     avail, producers, needs = ctx.available_list, ctx.foon.producers, ctx.needs
     if avail[goal]:
-        return [], {"depth": 0, "expanded": 0, "iterations": 0}, []
-    limit = max_depth or ctx.foon.n_objects + 1
-    expanded = 0
-    for depth in range(1, limit + 1):
-        visited: set[int] = set()
-        in_tree: set[int] = set()
-        post: list[int] = []
-        dead: list[int] = []
-        missed = False
-        # Explicit stack of (object, remaining depth, unit or -1 when the unit is closed).
-        stack: list[tuple[int, int, int]] = [(goal, depth, -1)]
-        while stack:
-            o, d, closing = stack.pop()
-            if closing >= 0:
-                post.append(closing)
+        return [], {"depth": 0, "expanded": 0, "bounds_tried": 0}, []
+    # Why one pass is enough. (1) Success is monotone: at a bound d that succeeds, every object
+    # not in the kitchen is popped with depth left (else `missed`), and an object popped with no
+    # depth left is in the kitchen, so it pushes nothing whether it is cut or marked visited. At
+    # d + 1 the pass therefore pops the same objects in the same order, each with one more level
+    # left; the visited sets differ only by kitchen objects, which push nothing either way. So it
+    # chooses the same units in the same post-order and succeeds too: success at d implies
+    # success, with the same tree, at every bound >= d. (2) With n objects the pass at n + 1 never
+    # cuts (every expanded object on a stack path is new), so it is the unbounded search; if it
+    # fails (dead objects), every bound fails by (1). (3) If it succeeds, let k be the largest
+    # depth at which it pops an object not in the kitchen. The pass at k + 1 pops the same
+    # sequence (by the argument of (1): objects not in the kitchen keep depth left, kitchen
+    # objects push nothing), so it succeeds; a pass at d <= k cannot succeed, since by (1) the
+    # unbounded pass would then be its shifted copy and pop nothing outside the kitchen deeper
+    # than d - 1 < k. So the smallest bound is k + 1 and its tree is the unbounded pass's tree.
+    # tests/test_pathological.py checks this against the bound-by-bound loop with hypothesis.
+    unbounded = ctx.foon.n_objects + 1
+    p = first_producer_pass(avail, producers, needs, goal, unbounded)
+    stats = {"depth": None, "expanded": p.expanded, "bounds_tried": 1}
+    if not p.success:
+        return None, stats, sorted(set(p.dead))
+    depth = p.deepest + 1
+    if max_depth is not None and depth > max_depth:
+        return None, stats, []
+    stats["depth"] = depth
+    return p.post, stats, []
+
+
+def depth_levels(avail: Sequence[bool], producers: Sequence[Sequence[int]], needs: Sequence[Sequence[int]],
+                 outputs: Sequence[Sequence[int]]) -> list[float]:
+    """The smallest depth bound at which each object can be made, for every object at once.
+
+    An object in the kitchen has level 0; another has ``1 + min`` over its producers (that
+    do not need it as an input) of the largest level of the producer's inputs; ``inf`` when
+    no bound makes it. Computed as Knuth's generalisation of Dijkstra's algorithm with
+    ``max`` as the combining function, in buckets by level: linear in the size of the FOON.
+
+    >>> depth_levels([True, False, False], [[], [0], [1]], [(0,), (1,)], [(1,), (2,)])
+    [0, 1, 2]
+    """
+    n = len(avail)
+    inf = float("inf")
+    level: list[float] = [inf] * n
+    users: list[list[int]] = [[] for _ in range(n)]
+    waiting = [0] * len(needs)
+    for u, ns in enumerate(needs):
+        distinct = set(ns)
+        waiting[u] = len(distinct)
+        for o in distinct:
+            users[o].append(u)
+    buckets: list[list[int]] = [[o for o in range(n) if avail[o]]]
+    for o in buckets[0]:
+        level[o] = 0
+
+    def fire(u: int, at: int) -> None:
+        for o in outputs[u]:
+            if level[o] > at + 1 and o not in needs[u]:   # a unit's own output never serves itself
+                level[o] = at + 1
+                while len(buckets) <= at + 1:
+                    buckets.append([])
+                buckets[at + 1].append(o)
+
+    for u in range(len(needs)):
+        if waiting[u] == 0:
+            fire(u, 0)
+    settled = [False] * n
+    at = 0
+    while at < len(buckets):
+        for o in buckets[at]:
+            if settled[o] or level[o] != at:
                 continue
-            if d == 0:
-                missed = missed or not avail[o]
-                continue
-            if o in visited:
-                continue
-            visited.add(o)
-            if avail[o]:
-                continue
-            expanded += 1
-            cands = producers[o]
-            if not cands:
-                dead.append(o)
-                continue
-            u = cands[0]
-            if u in in_tree:
-                continue
-            in_tree.add(u)
-            stack.append((o, d, u))
-            stack.extend((n, d - 1, -1) for n in reversed(needs[u]))
-        stats = {"depth": depth, "expanded": expanded, "iterations": depth}
-        if dead:
-            return None, stats, sorted(set(dead))
-        if not missed:
-            return post, stats, []
-    return None, {"depth": limit, "expanded": expanded, "iterations": limit}, []
+            settled[o] = True
+            for u in users[o]:
+                waiting[u] -= 1
+                if waiting[u] == 0:       # o is its last input to settle: its inputs' largest level is `at`
+                    fire(u, at)
+        at += 1
+    return level
 
 
 def iddfs_full(ctx: Context, goal: int, max_depth: int | None = None) -> tuple[list[int] | None, dict, list[int]]:
@@ -80,75 +189,62 @@ def iddfs_full(ctx: Context, goal: int, max_depth: int | None = None) -> tuple[l
     At bound ``d`` an object is solved by the first unit, in FOON order, whose inputs are
     all solvable within ``d - 1``; the search returns the tree of the shallowest bound, so
     its depth is minimal, which the paper's first-producer program does not guarantee.
-    Solvability of (object, remaining depth) does not depend on the path, so it is kept
-    in a table across iterations (a transposition table), which makes each iteration linear.
+    Whether an object is solvable within ``r`` does not depend on the path and grows with
+    ``r``, so the smallest such ``r`` of every object (:func:`depth_levels`) answers every
+    bound at once: the shallowest bound is the goal's level (``stats["bounds_tried"]`` is 1),
+    and the tree is read off the levels exactly as the bound-by-bound search builds it.
     """
     avail, producers, needs = ctx.available_list, ctx.foon.producers, ctx.needs
     if avail[goal]:
-        return [], {"depth": 0, "expanded": 0, "iterations": 0}, []
-    if not is_reachable(ctx, goal):   # no bound would ever succeed
-        return None, {"depth": 0, "expanded": 0, "iterations": 0}, []
-    # (object, depth) -> unit; CUT when it failed because the bound cut it, DEAD when it fails at any bound.
-    CUT, DEAD = -1, -2
-    table: dict[tuple[int, int], int] = {}
-    expanded = 0
-    truncated = False
-
-    def solve(o: int, r: int) -> bool:
-        nonlocal expanded, truncated
-        if avail[o]:
-            return True
-        if r == 0:
-            truncated = True
-            return False
-        key = (o, r)
-        hit = table.get(key)
-        if hit is not None:
-            truncated = truncated or hit == CUT
-            return hit >= 0
-        expanded += 1
-        outer, truncated = truncated, False
-        table[key] = DEAD
-        for u in producers[o]:
-            if o in needs[u]:
-                continue   # a unit's own output never satisfies its own input
-            if all(solve(n, r - 1) for n in needs[u]):
-                table[key] = u
-                break
-        else:
-            table[key] = CUT if truncated else DEAD
-        truncated = outer or truncated
-        return table[key] >= 0
-
+        return [], {"depth": 0, "expanded": 0, "bounds_tried": 0}, []
+    # A finite level is forward reachability from the kitchen (a unit never serves its own
+    # output, but then that output was reached before it), so no separate check is needed.
+    level = depth_levels(avail, producers, needs, ctx.foon.unit_outputs)
     limit = max_depth or ctx.foon.n_objects + 1
-    depth = 0
-    for depth in range(1, limit + 1):
-        truncated = False
-        if solve(goal, depth):
-            break
-        if not truncated:
-            return None, {"depth": depth, "expanded": expanded, "iterations": depth}, []
-    else:
-        return None, {"depth": limit, "expanded": expanded, "iterations": limit}, []
+    expanded = sum(1 for o, lv in enumerate(level) if lv != float("inf") and not avail[o])
+    stats = {"depth": None, "expanded": expanded, "bounds_tried": 1}
+    if level[goal] == float("inf") or level[goal] > limit:
+        return None, stats, []
+    depth = int(level[goal])
+    stats["depth"] = depth
+    choice: dict[tuple[int, int], int] = {}
+
+    def choose(o: int, r: int) -> int:
+        """The first unit in FOON order that makes ``o`` from inputs solvable within ``r - 1``."""
+        key = (o, r)
+        if key not in choice:
+            choice[key] = next(u for u in producers[o]
+                               if o not in needs[u] and all(level[n] <= r - 1 for n in needs[u]))
+        return choice[key]
 
     tree: list[int] = []
     in_tree: set[int] = set()
     done: set[int] = set()
     on_path: set[int] = set()
+    # The post-order walk of the bound-by-bound search, with an explicit stack of
+    # [object, remaining depth, chosen unit, next input]: an object already made elsewhere in
+    # the tree is reused, unless it is an ancestor.
+    stack: list[list[int]] = []
 
-    def extract(o: int, r: int) -> None:
-        # Reuse an object already made elsewhere in the tree, unless it is an ancestor.
+    def enter(o: int, r: int) -> None:
         if avail[o] or (o in done and o not in on_path):
             return
-        u = table[(o, r)]
         on_path.add(o)
-        for n in needs[u]:
-            extract(n, r - 1)
+        stack.append([o, r, choose(o, r), 0])
+
+    enter(goal, depth)
+    while stack:
+        frame = stack[-1]
+        o, r, u, i = frame
+        ins = needs[u]
+        if i < len(ins):
+            frame[3] = i + 1
+            enter(ins[i], r - 1)
+            continue
+        stack.pop()
         on_path.discard(o)
         done.add(o)
         if u not in in_tree:
             in_tree.add(u)
             tree.append(u)
-
-    extract(goal, depth)
-    return tree, {"depth": depth, "expanded": expanded, "iterations": depth}, []
+    return tree, stats, []
