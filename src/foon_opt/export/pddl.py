@@ -79,8 +79,7 @@ def format_pddl(ctx, goal: int, unit_ids: Sequence[int] | None = None, domain_na
         eff = " ".join(f"(have-o{o})" for o in foon.unit_outputs[u])
         d.append(f"  (:action {action_name(foon, u)}  ; unit {u + 1}: {_comment(unit.describe())}")
         d.append("    :parameters ()")
-        if pre:
-            d.append(f"    :precondition (and {pre})")
+        d.append(f"    :precondition (and {pre})" if pre else "    :precondition (and)")   # pyperplan needs one
         d.append(f"    :effect (and {eff}))")
     d.append(")")
     wanted = set(facts)

@@ -38,20 +38,23 @@ def source_name(path: str | Path) -> str:
     return "<stdin>" if str(path) == STDIN else str(path)
 
 
-def max_input_bytes() -> int:
-    """The largest input file read: ``FOON_OPT_MAX_INPUT_MB`` MiB (default 512)."""
+def _limit_mb() -> float:
     raw = os.environ.get("FOON_OPT_MAX_INPUT_MB", "").strip()
     try:
         mb = float(raw) if raw else MAX_INPUT_MB
     except ValueError:
-        mb = MAX_INPUT_MB
-    if not mb > 0 or mb != mb:
-        mb = MAX_INPUT_MB
-    return int(mb * 1024 * 1024)
+        return MAX_INPUT_MB
+    return mb if mb > 0 and mb != float("inf") else MAX_INPUT_MB
 
 
-def _too_big(name: str, size: str, cap: int, what: str) -> ParseError:
-    return ParseError(name, None, f"{size} is more than the input limit of {cap / 2 ** 20:g} MiB; expected {what} "
+def max_input_bytes() -> int:
+    """The largest input read: ``FOON_OPT_MAX_INPUT_MB`` MiB (default 512; a value that is not
+    a positive number is ignored)."""
+    return int(_limit_mb() * 1024 * 1024)
+
+
+def _too_big(name: str, size: str, what: str) -> ParseError:
+    return ParseError(name, None, f"{size} is more than the input limit of {_limit_mb():g} MiB; expected {what} "
                                   "(set FOON_OPT_MAX_INPUT_MB to a larger number of MiB to read it)")
 
 
@@ -63,7 +66,7 @@ def _read_bytes(path: str | Path, what: str) -> bytes:
             raise ParseError("<stdin>", None, f"standard input is closed; expected {what}")
         data = stream.read(cap + 1)
         if len(data) > cap:
-            raise _too_big("<stdin>", "standard input", cap, what)
+            raise _too_big("<stdin>", "standard input", what)
         return data
     p = str(path)
     try:
@@ -79,7 +82,7 @@ def _read_bytes(path: str | Path, what: str) -> bytes:
         raise ParseError(p, None, f"is {kind}, not a regular file; expected {what} (save it to a file, "
                                   "or pass - to read standard input)")
     if st.st_size > cap:
-        raise _too_big(p, f"{st.st_size:,} bytes", cap, what)
+        raise _too_big(p, f"{st.st_size:,} bytes", what)
     try:
         # O_NONBLOCK: if the path became a FIFO since the stat, opening it does not wait for a writer.
         fd = os.open(p, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0))
@@ -93,7 +96,7 @@ def _read_bytes(path: str | Path, what: str) -> bytes:
         except OSError as e:
             raise ParseError(p, None, f"cannot read it ({e.strerror or e}); expected {what}") from None
     if len(data) > cap:
-        raise _too_big(p, "the file", cap, what)
+        raise _too_big(p, "the file", what)
     return data
 
 

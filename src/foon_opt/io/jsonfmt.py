@@ -31,7 +31,7 @@ from ..model import (
     ObjectNode,
     StateLine,
 )
-from .files import parse_json, read_text, source_name, write_atomic
+from .files import Unwritable, parse_json, read_text, source_name, write_atomic
 from .text import IdTable, ParsedFoon
 
 LAYOUTS = ("foon_api", "list")
@@ -314,10 +314,17 @@ def format_foon_api_json(units: Iterable[FunctionalUnit], source: Sequence[str] 
         for line in o.lines:
             st: dict = {"state_id": sids.get(line.word, line.sid), "state_label": line.word}
             if line.kind == RELATION:
-                st["relative_object"] = line.value
+                # The reader takes "{..}" for ingredients and strips one "[..]": wrap values it
+                # would misread (an empty one, foon-111's "on []", or one starting with [ or {).
+                value = line.value
+                st["relative_object"] = f"[{value}]" if not value or value[0] in "[{" else value
             elif line.kind == INGREDIENTS:
                 ingredients = list(line.value)
                 if line.word not in _INGREDIENT_WORDS:
+                    if any("," in item for item in line.value):
+                        raise Unwritable(f"cannot write object {o.describe()[:80]!r} as FOON JSON: an ingredient "
+                                         f"of its state {line.word!r} holds ',', which the '{{a,b}}' form of "
+                                         "that state cannot hold; nothing was written")
                     st["relative_object"] = "{" + ",".join(line.value) + "}"
             states.append(st)
         return {"object_id": oids.get(o.label, o.oid), "object_label": o.label, "object_states": states,
