@@ -152,8 +152,8 @@ def test_hostile_text_files_round_trip_or_are_refused(tmp_path, name):
     try:
         units = read_parsed(path).units
     except ParseError as e:
-        assert str(e).startswith(str(path)) and ("binary" in str(e) or "unbalanced" in str(e)
-                                                 or "unclosed" in str(e)), str(e)
+        assert str(e).startswith(str(path)) and any(w in str(e) for w in (
+            "binary", "control character", "unbalanced", "unclosed", "expected a TAB before it")), str(e)
         return
     check_writers(units, name)
 

@@ -100,6 +100,12 @@ def _read_bytes(path: str | Path, what: str) -> bytes:
     return data
 
 
+# Raw control characters besides TAB and the line ends, and Unicode line separators: no FOON,
+# kitchen, profile or tree file holds one, and echoed to a terminal they can rewrite it.
+_RAW_CONTROL = re.compile("[\x01-\x08\x0b\x0c\x0e-\x1f\x7f-\x9f\u2028\u2029]")
+_NOT_C0 = bytes(b for b in range(256) if not (0x01 <= b <= 0x1f and b not in (0x09, 0x0a, 0x0d) or b == 0x7f))
+
+
 def read_text(path: str | Path, what: str) -> str:
     """Return the text of a regular file (or of standard input for ``-``) with line ends
     normalised to LF.
@@ -107,7 +113,8 @@ def read_text(path: str | Path, what: str) -> str:
     Refused, with a :class:`~foon_opt.errors.ParseError` naming the file and saying what was
     expected (``what``): a missing file, a folder, a FIFO, device or socket, a file larger
     than :func:`max_input_bytes`, a NUL byte anywhere (the message gives its line), text that
-    is not UTF-8 (its line), an empty file.
+    is not UTF-8 (its line), another raw control character or a Unicode line separator (its
+    line; JSON strings may still hold any character as an escape), an empty file.
 
     >>> read_text("/dev/zero", "a FOON file")
     Traceback (most recent call last):
@@ -127,6 +134,14 @@ def read_text(path: str | Path, what: str) -> str:
     except UnicodeDecodeError as e:
         line = data[: e.start].count(b"\n") + 1
         raise ParseError(name, line, f"not UTF-8 text (byte {e.start}); expected {what}") from None
+    suspect = data.translate(None, _NOT_C0) or b"\xc2" in data or b"\xe2\x80\xa8" in data or b"\xe2\x80\xa9" in data
+    bad = _RAW_CONTROL.search(text) if suspect else None        # the byte scan first: it is ten times faster
+    if bad is not None:
+        line = text.count("\n", 0, bad.start()) + 1
+        column = bad.start() - (text.rfind("\n", 0, bad.start()) + 1) + 1
+        raise ParseError(name, line, f"control character U+{ord(bad.group()):04X} at column {column}; expected "
+                                     f"{what} as text (no FOON file holds one; a label that needs one can only "
+                                     "be written in JSON, as an escape)")
     if not text.strip():
         raise ParseError(name, None, f"empty file; expected {what}")
     return text.replace("\r\n", "\n").replace("\r", "\n")

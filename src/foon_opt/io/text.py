@@ -74,11 +74,21 @@ def _check_brackets(text: str, path: str, no: int) -> None:
             raise ParseError(path, no, f"unbalanced '{o}' in {text!r}; expected {o}...{c} closed on the same line")
 
 
+def _check_field(text: str, what: str, marks: str, path: str, no: int) -> None:
+    """A label, motion or state word holds no ``{..}`` (nor, but for state words, ``[..]``):
+    those mark their own TAB-separated field, so one here means a lost TAB."""
+    _check_brackets(text, path, no)
+    hit = next((c for c in text if c in marks), None)
+    if hit is not None:
+        raise ParseError(path, no, f"{hit!r} in the {what} {text[:60]!r}: ingredients {{a,b}} and related objects "
+                                   "[x] go in their own field after a TAB; expected a TAB before it")
+
+
 def _state_line(fields: list[str], sid: str, path: str, no: int) -> StateLine:
     if not fields or not fields[0]:
         raise ParseError(path, no, "expected S<TAB>state")
     word = fields[0].lower()
-    _check_brackets(word, path, no)
+    _check_field(word, "state", "{}", path, no)      # "under [cooking pan]" occurs in course-2021-10
     sid_ = int(sid) if sid else None
     rel = next((f for f in fields[1:] if f), None)
     if rel is None:
@@ -196,7 +206,7 @@ def parse_lines(text: str, path: str, dialect: str = "auto", objects_only: bool 
             flush_obj()
             if not fields or not fields[0]:
                 raise ParseError(path, no, "expected O<TAB>label")
-            _check_brackets(fields[0], path, no)
+            _check_field(fields[0], "label", "{}[]", path, no)
             cur = _Obj(fields[0].lower(), no, int(tag_id) if tag_id else None)
             extra = fields[1:]
             if extra:
@@ -221,6 +231,7 @@ def parse_lines(text: str, path: str, dialect: str = "auto", objects_only: bool 
                 raise ParseError(path, no, "a second M line in one unit; expected // before it")
             if not fields or not fields[0]:
                 raise ParseError(path, no, "expected M<TAB>motion")
+            _check_field(fields[0], "motion", "{}[]", path, no)
             motion = (fields[0].lower(), tuple(f for f in fields[1:] if f), int(tag_id) if tag_id else None)
     if dialect == "auto":
         dialect = "course"
