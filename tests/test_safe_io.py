@@ -16,7 +16,6 @@ import stat
 import subprocess
 import sys
 import time
-from pathlib import Path
 
 import pytest
 from conftest import run_cli
@@ -271,7 +270,7 @@ def test_a_profile_that_gives_one_motion_two_rates_is_refused(tmp_path, text, li
 def test_a_cost_table_that_gives_one_motion_two_costs_is_refused(tmp_path):
     path = tmp_path / "costs.txt"
     path.write_text(f"stir{T}1\nboil{T}2\nstir{T}3\n")
-    with pytest.raises(ParseError, match=r":3: motion 'stir' is given two costs: 1 on line 1 and 3 on line 3"):
+    with pytest.raises(ParseError, match=r":3: 'stir' is given two costs: 1 on line 1 and 3 on line 3"):
         read_costs(path)
 
 

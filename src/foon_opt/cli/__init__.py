@@ -115,7 +115,7 @@ def _occupy(fd: int, force: bool = False) -> bool:
 
 def main(argv: list[str] | None = None) -> int:
     from ..errors import FoonError
-    from ..io.files import Unwritable
+    from ..io.files import Unwritable, reader_warnings
 
     stdin_closed, stdout_closed, stderr_closed = (_occupy(fd) for fd in (0, 1, 2))
     if sys.stderr is None or stderr_closed:     # print(file=None) would go to stdout
@@ -127,7 +127,11 @@ def main(argv: list[str] | None = None) -> int:
         args = build_parser().parse_args(argv)
         console = Console(getattr(args, "quiet", False))
         try:
-            code = args.run(args, console)
+            with reader_warnings(console.quirk):     # a tree file's warnings too, grouped and quiet-able
+                try:
+                    code = args.run(args, console)
+                finally:
+                    console.flush()
         except Unwritable as e:
             where = getattr(args, "output", None) or getattr(args, "out_dir", None) or "standard output"
             print(f"error: {where}: {e}", file=sys.stderr)

@@ -16,6 +16,8 @@ import re
 import stat
 import sys
 import tempfile
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 from ..errors import OutputError, ParseError
@@ -31,6 +33,35 @@ class Unwritable(OutputError):
     """A result its output format cannot hold (a label with a line break in a text format, say),
     found before anything was written. The message names the object; the caller that knows
     the target (a file, standard output) adds it."""
+
+
+_SINKS: list[Callable[[str], None]] = []
+
+
+def reader_warning(message: str) -> None:
+    """Where a reader's warning goes when its caller gave no ``warn``: the innermost sink of
+    :func:`reader_warnings` (the command line's console), else stderr."""
+    if _SINKS:
+        _SINKS[-1](message)
+    else:
+        print(f"warning: {message}", file=sys.stderr)
+
+
+@contextmanager
+def reader_warnings(sink: Callable[[str], None]) -> Iterator[None]:
+    """Send the readers' default warnings to ``sink`` inside the block.
+
+    >>> seen = []
+    >>> with reader_warnings(seen.append):
+    ...     reader_warning("f.txt:3: a quirk")
+    >>> seen
+    ['f.txt:3: a quirk']
+    """
+    _SINKS.append(sink)
+    try:
+        yield
+    finally:
+        _SINKS.pop()
 
 
 def source_name(path: str | Path) -> str:

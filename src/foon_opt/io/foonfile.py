@@ -1,14 +1,13 @@
 """Reading FOONs from any file or folder: the format is detected, or forced by the caller."""
 from __future__ import annotations
 
-import sys
 from collections.abc import Callable, Iterable
 from pathlib import Path
 
 from ..errors import InputError, ParseError
 from ..foon import Foon
 from ..model import IDENTITIES, FunctionalUnit
-from .files import read_text, source_name, write_atomic
+from .files import read_text, reader_warning, source_name, write_atomic
 from .jsonfmt import WHAT as JSON_WHAT
 from .jsonfmt import format_foon_api_json, parse_foon_json
 from .text import WHAT as TEXT_WHAT
@@ -19,9 +18,18 @@ _SUFFIXES = (".txt", ".foon", ".json")
 
 
 def read_parsed(path: str | Path, fmt: str = "auto", identity: str | None = None,
-                quirks: bool = False) -> ParsedFoon:
+                quirks: bool = False, warn: Callable[[str], None] | None = None) -> ParsedFoon:
     """Parse one FOON file (text dialects or JSON), or standard input for ``-``; ``identity``
-    overrides the format's rule."""
+    overrides the format's rule. Its warnings (a file cut inside a unit, a unit without
+    outputs, ...) go to ``warn``, by default :func:`~foon_opt.io.files.reader_warning`, and
+    stay in ``.warnings``."""
+    parsed = _parse(path, fmt, identity, quirks)
+    for w in parsed.warnings:
+        (warn or reader_warning)(w)
+    return parsed
+
+
+def _parse(path: str | Path, fmt: str, identity: str | None, quirks: bool) -> ParsedFoon:
     p = Path(path)
     if fmt not in FORMATS:
         raise InputError(f"unknown format {fmt!r}; choose from {', '.join(FORMATS)}")
@@ -53,15 +61,15 @@ def read_foon(paths: str | Path | Iterable[str | Path], fmt: str = "auto",
     (the finer one), which a warning says. ``quirks`` reads official files as the official
     loader does (:mod:`foon_opt.io.text`). Goal-marked objects become the FOON's ``goals``.
     Warnings (quirks of real files that do not stop the reading) go to ``warn``, by default
-    to stderr.
+    :func:`~foon_opt.io.files.reader_warning` (stderr).
     """
     if isinstance(paths, (str, Path)):
         paths = [paths]
     files: list[Path] = []
     for p in map(Path, paths):
         files.extend(subgraph_files(p) if p.is_dir() else [p])
-    parsed = [read_parsed(f, fmt, identity, quirks) for f in files]
-    warn = warn or (lambda msg: print(f"warning: {msg}", file=sys.stderr))
+    parsed = [_parse(f, fmt, identity, quirks) for f in files]
+    warn = warn or reader_warning
     rules = sorted({pf.identity for pf in parsed})
     if identity is None and len(rules) > 1:
         identity = "official"

@@ -56,6 +56,25 @@ def _describe(value: object) -> str:
     return text if len(text) <= 60 else text[:57] + "..."
 
 
+NODE_KEYS = ("label", "states", "ingredients", "container", "relations", "ingredient_state")
+UNIT_KEYS = ("input_nodes", "motion_node", "output_nodes")
+API_NODE_KEYS = ("object_id", "object_label", "object_states", "ingredients", "object_in_motion", "has_portions")
+API_STATE_KEYS = ("state_id", "state_label", "relative_object")
+API_MOTION_KEYS = ("motion_id", "motion_label", "start_time", "end_time")
+
+
+def unknown_key(d: dict, known: Sequence[str]) -> str | None:
+    """The first key of ``d`` that is not ``known``, with a guess at the one meant:
+    ``"'state' (did you mean 'states'?)"``; None when every key is known."""
+    import difflib
+
+    for key in d:
+        if key not in known:
+            close = difflib.get_close_matches(str(key), known, n=1, cutoff=0.6)
+            return f"{key!r}" + (f" (did you mean {close[0]!r}?)" if close else "")
+    return None
+
+
 def _string(container: dict, key: str, where: str, required: bool = True) -> str | None:
     value = container.get(key)
     if value is None and not required:
@@ -100,6 +119,10 @@ def node_from_dict(node: dict, where: str = "") -> ObjectNode:
     if not isinstance(node, dict) or not isinstance(node.get("label"), str):
         raise ShapeError(f"{where}expected an object {{\"label\": ..., \"states\": [...], "
                          f"\"ingredients\": [...], \"container\": ...}}, got {_describe(node)}")
+    odd = unknown_key(node, NODE_KEYS)
+    if odd is not None:      # a typo ("state") would otherwise drop a field silently
+        raise ShapeError(f"{where}unknown key {odd}; expected the keys {', '.join(NODE_KEYS[:4])} "
+                         f"(and optionally {', '.join(NODE_KEYS[4:])})")
     label = node["label"]
     if not label.strip():
         raise ShapeError(f"{where}expected 'label' to name the object, got an empty string")
@@ -119,10 +142,11 @@ def node_from_dict(node: dict, where: str = "") -> ObjectNode:
     return ObjectNode.make(label.lower(), states, ingredients, relations=relations, ingredient_word=word.lower())
 
 
-def _api_node(node: dict, where: str) -> tuple[ObjectNode, bool | None]:
+def _api_node(node: dict, where: str, odd: list[str]) -> tuple[ObjectNode, bool | None]:
     """A FOON_API node as the lines of an official text object: every state in order, a
     relative object as ``word [x]``, the ingredients on the ``contains`` state (or on the
     state whose relative object is ``{..}``), the object's id kept."""
+    _note_unknown(node, API_NODE_KEYS, where, odd)
     label = _string(node, "object_label", where).strip()
     if not label:
         raise ShapeError(f"{where}expected 'object_label' to name the object, got an empty string")
@@ -140,6 +164,7 @@ def _api_node(node: dict, where: str) -> tuple[ObjectNode, bool | None]:
             st = {"state_label": st}
         if not isinstance(st, dict):
             raise ShapeError(f"{at}expected a state {{\"state_label\": ...}}, got {_describe(st)}")
+        _note_unknown(st, API_STATE_KEYS, at, odd)
         word = _string(st, "state_label", at).strip().lower()
         if not word:
             raise ShapeError(f"{at}expected 'state_label' to name a state, got an empty string")
@@ -183,7 +208,14 @@ def _api_node(node: dict, where: str) -> tuple[ObjectNode, bool | None]:
     return obj, flag
 
 
-def _motion(unit: dict, where: str) -> tuple[str, tuple[str, ...] | None, int | None]:
+def _note_unknown(d: dict, known: Sequence[str], where: str, odd: list[str]) -> None:
+    """The FOON_API layout may carry fields foon_opt does not use: a warning, not an error."""
+    key = unknown_key(d, known)
+    if key is not None:
+        odd.append(f"{where}unknown key {key} ignored")
+
+
+def _motion(unit: dict, where: str, odd: list[str]) -> tuple[str, tuple[str, ...] | None, int | None]:
     if "motion_node" not in unit or unit["motion_node"] is None:
         raise ShapeError(f"{where}expected 'motion_node' (every unit needs a motion)")
     m = unit["motion_node"]
@@ -191,6 +223,7 @@ def _motion(unit: dict, where: str) -> tuple[str, tuple[str, ...] | None, int | 
     if isinstance(m, str):
         label, times = m, None
     elif isinstance(m, dict):
+        _note_unknown(m, API_MOTION_KEYS, f"{where}motion_node: ", odd)
         mid = m.get("motion_id") if isinstance(m.get("motion_id"), int) else None
         label = _string(m, "motion_label", f"{where}motion_node: ")
         times = tuple(str(m[k]).strip() for k in ("start_time", "end_time")
@@ -208,7 +241,11 @@ def _unit(unit: object, i: int, name: str, warnings: list[str], path: str) -> Fu
     if not isinstance(unit, dict):
         raise ShapeError(f"{where}expected a unit {{\"input_nodes\", \"motion_node\", "
                           f"\"output_nodes\"}}, got {_describe(unit)}")
-    motion, times, mid = _motion(unit, where)
+    odd_key = unknown_key(unit, UNIT_KEYS)
+    if odd_key is not None:
+        raise ShapeError(f"{where}unknown key {odd_key}; expected the keys {', '.join(UNIT_KEYS)}")
+    odd: list[str] = []
+    motion, times, mid = _motion(unit, where, odd)
     sides: list[tuple[tuple[ObjectNode, ...], tuple[bool, ...]]] = []
     for side in ("input_nodes", "output_nodes"):
         nodes = unit.get(side)
@@ -221,7 +258,7 @@ def _unit(unit: object, i: int, name: str, warnings: list[str], path: str) -> Fu
             if not isinstance(node, dict):
                 raise ShapeError(f"{at}expected an object node, got {_describe(node)}")
             if "object_label" in node or "object_states" in node:
-                obj, flag = _api_node(node, at)
+                obj, flag = _api_node(node, at, odd)
                 if flag is None and node.get("object_in_motion") is not None:
                     warnings.append(f"{path}: {at}motion flag {node['object_in_motion']!r} "
                                     "is not 0 or 1; read as 0")
@@ -234,6 +271,7 @@ def _unit(unit: object, i: int, name: str, warnings: list[str], path: str) -> Fu
             flags.append(bool(flag))
         sides.append((tuple(objs), tuple(flags)))
     (ins, in_flags), (outs, out_flags) = sides
+    warnings.extend(f"{path}: {w}" for w in odd)
     if not outs:
         warnings.append(f"{path}: unit {i} ('{motion}') has no output objects")
     return FunctionalUnit(ins, motion, outs, in_flags, out_flags, times, name, mid)

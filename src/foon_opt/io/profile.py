@@ -71,8 +71,9 @@ def read_utensils(path: str | Path) -> frozenset[str]:
 
 
 def read_costs(path: str | Path) -> dict[str, float]:
-    """A cost table per motion: ``motion<TAB>cost`` lines (cost >= 0), ``*<TAB>cost`` as default;
-    a motion given two different costs is an error naming both lines."""
+    """A cost table: ``name<TAB>cost`` lines (cost >= 0; a motion's cost, or an object's price
+    for ``explain --prices``), ``*<TAB>cost`` as default; a name given two different costs is
+    an error naming both lines."""
     p = source_name(path)
     out: dict[str, tuple[float, int]] = {}
     for no, raw in enumerate(read_text(path, "a cost table: 'motion<TAB>cost' lines").split("\n"), 1):
@@ -89,7 +90,7 @@ def read_costs(path: str | Path) -> dict[str, float]:
         if not (cost >= 0 and math.isfinite(cost)):
             raise ParseError(p, no, f"cost {fields[1]} must be a finite number >= 0")
         motion = fields[0].lower().rstrip("*").strip() or "*"
-        _once(out, motion, cost, p, no, "the default cost ('*')" if motion == "*" else f"motion {motion!r}", "costs")
+        _once(out, motion, cost, p, no, "the default cost ('*')" if motion == "*" else repr(motion), "costs")
     if not out:
         raise ParseError(p, None, "no costs found; expected 'motion<TAB>cost' lines")
     return {m: c for m, (c, _) in out.items()}

@@ -21,7 +21,8 @@ from pathlib import Path
 
 from ..errors import InputError, ParseError
 from ..model import INGREDIENTS, PLAIN, RELATION, FunctionalUnit, ObjectNode, StateLine
-from .files import Unwritable, read_text, source_name
+from .files import read_text, source_name
+from .writable import TextChecker, check_header
 
 DIALECTS = ("course", "official", "fig3")
 DEFAULT_IDENTITY = {"course": "course", "official": "official", "fig3": "official"}
@@ -271,88 +272,6 @@ def read_objects_text(path: str | Path) -> list[ObjectNode]:
 
 # -- writers -------------------------------------------------------------------------------
 
-# What the text reader cannot give back: line breaks and other control characters (TAB splits
-# fields), Unicode line and paragraph separators, and halves of surrogate pairs.
-_CONTROL = re.compile("[\x00-\x1f\x7f-\x9f\u2028\u2029\ud800-\udfff]")
-_HEADER_CONTROL = re.compile("[\x00-\x08\x0a-\x1f\x7f-\x9f\u2028\u2029\ud800-\udfff]")
-_BRACKETS = re.compile(r"[\[\]{}]")
-_BRACES = re.compile(r"[{}]")
-
-
-def _problem(text: str, kind: str) -> str | None:
-    """Why ``text`` cannot be written as a ``kind`` field of the FOON text formats and read
-    back the same, or None. Kinds: ``label`` (object labels, motions), ``related`` (a related
-    object: may be empty),
-    ``state`` (a state word: balanced ``[..]`` as in course-2021-10's ``under [cooking pan]``),
-    ``item`` (an ingredient), ``field`` (times, goal marks: any case)."""
-    bad = _CONTROL.search(text)
-    if bad is not None:
-        return f"holds the control character {bad.group()!r}"
-    if kind == "item":
-        hit = re.search(r"[,{}\[\]]", text)
-        if hit is not None:
-            return f"holds {hit.group()!r}, which the text formats use to mark ingredient lists"
-    elif not text:
-        return None if kind == "related" else "is empty"      # "on []" occurs in foon-111
-    elif text != text.strip():
-        return "begins or ends with blanks, which the readers strip"
-    elif kind in ("label", "related") and _BRACKETS.search(text):
-        return f"holds {_BRACKETS.search(text).group()!r}, which the text formats use to mark relations and ingredients"
-    elif kind == "state" and (_BRACES.search(text) or text.count("[") != text.count("]")):
-        return "holds '{', '}' or an unbalanced '[', which the text formats use to mark relations and ingredients"
-    if kind != "field" and text != text.lower():
-        return "has capitals, which the readers lower-case"
-    return None
-
-
-class _Checker:
-    """Refuses, before anything is written, any object, motion or field the text formats cannot
-    hold: :class:`~foon_opt.io.files.Unwritable` names the unit and the object. Each distinct
-    string is checked once (a set lookup after that), so checking costs little beside formatting."""
-
-    def __init__(self, dialect: str):
-        self.dialect = dialect
-        self.good: dict[str, set[str]] = {k: set() for k in ("label", "state", "related", "item", "field")}
-
-    def check(self, text: str, kind: str, what: str, i: int, u: FunctionalUnit, o: ObjectNode | None) -> None:
-        why = _problem(text, kind)
-        if why is None:
-            self.good[kind].add(text)
-            return
-        where = f"unit {i + 1} ({u.motion[:60]!r})"
-        if o is not None:
-            desc = o.describe()
-            where += f", object {desc[:80] + '...' if len(desc) > 80 else desc!r}"
-        raise Unwritable(f"cannot write {where} in the {self.dialect} text format: {what} {text[:80]!r} {why}; "
-                         "nothing was written (FOON JSON holds any label: write --format foon-json or "
-                         "--tree-format json)")
-
-    def unit(self, i: int, u: FunctionalUnit) -> None:
-        good = self.good
-        labels, states, related, items, fields = (good[k] for k in ("label", "state", "related", "item", "field"))
-        if u.motion not in labels:
-            self.check(u.motion, "label", "its motion", i, u, None)
-        for t in u.times or ():
-            if t not in fields:
-                self.check(t, "field", "the time", i, u, None)
-        for m in (*u.input_marks, *u.output_marks):
-            if m and m not in fields:
-                self.check(m, "field", "a goal mark", i, u, None)
-        for o in (*u.inputs, *u.outputs):
-            if o.label not in labels:
-                self.check(o.label, "label", "its label", i, u, o)
-            for line in o.lines:
-                if line.word not in states:
-                    self.check(line.word, "state", "the state", i, u, o)
-                if line.kind == RELATION:
-                    if line.value not in related:
-                        self.check(line.value, "related", "the related object", i, u, o)
-                elif line.kind == INGREDIENTS:
-                    for item in line.value:
-                        if item not in items:
-                            self.check(item, "item", "the ingredient", i, u, o)
-
-
 def _state_text(line: StateLine) -> str:
     if line.kind == RELATION:
         return f"{line.word}\t[{line.value}]"
@@ -366,12 +285,7 @@ def _header(units: list[FunctionalUnit], header: list[str] | None, dialect: str)
     than the dialect's own, so that reading the file back gives the same objects (the course
     and official programs skip ``#`` lines)."""
     lines = [l for l in (header or []) if not _IDENTITY_LINE.match(l)]
-    for l in lines:
-        bad = _HEADER_CONTROL.search(l)
-        if not l.startswith("#") or bad is not None:
-            why = f"holds the control character {bad.group()!r}" if bad else "does not start with '#'"
-            raise Unwritable(f"cannot write the header line {l[:80]!r} in the {dialect} text format: it {why}; "
-                             "nothing was written")
+    check_header(lines, dialect)
     rule = next((o.identity for u in units for o in (*u.inputs, *u.outputs)), None)
     if rule is not None and rule != DEFAULT_IDENTITY[dialect]:
         lines.append(f"# Identity:\t{rule}")
@@ -382,7 +296,7 @@ def format_course(units: list[FunctionalUnit], header: list[str] | None = None) 
     """The course text format, laid out as the course programs write task trees: every
     object's state lines as they were read."""
     out = _header(units, header, "course") + ["//"]
-    checker = _Checker("course")
+    checker = TextChecker("course")
 
     def obj(o: ObjectNode) -> None:
         out.append(f"O\t{o.label}")
@@ -443,7 +357,7 @@ def format_official(units: list[FunctionalUnit], header: list[str] | None = None
     gave one (the official code compares ids), flags, goal marks and times as read."""
     oids, sids, mids = IdTable.reserved(units)
     out = _header(units, header, "official") + ["//"]
-    checker = _Checker("official")
+    checker = TextChecker("official")
 
     def obj(o: ObjectNode, moving: bool, mark: str) -> None:
         out.append(f"O{oids.get(o.label, o.oid)}\t{o.label}\t{int(moving)}" + (f"\t{mark}" if mark else ""))
