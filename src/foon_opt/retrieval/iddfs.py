@@ -131,51 +131,76 @@ def iddfs(ctx: Context, goal: int, max_depth: int | None = None) -> tuple[list[i
     return p.post, stats, []
 
 
-def depth_levels(avail: Sequence[bool], producers: Sequence[Sequence[int]], needs: Sequence[Sequence[int]],
-                 outputs: Sequence[Sequence[int]]) -> list[float]:
-    """The smallest depth bound at which each object can be made, for every object at once.
+def backward_cone(goal: int, avail: Sequence[bool], producers: Sequence[Sequence[int]],
+                  needs: Sequence[Sequence[int]]) -> list[int]:
+    """The units that can matter for ``goal``: its producers, their needed inputs' producers,
+    and so on (objects in the kitchen are not followed), in the order found.
+
+    >>> backward_cone(2, [True, False, False], [[], [0], [1]], [(0,), (1,)])
+    [1, 0]
+    """
+    seen_obj, seen_unit, order, stack = {goal}, set(), [], [goal]
+    while stack:
+        o = stack.pop()
+        if avail[o]:
+            continue
+        for u in producers[o]:
+            if u not in seen_unit:
+                seen_unit.add(u)
+                order.append(u)
+                for n in needs[u]:
+                    if n not in seen_obj:
+                        seen_obj.add(n)
+                        stack.append(n)
+    return order
+
+
+def depth_levels(avail: Sequence[bool], needs: Sequence[Sequence[int]], outputs: Sequence[Sequence[int]],
+                 units: Sequence[int] | None = None) -> dict[int, int]:
+    """The smallest depth bound at which each object can be made, using ``units`` (default all).
 
     An object in the kitchen has level 0; another has ``1 + min`` over its producers (that
-    do not need it as an input) of the largest level of the producer's inputs; ``inf`` when
-    no bound makes it. Computed as Knuth's generalisation of Dijkstra's algorithm with
-    ``max`` as the combining function, in buckets by level: linear in the size of the FOON.
+    do not need it as an input) of the largest level of the producer's inputs; an object no
+    bound makes has no entry. Computed as Knuth's generalisation of Dijkstra's algorithm
+    with ``max`` as the combining function, in buckets by level: linear in the size of the
+    units. Levels of the objects of a :func:`backward_cone` need only the cone's units.
 
-    >>> depth_levels([True, False, False], [[], [0], [1]], [(0,), (1,)], [(1,), (2,)])
-    [0, 1, 2]
+    >>> depth_levels([True, False, False], [(0,), (1,)], [(1,), (2,)])
+    {0: 0, 1: 1, 2: 2}
     """
-    n = len(avail)
-    inf = float("inf")
-    level: list[float] = [inf] * n
-    users: list[list[int]] = [[] for _ in range(n)]
-    waiting = [0] * len(needs)
-    for u, ns in enumerate(needs):
-        distinct = set(ns)
+    units = range(len(needs)) if units is None else units
+    level: dict[int, int] = {}
+    users: dict[int, list[int]] = {}
+    waiting: dict[int, int] = {}
+    buckets: list[list[int]] = [[]]
+    for u in units:
+        distinct = set(needs[u])
         waiting[u] = len(distinct)
         for o in distinct:
-            users[o].append(u)
-    buckets: list[list[int]] = [[o for o in range(n) if avail[o]]]
-    for o in buckets[0]:
-        level[o] = 0
+            users.setdefault(o, []).append(u)
+            if avail[o] and o not in level:
+                level[o] = 0
+                buckets[0].append(o)
 
     def fire(u: int, at: int) -> None:
         for o in outputs[u]:
-            if level[o] > at + 1 and o not in needs[u]:   # a unit's own output never serves itself
+            if level.get(o, at + 2) > at + 1 and o not in needs[u]:   # a unit's own output never serves itself
                 level[o] = at + 1
                 while len(buckets) <= at + 1:
                     buckets.append([])
                 buckets[at + 1].append(o)
 
-    for u in range(len(needs)):
+    for u in units:
         if waiting[u] == 0:
             fire(u, 0)
-    settled = [False] * n
+    settled: set[int] = set()
     at = 0
     while at < len(buckets):
         for o in buckets[at]:
-            if settled[o] or level[o] != at:
+            if o in settled or level[o] != at:
                 continue
-            settled[o] = True
-            for u in users[o]:
+            settled.add(o)
+            for u in users.get(o, ()):
                 waiting[u] -= 1
                 if waiting[u] == 0:       # o is its last input to settle: its inputs' largest level is `at`
                     fire(u, at)
@@ -190,22 +215,24 @@ def iddfs_full(ctx: Context, goal: int, max_depth: int | None = None) -> tuple[l
     all solvable within ``d - 1``; the search returns the tree of the shallowest bound, so
     its depth is minimal, which the paper's first-producer program does not guarantee.
     Whether an object is solvable within ``r`` does not depend on the path and grows with
-    ``r``, so the smallest such ``r`` of every object (:func:`depth_levels`) answers every
-    bound at once: the shallowest bound is the goal's level (``stats["bounds_tried"]`` is 1),
-    and the tree is read off the levels exactly as the bound-by-bound search builds it.
+    ``r``, so the smallest such ``r`` of every object of the goal's backward cone
+    (:func:`depth_levels`) answers every bound at once: the shallowest bound is the goal's
+    level (``stats["bounds_tried"]`` is 1), and the tree is read off the levels exactly as the
+    bound-by-bound search builds it.
     """
     avail, producers, needs = ctx.available_list, ctx.foon.producers, ctx.needs
     if avail[goal]:
         return [], {"depth": 0, "expanded": 0, "bounds_tried": 0}, []
-    # A finite level is forward reachability from the kitchen (a unit never serves its own
-    # output, but then that output was reached before it), so no separate check is needed.
-    level = depth_levels(avail, producers, needs, ctx.foon.unit_outputs)
+    # A level exists exactly when forward reachability reaches the object (a unit never serves
+    # its own output, but then that output was reached before it), so no separate check is
+    # needed; only the goal's backward cone of units can matter.
+    inf = float("inf")
+    level = depth_levels(avail, needs, ctx.foon.unit_outputs, backward_cone(goal, avail, producers, needs))
     limit = max_depth or ctx.foon.n_objects + 1
-    expanded = sum(1 for o, lv in enumerate(level) if lv != float("inf") and not avail[o])
-    stats = {"depth": None, "expanded": expanded, "bounds_tried": 1}
-    if level[goal] == float("inf") or level[goal] > limit:
+    stats = {"depth": None, "expanded": sum(1 for o in level if not avail[o]), "bounds_tried": 1}
+    if level.get(goal, inf) > limit:
         return None, stats, []
-    depth = int(level[goal])
+    depth = level[goal]
     stats["depth"] = depth
     choice: dict[tuple[int, int], int] = {}
 
@@ -214,7 +241,7 @@ def iddfs_full(ctx: Context, goal: int, max_depth: int | None = None) -> tuple[l
         key = (o, r)
         if key not in choice:
             choice[key] = next(u for u in producers[o]
-                               if o not in needs[u] and all(level[n] <= r - 1 for n in needs[u]))
+                               if o not in needs[u] and all(level.get(n, inf) <= r - 1 for n in needs[u]))
         return choice[key]
 
     tree: list[int] = []
