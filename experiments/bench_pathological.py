@@ -127,14 +127,14 @@ def bench_million(out: Path) -> list[dict]:
         syn = foon_like(1_000_000, seed=1)
         path = Path(tmp) / "foon.txt"
         path.write_text(format_tree(syn.foon.units, "course"), encoding="utf-8")
-        kitchen = Path(tmp) / "kitchen.json"
+        kitchen, goals = Path(tmp) / "kitchen.json", Path(tmp) / "goals.json"
         import json
         kitchen.write_text(json.dumps([o.to_dict() for o in syn.kitchen]), encoding="utf-8")
-        goal = syn.goals[0].label
+        goals.write_text(json.dumps([syn.goals[0].to_dict()]), encoding="utf-8")
         for what, argv in (("info", ["info", str(path)]),
                            ("retrieve --method ilp", ["retrieve", "--foon", str(path), "--kitchen", str(kitchen),
-                                                      "--goal", goal, "--state", *syn.goals[0].states[:1],
-                                                      "--method", "ilp", "--quiet"])):
+                                                      "--goals", str(goals), "--goal", syn.goals[0].label,
+                                                      "--method", "ilp", "--time-limit", "300", "--quiet"])):
             t0 = time.perf_counter()
             proc = subprocess.run([sys.executable, "-c", MEASURED, *argv], capture_output=True, text=True)
             wall = time.perf_counter() - t0
@@ -174,7 +174,8 @@ def markdown(rows: list[dict], args) -> str:
            "on the 100k-unit chain). Written by experiments/bench_pathological.py.", ""]
     cases = list(dict.fromkeys((r["case"], r["units"]) for r in rows if r["ratio_to_h2"] != ""))
     methods = list(dict.fromkeys(r["method"] for r in rows if r["ratio_to_h2"] != ""))
-    out += ["| case | units | " + " | ".join(methods) + " |", "|---|---:|" + "---:|" * len(methods)]
+    if cases:
+        out += ["| case | units | " + " | ".join(methods) + " |", "|---|---:|" + "---:|" * len(methods)]
     for case, n in cases:
         cells = []
         for m in methods:
@@ -187,10 +188,11 @@ def markdown(rows: list[dict], args) -> str:
                 flag = " **over 10x**" if r["ratio_to_h2"] > 10 else ""
                 cells.append(f"{r['ratio_to_h2']:.2g}x ({r['median_s']:.3g} s){flag}")
         out.append(f"| {case} | {n:,} | " + " | ".join(cells) + " |")
-    out += ["", "Status per case (h2's tree is what the validator judges):", "",
-            "| case | units | method | status | tree units |", "|---|---:|---|---|---:|"]
-    out += [f"| {r['case']} | {r['units']:,} | {r['method']} | {r['status']} | {r['tree_units']} |"
-            for r in rows if r["ratio_to_h2"] != ""]
+    if cases:
+        out += ["", "Status per case (h2's tree is what the validator judges):", "",
+                "| case | units | method | status | tree units |", "|---|---:|---|---|---:|"]
+        out += [f"| {r['case']} | {r['units']:,} | {r['method']} | {r['status']} | {r['tree_units']} |"
+                for r in rows if r["ratio_to_h2"] != ""]
     writer = [r for r in rows if r["method"] == "export --format official"]
     if writer:
         out += ["", "The official writer (linear time: the time per unit stays flat):", "",
@@ -206,8 +208,8 @@ def markdown(rows: list[dict], args) -> str:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--sizes", type=int, nargs="+", default=[1_000, 10_000, 100_000])
-    ap.add_argument("--writer-sizes", type=int, nargs="+", default=[12_500, 25_000, 50_000])
+    ap.add_argument("--sizes", type=int, nargs="*", default=[1_000, 10_000, 100_000])
+    ap.add_argument("--writer-sizes", type=int, nargs="*", default=[12_500, 25_000, 50_000])
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--ilp-limit", type=float, default=120.0, help="seconds for the ILP per goal")
     ap.add_argument("--million", action="store_true", help="also the 1e6-unit FOON-shaped file (minutes)")

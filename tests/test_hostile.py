@@ -158,6 +158,27 @@ def test_hostile_text_files_round_trip_or_are_refused(tmp_path, name):
     check_writers(units, name)
 
 
+@pytest.mark.parametrize("name", list(HOSTILE))
+def test_hostile_kitchen_and_goal_files_are_read_or_refused(tmp_path, name):
+    text = HOSTILE[name]
+    item = {"label": text, "states": [text], "ingredients": [text], "container": text}
+    path = tmp_path / "kitchen.json"
+    path.write_text(json.dumps(["pot", item, text]), encoding="ascii")
+    try:
+        objs = read_objects(path)
+    except ParseError as e:
+        assert name == "surrogate" and str(e).startswith(f"{path}:1: a lone surrogate"), str(e)
+        return
+    assert objs[1].label == text.strip().lower() and objs[2].label == text.strip().lower()
+    if "\t" not in text and "\n" not in text and "\r" not in text and name != "nul":
+        path = tmp_path / "kitchen.txt"             # the same label as a line of a plain kitchen list
+        path.write_text(f"pot\n{text}\n", encoding="utf-8")
+        try:
+            assert read_objects(path)[1].label == text.strip().lower()
+        except ParseError as e:
+            assert str(e).startswith(f"{path}:2: ") and ("control character" in str(e) or "TAB" in str(e)), str(e)
+
+
 def test_a_newline_in_a_json_label_never_becomes_a_line_of_text(tmp_path):
     path = tmp_path / "f.json"
     path.write_text(list_json("label", "egg\n#x"), encoding="utf-8")

@@ -108,6 +108,12 @@ def test_write_errors_name_the_file(tmp_path, where, phrase):
         write_atomic(tmp_path / where, "x\n")
 
 
+@pytest.mark.skipif(not os.path.exists("/dev/full"), reason="no /dev/full")
+def test_a_full_disk_names_the_file():
+    with pytest.raises(OutputError, match="^/dev/full: No space left on device"):
+        write_atomic("/dev/full", "a tree\n")
+
+
 def test_text_that_cannot_be_utf8_is_refused_naming_the_file(tmp_path):
     with pytest.raises(OutputError, match=f"{tmp_path / 'x.txt'}: cannot write"):
         write_atomic(tmp_path / "x.txt", "egg\ud800")

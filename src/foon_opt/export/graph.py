@@ -73,8 +73,17 @@ def foon_graph(foon: Foon, unit_ids: Sequence[int] | None = None, ctx=None, goal
 
 
 def check_xml_text(g) -> None:
-    """Raise :class:`GraphMLError` naming the first node, edge or graph attribute of ``g`` that
-    XML cannot hold as it is (see the module notes)."""
+    r"""Raise :class:`GraphMLError` naming the first node, edge or graph attribute of ``g`` that
+    XML cannot hold as it is (see the module notes).
+
+    >>> import networkx as nx
+    >>> g = nx.DiGraph()
+    >>> g.add_node("o1", label="egg\x1b[31m")
+    >>> check_xml_text(g)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    foon_opt.export.graph.GraphMLError: cannot write node o1 ... holds '\x1b', which XML cannot hold ...
+    """
     def bad(attrs: dict) -> tuple[str, str] | None:
         for key, value in attrs.items():
             if isinstance(value, str) and _NOT_XML.search(value):

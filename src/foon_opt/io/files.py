@@ -65,7 +65,11 @@ def reader_warnings(sink: Callable[[str], None]) -> Iterator[None]:
 
 
 def source_name(path: str | Path) -> str:
-    """The name messages use for an input: the path, or ``<stdin>`` for ``-``."""
+    """The name messages use for an input: the path, or ``<stdin>`` for ``-``.
+
+    >>> source_name("-"), source_name("kitchen.json")
+    ('<stdin>', 'kitchen.json')
+    """
     return "<stdin>" if str(path) == STDIN else str(path)
 
 
@@ -80,7 +84,11 @@ def _limit_mb() -> float:
 
 def max_input_bytes() -> int:
     """The largest input read: ``FOON_OPT_MAX_INPUT_MB`` MiB (default 512; a value that is not
-    a positive number is ignored)."""
+    a positive number is ignored).
+
+    >>> max_input_bytes() == 512 * 2 ** 20 or "FOON_OPT_MAX_INPUT_MB" in os.environ
+    True
+    """
     return int(_limit_mb() * 1024 * 1024)
 
 

@@ -64,8 +64,12 @@ API_MOTION_KEYS = ("motion_id", "motion_label", "start_time", "end_time")
 
 
 def unknown_key(d: dict, known: Sequence[str]) -> str | None:
-    """The first key of ``d`` that is not ``known``, with a guess at the one meant:
-    ``"'state' (did you mean 'states'?)"``; None when every key is known."""
+    """The first key of ``d`` that is not ``known``, with a guess at the one meant; None when
+    every key is known.
+
+    >>> unknown_key({"label": "onion", "state": ["whole"]}, NODE_KEYS)
+    "'state' (did you mean 'states'?)"
+    """
     import difflib
 
     for key in d:

@@ -100,8 +100,14 @@ class TextChecker:
 
 
 def check_header(lines: list[str], dialect: str) -> None:
-    """Header lines are written as they are: each must be one ``#`` line (a FOON_API JSON
-    ``source`` with a line break would otherwise add lines to the file)."""
+    r"""Header lines are written as they are: each must be one ``#`` line (a FOON_API JSON
+    ``source`` with a line break would otherwise add lines to the file).
+
+    >>> check_header(["# Source:\tx\n//"], "course")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    foon_opt.io.files.Unwritable: cannot write the header line ... the control character '\n'; nothing was written
+    """
     for line in lines:
         bad = _HEADER_CONTROL.search(line)
         if not line.startswith("#") or bad is not None:
