@@ -117,10 +117,10 @@ def main(argv: list[str] | None = None) -> int:
     from ..errors import FoonError
     from ..io.files import Unwritable, reader_warnings
 
-    stdin_closed, stdout_closed, stderr_closed = (_occupy(fd) for fd in (0, 1, 2))
+    _, stdout_closed, stderr_closed = (_occupy(fd) for fd in (0, 1, 2))
+    real_stdout, real_stderr = sys.stdout, sys.stderr
     if sys.stderr is None or stderr_closed:     # print(file=None) would go to stdout
         sys.stderr = open(os.devnull, "w")
-    real_stdout = sys.stdout
     out = _Stdout(real_stdout, stdout_closed)
     sys.stdout = out
     try:
@@ -146,7 +146,9 @@ def main(argv: list[str] | None = None) -> int:
             return EXIT_BAD_INPUT
         return code
     finally:
-        sys.stdout = real_stdout
+        if sys.stderr is not real_stderr:
+            sys.stderr.close()
+        sys.stdout, sys.stderr = real_stdout, real_stderr
 
 
 if __name__ == "__main__":
