@@ -31,7 +31,7 @@ from ..model import (
     ObjectNode,
     StateLine,
 )
-from .files import read_text, write_atomic
+from .files import Unwritable, parse_json, read_text, source_name, write_atomic
 from .text import IdTable, ParsedFoon
 
 LAYOUTS = ("foon_api", "list")
@@ -46,8 +46,37 @@ class ShapeError(ValueError):
 
 
 def _describe(value: object) -> str:
-    text = json.dumps(value, ensure_ascii=False) if not isinstance(value, str) else repr(value)
+    """A short description of a JSON value for messages (never walks a nested value)."""
+    if isinstance(value, list):
+        return f"a list of {len(value)} item{'s' if len(value) != 1 else ''}" if value else "[]"
+    if isinstance(value, dict):
+        keys = ", ".join(repr(k) for k in list(value)[:4]) + (", ..." if len(value) > 4 else "")
+        return f"an object with keys {keys}" if value else "{}"
+    text = repr(value) if isinstance(value, str) else json.dumps(value)
     return text if len(text) <= 60 else text[:57] + "..."
+
+
+NODE_KEYS = ("label", "states", "ingredients", "container", "relations", "ingredient_state")
+UNIT_KEYS = ("input_nodes", "motion_node", "output_nodes")
+API_NODE_KEYS = ("object_id", "object_label", "object_states", "ingredients", "object_in_motion", "has_portions")
+API_STATE_KEYS = ("state_id", "state_label", "relative_object")
+API_MOTION_KEYS = ("motion_id", "motion_label", "start_time", "end_time")
+
+
+def unknown_key(d: dict, known: Sequence[str]) -> str | None:
+    """The first key of ``d`` that is not ``known``, with a guess at the one meant; None when
+    every key is known.
+
+    >>> unknown_key({"label": "onion", "state": ["whole"]}, NODE_KEYS)
+    "'state' (did you mean 'states'?)"
+    """
+    import difflib
+
+    for key in d:
+        if key not in known:
+            close = difflib.get_close_matches(str(key), known, n=1, cutoff=0.6)
+            return f"{key!r}" + (f" (did you mean {close[0]!r}?)" if close else "")
+    return None
 
 
 def _string(container: dict, key: str, where: str, required: bool = True) -> str | None:
@@ -94,6 +123,10 @@ def node_from_dict(node: dict, where: str = "") -> ObjectNode:
     if not isinstance(node, dict) or not isinstance(node.get("label"), str):
         raise ShapeError(f"{where}expected an object {{\"label\": ..., \"states\": [...], "
                          f"\"ingredients\": [...], \"container\": ...}}, got {_describe(node)}")
+    odd = unknown_key(node, NODE_KEYS)
+    if odd is not None:      # a typo ("state") would otherwise drop a field silently
+        raise ShapeError(f"{where}unknown key {odd}; expected the keys {', '.join(NODE_KEYS[:4])} "
+                         f"(and optionally {', '.join(NODE_KEYS[4:])})")
     label = node["label"]
     if not label.strip():
         raise ShapeError(f"{where}expected 'label' to name the object, got an empty string")
@@ -113,11 +146,14 @@ def node_from_dict(node: dict, where: str = "") -> ObjectNode:
     return ObjectNode.make(label.lower(), states, ingredients, relations=relations, ingredient_word=word.lower())
 
 
-def _api_node(node: dict, where: str) -> tuple[ObjectNode, bool | None]:
+def _api_node(node: dict, where: str, odd: list[str]) -> tuple[ObjectNode, bool | None]:
     """A FOON_API node as the lines of an official text object: every state in order, a
     relative object as ``word [x]``, the ingredients on the ``contains`` state (or on the
     state whose relative object is ``{..}``), the object's id kept."""
-    label = _string(node, "object_label", where)
+    _note_unknown(node, API_NODE_KEYS, where, odd)
+    label = _string(node, "object_label", where).strip()
+    if not label:
+        raise ShapeError(f"{where}expected 'object_label' to name the object, got an empty string")
     raw_states = node.get("object_states")
     if raw_states is None:
         raw_states = []
@@ -132,7 +168,10 @@ def _api_node(node: dict, where: str) -> tuple[ObjectNode, bool | None]:
             st = {"state_label": st}
         if not isinstance(st, dict):
             raise ShapeError(f"{at}expected a state {{\"state_label\": ...}}, got {_describe(st)}")
+        _note_unknown(st, API_STATE_KEYS, at, odd)
         word = _string(st, "state_label", at).strip().lower()
+        if not word:
+            raise ShapeError(f"{at}expected 'state_label' to name a state, got an empty string")
         rel = _string(st, "relative_object", at, required=False)
         rel = rel.strip() if rel else ""
         sid = st.get("state_id") if isinstance(st.get("state_id"), int) else None
@@ -173,7 +212,14 @@ def _api_node(node: dict, where: str) -> tuple[ObjectNode, bool | None]:
     return obj, flag
 
 
-def _motion(unit: dict, where: str) -> tuple[str, tuple[str, ...] | None, int | None]:
+def _note_unknown(d: dict, known: Sequence[str], where: str, odd: list[str]) -> None:
+    """The FOON_API layout may carry fields foon_opt does not use: a warning, not an error."""
+    key = unknown_key(d, known)
+    if key is not None:
+        odd.append(f"{where}unknown key {key} ignored")
+
+
+def _motion(unit: dict, where: str, odd: list[str]) -> tuple[str, tuple[str, ...] | None, int | None]:
     if "motion_node" not in unit or unit["motion_node"] is None:
         raise ShapeError(f"{where}expected 'motion_node' (every unit needs a motion)")
     m = unit["motion_node"]
@@ -181,6 +227,7 @@ def _motion(unit: dict, where: str) -> tuple[str, tuple[str, ...] | None, int | 
     if isinstance(m, str):
         label, times = m, None
     elif isinstance(m, dict):
+        _note_unknown(m, API_MOTION_KEYS, f"{where}motion_node: ", odd)
         mid = m.get("motion_id") if isinstance(m.get("motion_id"), int) else None
         label = _string(m, "motion_label", f"{where}motion_node: ")
         times = tuple(str(m[k]).strip() for k in ("start_time", "end_time")
@@ -198,7 +245,11 @@ def _unit(unit: object, i: int, name: str, warnings: list[str], path: str) -> Fu
     if not isinstance(unit, dict):
         raise ShapeError(f"{where}expected a unit {{\"input_nodes\", \"motion_node\", "
                           f"\"output_nodes\"}}, got {_describe(unit)}")
-    motion, times, mid = _motion(unit, where)
+    odd_key = unknown_key(unit, UNIT_KEYS)
+    if odd_key is not None:
+        raise ShapeError(f"{where}unknown key {odd_key}; expected the keys {', '.join(UNIT_KEYS)}")
+    odd: list[str] = []
+    motion, times, mid = _motion(unit, where, odd)
     sides: list[tuple[tuple[ObjectNode, ...], tuple[bool, ...]]] = []
     for side in ("input_nodes", "output_nodes"):
         nodes = unit.get(side)
@@ -211,7 +262,7 @@ def _unit(unit: object, i: int, name: str, warnings: list[str], path: str) -> Fu
             if not isinstance(node, dict):
                 raise ShapeError(f"{at}expected an object node, got {_describe(node)}")
             if "object_label" in node or "object_states" in node:
-                obj, flag = _api_node(node, at)
+                obj, flag = _api_node(node, at, odd)
                 if flag is None and node.get("object_in_motion") is not None:
                     warnings.append(f"{path}: {at}motion flag {node['object_in_motion']!r} "
                                     "is not 0 or 1; read as 0")
@@ -224,6 +275,7 @@ def _unit(unit: object, i: int, name: str, warnings: list[str], path: str) -> Fu
             flags.append(bool(flag))
         sides.append((tuple(objs), tuple(flags)))
     (ins, in_flags), (outs, out_flags) = sides
+    warnings.extend(f"{path}: {w}" for w in odd)
     if not outs:
         warnings.append(f"{path}: unit {i} ('{motion}') has no output objects")
     return FunctionalUnit(ins, motion, outs, in_flags, out_flags, times, name, mid)
@@ -234,10 +286,7 @@ def parse_foon_json(text: str, path: str, identity: str | None = None) -> Parsed
 
     Objects are compared under ``identity``; by default ``course`` for the bare list (the
     json-subgraphs revision keeps one container) and ``official`` for the FOON_API layout."""
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as e:
-        raise ParseError(path, e.lineno, f"invalid JSON ({e.msg}, column {e.colno}); expected {WHAT}") from None
+    data = parse_json(text, path, WHAT)
     header: list[str] = []
     if isinstance(data, list):
         dialect, raw_units = "json", data
@@ -280,7 +329,7 @@ def parse_foon_json(text: str, path: str, identity: str | None = None) -> Parsed
 
 def read_foon_json(path: str | Path, identity: str | None = None) -> ParsedFoon:
     """Read a FOON JSON file; ``dialect`` is ``"json"`` (bare list) or ``"foon_api_json"``."""
-    return parse_foon_json(read_text(path, WHAT), str(path), identity)
+    return parse_foon_json(read_text(path, WHAT), source_name(path), identity)
 
 
 # -- writers -------------------------------------------------------------------------------
@@ -307,10 +356,17 @@ def format_foon_api_json(units: Iterable[FunctionalUnit], source: Sequence[str] 
         for line in o.lines:
             st: dict = {"state_id": sids.get(line.word, line.sid), "state_label": line.word}
             if line.kind == RELATION:
-                st["relative_object"] = line.value
+                # The reader takes "{..}" for ingredients and strips one "[..]": wrap values it
+                # would misread (an empty one, foon-111's "on []", or one starting with [ or {).
+                value = line.value
+                st["relative_object"] = f"[{value}]" if not value or value[0] in "[{" else value
             elif line.kind == INGREDIENTS:
                 ingredients = list(line.value)
                 if line.word not in _INGREDIENT_WORDS:
+                    if any("," in item for item in line.value):
+                        raise Unwritable(f"cannot write object {o.describe()[:80]!r} as FOON JSON: an ingredient "
+                                         f"of its state {line.word!r} holds ',', which the '{{a,b}}' form of "
+                                         "that state cannot hold; nothing was written")
                     st["relative_object"] = "{" + ",".join(line.value) + "}"
             states.append(st)
         return {"object_id": oids.get(o.label, o.oid), "object_label": o.label, "object_states": states,

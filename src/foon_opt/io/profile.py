@@ -7,7 +7,7 @@ from pathlib import Path
 
 from ..errors import ParseError
 from ..profile import Profile
-from .files import read_text
+from .files import read_text, source_name
 
 WHAT = "a success-rate profile: 'motion<TAB>rate' lines, optionally 'motion<TAB>object<TAB>rate'"
 
@@ -22,12 +22,26 @@ def _rate(text: str, path: str, no: int) -> float:
     return r
 
 
+def _once(seen: dict, key, value: float, path: str, no: int, what: str, noun: str = "rates") -> None:
+    """Record ``key -> value`` from line ``no``; a second line giving another value is an error
+    naming both lines (the same value twice is harmless)."""
+    if key in seen and seen[key][0] != value:
+        first_value, first_line = seen[key]
+        raise ParseError(path, no, f"{what} is given two {noun}: {first_value:g} on line {first_line} and "
+                                   f"{value:g} on line {no}; keep one line for it")
+    seen.setdefault(key, (value, no))
+
+
 def read_profile(path: str | Path) -> Profile:
-    """Read ``motion.txt``-style files; ``*<TAB>rate`` sets the rate of unlisted motions."""
-    p = str(path)
-    rates: dict[str, float] = {}
-    overrides: dict[tuple[str, str], float] = {}
-    default = None
+    """Read ``motion.txt``-style files; ``*<TAB>rate`` sets the rate of unlisted motions.
+
+    A motion (``pour`` and ``pour*`` are one motion), a motion and object pair, or the ``*``
+    default given two different rates is an error naming both lines.
+    """
+    p = source_name(path)
+    rates: dict[str, tuple[float, int]] = {}
+    overrides: dict[tuple[str, str], tuple[float, int]] = {}
+    default: dict[str, tuple[float, int]] = {}
     for no, raw in enumerate(read_text(path, WHAT).split("\n"), 1):
         line = raw.strip()
         if not line or line.startswith("#"):
@@ -36,18 +50,18 @@ def read_profile(path: str | Path) -> Profile:
         if len(fields) == 2:
             motion, rate = fields[0].lower().rstrip("*").strip(), _rate(fields[1], p, no)
             if motion == "":
-                default = rate
-            elif motion in rates and rates[motion] != rate:
-                raise ParseError(p, no, f"motion {motion!r} is given two rates; keep one line per motion")
+                _once(default, "*", rate, p, no, "the default rate ('*')")
             else:
-                rates[motion] = rate
+                _once(rates, motion, rate, p, no, f"motion {motion!r}")
         elif len(fields) == 3:
-            overrides[(fields[0].lower().rstrip("*").strip(), fields[1].lower())] = _rate(fields[2], p, no)
+            key = (fields[0].lower().rstrip("*").strip(), fields[1].lower())
+            _once(overrides, key, _rate(fields[2], p, no), p, no, f"motion {key[0]!r} with object {key[1]!r}")
         else:
             raise ParseError(p, no, f"expected 'motion<TAB>rate' or 'motion<TAB>object<TAB>rate', got {line[:50]!r}")
-    if not rates and default is None:
+    if not rates and not default:
         raise ParseError(p, None, f"no rates found; expected {WHAT}")
-    return Profile(rates, overrides, default, p)
+    return Profile({m: r for m, (r, _) in rates.items()}, {k: r for k, (r, _) in overrides.items()},
+                   default["*"][0] if default else None, p)
 
 
 def read_utensils(path: str | Path) -> frozenset[str]:
@@ -76,16 +90,20 @@ def nonnegative(text: str, path: str, no: int, what: str = "cost") -> float:
 
 
 def read_costs(path: str | Path) -> dict[str, float]:
-    """A cost table per motion: ``motion<TAB>cost`` lines (cost >= 0), ``*<TAB>cost`` as default."""
-    p = str(path)
-    out: dict[str, float] = {}
+    """A cost table: ``name<TAB>cost`` lines (cost >= 0; a motion's cost, or an object's price
+    for ``explain --prices``), ``*<TAB>cost`` as default; a name given two different costs is
+    an error naming both lines."""
+    p = source_name(path)
+    out: dict[str, tuple[float, int]] = {}
     for no, fields, line in table_rows(path, "a cost table: 'motion<TAB>cost' lines"):
         if len(fields) != 2:
             raise ParseError(p, no, f"expected 'motion<TAB>cost', got {line[:50]!r}")
-        out[fields[0].lower().rstrip("*").strip() or "*"] = nonnegative(fields[1], p, no)
+        motion = fields[0].lower().rstrip("*").strip() or "*"
+        _once(out, motion, nonnegative(fields[1], p, no), p, no,
+              "the default cost ('*')" if motion == "*" else repr(motion), "costs")
     if not out:
         raise ParseError(p, None, "no costs found; expected 'motion<TAB>cost' lines")
-    return out
+    return {m: c for m, (c, _) in out.items()}
 
 HUMAN_WHAT = "a human-cost table: 'motion<TAB>cost' or 'motion<TAB>cost<TAB>rate' lines, '*' for the default"
 
@@ -93,7 +111,8 @@ HUMAN_WHAT = "a human-cost table: 'motion<TAB>cost' or 'motion<TAB>cost<TAB>rate
 def read_human_costs(path: str | Path) -> tuple[dict[str, float], dict[str, float]]:
     """A human's cost per motion, and optionally the human's success rate: ``motion<TAB>cost``
     or ``motion<TAB>cost<TAB>rate`` lines (cost >= 0, rate in (0, 1]); ``*`` sets the default
-    of either. A motion without a rate (and no ``*`` rate) is done by a human with rate 1.
+    of either. A motion without a rate (and no ``*`` rate) is done by a human with rate 1; a
+    motion given two different costs or rates is an error naming both lines.
 
     Returns
     -------
@@ -106,19 +125,16 @@ def read_human_costs(path: str | Path) -> tuple[dict[str, float], dict[str, floa
     >>> read_human_costs(f)
     ({'*': 5.0, 'slice': 1.0}, {'slice': 0.95})
     """
-    p = str(path)
-    costs: dict[str, float] = {}
-    rates: dict[str, float] = {}
+    p = source_name(path)
+    costs: dict[str, tuple[float, int]] = {}
+    rates: dict[str, tuple[float, int]] = {}
     for no, fields, line in table_rows(path, HUMAN_WHAT):
         if len(fields) not in (2, 3):
             raise ParseError(p, no, f"expected 'motion<TAB>cost' or 'motion<TAB>cost<TAB>rate', got {line[:50]!r}")
         motion = fields[0].lower().rstrip("*").strip() or "*"
-        cost = nonnegative(fields[1], p, no, "human cost")
-        if motion in costs and costs[motion] != cost:
-            raise ParseError(p, no, f"motion {motion!r} is given two human costs; keep one line per motion")
-        costs[motion] = cost
+        _once(costs, motion, nonnegative(fields[1], p, no, "human cost"), p, no, repr(motion), "human costs")
         if len(fields) == 3:
-            rates[motion] = _rate(fields[2], p, no)
+            _once(rates, motion, _rate(fields[2], p, no), p, no, repr(motion), "human rates")
     if not costs:
         raise ParseError(p, None, f"no human costs found; expected {HUMAN_WHAT}")
-    return costs, rates
+    return {m: c for m, (c, _) in costs.items()}, {m: r for m, (r, _) in rates.items()}

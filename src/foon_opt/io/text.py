@@ -21,7 +21,8 @@ from pathlib import Path
 
 from ..errors import InputError, ParseError
 from ..model import INGREDIENTS, PLAIN, RELATION, FunctionalUnit, ObjectNode, StateLine
-from .files import read_text
+from .files import read_text, source_name
+from .writable import TextChecker, check_header
 
 DIALECTS = ("course", "official", "fig3")
 DEFAULT_IDENTITY = {"course": "course", "official": "official", "fig3": "official"}
@@ -74,11 +75,21 @@ def _check_brackets(text: str, path: str, no: int) -> None:
             raise ParseError(path, no, f"unbalanced '{o}' in {text!r}; expected {o}...{c} closed on the same line")
 
 
+def _check_field(text: str, what: str, marks: str, path: str, no: int) -> None:
+    """A label, motion or state word holds no ``{..}`` (nor, but for state words, ``[..]``):
+    those mark their own TAB-separated field, so one here means a lost TAB."""
+    _check_brackets(text, path, no)
+    hit = next((c for c in text if c in marks), None)
+    if hit is not None:
+        raise ParseError(path, no, f"{hit!r} in the {what} {text[:60]!r}: ingredients {{a,b}} and related objects "
+                                   "[x] go in their own field after a TAB; expected a TAB before it")
+
+
 def _state_line(fields: list[str], sid: str, path: str, no: int) -> StateLine:
     if not fields or not fields[0]:
         raise ParseError(path, no, "expected S<TAB>state")
     word = fields[0].lower()
-    _check_brackets(word, path, no)
+    _check_field(word, "state", "{}", path, no)      # "under [cooking pan]" occurs in course-2021-10
     sid_ = int(sid) if sid else None
     rel = next((f for f in fields[1:] if f), None)
     if rel is None:
@@ -196,7 +207,7 @@ def parse_lines(text: str, path: str, dialect: str = "auto", objects_only: bool 
             flush_obj()
             if not fields or not fields[0]:
                 raise ParseError(path, no, "expected O<TAB>label")
-            _check_brackets(fields[0], path, no)
+            _check_field(fields[0], "label", "{}[]", path, no)
             cur = _Obj(fields[0].lower(), no, int(tag_id) if tag_id else None)
             extra = fields[1:]
             if extra:
@@ -221,6 +232,7 @@ def parse_lines(text: str, path: str, dialect: str = "auto", objects_only: bool 
                 raise ParseError(path, no, "a second M line in one unit; expected // before it")
             if not fields or not fields[0]:
                 raise ParseError(path, no, "expected M<TAB>motion")
+            _check_field(fields[0], "motion", "{}[]", path, no)
             motion = (fields[0].lower(), tuple(f for f in fields[1:] if f), int(tag_id) if tag_id else None)
     if dialect == "auto":
         dialect = "course"
@@ -249,12 +261,12 @@ def parse_lines(text: str, path: str, dialect: str = "auto", objects_only: bool 
 def read_foon_text(path: str | Path, dialect: str = "auto", identity: str | None = None,
                    quirks: bool = False) -> ParsedFoon:
     """Read one FOON text file in any of the three dialects."""
-    return parse_lines(read_text(path, WHAT), str(path), dialect, identity=identity, quirks=quirks)
+    return parse_lines(read_text(path, WHAT), source_name(path), dialect, identity=identity, quirks=quirks)
 
 
 def read_objects_text(path: str | Path) -> list[ObjectNode]:
     """Read a list of objects as O/S lines (course-2021-09 ``kitchen.txt``, ``goal_nodes.txt``)."""
-    parsed = parse_lines(read_text(path, "objects as O/S lines"), str(path), "auto", objects_only=True)
+    parsed = parse_lines(read_text(path, "objects as O/S lines"), source_name(path), "auto", objects_only=True)
     return parsed.objects
 
 
@@ -273,6 +285,7 @@ def _header(units: list[FunctionalUnit], header: list[str] | None, dialect: str)
     than the dialect's own, so that reading the file back gives the same objects (the course
     and official programs skip ``#`` lines)."""
     lines = [l for l in (header or []) if not _IDENTITY_LINE.match(l)]
+    check_header(lines, dialect)
     rule = next((o.identity for u in units for o in (*u.inputs, *u.outputs)), None)
     if rule is not None and rule != DEFAULT_IDENTITY[dialect]:
         lines.append(f"# Identity:\t{rule}")
@@ -283,12 +296,14 @@ def format_course(units: list[FunctionalUnit], header: list[str] | None = None) 
     """The course text format, laid out as the course programs write task trees: every
     object's state lines as they were read."""
     out = _header(units, header, "course") + ["//"]
+    checker = TextChecker("course")
 
     def obj(o: ObjectNode) -> None:
         out.append(f"O\t{o.label}")
         out.extend(f"S\t{_state_text(s)}" for s in o.lines)
 
-    for u in units:
+    for i, u in enumerate(units):
+        checker.unit(i, u)
         for o in u.inputs:
             obj(o)
         out.append(f"M\t{u.motion}")
@@ -342,6 +357,7 @@ def format_official(units: list[FunctionalUnit], header: list[str] | None = None
     gave one (the official code compares ids), flags, goal marks and times as read."""
     oids, sids, mids = IdTable.reserved(units)
     out = _header(units, header, "official") + ["//"]
+    checker = TextChecker("official")
 
     def obj(o: ObjectNode, moving: bool, mark: str) -> None:
         out.append(f"O{oids.get(o.label, o.oid)}\t{o.label}\t{int(moving)}" + (f"\t{mark}" if mark else ""))
@@ -350,7 +366,8 @@ def format_official(units: list[FunctionalUnit], header: list[str] | None = None
     def at(values: tuple, i: int, default):
         return values[i] if i < len(values) else default
 
-    for u in units:
+    for k, u in enumerate(units):
+        checker.unit(k, u)
         for i, o in enumerate(u.inputs):
             obj(o, at(u.input_moving, i, False), at(u.input_marks, i, ""))
         times = "\t".join(u.times) if u.times else "Assumed\tAssumed"
