@@ -17,7 +17,8 @@ from foon_opt.model import FunctionalUnit as U
 from foon_opt.model import ObjectNode
 from foon_opt.profile import Profile
 from foon_opt.retrieval.avoid import Avoidance, restricted_view
-from foon_opt.retrieval.variants import read_patterns, retrieve_variants, why_blocked
+from foon_opt.io.patterns import read_patterns
+from foon_opt.retrieval.variants import retrieve_variants, why_blocked
 
 o = ObjectNode.make
 HEURISTICS = ("iddfs", "iddfs-full", "h1", "h2")

@@ -270,7 +270,7 @@ def chosen_variants(args, ws) -> list | None:
     (one object) and only restricts the tree."""
     from ..goals import GoalPattern
     from ..retrieval.avoid import Avoidance
-    from ..retrieval.variants import read_patterns
+    from ..io.patterns import read_patterns
 
     if not asks_variants(args):
         return None

@@ -18,7 +18,6 @@ Every tree is validated on the real FOON; when no tree exists the report says wh
 """
 from __future__ import annotations
 
-import json
 import time
 from collections import Counter
 from collections.abc import Sequence
@@ -26,7 +25,6 @@ from dataclasses import dataclass, field, fields, replace
 
 from ..errors import InputError
 from ..goals import GoalPattern
-from ..io.files import read_text
 from ..model import ObjectNode
 from ..planning.bounds import relevant_units
 from ..planning.limits import Limits
@@ -39,7 +37,7 @@ from .ilp import claim, objective_costs, solution_stats
 from .result import Result, finish, result_text
 from .unreachable import is_reachable, unreachable_message
 
-__all__ = ["Variant", "VariantResult", "read_patterns", "retrieve_variants", "variant_text", "why_blocked"]
+__all__ = ["Variant", "VariantResult", "retrieve_variants", "variant_text", "why_blocked"]
 
 
 @dataclass
@@ -317,33 +315,6 @@ def _per_match(ctx, matches, avoid, method, objective, costs, extra, run, option
 
 
 # -- reading and reporting -------------------------------------------------------------------------
-
-def read_patterns(path) -> list[GoalPattern]:
-    """A patterns file: a JSON list of patterns (or ``{"patterns": [...]}``), each
-    ``{"label", "with", "without", "avoid_motions", "states", "container"}`` (only ``label``
-    is required; see :class:`~foon_opt.goals.GoalPattern`).
-
-    >>> import json, pathlib, tempfile
-    >>> f = pathlib.Path(tempfile.mkdtemp()) / "patterns.json"
-    >>> _ = f.write_text(json.dumps([{"label": "salad bowl", "with": ["avocado"], "without": ["black pepper"]}]))
-    >>> read_patterns(f)[0].describe()
-    'salad bowl with avocado; without black pepper'
-    """
-    what = 'a JSON list of goal patterns ({"label": ..., "with": [...], "without": [...]})'
-    text = read_text(path, what)
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as e:
-        from ..errors import ParseError
-        raise ParseError(str(path), e.lineno, f"invalid JSON ({e.msg}); expected {what}") from None
-    if isinstance(data, dict) and "patterns" in data:
-        data = data["patterns"]
-    if isinstance(data, dict):
-        data = [data]
-    if not isinstance(data, list) or not data:
-        raise InputError(f"{path}: expected {what}")
-    return [GoalPattern.from_dict(d, f"{path}: pattern {i + 1}: ") for i, d in enumerate(data)]
-
 
 def variant_text(res: VariantResult, recipe=None) -> str:
     """The report of a variant retrieval: :func:`~.result.result_text`, with the pattern, the
