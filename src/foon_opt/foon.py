@@ -55,21 +55,73 @@ class Foon:
         if identity is None:
             identity = next((o.identity for u in units for o in (*u.inputs, *u.outputs)), "course")
         units = [u.with_identity(identity) for u in units]
-        kept: list[FunctionalUnit] = []
-        seen: set[FunctionalUnit] = set()
-        dropped = 0
-        for u in units:
-            if u in seen:
-                dropped += 1
-                continue
-            seen.add(u)
-            kept.append(u)
+        # Objects get their ids first, then a unit is a duplicate when its motion and its sets of
+        # input and output ids are a kept unit's (the unit identity rule, on ids: the key of
+        # each object is compared once, when it gets its id). A duplicate's objects all
+        # belong to the unit it repeats, so no object gets its id from a dropped unit.
         object_id: dict[ObjectNode, int] = {}
+        number = object_id.setdefault
+        kept: list[FunctionalUnit] = []
         ins: list[tuple[int, ...]] = []
         outs: list[tuple[int, ...]] = []
-        for u in kept:
-            ins.append(tuple(dict.fromkeys(object_id.setdefault(o, len(object_id)) for o in u.inputs)))
-            outs.append(tuple(dict.fromkeys(object_id.setdefault(o, len(object_id)) for o in u.outputs)))
+        seen: set[tuple] = set()
+        for u in units:
+            i = tuple(dict.fromkeys([number(o, len(object_id)) for o in u.inputs]))
+            out = tuple(dict.fromkeys([number(o, len(object_id)) for o in u.outputs]))
+            key = (u.motion, frozenset(i), frozenset(out))
+            if key in seen:
+                continue
+            seen.add(key)
+            kept.append(u)
+            ins.append(i)
+            outs.append(out)
+        return cls._assemble(kept, object_id, ins, outs, len(units) - len(kept), sources, identity, dialects,
+                             goals, goal_files)
+
+    @classmethod
+    def from_numbered(cls, parts: Iterable[tuple[list[FunctionalUnit], list[ObjectNode], list[tuple[int, ...]],
+                                                 list[tuple[int, ...]]]], sources: Iterable[str] = (), *,
+                      identity: str, dialects: Iterable[str] = (), goals: Iterable[ObjectNode] = (),
+                      goal_files: dict[ObjectNode, str] | None = None) -> "Foon":
+        """:meth:`from_units` for units whose objects are numbered already: each part is (units,
+        the distinct objects under ``identity`` in order of first use, each unit's input ids,
+        each unit's output ids), as the text reader gives them. The same FOON as
+        :meth:`from_units` of all the units, with each object compared once per part.
+
+        >>> from foon_opt.model import ObjectNode as O, FunctionalUnit as U
+        >>> cup, tea = O.make("cup", ["empty"]), O.make("cup", ingredients=["tea"])
+        >>> f = Foon.from_numbered([([U((cup,), "pour", (tea,))], [cup, tea], [(0,)], [(1,)])], identity="course")
+        >>> f.unit_inputs, f.unit_outputs
+        ([(0,)], [(1,)])
+        """
+        object_id: dict[ObjectNode, int] = {}
+        kept: list[FunctionalUnit] = []
+        ins: list[tuple[int, ...]] = []
+        outs: list[tuple[int, ...]] = []
+        seen: set[tuple] = set()
+        total = 0
+        for units, objects, part_ins, part_outs in parts:
+            total += len(units)
+            if object_id:
+                number = object_id.setdefault
+                new = [number(o, len(object_id)) for o in objects]
+                part_ins = [tuple(dict.fromkeys([new[j] for j in t])) for t in part_ins]
+                part_outs = [tuple(dict.fromkeys([new[j] for j in t])) for t in part_outs]
+            else:
+                object_id = dict(zip(objects, range(len(objects))))
+            for u, i, out in zip(units, part_ins, part_outs):
+                key = (u.motion, frozenset(i), frozenset(out))
+                if key in seen:
+                    continue
+                seen.add(key)
+                kept.append(u)
+                ins.append(i)
+                outs.append(out)
+        return cls._assemble(kept, object_id, ins, outs, total - len(kept), sources, identity, dialects, goals,
+                             goal_files)
+
+    @classmethod
+    def _assemble(cls, kept, object_id, ins, outs, dropped, sources, identity, dialects, goals, goal_files):
         prod: list[list[int]] = [[] for _ in object_id]
         cons: list[list[int]] = [[] for _ in object_id]
         for uid, (i, o) in enumerate(zip(ins, outs)):

@@ -66,14 +66,17 @@ def identity_key(identity: str, label: str, lines: tuple[StateLine, ...]) -> tup
     ingredients: tuple[str, ...] = ()
     if identity == "course":
         states, container = [], ""
-        for line in lines:
-            if line.kind == PLAIN:
-                states.append(line.word)
-            elif line.kind == RELATION:
-                container = line.value
+        for word, kind, value, _ in lines:
+            if kind == PLAIN:
+                states.append(word)
+            elif kind == RELATION:
+                container = value
             else:
-                ingredients = _items(line)
-        return ("course", label, tuple(sorted(states)), ingredients, container)
+                ingredients = value
+        ingredients = tuple(sorted([s.strip() for s in ingredients])) if ingredients else ()
+        if len(states) > 1:
+            states.sort()
+        return ("course", label, tuple(states), ingredients, container)
     if identity == "official":
         pairs = set()
         for line in lines:
@@ -103,9 +106,14 @@ class ObjectNode:
                  oid: int | None = None):
         lines = tuple(lines)
         key = identity_key(identity, label, lines)
-        for name, value in (("label", label), ("lines", lines), ("identity", identity), ("oid", oid),
-                            ("key", key), ("_hash", hash(key))):
-            object.__setattr__(self, name, value)
+        # the slots' own setters: immutable to everyone else, and a third of the time of a
+        # loop of object.__setattr__ (readers build thousands of objects)
+        _set_label(self, label)
+        _set_lines(self, lines)
+        _set_identity(self, identity)
+        _set_oid(self, oid)
+        _set_key(self, key)
+        _set_hash(self, hash(key))
 
     def __setattr__(self, name, value):
         raise AttributeError("ObjectNode is immutable")
@@ -218,6 +226,10 @@ class ObjectNode:
         return d
 
 
+_set_label, _set_lines, _set_identity, _set_oid, _set_key, _set_hash = (
+    vars(ObjectNode)[name].__set__ for name in ObjectNode.__slots__)
+
+
 @dataclass(frozen=True, slots=True, eq=False)
 class FunctionalUnit:
     """Input objects -> motion -> output objects.
@@ -278,3 +290,4 @@ class FunctionalUnit:
         ins = ", ".join(o.describe() for o in self.inputs)
         outs = ", ".join(o.describe() for o in self.outputs)
         return f"{self.motion}: {ins} -> {outs}"
+

@@ -82,9 +82,12 @@ def read_foon(paths: str | Path | Iterable[str | Path], fmt: str = "auto",
     for pf in parsed:
         for g in pf.goals:
             goal_files.setdefault(g.with_identity(identity or pf.identity), Path(pf.path).name)
-    return Foon.from_units((u for pf in parsed for u in pf.units), [str(f) for f in files],
-                           identity=identity or rules[0], dialects=[pf.dialect for pf in parsed],
-                           goals=[g for pf in parsed for g in pf.goals], goal_files=goal_files)
+    rule = identity or rules[0]
+    common = dict(identity=rule, dialects=[pf.dialect for pf in parsed], goals=[g for pf in parsed for g in pf.goals],
+                  goal_files=goal_files)
+    if all(pf.numbered is not None and pf.identity == rule for pf in parsed):
+        return Foon.from_numbered([(pf.units, *pf.numbered) for pf in parsed], [str(f) for f in files], **common)
+    return Foon.from_units((u for pf in parsed for u in pf.units), [str(f) for f in files], **common)
 
 
 TREE_FORMATS = ("course", "official", "json")

@@ -9,6 +9,13 @@ quirks of the real files (a block without an M line, a unit without outputs, an 
 flag) become warnings that carry ``file:line``; structural errors raise
 :class:`~foon_opt.errors.ParseError`.
 
+Speed: the file is cut into records by one regular expression, an ``O`` line with the ``S``
+lines under it being one record; a record's text seen before (FOON files repeat most object
+blocks: course-2021-10 has 11,625 blocks for 4,305 objects) gives back the object read the
+first time, without splitting or checking its lines again. Only a block that read cleanly
+(no warning) under the same id convention is re-used, so every check and warning is the one
+a line-by-line reading gives.
+
 ``quirks=True`` reads an official file as the official FOON code's loader does
 (FOON_API ``_loadFOON_txt``): a block without a motion or without outputs is not closed at its
 ``//`` and swallows the next block, and an output equal to an input is dropped.
@@ -22,12 +29,17 @@ from pathlib import Path
 from ..errors import InputError, ParseError
 from ..model import INGREDIENTS, PLAIN, RELATION, FunctionalUnit, ObjectNode, StateLine
 from .files import read_text, source_name
-from .writable import TextChecker, check_header
+from .textwrite import DEFAULT_IDENTITY, IDENTITY_LINE, IdTable, format_course, format_official
+
+__all__ = ["DEFAULT_IDENTITY", "DIALECTS", "IdTable", "ParsedFoon", "format_course", "format_official",
+           "parse_lines", "read_foon_text", "read_objects_text"]
 
 DIALECTS = ("course", "official", "fig3")
-DEFAULT_IDENTITY = {"course": "course", "official": "official", "fig3": "official"}
 _TAG = re.compile(r"^([OSM])(\d*)$")
-_IDENTITY_LINE = re.compile(r"^# Identity:\t(course|official)\s*$")
+#: One record per match: an ``O`` line with the ``S`` lines right under it, or any one line.
+_RECORD = re.compile(r"O[^\n]*\n(?:S[^\n]*\n)*|[^\n]*\n")
+_FLAGS = ("0", "1", "00", "01")
+_BRACKET = re.compile(r"[{}\[\]]")
 WHAT = "a FOON text file (O/S/M lines and // separators)"
 
 
@@ -43,19 +55,36 @@ class ParsedFoon:
     header: list[str] = field(default_factory=list)
     warnings: list[str] = field(default_factory=list)
     identity: str = "course"
+    #: The distinct objects of ``units`` under ``identity`` in order of first appearance, and the
+    #: ids (into that list) of each unit's inputs and outputs; set by the text reader, so that
+    #: :meth:`~foon_opt.foon.Foon.from_numbered` need not compare objects again.
+    numbered: tuple[list[ObjectNode], list[tuple[int, ...]], list[tuple[int, ...]]] | None = None
 
 
-@dataclass
 class _Obj:
-    label: str
-    line: int
-    oid: int | None = None
-    moving: bool = False
-    mark: str = ""
-    states: list[StateLine] = field(default_factory=list)
+    """An object as read: its O line's fields and its state lines. ``shared``: the object of
+    every block of the same text, never changed (a later S line changes a copy)."""
+
+    __slots__ = ("label", "oid", "moving", "mark", "states", "shared", "n_lines", "built", "unit_fields")
+
+    def __init__(self, label: str, oid: int | None = None, moving: bool = False, mark: str = "",
+                 states: list[StateLine] | None = None):
+        self.label, self.oid, self.moving, self.mark = label, oid, moving, mark
+        self.states = [] if states is None else states
+        self.shared = False
+        self.n_lines = 0
+        self.built: ObjectNode | None = None
+        # (object, motion flag, goal mark, id in the reading), set when a unit first takes it
+        self.unit_fields: tuple[ObjectNode, bool, str, int] | None = None
 
     def node(self, identity: str) -> ObjectNode:
-        return ObjectNode(self.label, self.states, identity, self.oid)
+        n = self.built
+        if n is None or n.identity != identity:
+            n = self.built = ObjectNode(self.label, self.states, identity, self.oid)
+        return n
+
+    def copy(self) -> "_Obj":
+        return _Obj(self.label, self.oid, self.moving, self.mark, list(self.states))
 
 
 def _split_record(raw: str, path: str, no: int) -> tuple[str, str, list[str]]:
@@ -78,6 +107,8 @@ def _check_brackets(text: str, path: str, no: int) -> None:
 def _check_field(text: str, what: str, marks: str, path: str, no: int) -> None:
     """A label, motion or state word holds no ``{..}`` (nor, but for state words, ``[..]``):
     those mark their own TAB-separated field, so one here means a lost TAB."""
+    if _BRACKET.search(text) is None:            # nearly every field: nothing to check
+        return
     _check_brackets(text, path, no)
     hit = next((c for c in text if c in marks), None)
     if hit is not None:
@@ -111,151 +142,297 @@ def _dialect_of(tag_id: str, fields: list[str]) -> str:
     return "fig3" if len(fields) > 1 and fields[1] in ("0", "1", "00", "01") else "course"
 
 
+class _Reader:
+    """The state of one reading: the unit being read, the dialect, what was found so far."""
+
+    def __init__(self, path: str, dialect: str, objects_only: bool, identity: str | None, quirks: bool):
+        self.path, self.dialect, self.objects_only, self.identity, self.quirks = \
+            path, dialect, objects_only, identity, quirks
+        self.name = Path(path).name
+        self.units: list[FunctionalUnit] = []
+        self.goals: list[ObjectNode] = []
+        self.header: list[str] = []
+        self.warnings: list[str] = []
+        self.inputs: list[_Obj] = []
+        self.outputs: list[_Obj] = []
+        self.loose: list[_Obj] = []          # objects_only mode
+        self.motion: tuple[str, tuple[str, ...], int | None] | None = None
+        self.cur: _Obj | None = None
+        self.block_start: int | None = None  # line of the current block's first record
+        self.no_motion: list[int] = []       # first lines of blocks skipped for lacking an M line
+        self.seen_record = self.mixed = self.forced = self.first_id = self.open_block = False
+        self.ident = identity
+        self.ids: dict[ObjectNode, int] = {}
+        self.distinct: list[ObjectNode] = []
+        self.unit_inputs: list[tuple[int, ...]] = []
+        self.unit_outputs: list[tuple[int, ...]] = []
+
+    # -- the records ------------------------------------------------------------------------------
+    def feed(self, text: str) -> None:
+        """Read every record of ``text``. A record's text read before without a warning is not
+        read again: an object block gives back its object, a line its parsed value. (What read
+        without a warning once does so again: the dialect, the id convention and the identity
+        rule are fixed by the first record, and the mixed-ids warning is given once.)"""
+        blocks: dict[str, _Obj] = {}
+        seen: dict[str, tuple] = {}         # a line -> what record() made of it
+        known = seen.get
+        no = 1
+        for chunk in _RECORD.findall(text if text.endswith("\n") else text + "\n"):
+            c = chunk[:1]
+            if c == "O":
+                obj = blocks.get(chunk)
+                if obj is None:
+                    lines = chunk.split("\n")
+                    del lines[-1]
+                    values = list(map(known, lines))
+                    if None in values:
+                        obj = self.block(lines, no, seen)
+                        if obj is not None:
+                            blocks[chunk] = obj
+                        no += len(lines)
+                        continue
+                    head = values[0]
+                    del values[0]
+                    obj = blocks[chunk] = _Obj(head[0], head[1], head[2], head[3], values)
+                    obj.shared, obj.n_lines = True, len(lines)
+                if self.cur is not None:
+                    self.flush_obj()
+                self.cur = obj
+                if self.block_start is None:
+                    self.block_start = no
+                self.open_block = True
+                no += obj.n_lines
+                continue
+            if c == "/" and chunk.startswith("//"):
+                self.open_block = False
+                if self.objects_only:
+                    self.flush_obj()
+                else:
+                    self.flush_unit(no)
+                no += 1
+                continue
+            if c == "M" and self.motion is None:
+                line = chunk[:-1]
+                motion = known(line)
+                if motion is not None:
+                    if self.block_start is None:
+                        self.block_start = no
+                    self.open_block = True
+                    self.flush_obj()
+                    self.motion = motion
+                else:
+                    self.learn(seen, line, no)
+                no += 1
+                continue
+            self.record(chunk[:-1], no)
+            no += 1
+
+    def block(self, lines: list[str], no: int, seen: dict[str, tuple]) -> "_Obj | None":
+        """An object block with a line not read before: every line read on its own; the
+        object, when it read without a warning."""
+        before = len(self.warnings)
+        for line in lines:
+            value = seen.get(line)
+            if value is None:
+                self.learn(seen, line, no)
+            elif line[0] == "S":
+                if self.cur.shared:
+                    self.cur = self.cur.copy()
+                self.cur.states.append(value)
+            else:
+                self.flush_obj()
+                self.cur = _Obj(*value)
+                if self.block_start is None:
+                    self.block_start = no
+                self.open_block = True
+            no += 1
+        cur = self.cur
+        if len(self.warnings) > before or cur is None or cur.shared:
+            return None
+        cur.shared, cur.n_lines = True, len(lines)
+        return cur
+
+    def learn(self, seen: dict[str, tuple], line: str, no: int) -> None:
+        """Read ``line`` with every check; remember what it gave when it gave no warning."""
+        before = len(self.warnings)
+        value = self.record(line, no)
+        if value is not None and len(self.warnings) == before:
+            seen[line] = value
+
+    def record(self, raw: str, no: int):
+        """One line, read and checked on its own; what an O, S or M line gave (for :meth:`learn`)."""
+        line = raw.rstrip()
+        if not line.strip():
+            return
+        path = self.path
+        if line.startswith("#"):
+            if not self.seen_record:
+                self.header.append(line)
+                m = IDENTITY_LINE.match(line)
+                if m and self.identity is None:      # written by foon_opt for objects of the other rule
+                    self.ident = m.group(1)
+            return
+        if line.startswith("//"):
+            self.open_block = False
+            if self.objects_only:
+                self.flush_obj()
+            else:
+                self.flush_unit(no)
+            return
+        if self.block_start is None:
+            self.block_start = no
+        self.open_block = True
+        tag, tag_id, fields = _split_record(line, path, no)
+        if not self.seen_record:
+            self.seen_record, self.forced, self.first_id = True, self.dialect != "auto", bool(tag_id)
+            if not self.forced:
+                self.dialect = _dialect_of(tag_id, fields)
+            self.ident = self.ident or DEFAULT_IDENTITY[self.dialect]
+        dialect = self.dialect
+        if self.forced and dialect == "official" and not tag_id:
+            raise ParseError(path, no, f"expected an id after {tag} (official format, e.g. {tag}12)")
+        if self.forced and dialect != "official" and tag_id:
+            raise ParseError(path, no, f"unexpected id {tag}{tag_id} in the {dialect} format")
+        if not self.forced and not self.mixed and bool(tag_id) != self.first_id:
+            self.mixed = True
+            self.warnings.append(f"{path}:{no}: mixes lines with and without ids")
+        if tag == "O":
+            return self.object_line(fields, tag_id, no)
+        if tag == "S":
+            if self.cur is None:
+                raise ParseError(path, no, "S line before any O line; expected O<TAB>label first")
+            if self.cur.shared:
+                self.cur = self.cur.copy()
+            state = _state_line(fields, tag_id, path, no)
+            self.cur.states.append(state)
+            return state
+        else:  # M
+            if self.objects_only:
+                raise ParseError(path, no, "unexpected M line: a kitchen or goal file holds only O/S lines")
+            self.flush_obj()
+            if self.motion is not None and not self.quirks:
+                raise ParseError(path, no, "a second M line in one unit; expected // before it")
+            if not fields or not fields[0]:
+                raise ParseError(path, no, "expected M<TAB>motion")
+            _check_field(fields[0], "motion", "{}[]", path, no)
+            self.motion = (fields[0].lower(), tuple(f for f in fields[1:] if f), int(tag_id) if tag_id else None)
+            return self.motion
+
+    def object_line(self, fields: list[str], tag_id: str, no: int) -> tuple:
+        path = self.path
+        self.flush_obj()
+        if not fields or not fields[0]:
+            raise ParseError(path, no, "expected O<TAB>label")
+        _check_field(fields[0], "label", "{}[]", path, no)
+        cur = self.cur = _Obj(fields[0].lower(), int(tag_id) if tag_id else None)
+        extra = fields[1:]
+        if extra:
+            flag = extra[0]
+            if flag in _FLAGS:
+                cur.moving = flag.endswith("1")
+            elif flag == "!":
+                cur.mark = "!"
+            elif flag:
+                self.warnings.append(f"{path}:{no}: motion flag {flag!r} is not 0 or 1; read as 0")
+        if len(extra) > 1 and extra[1]:
+            cur.mark = extra[1]
+        return cur.label, cur.oid, cur.moving, cur.mark
+
+    # -- objects and units ------------------------------------------------------------------------
+    def flush_obj(self) -> None:
+        cur = self.cur
+        if cur is None:
+            return
+        (self.loose if self.objects_only else self.outputs if self.motion is not None else self.inputs).append(cur)
+        if cur.mark:
+            self.goals.append(cur.node(self.ident))
+        self.cur = None
+
+    def flush_unit(self, no: int) -> None:
+        self.flush_obj()
+        inputs, outputs, motion, path = self.inputs, self.outputs, self.motion, self.path
+        start = self.block_start
+        if self.quirks and (motion is None or not inputs or not outputs):
+            if inputs or motion is not None:
+                self.warnings.append(f"{path}:{start or no}: official loader quirk: this block has no "
+                                     f"{'motion' if motion is None else 'inputs' if not inputs else 'outputs'}, "
+                                     "so it is not closed here and takes in the next block")
+            return
+        if motion is not None:
+            label, times, mid = motion
+            if not outputs:
+                self.warnings.append(f"{path}:{start}: unit '{label}' has no output objects")
+            fields = self.unit_fields
+            ins = [o.unit_fields or fields(o) for o in inputs]
+            outs = [o.unit_fields or fields(o) for o in outputs]
+            in_nodes, in_moving, in_marks, in_ids = zip(*ins) if ins else ((), (), (), ())
+            out_nodes, out_moving, out_marks, out_ids = zip(*outs) if outs else ((), (), (), ())
+            self.unit_inputs.append(tuple(dict.fromkeys(in_ids)))
+            self.unit_outputs.append(tuple(dict.fromkeys(out_ids)))
+            self.units.append(FunctionalUnit(in_nodes, label, out_nodes, in_moving, out_moving, times, self.name,
+                                             mid, in_marks, out_marks))
+        elif inputs:
+            self.no_motion.append(start or no)
+            self.warnings.append(f"{path}:{start or no}: a unit without an M line (motion); "
+                                 f"its {len(inputs)} object(s) were skipped")
+        self.inputs, self.outputs, self.motion = [], [], None
+        self.block_start = None
+
+    def unit_fields(self, obj: _Obj) -> tuple[ObjectNode, bool, str, int]:
+        """What a unit keeps of ``obj``: its object, motion flag, goal mark and id in this reading
+        (objects are numbered in order of first use; the identity rule is fixed by then)."""
+        node = obj.node(self.ident)
+        n = self.ids.setdefault(node, len(self.ids))
+        if n == len(self.distinct):
+            self.distinct.append(node)
+        obj.unit_fields = (node, obj.moving, obj.mark, n)
+        return obj.unit_fields
+
+    def result(self, last: int) -> ParsedFoon:
+        """What was read, once every line is in (``last``: the number of lines)."""
+        path = self.path
+        if self.dialect == "auto":
+            self.dialect = "course"
+        self.ident = self.ident or DEFAULT_IDENTITY[self.dialect]
+        if self.objects_only:
+            self.flush_obj()
+            if not self.loose:
+                raise ParseError(path, None, "no objects found; expected O<TAB>label lines")
+        else:
+            if self.open_block and (self.inputs or self.cur is not None or self.motion is not None):
+                self.warnings.append(f"{path}:{self.block_start}: the file ends inside a unit (no closing //); "
+                                     "the unit was read as it stands")
+            self.flush_unit(last + 1)
+            if self.quirks and (self.inputs or self.motion is not None):
+                self.warnings.append(f"{path}: official loader quirk: the last block was never closed and is dropped")
+            if not self.units and self.no_motion:
+                raise ParseError(path, self.no_motion[0], "no functional units found: the block starting here has "
+                                                          "no M line (motion); expected O/S lines, an M line and // "
+                                                          "for each unit")
+            if not self.units:
+                raise ParseError(path, None, "no functional units found; expected O/S lines, an M line and // "
+                                             "for each unit")
+        return ParsedFoon(path, self.dialect, self.units, self.goals, [o.node(self.ident) for o in self.loose],
+                          self.header, self.warnings, self.ident,
+                          (self.distinct, self.unit_inputs, self.unit_outputs))
+
+
 def parse_lines(text: str, path: str, dialect: str = "auto", objects_only: bool = False,
                 identity: str | None = None, quirks: bool = False) -> ParsedFoon:
     """Parse FOON text. ``objects_only`` reads a kitchen or goal file (O/S lines, no units).
 
     ``identity`` (``course`` or ``official``) overrides the dialect's default rule;
     ``quirks`` reads as the official loader does (see the module notes).
+
+    >>> p = parse_lines("O\\tegg\\nS\\twhole\\nM\\tcrack\\nO\\tegg\\nS\\tcracked\\n//\\n", "f.txt")
+    >>> p.dialect, [u.describe() for u in p.units]
+    ('course', ['crack: egg (whole) -> egg (cracked)'])
     """
     if dialect not in ("auto", *DIALECTS):
         raise InputError(f"unknown dialect {dialect!r}")
-    units: list[FunctionalUnit] = []
-    goals: list[ObjectNode] = []
-    header: list[str] = []
-    warnings: list[str] = []
-    inputs: list[_Obj] = []
-    outputs: list[_Obj] = []
-    loose: list[_Obj] = []          # objects_only mode
-    motion: tuple[str, tuple[str, ...], int | None] | None = None
-    cur: _Obj | None = None
-    block_start: int | None = None  # line of the current block's first record
-    no_motion: list[int] = []       # first lines of blocks skipped for lacking an M line
-    seen_record = mixed = forced = first_id = open_block = False
-    ident = identity
-
-    def flush_obj() -> None:
-        nonlocal cur
-        if cur is None:
-            return
-        (loose if objects_only else outputs if motion else inputs).append(cur)
-        if cur.mark:
-            goals.append(cur.node(ident))
-        cur = None
-
-    def flush_unit(no: int) -> None:
-        nonlocal inputs, outputs, motion, block_start
-        flush_obj()
-        if quirks and (motion is None or not inputs or not outputs):
-            if inputs or motion is not None:
-                warnings.append(f"{path}:{block_start or no}: official loader quirk: this block has no "
-                                f"{'motion' if motion is None else 'inputs' if not inputs else 'outputs'}, "
-                                "so it is not closed here and takes in the next block")
-            return
-        if motion is not None:
-            label, times, mid = motion
-            outs = outputs
-            if not outs:
-                warnings.append(f"{path}:{block_start}: unit '{label}' has no output objects")
-            units.append(FunctionalUnit(
-                tuple(o.node(ident) for o in inputs), label, tuple(o.node(ident) for o in outs),
-                tuple(o.moving for o in inputs), tuple(o.moving for o in outs),
-                times, Path(path).name, mid, tuple(o.mark for o in inputs), tuple(o.mark for o in outs)))
-        elif inputs:
-            no_motion.append(block_start or no)
-            warnings.append(f"{path}:{block_start or no}: a unit without an M line (motion); "
-                            f"its {len(inputs)} object(s) were skipped")
-        inputs, outputs, motion = [], [], None
-        block_start = None
-
-    no = 0
-    for no, raw in enumerate(text.split("\n"), 1):
-        line = raw.rstrip()
-        if not line.strip():
-            continue
-        if line.startswith("#"):
-            if not seen_record:
-                header.append(line)
-                m = _IDENTITY_LINE.match(line)
-                if m and identity is None:      # written by foon_opt for objects of the other rule
-                    ident = m.group(1)
-            continue
-        if line.startswith("//"):
-            open_block = False
-            if objects_only:
-                flush_obj()
-            else:
-                flush_unit(no)
-            continue
-        if block_start is None:
-            block_start = no
-        open_block = True
-        tag, tag_id, fields = _split_record(line, path, no)
-        if not seen_record:
-            seen_record, forced, first_id = True, dialect != "auto", bool(tag_id)
-            if not forced:
-                dialect = _dialect_of(tag_id, fields)
-            ident = ident or DEFAULT_IDENTITY[dialect]
-        if forced and dialect == "official" and not tag_id:
-            raise ParseError(path, no, f"expected an id after {tag} (official format, e.g. {tag}12)")
-        if forced and dialect != "official" and tag_id:
-            raise ParseError(path, no, f"unexpected id {tag}{tag_id} in the {dialect} format")
-        if not forced and not mixed and bool(tag_id) != first_id:
-            mixed = True
-            warnings.append(f"{path}:{no}: mixes lines with and without ids")
-        if tag == "O":
-            flush_obj()
-            if not fields or not fields[0]:
-                raise ParseError(path, no, "expected O<TAB>label")
-            _check_field(fields[0], "label", "{}[]", path, no)
-            cur = _Obj(fields[0].lower(), no, int(tag_id) if tag_id else None)
-            extra = fields[1:]
-            if extra:
-                flag = extra[0]
-                if flag in ("0", "1", "00", "01"):
-                    cur.moving = flag.endswith("1")
-                elif flag == "!":
-                    cur.mark = "!"
-                elif flag:
-                    warnings.append(f"{path}:{no}: motion flag {flag!r} is not 0 or 1; read as 0")
-            if len(extra) > 1 and extra[1]:
-                cur.mark = extra[1]
-        elif tag == "S":
-            if cur is None:
-                raise ParseError(path, no, "S line before any O line; expected O<TAB>label first")
-            cur.states.append(_state_line(fields, tag_id, path, no))
-        else:  # M
-            if objects_only:
-                raise ParseError(path, no, "unexpected M line: a kitchen or goal file holds only O/S lines")
-            flush_obj()
-            if motion is not None and not quirks:
-                raise ParseError(path, no, "a second M line in one unit; expected // before it")
-            if not fields or not fields[0]:
-                raise ParseError(path, no, "expected M<TAB>motion")
-            _check_field(fields[0], "motion", "{}[]", path, no)
-            motion = (fields[0].lower(), tuple(f for f in fields[1:] if f), int(tag_id) if tag_id else None)
-    if dialect == "auto":
-        dialect = "course"
-    ident = ident or DEFAULT_IDENTITY[dialect]
-    if objects_only:
-        flush_obj()
-        if not loose:
-            raise ParseError(path, None, "no objects found; expected O<TAB>label lines")
-    else:
-        if open_block and (inputs or cur is not None or motion is not None):
-            warnings.append(f"{path}:{block_start}: the file ends inside a unit (no closing //); "
-                            "the unit was read as it stands")
-        flush_unit(no + 1)
-        if quirks and (inputs or motion is not None):
-            warnings.append(f"{path}: official loader quirk: the last block was never closed and is dropped")
-        if not units and no_motion:
-            raise ParseError(path, no_motion[0], "no functional units found: the block starting here has no "
-                                                 "M line (motion); expected O/S lines, an M line and // for "
-                                                 "each unit")
-        if not units:
-            raise ParseError(path, None, "no functional units found; expected O/S lines, an M line and // "
-                                         "for each unit")
-    return ParsedFoon(path, dialect, units, goals, [o.node(ident) for o in loose], header, warnings, ident)
+    reader = _Reader(path, dialect, objects_only, identity, quirks)
+    reader.feed(text)
+    return reader.result(text.count("\n") + 1)
 
 
 def read_foon_text(path: str | Path, dialect: str = "auto", identity: str | None = None,
@@ -270,109 +447,3 @@ def read_objects_text(path: str | Path) -> list[ObjectNode]:
     return parsed.objects
 
 
-# -- writers -------------------------------------------------------------------------------
-
-def _state_text(line: StateLine) -> str:
-    if line.kind == RELATION:
-        return f"{line.word}\t[{line.value}]"
-    if line.kind == INGREDIENTS:
-        return f"{line.word}\t{{{','.join(line.value)}}}"
-    return line.word
-
-
-def _header(units: list[FunctionalUnit], header: list[str] | None, dialect: str) -> list[str]:
-    """``header``, plus ``# Identity:<TAB>rule`` when the objects compare under another rule
-    than the dialect's own, so that reading the file back gives the same objects (the course
-    and official programs skip ``#`` lines)."""
-    lines = [l for l in (header or []) if not _IDENTITY_LINE.match(l)]
-    check_header(lines, dialect)
-    rule = next((o.identity for u in units for o in (*u.inputs, *u.outputs)), None)
-    if rule is not None and rule != DEFAULT_IDENTITY[dialect]:
-        lines.append(f"# Identity:\t{rule}")
-    return lines
-
-
-def format_course(units: list[FunctionalUnit], header: list[str] | None = None) -> str:
-    """The course text format, laid out as the course programs write task trees: every
-    object's state lines as they were read."""
-    out = _header(units, header, "course") + ["//"]
-    checker = TextChecker("course")
-
-    def obj(o: ObjectNode) -> None:
-        out.append(f"O\t{o.label}")
-        out.extend(f"S\t{_state_text(s)}" for s in o.lines)
-
-    for i, u in enumerate(units):
-        checker.unit(i, u)
-        for o in u.inputs:
-            obj(o)
-        out.append(f"M\t{u.motion}")
-        for o in u.outputs:
-            obj(o)
-        out.append("//")
-    return "\n".join(out) + "\n"
-
-
-class IdTable:
-    """Ids for the writers with ids: the file's own where the object, state or motion has one,
-    else the id already given to that label, else the next free number (linear time)."""
-
-    def __init__(self) -> None:
-        self.by_label: dict[str, int] = {}
-        self.used: set[int] = set()
-        self.next = 0
-
-    def get(self, label: str, own: int | None) -> int:
-        if own is not None:
-            self.by_label.setdefault(label, own)
-            self.used.add(own)
-            return own
-        found = self.by_label.get(label)
-        if found is None:
-            while self.next in self.used:
-                self.next += 1
-            found = self.by_label[label] = self.next
-            self.used.add(found)
-        return found
-
-    @classmethod
-    def reserved(cls, units: list[FunctionalUnit]) -> tuple["IdTable", "IdTable", "IdTable"]:
-        """Object, state and motion tables holding every id the units carry, so that new
-        numbers never collide with the file's own."""
-        oids, sids, mids = cls(), cls(), cls()
-        for u in units:
-            for o in (*u.inputs, *u.outputs):
-                if o.oid is not None:
-                    oids.get(o.label, o.oid)
-                for s in o.lines:
-                    if s.sid is not None:
-                        sids.get(s.word, s.sid)
-            if u.motion_id is not None:
-                mids.get(u.motion_name, u.motion_id)
-        return oids, sids, mids
-
-
-def format_official(units: list[FunctionalUnit], header: list[str] | None = None) -> str:
-    """The official format with ids: each object's, state's and motion's own id where the file
-    gave one (the official code compares ids), flags, goal marks and times as read."""
-    oids, sids, mids = IdTable.reserved(units)
-    out = _header(units, header, "official") + ["//"]
-    checker = TextChecker("official")
-
-    def obj(o: ObjectNode, moving: bool, mark: str) -> None:
-        out.append(f"O{oids.get(o.label, o.oid)}\t{o.label}\t{int(moving)}" + (f"\t{mark}" if mark else ""))
-        out.extend(f"S{sids.get(s.word, s.sid)}\t{_state_text(s)}" for s in o.lines)
-
-    def at(values: tuple, i: int, default):
-        return values[i] if i < len(values) else default
-
-    for k, u in enumerate(units):
-        checker.unit(k, u)
-        for i, o in enumerate(u.inputs):
-            obj(o, at(u.input_moving, i, False), at(u.input_marks, i, ""))
-        times = "\t".join(u.times) if u.times else "Assumed\tAssumed"
-        out.append(f"M{mids.get(u.motion_name, u.motion_id)}\t{u.motion}\t{times}")
-        for i, o in enumerate(u.outputs):
-            obj(o, at(u.output_moving, i, False), at(u.output_marks, i, ""))
-        out.append("//")
-    return "\n".join(out) + "\n"

@@ -1,0 +1,122 @@
+"""Writers of the FOON text formats: the course layout and the official format with ids.
+
+Each writes every object's state lines as they were read, so that reading the file back
+gives the same units; :class:`IdTable` gives the official writer its ids.
+"""
+from __future__ import annotations
+
+import re
+
+from ..model import INGREDIENTS, RELATION, FunctionalUnit, ObjectNode, StateLine
+from .writable import TextChecker, check_header
+
+#: The identity rule each text dialect implies when the file does not say.
+DEFAULT_IDENTITY = {"course": "course", "official": "official", "fig3": "official"}
+#: ``# Identity:<TAB>rule``: written when the objects compare under another rule than the dialect's.
+IDENTITY_LINE = re.compile(r"^# Identity:\t(course|official)\s*$")
+
+
+def _state_text(line: StateLine) -> str:
+    if line.kind == RELATION:
+        return f"{line.word}\t[{line.value}]"
+    if line.kind == INGREDIENTS:
+        return f"{line.word}\t{{{','.join(line.value)}}}"
+    return line.word
+
+
+def _header(units: list[FunctionalUnit], header: list[str] | None, dialect: str) -> list[str]:
+    """``header``, plus ``# Identity:<TAB>rule`` when the objects compare under another rule
+    than the dialect's own, so that reading the file back gives the same objects (the course
+    and official programs skip ``#`` lines)."""
+    lines = [l for l in (header or []) if not IDENTITY_LINE.match(l)]
+    check_header(lines, dialect)
+    rule = next((o.identity for u in units for o in (*u.inputs, *u.outputs)), None)
+    if rule is not None and rule != DEFAULT_IDENTITY[dialect]:
+        lines.append(f"# Identity:\t{rule}")
+    return lines
+
+
+def format_course(units: list[FunctionalUnit], header: list[str] | None = None) -> str:
+    """The course text format, laid out as the course programs write task trees: every
+    object's state lines as they were read."""
+    out = _header(units, header, "course") + ["//"]
+    checker = TextChecker("course")
+
+    def obj(o: ObjectNode) -> None:
+        out.append(f"O\t{o.label}")
+        out.extend(f"S\t{_state_text(s)}" for s in o.lines)
+
+    for i, u in enumerate(units):
+        checker.unit(i, u)
+        for o in u.inputs:
+            obj(o)
+        out.append(f"M\t{u.motion}")
+        for o in u.outputs:
+            obj(o)
+        out.append("//")
+    return "\n".join(out) + "\n"
+
+
+class IdTable:
+    """Ids for the writers with ids: the file's own where the object, state or motion has one,
+    else the id already given to that label, else the next free number (linear time)."""
+
+    def __init__(self) -> None:
+        self.by_label: dict[str, int] = {}
+        self.used: set[int] = set()
+        self.next = 0
+
+    def get(self, label: str, own: int | None) -> int:
+        if own is not None:
+            self.by_label.setdefault(label, own)
+            self.used.add(own)
+            return own
+        found = self.by_label.get(label)
+        if found is None:
+            while self.next in self.used:
+                self.next += 1
+            found = self.by_label[label] = self.next
+            self.used.add(found)
+        return found
+
+    @classmethod
+    def reserved(cls, units: list[FunctionalUnit]) -> tuple["IdTable", "IdTable", "IdTable"]:
+        """Object, state and motion tables holding every id the units carry, so that new
+        numbers never collide with the file's own."""
+        oids, sids, mids = cls(), cls(), cls()
+        for u in units:
+            for o in (*u.inputs, *u.outputs):
+                if o.oid is not None:
+                    oids.get(o.label, o.oid)
+                for s in o.lines:
+                    if s.sid is not None:
+                        sids.get(s.word, s.sid)
+            if u.motion_id is not None:
+                mids.get(u.motion_name, u.motion_id)
+        return oids, sids, mids
+
+
+def format_official(units: list[FunctionalUnit], header: list[str] | None = None) -> str:
+    """The official format with ids: each object's, state's and motion's own id where the file
+    gave one (the official code compares ids), flags, goal marks and times as read."""
+    oids, sids, mids = IdTable.reserved(units)
+    out = _header(units, header, "official") + ["//"]
+    checker = TextChecker("official")
+
+    def obj(o: ObjectNode, moving: bool, mark: str) -> None:
+        out.append(f"O{oids.get(o.label, o.oid)}\t{o.label}\t{int(moving)}" + (f"\t{mark}" if mark else ""))
+        out.extend(f"S{sids.get(s.word, s.sid)}\t{_state_text(s)}" for s in o.lines)
+
+    def at(values: tuple, i: int, default):
+        return values[i] if i < len(values) else default
+
+    for k, u in enumerate(units):
+        checker.unit(k, u)
+        for i, o in enumerate(u.inputs):
+            obj(o, at(u.input_moving, i, False), at(u.input_marks, i, ""))
+        times = "\t".join(u.times) if u.times else "Assumed\tAssumed"
+        out.append(f"M{mids.get(u.motion_name, u.motion_id)}\t{u.motion}\t{times}")
+        for i, o in enumerate(u.outputs):
+            obj(o, at(u.output_moving, i, False), at(u.output_marks, i, ""))
+        out.append("//")
+    return "\n".join(out) + "\n"
