@@ -186,6 +186,11 @@ class Foon:
         return [i for i, p in enumerate(self.producers) if not p]
 
     @cached_property
+    def no_ops(self) -> list[bool]:
+        """Per unit: it gives back exactly its inputs (it changes nothing)."""
+        return [set(i) == set(o) for i, o in zip(self.unit_inputs, self.unit_outputs)]
+
+    @cached_property
     def self_loops(self) -> list[int]:
         """Units that take an object (not a bare tool) and give it back unchanged."""
         return [u for u, unit in enumerate(self.units) if unit.loop_objects]

@@ -72,22 +72,34 @@ class ValidationReport:
 
 def judge(units: Sequence[FunctionalUnit], needs: Sequence[Sequence[int]], outputs: Sequence[Sequence[int]],
           initial: Sequence[bool], goal: int, obj: Callable[[int], ObjectNode],
-          semantics: Semantics) -> ValidationReport:
+          semantics: Semantics, no_op: Sequence[bool] | None = None) -> ValidationReport:
     """Simulate a tree given on object ids: ``needs[i]``/``outputs[i]`` are the ids unit ``i``
     of the tree needs and makes, ``initial[o]`` says object ``o`` is at hand, ``obj(o)`` is
-    the object (for messages). The report's unit numbers are positions in ``units``."""
+    the object (for messages); ``no_op[i]``, when given, says unit ``i`` gives back exactly its
+    inputs (else the units' objects are compared). Objects at hand may be left out of
+    ``needs`` and ``outputs``: the verdict is the same. The report's unit numbers are
+    positions in ``units``.
+
+    >>> from foon_opt.model import ObjectNode as O, FunctionalUnit as U
+    >>> a, b = O.make("a"), O.make("b", ["cut"])
+    >>> rep = judge([U((a,), "cut", (b,))], [[0]], [[1]], [True, False], 1, [a, b].__getitem__, Semantics.STRICT)
+    >>> rep.valid, rep.order, rep.file_order_ok
+    (True, [0], True)
+    """
     n = len(units)
     positions = range(n)
-    remarks = [Issue(IssueKind.NO_OP, f"unit {i + 1} ({u.motion}) gives back exactly its inputs: it changes "
-                     "nothing", (i,)) for i, u in enumerate(units) if set(u.inputs) == set(u.outputs)]
-    in_file, made_in_file = run(initial, needs, outputs, positions, in_order=True)
-    file_ok = len(in_file) == n and bool(initial[goal] or goal in made_in_file)
-    order, made = run(initial, needs, outputs, positions)     # the lowest position that can run first
+    same = [set(u.inputs) == set(u.outputs) for u in units] if no_op is None else no_op
+    remarks = [Issue(IssueKind.NO_OP, f"unit {i + 1} ({units[i].motion}) gives back exactly its inputs: it changes "
+                     "nothing", (i,)) for i in positions if same[i]]
+    # One run: the lowest position that can run goes first, so the file's own order runs exactly
+    # when this order is 0, 1, ..., n-1 (by induction: unit i is then the lowest that can run).
+    order, made = run(initial, needs, outputs, positions)
+    goal_made = bool(initial[goal]) or goal in made
+    file_ok = goal_made and order == list(positions)
 
     def ready(o: int) -> bool:
         return bool(initial[o]) or o in made
 
-    goal_made = ready(goal)
     done = set(order)
     pending = [i for i in positions if i not in done]
     problems: list[Issue] = []

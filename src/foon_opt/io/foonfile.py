@@ -11,7 +11,7 @@ from .files import read_text, reader_warning, source_name, write_atomic
 from .jsonfmt import WHAT as JSON_WHAT
 from .jsonfmt import format_foon_api_json, parse_foon_json
 from .text import WHAT as TEXT_WHAT
-from .text import ParsedFoon, format_course, format_official, parse_lines
+from .text import ParsedFoon, format_course, format_official, no_gc, parse_lines
 
 FORMATS = ("auto", "course", "official", "fig3", "json")
 _SUFFIXES = (".txt", ".foon", ".json")
@@ -68,8 +68,13 @@ def read_foon(paths: str | Path | Iterable[str | Path], fmt: str = "auto",
     files: list[Path] = []
     for p in map(Path, paths):
         files.extend(subgraph_files(p) if p.is_dir() else [p])
-    parsed = [_parse(f, fmt, identity, quirks) for f in files]
-    warn = warn or reader_warning
+    with no_gc():
+        parsed = [_parse(f, fmt, identity, quirks) for f in files]
+        foon = _merge(files, parsed, identity, warn or reader_warning)
+    return foon
+
+
+def _merge(files: list[Path], parsed: list[ParsedFoon], identity: str | None, warn: Callable[[str], None]) -> Foon:
     rules = sorted({pf.identity for pf in parsed})
     if identity is None and len(rules) > 1:
         identity = "official"

@@ -22,7 +22,10 @@ a line-by-line reading gives.
 """
 from __future__ import annotations
 
+import gc
 import re
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -32,7 +35,7 @@ from .files import read_text, source_name
 from .textwrite import DEFAULT_IDENTITY, IDENTITY_LINE, IdTable, format_course, format_official
 
 __all__ = ["DEFAULT_IDENTITY", "DIALECTS", "IdTable", "ParsedFoon", "format_course", "format_official",
-           "parse_lines", "read_foon_text", "read_objects_text"]
+           "no_gc", "parse_lines", "read_foon_text", "read_objects_text"]
 
 DIALECTS = ("course", "official", "fig3")
 _TAG = re.compile(r"^([OSM])(\d*)$")
@@ -417,6 +420,28 @@ class _Reader:
                           (self.distinct, self.unit_inputs, self.unit_outputs))
 
 
+@contextmanager
+def no_gc() -> Iterator[None]:
+    """Pause Python's cycle collector inside the block (nested blocks are fine).
+
+    Reading a FOON makes tens of thousands of objects that live on and form no cycles; the
+    collector would walk every live object of the process several times meanwhile (half
+    the reading time, measured on course-2021-10 with numpy and scipy loaded), and find
+    nothing to collect.
+
+    >>> with no_gc():
+    ...     gc.isenabled()
+    False
+    """
+    was = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was:
+            gc.enable()
+
+
 def parse_lines(text: str, path: str, dialect: str = "auto", objects_only: bool = False,
                 identity: str | None = None, quirks: bool = False) -> ParsedFoon:
     """Parse FOON text. ``objects_only`` reads a kitchen or goal file (O/S lines, no units).
@@ -431,8 +456,9 @@ def parse_lines(text: str, path: str, dialect: str = "auto", objects_only: bool 
     if dialect not in ("auto", *DIALECTS):
         raise InputError(f"unknown dialect {dialect!r}")
     reader = _Reader(path, dialect, objects_only, identity, quirks)
-    reader.feed(text)
-    return reader.result(text.count("\n") + 1)
+    with no_gc():
+        reader.feed(text)
+        return reader.result(text.count("\n") + 1)
 
 
 def read_foon_text(path: str | Path, dialect: str = "auto", identity: str | None = None,

@@ -58,28 +58,43 @@ def run(initial: Sequence[bool], inputs: Sequence[Sequence[int]], outputs: Seque
             fired.append(u)
             made.update(o for o in outputs[u] if not initial[o])
         return fired, made
+    # Each unit counts its distinct inputs not at hand; each such object lists the units that
+    # wait for it. (A unit appends itself at most once per object: its own earlier append for
+    # that object is the list's last entry, since no other unit runs meanwhile.)
     need: dict[int, int] = {}
     waiting: dict[int, list[int]] = {}
     heap: list[int] = []
-    for u in set(units):
-        missing = {o for o in inputs[u] if not initial[o]}
-        need[u] = len(missing)
-        for o in missing:
-            waiting.setdefault(o, []).append(u)
-        if not missing:
+    for u in dict.fromkeys(units):
+        k = 0
+        for o in inputs[u]:
+            if initial[o]:
+                continue
+            w = waiting.get(o)
+            if w is None:
+                waiting[o] = [u]
+            elif w[-1] == u:
+                continue
+            else:
+                w.append(u)
+            k += 1
+        if k:
+            need[u] = k
+        else:
             heap.append(u)
     heapq.heapify(heap)
+    pop, push = heapq.heappop, heapq.heappush
     while heap:
-        u = heapq.heappop(heap)
+        u = pop(heap)
         fired.append(u)
         for o in outputs[u]:
             if initial[o] or o in made:
                 continue
             made.add(o)
             for v in waiting.pop(o, ()):
-                need[v] -= 1
-                if need[v] == 0:
-                    heapq.heappush(heap, v)
+                k = need[v] - 1
+                need[v] = k
+                if not k:
+                    push(heap, v)
     return fired, made
 
 

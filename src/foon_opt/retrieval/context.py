@@ -60,6 +60,18 @@ class Context:
         return self.compiled.available(self.foon, self.kitchen)
 
     @cached_property
+    def missing_needs(self) -> tuple[tuple[int, ...], ...]:
+        """Per unit, the inputs it needs that are not at hand (what the validator waits for)."""
+        avail = self.available_list
+        return tuple(tuple(o for o in need if not avail[o]) for need in self.needs)
+
+    @cached_property
+    def new_outputs(self) -> tuple[tuple[int, ...], ...]:
+        """Per unit, the outputs that were not at hand already."""
+        avail = self.available_list
+        return tuple(tuple(o for o in out if not avail[o]) for out in self.foon.unit_outputs)
+
+    @cached_property
     def available(self):
         """:attr:`available_list` as a numpy bool array."""
         import numpy as np
@@ -101,6 +113,7 @@ class Context:
     def prepare(self) -> "Context":
         """Compute the cached indexes now, so that timings measure the search alone."""
         self.available_list, self.neg_rates, self.h2_counts, self.input_counts  # noqa: B018
+        self.missing_needs, self.new_outputs, self.foon.no_ops  # noqa: B018
         return self
 
     def under(self, semantics: Semantics | str) -> "Context":

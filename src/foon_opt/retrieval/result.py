@@ -101,8 +101,9 @@ def finish(ctx, method: str, goal_id: int, status: Status, unit_ids: list[int], 
 
     def judge_under(semantics: Semantics) -> ValidationReport:
         c = ctx.under(semantics)
-        return judge(units, [c.needs[u] for u in unit_ids], [foon.unit_outputs[u] for u in unit_ids],
-                     c.available_list, goal_id, foon.objects.__getitem__, semantics)
+        needs, outs, no_ops = c.missing_needs, c.new_outputs, foon.no_ops
+        return judge(units, [needs[u] for u in unit_ids], [outs[u] for u in unit_ids], c.available_list, goal_id,
+                     foon.objects.__getitem__, semantics, [no_ops[u] for u in unit_ids])
 
     validity = Validity(judge_under)
     order = validity[ctx.semantics.value].order
@@ -112,9 +113,9 @@ def finish(ctx, method: str, goal_id: int, status: Status, unit_ids: list[int], 
     if order is not None:
         unit_ids = [unit_ids[i] for i in order]
         units = [units[i] for i in order]
-    reliability = math.prod(ctx.rates[u] for u in unit_ids) if unit_ids else 1.0
+    reliability = math.prod(map(ctx.rates.__getitem__, unit_ids)) if unit_ids else 1.0
     return Result(method, foon.objects[goal_id], status, unit_ids, units, reliability,
-                  sum(len(u.inputs) for u in units), seconds, ctx.semantics, validity,
+                  sum(map(ctx.input_counts.__getitem__, unit_ids)), seconds, ctx.semantics, validity,
                   {k: v for k, v in (stats or {}).items() if v is not None and v != ""},
                   [foon.objects[b] for b in blockers], message)
 
