@@ -71,13 +71,14 @@ def test_regression_with_every_solver_broken_says_solver_error(monkeypatch, caps
     ws, goal = _regression()
     for name in list(solvers.BACKENDS):
         monkeypatch.setitem(solvers.BACKENDS, name, _fail(name))
-    res = retrieve(ws.context(), goal, "ilp", objective="units-reliability")
+    # the first-achiever MIP needs a solver here (the hitting-set backend proves it by LM-cut alone)
+    res = retrieve(ws.context(), goal, "ilp", objective="units-reliability", ilp_backend="milp")
     assert res.status is Status.SOLVER_ERROR and res.units == [] and "failed" in res.message
     front = pareto(ws.context(), goal)
     assert front[-1].status is Status.SOLVER_ERROR
     assert k_best(ws.context(), goal, 2, "units-reliability")[-1].status is not Status.TIME_LIMIT_NO_TREE
     rc, out, err = run_cli(capsys, "retrieve", "--data", need_shared(*REGRESSION), "--semantics", "strict",
-                           "--goal", "apple", "--state", "l5x0", "--method", "ilp",
+                           "--goal", "apple", "--state", "l5x0", "--method", "ilp", "--ilp-backend", "milp",
                            "--objective", "units-reliability")
     assert rc == 5 and "status    solver_error" in out and "Traceback" not in err
 

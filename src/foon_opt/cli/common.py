@@ -157,6 +157,9 @@ def add_method(p: argparse.ArgumentParser, default: str | None = "iddfs") -> Non
     g.add_argument("--objective", default="units", choices=OBJECTIVES,
                    help="what --method ilp minimises (a-b: a first, then b among the a-optimal trees)")
     g.add_argument("--costs", metavar="FILE", help="motion<TAB>cost table for --objective cost")
+    g.add_argument("--ilp-backend", default="auto", choices=("auto", "milp", "ihs"),
+                   help="how --method ilp solves: milp (first-achiever MIP), ihs (hitting sets over LM-cut "
+                        "landmarks), auto (ihs up to 3,000 relevant units, else milp; default)")
     add_limits(g)
 
 
@@ -213,7 +216,8 @@ def method_options(args) -> dict:
     if args.method == "ilp":
         from ..io.profile import read_costs
         return {"objective": args.objective, "limits": limits(args),
-                "costs": read_costs(args.costs) if args.costs else None}
+                "costs": read_costs(args.costs) if args.costs else None,
+                "ilp_backend": getattr(args, "ilp_backend", "auto")}
     return {}
 
 

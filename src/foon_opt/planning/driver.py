@@ -79,6 +79,10 @@ class Solution:
         Pruning, bounds and matrices; cvxpy compilation; solver calls.
     solver, solver_version, message : str
         Who decided the status, its version, and a note for people.
+    backend : str
+        The algorithm that solved it: ``milp`` (this module) or ``ihs`` (:mod:`.ihs`).
+    lmcut_bound : float or None
+        The LM-cut bound, when it was computed (:mod:`.lmcut`).
     """
 
     status: Status
@@ -100,6 +104,8 @@ class Solution:
     solver: str = "none"
     solver_version: str = ""
     message: str = ""
+    backend: str = "milp"
+    lmcut_bound: float | None = None
 
     @property
     def total_seconds(self) -> float:

@@ -193,13 +193,18 @@ CVXPY_IMPORT_SECONDS = 1.5
 
 
 def solve_mip(A: sp.csr_matrix, b: np.ndarray, c: np.ndarray, lb: np.ndarray, ub: np.ndarray,
-              integer: np.ndarray, deadline: Deadline, backend: str = "highs") -> Answer:
+              integer: np.ndarray, deadline: Deadline, backend: str = "highs", *,
+              mip_gap: float | None = None) -> Answer:
     """``min c @ z  s.t.  A z <= b, lb <= z <= ub, z[integer] integral``.
 
     A backend that fails is followed by the next one on the same matrices; only when all
     fail is the answer an ``ERROR``, whose message names every solver, its version and what
-    it said.
+    it said. ``mip_gap`` replaces the deadline's relative gap for this call (same end).
     """
+    if mip_gap is not None:
+        same_end = Deadline(None, float(mip_gap))
+        same_end.started, same_end.end = deadline.started, deadline.end
+        deadline = same_end
     if backend not in BACKENDS:
         raise ValueError(f"unknown MIP backend {backend!r}; choose from {', '.join(BACKENDS)}")
     notes: list[str] = []

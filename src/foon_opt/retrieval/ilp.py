@@ -11,6 +11,7 @@ import time
 import numpy as np
 
 from ..errors import InputError
+from ..planning.backends import ILP_BACKENDS, solve_with
 from ..planning.driver import Query, Solution
 from ..planning.limits import Limits
 from ..planning.status import Status
@@ -60,7 +61,8 @@ def solution_stats(sol: Solution, objective: str) -> tuple[dict, dict]:
              "gap": sol.gap, "lp_bound": sol.lp_bound, "secondary_value": sol.secondary_objective,
              "proof": sol.proof, "source": sol.source, "heuristic_value": sol.heuristic_objective,
              "n_vars": sol.n_vars, "n_constraints": sol.n_constraints, "units_in_model": sol.n_units_in_model,
-             "solver": sol.solver if sol.solver != "none" else None, "solver_version": sol.solver_version}
+             "solver": sol.solver if sol.solver != "none" else None, "solver_version": sol.solver_version,
+             "ilp_backend": sol.backend, "lmcut_bound": sol.lmcut_bound}
     timings = {"build_s": sol.build_seconds, "compile_s": sol.compile_seconds, "solve_s": sol.solve_seconds}
     return stats, timings
 
@@ -85,13 +87,16 @@ def claim(sol: Solution, objective: str) -> str:
 
 def retrieve_ilp(ctx: Context, goal: int, objective: str = "units", costs: dict[str, float] | None = None,
                  time_limit: float | None = None, mip_gap: float | None = None, backend: str = "highs",
-                 limits: Limits | None = None) -> Result:
-    """Provably best task tree by mixed-integer programming (HiGHS through cvxpy).
+                 limits: Limits | None = None, ilp_backend: str = "auto") -> Result:
+    """Provably best task tree by integer programming (HiGHS is the MIP engine).
 
     ``objective``: ``units`` (fewest units), ``reliability`` (highest product of success
     rates, as a sum of -log rate), ``inputs`` (fewest total inputs), ``cost`` (a table per
     motion), or a lexicographic pair ``units-reliability`` / ``reliability-units``.
-    ``limits`` (or ``time_limit`` and ``mip_gap``) bound the whole query.
+    ``limits`` (or ``time_limit`` and ``mip_gap``) bound the whole query. ``ilp_backend``:
+    ``milp`` (the staged first-achiever MIP), ``ihs`` (implicit hitting sets over LM-cut
+    landmarks) or ``auto`` (:func:`~foon_opt.planning.backends.choose_backend`); ``backend``
+    names the MIP engine ``milp`` tries first (``scipy``: no bound shortcut, for cross-checks).
 
     >>> from foon_opt.retrieval.examples import tiny_context
     >>> ctx, goal = tiny_context()
@@ -99,15 +104,18 @@ def retrieve_ilp(ctx: Context, goal: int, objective: str = "units", costs: dict[
     >>> r.status.value, r.n_units
     ('optimal', 2)
     """
+    if ilp_backend not in ILP_BACKENDS:
+        raise InputError(f"unknown ILP backend {ilp_backend!r}; choose from {', '.join(ILP_BACKENDS)}")
     c1, c2 = objective_costs(ctx, objective, costs)
     limits = limits or Limits(time_limit, mip_gap)
     ctx.prepare()
     t0 = time.perf_counter()
-    q = Query(ctx.problem(goal), limits)
     if backend == "scipy":
-        sol = q.solve(c1, c2, use_bounds=False, lp="never", backend="scipy")
+        sol = Query(ctx.problem(goal), limits).solve(c1, c2, use_bounds=False, lp="never", backend="scipy")
+    elif backend != "highs" or ilp_backend == "milp":
+        sol = Query(ctx.problem(goal), limits).solve(c1, c2, backend=backend)
     else:
-        sol = q.solve(c1, c2, backend=backend)
+        sol = solve_with(ilp_backend, ctx.problem(goal), c1, c2, limits)
     seconds = time.perf_counter() - t0
     stats, timings = solution_stats(sol, objective)
     blockers: list[int] = []

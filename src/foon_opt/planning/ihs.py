@@ -1,0 +1,333 @@
+"""Optimal task trees by implicit hitting sets over LM-cut landmarks, under one deadline.
+
+The loop of Haslum, Slaney and Thiebaux (ICAPS 2012), for one goal:
+
+1. LM-cut (:mod:`.lmcut`) gives the first landmarks and an admissible bound at once; Knuth's
+   cheapest tree is the first plan. When they meet, the plan is proved optimal.
+2. A greedy hitting set ``H`` of the landmarks grows one landmark at a time: while its units do
+   not reach the goal, the facts they reach give a new, minimal landmark that ``H`` misses
+   (:func:`~.hitting_set.minimal_landmark`), and ``H`` takes its cheapest unit.
+3. When ``H`` becomes a plan, an exact hitting set (a MIP, HiGHS through
+   :func:`~.solvers.solve_mip`) raises the lower bound to its cost: every plan hits every
+   landmark. If that set is a plan too, it is optimal; if not, it is completed to a plan
+   (Knuth with its units free) for the upper bound, gives a new landmark, and step 2 goes on
+   from it.
+
+Statuses are proofs, as in :mod:`.driver`: ``OPTIMAL`` only when a proved bound (LM-cut, or a
+hitting-set MIP's dual bound) meets a plan the simulator accepts; at the deadline the best plan
+and the best bound (``TIME_LIMIT``); a MIP that fails is ``SOLVER_ERROR``.
+
+References
+----------
+P. Haslum, J. Slaney and S. Thiebaux, "Minimal landmarks for optimal delete-free planning",
+ICAPS 2012. M. Helmert and C. Domshlak, ICAPS 2009 (LM-cut).
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .bounds import backward_relevant, cheapest_tree, check_costs, forward_reachable
+from .driver import Solution
+from .hitting_set import (Landmarks, exact_hitting_set, extend_hitting_set, greedy_hitting_set, minimal_landmark,
+                          reach)
+from .limits import Deadline, Limits
+from .lmcut import lmcut
+from .plans import is_valid_plan, plan_cost, trim_plan
+from .problem import PlanningProblem
+from .proof import PROOF_TOL, closes, gap, is_integral
+from .solvers import Outcome
+from .status import Status
+from .landmarks import LANDMARK_MAX_UNITS
+from .task import LocalTask, landmark_facts, local_task, reduce
+
+__all__ = ["solve_ihs", "IHS_MIP_BACKEND"]
+
+#: The MIP backend of the exact hitting sets: scipy's build of HiGHS starts in about 1 ms a
+#: call and needs no cvxpy (whose import alone takes 1.0-1.3 s); ``solve_mip`` falls back to
+#: HiGHS through cvxpy if it fails.
+IHS_MIP_BACKEND = "scipy"
+EXTRA_ORDERS = 0
+APPROX = True
+
+
+@dataclass
+class _Run:
+    """What one optimisation established (the IHS counterpart of the driver's stage)."""
+
+    status: Status = Status.TIME_LIMIT
+    plan: list[int] | None = None
+    bound: float | None = None
+    proof: str = ""
+    source: str = ""
+    solver: str = "none"
+    version: str = ""
+    notes: list[str] = field(default_factory=list)
+    mip_calls: int = 0
+    mip_seconds: float = 0.0
+    columns: int = 0
+
+
+class _Search:
+    """One cost vector's loop over a shared landmark collection."""
+
+    def __init__(self, task: LocalTask, costs: np.ndarray, deadline: Deadline, landmarks: Landmarks,
+                 rows: list[tuple[np.ndarray, float]], backend: str):
+        self.task, self.costs, self.deadline = task, costs, deadline
+        self.local = task.local_costs(costs)
+        self.integral = is_integral(self.local)
+        self.landmarks, self.backend = landmarks, backend
+        self.rows = rows                                   # caps over global unit costs
+        base = np.asarray(task.base, dtype=np.int64)
+        self.offset = float(costs[base].sum())            # what the units every plan uses cost
+        self.local_rows = [(w[task.units], r - float(w[base].sum())) for w, r in rows]
+        self.best: list[int] | None = None
+        self.upper = math.inf
+        self.out = _Run()
+        self.ranks = [list(range(task.k - 1, -1, -1))][:EXTRA_ORDERS]
+
+    # -- plans -------------------------------------------------------------------------------------
+    def admissible(self, plan: list[int]) -> bool:
+        return all(plan_cost(w, plan) <= r + PROOF_TOL * max(1.0, abs(r)) for w, r in self.rows)
+
+    def offer(self, plan: list[int] | None, source: str) -> None:
+        """Keep ``plan`` (global ids, an execution order) if it is valid, admissible and cheaper."""
+        if plan is None or not self.admissible(plan):
+            return
+        value = plan_cost(self.costs, plan)
+        if value < self.upper and is_valid_plan(self.task.problem, plan):
+            self.best, self.upper, self.out.source = plan, value, source
+
+    def plan_of(self, fired: list[int]) -> list[int]:
+        return trim_plan(self.task.problem, self.task.base + self.task.global_units(fired))
+
+    def complete(self, chosen: bytearray) -> None:
+        """Knuth's cheapest tree with the units of ``chosen`` free: a plan near a non-plan."""
+        task = self.task
+        free = self.costs.copy()
+        free[task.units[np.frombuffer(bytes(chosen), dtype=np.uint8).astype(bool)]] = 0.0
+        free[task.base] = 0.0
+        found = cheapest_tree(task.problem, free, allowed=np.concatenate([task.units, task.base]).astype(np.int64))
+        if found is not None:
+            self.offer(found[1], "ihs")
+
+    def closed(self) -> bool:
+        return self.best is not None and closes(self.upper, self.out.bound, self.integral)
+
+    # -- the loop ----------------------------------------------------------------------------------
+    def exact(self) -> bytearray | None:
+        """An exact hitting set; raises the bound. None when the MIP gave no set."""
+        t0 = time.perf_counter()
+        gap_, rows = self.deadline.mip_gap, self.local_rows
+        if self.integral and math.isfinite(self.upper):
+            # Whole costs: the best plan's units hit every landmark, so the optimum is at most
+            # ``left``; under that cap a relative gap below 1 / left proves the optimum.
+            left = max(self.upper - self.offset, 1.0)
+            gap_ = max(gap_, 0.999 / left)
+            rows = rows + [(self.local, left + 0.5)]
+        ans, chosen = exact_hitting_set(self.landmarks, self.local, self.deadline, self.backend, rows,
+                                        mip_gap=gap_)
+        out = self.out
+        out.mip_calls += 1
+        out.mip_seconds += time.perf_counter() - t0
+        # scipy.optimize.milp is scipy's own build of HiGHS: HiGHS decided, through scipy
+        out.solver, out.version = ("HiGHS", f"scipy {ans.version} (scipy.optimize.milp)") \
+            if ans.solver == "scipy.optimize.milp" else (ans.solver, ans.version)
+        out.columns = max(out.columns, int(sum(1 for o in self.landmarks.occurrences if o)))
+        if ans.message:
+            out.notes.append(ans.message)
+        if ans.outcome is Outcome.ERROR or ans.outcome is Outcome.INFEASIBLE:
+            # infeasible cannot happen (every landmark is non-empty, a known plan meets the rows)
+            out.status = Status.SOLVER_ERROR
+            return None
+        if ans.bound is not None:
+            out.bound = max(out.bound, self.offset + ans.bound)
+        if ans.outcome is Outcome.OPTIMAL and chosen is not None and ans.bound is None:
+            out.bound = max(out.bound, self.offset + sum(c for c, x in zip(self.local, chosen) if x))
+        return chosen if ans.outcome is Outcome.OPTIMAL else None
+
+    def run(self, seeds: list[list[int]], lower: float, plans: list[list[int] | None]) -> _Run:
+        """The loop from the landmarks ``seeds`` and a lower bound ``lower`` of the task left
+        (without :attr:`offset`), and known plans (global)."""
+        out, task, dl = self.out, self.task, self.deadline
+        out.bound = self.offset + lower
+        for s in seeds:
+            self.landmarks.add(s)
+        for p in plans:
+            self.offer(p, "cheapest_tree")
+        if self.closed():
+            out.proof = "proved by LM-cut bound"
+            return self.finish(Status.OPTIMAL)
+        approximate = not self.rows and APPROX   # a cap cannot be kept by the greedy sets
+        H = greedy_hitting_set(self.landmarks, self.local) if approximate else None
+        while not dl.expired():
+            exact = H is None
+            if not exact:
+                ok, _, fired = reach(task, H)
+                if ok:
+                    self.offer(self.plan_of(fired), "ihs")
+                    if self.closed():
+                        out.proof = "proved by hitting set"
+                        return self.finish(Status.OPTIMAL)
+                # a greedy set no cheaper than the best plan can only teach landmarks slowly
+                exact = ok or self.offset + sum(c for c, x in zip(self.local, H) if x) >= self.upper
+            if exact:
+                H = self.exact()
+                if out.status is Status.SOLVER_ERROR:
+                    return self.finish(Status.SOLVER_ERROR)
+                if self.closed():
+                    out.proof = "proved by hitting set"
+                    return self.finish(Status.OPTIMAL)
+                if H is None:                     # the MIP stopped at the deadline
+                    break
+                ok, _, fired = reach(task, H)
+                if ok:
+                    self.offer(self.plan_of(fired), "ihs")
+                else:
+                    self.complete(H)
+                if self.closed():
+                    out.proof = "proved by hitting set"
+                    return self.finish(Status.OPTIMAL)
+                if ok:                            # a plan that the bound does not meet: cannot be
+                    out.notes.append("an optimal hitting set is a plan but the bound does not meet it")
+                    return self.finish(Status.FEASIBLE)
+            before = len(self.landmarks)
+            self.landmarks.add(minimal_landmark(task, H, self.local))
+            if exact:
+                for rank in self.ranks:
+                    self.landmarks.add(minimal_landmark(task, H, self.local, rank=rank))
+            if approximate:
+                extend_hitting_set(self.landmarks, self.local, H, range(before, len(self.landmarks)))
+            else:
+                H = None
+        out.notes.append("time limit in the hitting-set loop")
+        return self.finish(Status.TIME_LIMIT if self.best is not None else Status.TIME_LIMIT_NO_TREE)
+
+    def finish(self, status: Status) -> _Run:
+        self.out.status = status
+        self.out.plan = self.best if status is not Status.SOLVER_ERROR else None
+        return self.out
+
+
+def _lmcut(task: LocalTask, costs: np.ndarray, deadline: Deadline) -> tuple[list[list[int]], float, float]:
+    t0 = time.perf_counter()
+    cut = lmcut(task, task.local_costs(costs), deadline)
+    return cut.landmarks, cut.value, time.perf_counter() - t0
+
+
+def _prepare(problem: PlanningProblem, units: np.ndarray, deadline: Deadline) -> tuple[LocalTask, list[list[int]]]:
+    """The task after landmark substitution, and the achiever sets of its landmark facts."""
+    task = local_task(problem, units)
+    facts = landmark_facts(task, deadline) if task.k <= LANDMARK_MAX_UNITS else [task.goal]
+    forced = sorted({task.achievers[f][0] for f in facts if len(task.achievers[f]) == 1})
+    kept = task.facts[facts]
+    task = reduce(task, forced)
+    where = {int(g): i for i, g in enumerate(task.facts.tolist())}
+    seeds = [task.achievers[where[g]] for g in kept.tolist() if g in where] if not task.done else []
+    return task, [s for s in seeds if s]
+
+
+def solve_ihs(problem: PlanningProblem, costs, secondary=None, limits: Limits | Deadline | None = None, *,
+              backend: str = IHS_MIP_BACKEND) -> Solution:
+    """Cheapest plan for ``costs`` (then ``secondary`` among those) by implicit hitting sets.
+
+    Parameters
+    ----------
+    problem : PlanningProblem
+    costs, secondary : array_like
+        Nonnegative cost per unit; ``secondary`` breaks ties lexicographically (a second
+        loop under a cap on the primary cost, with the landmarks of the first).
+    limits : Limits or Deadline, optional
+        The time limit of the whole query and the MIP gap of the hitting-set MIPs.
+    backend : {"scipy", "highs"}
+        The MIP backend tried first (see :data:`IHS_MIP_BACKEND`).
+
+    Returns
+    -------
+    Solution
+        As :meth:`.driver.Query.solve` gives it; ``n_vars`` is the number of units the
+        hitting-set MIP saw, ``n_constraints`` the number of landmarks.
+
+    Notes
+    -----
+    Before the loop, the units every plan uses (sole achievers of Zhu-Givan landmark facts)
+    run as far as they can on their own and leave the task (:func:`~.task.reduce`); their
+    cost is added to every bound. The achiever sets of the landmark facts join LM-cut's cuts
+    as the first landmarks.
+
+    Examples
+    --------
+    >>> # two routes to 3: unit 0 alone, or units 1 then 2
+    >>> p = PlanningProblem.from_lists(4, [[0], [0], [2]], [[3], [2], [3]], [0], 3)
+    >>> s = solve_ihs(p, [5, 1, 1])
+    >>> s.status.value, s.units, s.objective, s.proof
+    ('optimal', [1, 2], 2.0, 'proved by LM-cut bound')
+    """
+    deadline = limits if isinstance(limits, Deadline) else (limits or Limits()).start()
+    t0 = time.perf_counter()
+    c = check_costs(problem, costs)
+    c2 = None if secondary is None else check_costs(problem, secondary)
+    goal = problem.goal
+    if problem.initial[goal]:
+        return Solution(Status.OPTIMAL, [], 0.0, 0.0, 0.0, None, 0.0 if c2 is not None else None,
+                        "goal initially available", "", 0.0, build_seconds=time.perf_counter() - t0,
+                        message="goal is in the kitchen")
+    reached, usable = forward_reachable(problem)
+    if not reached[goal]:
+        return Solution(Status.UNREACHABLE, build_seconds=time.perf_counter() - t0,
+                        message=f"goal {goal} is not reachable from the kitchen (relaxed forward fixpoint); "
+                                "no solver called")
+    units = np.flatnonzero(backward_relevant(problem, usable))
+    task, landmark_seeds = _prepare(problem, units, deadline)
+    first = cheapest_tree(problem, c, allowed=units)
+    first_plan = first[1] if first is not None else None
+    build = time.perf_counter() - t0
+    landmarks = Landmarks(task.k)
+    lm_seconds, lm_value = 0.0, None
+    if task.done:                 # the units every plan uses make the goal on their own
+        run = _Run(Status.OPTIMAL, trim_plan(problem, task.base), plan_cost(c, task.base),
+                   "proved by landmarks (units every tree uses)", "landmarks")
+    else:
+        seeds, lower, lm_seconds = _lmcut(task, c, deadline)
+        lm_value = plan_cost(c, task.base) + lower
+        run = _Search(task, c, deadline, landmarks, [], backend).run(landmark_seeds + seeds, lower, [first_plan])
+    runs = [run]
+    plan, status, proof = run.plan, run.status, run.proof
+    if c2 is not None and plan is not None and status in (Status.OPTIMAL, Status.TIME_LIMIT, Status.FEASIBLE):
+        value = plan_cost(c, plan)
+        cap = value + (0.5 if is_integral(c[units]) else PROOF_TOL * max(1.0, abs(value)))
+        second = cheapest_tree(problem, c2, allowed=units)
+        if task.done:
+            run2 = _Run(Status.OPTIMAL, plan, plan_cost(c2, task.base), run.proof, "landmarks")
+        else:
+            seeds2, lower2, more = _lmcut(task, c2, deadline)
+            lm_seconds += more
+            run2 = _Search(task, c2, deadline, landmarks, [(c, cap)], backend).run(
+                landmark_seeds + seeds2, lower2, [plan, second[1] if second is not None else None])
+        runs.append(run2)
+        if run2.plan is not None:
+            plan = run2.plan
+        if status is Status.OPTIMAL and run2.status is not Status.OPTIMAL:
+            status = Status.SOLVER_ERROR if run2.status is Status.SOLVER_ERROR else (
+                Status.TIME_LIMIT if run2.status in (Status.TIME_LIMIT, Status.TIME_LIMIT_NO_TREE)
+                else Status.FEASIBLE)
+        proof = proof if run2.proof in ("", proof) else f"{proof}; secondary {run2.proof}"
+    if status is Status.SOLVER_ERROR:
+        plan = None
+    if plan is not None and not is_valid_plan(problem, plan):   # a hard check, kept under -O
+        raise RuntimeError(f"internal error: the plan for goal {goal} does not run; please report it")
+    value = plan_cost(c, plan) if plan is not None else None
+    last = next((r for r in reversed(runs) if r.solver != "none"), run)
+    return Solution(
+        status, list(plan) if plan is not None else [], value, run.bound,
+        0.0 if status is Status.OPTIMAL else gap(value, run.bound), None,
+        plan_cost(c2, plan) if c2 is not None and plan is not None else None,
+        proof if status is Status.OPTIMAL else "", runs[-1].source or run.source if plan is not None else "",
+        plan_cost(c, first_plan) if first_plan is not None else None,
+        n_vars=max(r.columns for r in runs), n_constraints=len(landmarks), n_units_in_model=task.k + len(task.base),
+        build_seconds=build, compile_seconds=lm_seconds, solve_seconds=sum(r.mip_seconds for r in runs),
+        solver=last.solver, solver_version=last.version,
+        message="; ".join(dict.fromkeys(n for r in runs for n in r.notes)), backend="ihs", lmcut_bound=lm_value)

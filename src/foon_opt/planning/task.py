@@ -1,0 +1,234 @@
+"""One goal's pruned delete-free task in local ids and plain Python lists, for the landmark code.
+
+:mod:`.lmcut` and :mod:`.hitting_set` walk the task one fact and one unit at a time; Python
+lists are several times faster than numpy element access for that. A :class:`LocalTask` keeps
+only what those walks need: the units that survive pruning (forward reachable, backward
+relevant), the facts that matter (non-initial inputs of those units and the goal), and an
+artificial fact ``init`` (the last id) that is the sole precondition of units whose inputs are
+all in the kitchen, so that every unit has at least one precondition. A unit's output that is
+also its own input is left out of its effects (a unit's own output never satisfies its own
+input), as everywhere in :mod:`foon_opt.planning`.
+
+References
+----------
+M. Helmert and C. Domshlak, "Landmarks, critical paths and abstractions: what's the difference
+anyway?", ICAPS 2009 (the artificial initial fact of LM-cut).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .bounds import backward_relevant, forward_reachable
+from .landmarks import zhu_givan
+from .problem import PlanningProblem, gather_rows
+
+__all__ = ["LocalTask", "local_task", "landmark_facts", "reduce"]
+
+
+@dataclass(eq=False)
+class LocalTask:
+    """A pruned task on local ids ``0 .. k-1`` (units) and ``0 .. m`` (facts; ``m`` = init).
+
+    Attributes
+    ----------
+    problem : PlanningProblem
+        The task it was cut from.
+    units : numpy.ndarray
+        Global id of each local unit (sorted).
+    facts : numpy.ndarray
+        Global object id of each local fact ``0 .. m-1``.
+    goal : int
+        Local id of the goal fact.
+    pre, eff : list of list of int
+        Per local unit, its preconditions (``[init]`` when all inputs are initial) and its
+        effects among the task's facts.
+    consumers, achievers : list of list of int
+        Per local fact (``init`` included), the units that need it and the units that add it.
+    """
+
+    problem: PlanningProblem
+    units: np.ndarray
+    facts: np.ndarray
+    goal: int
+    pre: list
+    eff: list
+    consumers: list
+    achievers: list
+    base: list = field(default_factory=list)
+    done: bool = False
+
+    @property
+    def k(self) -> int:
+        return int(self.units.size)
+
+    @property
+    def m(self) -> int:
+        return int(self.facts.size)
+
+    @property
+    def init(self) -> int:
+        """The artificial fact that holds at the start."""
+        return int(self.facts.size)
+
+    def __repr__(self) -> str:
+        return f"<LocalTask: {self.k} units, {self.m} facts, goal {self.problem.goal}>"
+
+    def local_costs(self, unit_cost) -> list[float]:
+        """The costs of the task's units from a cost per global unit."""
+        return np.asarray(unit_cost, dtype=float)[self.units].tolist()
+
+    def global_units(self, local) -> list[int]:
+        """Global ids of local units, in the order given."""
+        g = self.units
+        return [int(g[j]) for j in local]
+
+
+def local_task(problem: PlanningProblem, units: np.ndarray | None = None) -> LocalTask:
+    """The pruned task of ``problem.goal`` over ``units`` (default: reachable and relevant).
+
+    The goal must be reachable and not initial.
+
+    Examples
+    --------
+    >>> # 0 in the kitchen; unit 0: 0 -> 1, unit 1: 1 -> 2 (goal)
+    >>> t = local_task(PlanningProblem.from_lists(3, [[0], [1]], [[1], [2]], [0], 2))
+    >>> t.facts.tolist(), t.pre, t.eff, t.init
+    ([1, 2], [[2], [0]], [[0], [1]], 2)
+    """
+    if problem.initial[problem.goal]:
+        raise ValueError("the goal is initially available: there is no task")
+    if units is None:
+        units = np.flatnonzero(backward_relevant(problem, forward_reachable(problem)[1]))
+    units = np.asarray(units, dtype=np.int64)
+    k = int(units.size)
+    initial = problem.initial
+    by_unit, eff_by_unit = problem.pre_by_unit, problem.add_eff_by_unit
+    n_pre = np.diff(by_unit.indptr)[units]
+    pre_owner = np.repeat(np.arange(k), n_pre)
+    pre_obj = gather_rows(by_unit.indptr, by_unit.indices, units).astype(np.int64)
+    wanted = ~initial[pre_obj]
+    pre_owner, pre_obj = pre_owner[wanted], pre_obj[wanted]
+    facts = np.union1d(pre_obj, [problem.goal])
+    m = int(facts.size)
+    pre_fact = np.searchsorted(facts, pre_obj)
+    eff_owner = np.repeat(np.arange(k), np.diff(eff_by_unit.indptr)[units])
+    eff_obj = gather_rows(eff_by_unit.indptr, eff_by_unit.indices, units).astype(np.int64)
+    where = np.searchsorted(facts, eff_obj).clip(max=m - 1)
+    hit = facts[where] == eff_obj
+    eff_owner, eff_fact = eff_owner[hit], where[hit]
+    pre: list[list[int]] = [[] for _ in range(k)]
+    eff: list[list[int]] = [[] for _ in range(k)]
+    consumers: list[list[int]] = [[] for _ in range(m + 1)]
+    achievers: list[list[int]] = [[] for _ in range(m + 1)]
+    for u, f in zip(pre_owner.tolist(), pre_fact.tolist()):
+        pre[u].append(f)
+        consumers[f].append(u)
+    for u, f in zip(eff_owner.tolist(), eff_fact.tolist()):
+        eff[u].append(f)
+        achievers[f].append(u)
+    for u in range(k):
+        if not pre[u]:
+            pre[u].append(m)
+            consumers[m].append(u)
+    goal = int(np.searchsorted(facts, problem.goal))
+    return LocalTask(problem, units, facts, goal, pre, eff, consumers, achievers)
+
+
+def landmark_facts(task: LocalTask, deadline=None) -> list[int]:
+    """Local facts every plan reaches (Zhu-Givan; the goal at least), sorted.
+
+    Examples
+    --------
+    >>> t = local_task(PlanningProblem.from_lists(3, [[0], [1]], [[1], [2]], [0], 2))
+    >>> landmark_facts(t)
+    [0, 1]
+    """
+    m = task.m
+    in_unit = [u for u, ps in enumerate(task.pre) for f in ps if f < m]
+    in_obj = [f for ps in task.pre for f in ps if f < m]
+    pair_unit = [u for u, es in enumerate(task.eff) for _ in es]
+    pair_obj = [f for es in task.eff for f in es]
+    lm = zhu_givan(task.k, m, np.array(in_unit, dtype=np.int64), np.array(in_obj, dtype=np.int64),
+                   np.array(pair_unit, dtype=np.int64), np.array(pair_obj, dtype=np.int64), deadline)
+    bits = lm[task.goal] if lm is not None else None
+    if bits is None:
+        return [task.goal]
+    return [f for f in range(m) if bits >> f & 1]
+
+
+def reduce(task: LocalTask, forced: list[int]) -> LocalTask:
+    """The task left once the units every plan uses have run as far as they can on their own.
+
+    ``forced`` (local units that every plan uses) fire from ``init`` as long as they can; the
+    facts they make join ``init`` and the units that fired become :attr:`LocalTask.base`.
+    Every plan of the original task contains them, so it is ``base`` plus a plan of the
+    reduced task and costs ``cost(base)`` more (Imai and Fukunaga's landmark substitution).
+    What the goal no longer needs is pruned (backward relevance from the goal).
+
+    Examples
+    --------
+    >>> # unit 0 (0 -> 1) is the only way to 1; the goal 2 needs 1 (unit 1) or nothing (unit 2: 0 -> 2)
+    >>> t = local_task(PlanningProblem.from_lists(3, [[0], [1], [0]], [[1], [2], [2]], [0], 2))
+    >>> r = reduce(t, [0])
+    >>> r.base, r.units.tolist(), r.pre, r.done
+    ([0], [1, 2], [[1], [1]], False)
+    """
+    m, pre, eff, cons = task.m, task.pre, task.eff, task.consumers
+    is_forced = bytearray(task.k)
+    for u in forced:
+        is_forced[u] = 1
+    have = bytearray(m + 1)
+    have[m] = 1
+    need = [len(ps) for ps in pre]
+    fired: list[int] = []
+    stack = [m]
+    while stack:
+        f = stack.pop()
+        for a in cons[f]:
+            need[a] -= 1
+            if need[a] == 0 and is_forced[a]:
+                fired.append(a)
+                for e in eff[a]:
+                    if not have[e]:
+                        have[e] = 1
+                        stack.append(e)
+    if not fired:
+        return task
+    base = list(task.base) + task.global_units(fired)
+    goal = task.goal
+    gone = bytearray(task.k)
+    for a in fired:
+        gone[a] = 1
+    keep_unit = bytearray(task.k)
+    needed = bytearray(m + 1)
+    todo = [] if have[goal] else [goal]
+    for f in todo:
+        needed[f] = 1
+    while todo:
+        f = todo.pop()
+        for a in task.achievers[f]:
+            if gone[a] or keep_unit[a]:
+                continue
+            keep_unit[a] = 1
+            for q in pre[a]:
+                if q < m and not have[q] and not needed[q]:
+                    needed[q] = 1
+                    todo.append(q)
+    units = [a for a in range(task.k) if keep_unit[a]]
+    facts = [f for f in range(m) if needed[f] or f == goal]
+    where = {f: i for i, f in enumerate(facts)}
+    new_m = len(facts)
+    new_pre = [[where[q] for q in pre[a] if q < m and not have[q]] or [new_m] for a in units]
+    new_eff = [[where[e] for e in eff[a] if e in where and not have[e]] for a in units]
+    consumers: list[list[int]] = [[] for _ in range(new_m + 1)]
+    achievers: list[list[int]] = [[] for _ in range(new_m + 1)]
+    for j, (ps, es) in enumerate(zip(new_pre, new_eff)):
+        for q in ps:
+            consumers[q].append(j)
+        for e in es:
+            achievers[e].append(j)
+    return LocalTask(task.problem, task.units[np.array(units, dtype=np.int64)],
+                     task.facts[np.array(facts, dtype=np.int64)], where[goal], new_pre, new_eff, consumers,
+                     achievers, base, bool(have[goal]))

@@ -1,0 +1,296 @@
+"""Hard instances: LM-cut, implicit hitting sets and the backend rule, against brute force.
+
+Both ILP backends (``milp``, ``ihs``) and ``auto`` are checked on random small tasks against a
+brute force over every subset of units (unreachable goals, cyclic support, goals in the
+kitchen, zero costs, whole and fractional costs, lexicographic pairs); LM-cut against the
+optimum (admissible) and its cuts against every plan (landmarks); the status rules under a
+time limit and a failing solver.
+"""
+from __future__ import annotations
+
+import itertools
+import math
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, event, given, settings
+from hypothesis import strategies as st
+from test_milp_core import _fires_all, brute_force, small_problems
+
+from cases import CASES
+from conftest import need_shared, run_cli
+from foon_opt import Status, retrieve
+from foon_opt.planning import solvers
+from foon_opt.planning.backends import ILP_BACKENDS, choose_backend, solve_with
+from foon_opt.planning.hitting_set import Landmarks, greedy_hitting_set, minimal_landmark, reach
+from foon_opt.planning.ihs import solve_ihs
+from foon_opt.planning.limits import Deadline, Limits
+from foon_opt.planning.lmcut import lmcut
+from foon_opt.planning.plans import is_valid_plan, plan_cost, run
+from foon_opt.planning.problem import PlanningProblem
+from foon_opt.planning.solvers import Answer, Outcome
+from foon_opt.planning.task import landmark_facts, local_task, reduce
+
+
+def P(n, ins, outs, init, goal):
+    return PlanningProblem.from_lists(n, ins, outs, init, goal)
+
+
+def _plans(problem):
+    """Every unit subset that is a plan (all units fire, the goal is made)."""
+    return [set(s) for r in range(problem.n_units + 1)
+            for s in itertools.combinations(range(problem.n_units), r) if _fires_all(problem, s)]
+
+
+def _reachable_task(problem):
+    """The local task, or None when the goal is trivial or unreachable."""
+    if problem.initial[problem.goal] or brute_force(problem, np.ones(problem.n_units)) is None:
+        return None
+    return local_task(problem)
+
+
+# ---------------------------------------------------------------- every backend vs brute force
+@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(small_problems(), st.lists(st.integers(0, 4), min_size=8, max_size=8))
+def test_every_backend_matches_brute_force_on_whole_costs(problem, ints):
+    c = np.array(ints[: problem.n_units], dtype=float)
+    bf = brute_force(problem, c)
+    for backend in ILP_BACKENDS:
+        s = solve_with(backend, problem, c)
+        if bf is None:
+            assert s.status is Status.UNREACHABLE and s.units == [], (backend, s)
+            continue
+        event(f"{backend}: {s.proof}")
+        assert s.status is Status.OPTIMAL and s.proof, (backend, s)
+        assert s.objective == pytest.approx(bf[0][0]) and is_valid_plan(problem, s.units)
+        assert plan_cost(c, s.units) == pytest.approx(s.objective)
+        assert s.best_bound <= s.objective + 1e-9 and s.gap == 0.0
+        if problem.initial[problem.goal]:
+            assert s.units == [] and s.proof == "goal initially available"
+
+
+@settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(small_problems(max_units=7), st.lists(st.integers(0, 3), min_size=7, max_size=7),
+       st.lists(st.sampled_from([0.5, 0.8, 0.9, 0.99, 1.0]), min_size=7, max_size=7))
+def test_every_backend_matches_brute_force_on_reliability_and_lexicographic_pairs(problem, ints, rates):
+    k = problem.n_units
+    units = np.array(ints[:k], dtype=float)
+    reliability = -np.log(np.array(rates[:k]))          # rate 1: a unit that costs nothing
+    for c1, c2 in ((reliability, None), (units, reliability), (reliability, units)):
+        bf = brute_force(problem, c1, c2)
+        for backend in ("milp", "ihs"):
+            s = solve_with(backend, problem, c1, c2)
+            if bf is None:
+                assert s.status is Status.UNREACHABLE, (backend, s)
+                continue
+            assert s.status is Status.OPTIMAL, (backend, s)
+            assert is_valid_plan(problem, s.units)
+            assert s.objective == pytest.approx(bf[0][0], abs=1e-9)
+            if c2 is not None:
+                assert s.secondary_objective == pytest.approx(bf[0][1], abs=1e-9)
+
+
+# ---------------------------------------------------------------- LM-cut and landmarks
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(small_problems(), st.lists(st.integers(0, 4), min_size=8, max_size=8))
+def test_lmcut_is_admissible_and_its_cuts_are_landmarks(problem, ints):
+    task = _reachable_task(problem)
+    if task is None:
+        return
+    c = np.array(ints[: problem.n_units], dtype=float)
+    cut = lmcut(task, task.local_costs(c))
+    assert cut.complete and cut.value == pytest.approx(sum(cut.charges))
+    assert cut.value <= brute_force(problem, c)[0][0] + 1e-9
+    plans = _plans(problem)
+    for lm in cut.landmarks:
+        units = set(task.global_units(lm))
+        assert all(p & units for p in plans), (lm, plans)
+    facts = set(task.facts[landmark_facts(task)].tolist())
+    for f in facts:                                   # Zhu-Givan facts: every plan makes them
+        assert all(any(f in problem.unit_outputs[u] for u in p) for p in plans)
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(small_problems(), st.data())
+def test_minimal_landmark_is_missed_by_the_non_plan_and_hit_by_every_plan(problem, data):
+    task = _reachable_task(problem)
+    if task is None:
+        return
+    chosen = bytearray(data.draw(st.lists(st.integers(0, 1), min_size=task.k, max_size=task.k)))
+    if reach(task, chosen)[0]:
+        with pytest.raises(ValueError):
+            minimal_landmark(task, chosen, [1.0] * task.k)
+        return
+    lm = minimal_landmark(task, chosen, [1.0] * task.k)
+    assert lm and not any(chosen[u] for u in lm)
+    units = set(task.global_units(lm))
+    assert all(p & units for p in _plans(problem))
+    L = Landmarks(task.k)
+    L.add(lm)
+    assert not L.unhit(greedy_hitting_set(L, [1.0] * task.k))
+
+
+@settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(small_problems())
+def test_reduction_by_units_every_plan_uses_keeps_the_optimum(problem):
+    task = _reachable_task(problem)
+    if task is None:
+        return
+    facts = landmark_facts(task)
+    forced = sorted({task.achievers[f][0] for f in facts if len(task.achievers[f]) == 1})
+    plans = _plans(problem)
+    assert all(set(task.global_units(forced)) <= p for p in plans)
+    r = reduce(task, forced)
+    assert set(r.base) <= set(task.global_units(forced))
+    fired, _ = run(problem.initial, problem.unit_input_lists, problem.unit_output_lists, r.base, in_order=True)
+    assert fired == r.base                            # the base runs in its order from the kitchen
+    if r.done:
+        assert is_valid_plan(problem, r.base) and r.k == 0
+        assert len(r.base) == len(brute_force(problem, np.ones(problem.n_units))[1])
+    else:
+        assert r.goal == r.facts.tolist().index(problem.goal) and r.k > 0
+
+
+# ---------------------------------------------------------------- hand-made cases
+def test_cyclic_support_is_unreachable_for_every_backend():
+    # kitchen {k}; A: p -> q, B: q -> p, C: q -> g: no plan, although each input has a producer
+    p = P(4, [[1], [2], [2]], [[2], [1], [3]], [0], 3)
+    for b in ILP_BACKENDS:
+        s = solve_with(b, p, np.ones(3))
+        assert s.status is Status.UNREACHABLE and s.units == [] and s.solver == "none"
+
+
+def test_a_unit_never_supplies_its_own_input():
+    # unit 0 needs 1 and makes 1 and the goal (cost 1): alone it cannot run; unit 1 makes 1 from
+    # the kitchen (cost 5), unit 2 the goal (cost 3). Counting a unit's own output would give [0].
+    p = P(3, [[1], [0], [0]], [[1, 2], [1], [2]], [0], 2)
+    for b in ILP_BACKENDS:
+        s = solve_with(b, p, [1.0, 5.0, 3.0])
+        assert s.status is Status.OPTIMAL and s.units == [2] and s.objective == 3.0, b
+        assert solve_with(b, p, [1.0, 1.0, 3.0]).units == [1, 0], b
+
+
+def test_goal_in_the_kitchen_gives_an_empty_tree():
+    p = P(2, [[0]], [[1]], [0, 1], 1)
+    for b in ILP_BACKENDS:
+        s = solve_with(b, p, [3.0])
+        assert s.status is Status.OPTIMAL and s.units == [] and s.objective == 0.0
+
+
+def test_a_shared_subtree_is_paid_once_and_needs_the_hitting_set():
+    # goal 4 needs 2 and 3; each is made from 1 (unit 0, cost 3) or straight from 0 (cost 3);
+    # Knuth pays the shared 1 twice (so it takes 3 + 3), the optimum shares it: 3 + 1 + 1
+    p = P(5, [[0], [1], [1], [0], [0], [2, 3]], [[1], [2], [3], [2], [3], [4]], [0], 4)
+    c = [3.0, 1.0, 1.0, 3.0, 3.0, 1.0]
+    for b in ILP_BACKENDS:
+        s = solve_with(b, p, c)
+        assert s.status is Status.OPTIMAL and s.objective == 6.0 and sorted(s.units) == [0, 1, 2, 5], b
+    s = solve_ihs(p, c)           # the bound is there at once; the plan comes from a hitting set
+    assert s.heuristic_objective == 7.0 and s.lmcut_bound == 6.0 and s.proof == "proved by hitting set"
+
+
+def test_landmark_substitution_proves_a_chain_without_any_solver():
+    p = P(4, [[0], [1], [2]], [[1], [2], [3]], [0], 3)
+    s = solve_ihs(p, [1.0, 2.0, 3.0])
+    assert s.status is Status.OPTIMAL and s.units == [0, 1, 2] and s.solver == "none"
+    assert s.proof == "proved by landmarks (units every tree uses)"
+
+
+@pytest.mark.parametrize("case", CASES, ids=lambda c: c.name)
+def test_hand_made_optima_by_every_backend(case):
+    ctx = case.context()
+    for b in ILP_BACKENDS:
+        res = retrieve(ctx, case.goal_id(ctx), "ilp", ilp_backend=b)
+        if case.fewest_units is None:
+            assert res.status is Status.UNREACHABLE and res.n_units == 0
+        else:
+            assert res.status is Status.OPTIMAL and res.valid and res.n_units == case.fewest_units
+            assert res.stats["ilp_backend"] in ("milp", "ihs")
+
+
+# ---------------------------------------------------------------- status discipline
+def _hard_uniform():
+    from foon_opt.lab.synthetic import uniform_arrays
+
+    a = uniform_arrays(1000, seed=0)
+    return P(a.n_objects, a.inputs, a.outputs, a.kitchen, 98)   # needs ~200 landmarks and MIPs
+
+
+def test_time_limit_carries_a_tree_a_bound_and_a_gap():
+    p = _hard_uniform()
+    s = solve_ihs(p, np.ones(p.n_units), limits=Limits(0.05))
+    assert s.status in (Status.TIME_LIMIT, Status.OPTIMAL)
+    if s.status is Status.TIME_LIMIT:
+        assert s.units and is_valid_plan(p, s.units) and s.best_bound is not None and s.gap is not None
+        assert 0.0 <= s.gap < 1.0 and s.best_bound <= s.objective and s.proof == ""
+
+
+def test_a_failing_mip_is_a_solver_error_not_a_proof(monkeypatch):
+    def fail(*args, **kwargs):
+        return Answer(Outcome.ERROR, solver="test", message="made to fail by the test")
+    for name in list(solvers.BACKENDS):
+        monkeypatch.setitem(solvers.BACKENDS, name, fail)
+    p = _hard_uniform()                                 # LM-cut alone does not prove it
+    s = solve_ihs(p, np.ones(p.n_units))
+    assert s.status is Status.SOLVER_ERROR and s.units == [] and s.proof == "" and "failed" in s.message
+
+
+def test_deadline_already_spent_never_claims_optimal():
+    p = _hard_uniform()
+    d = Deadline(1e-9)
+    s = solve_with("ihs", p, np.ones(p.n_units), limits=d)
+    assert s.status in (Status.TIME_LIMIT, Status.TIME_LIMIT_NO_TREE)
+    assert math.isfinite(s.best_bound) and s.proof == ""
+
+
+def test_auto_picks_the_hitting_sets_for_small_tasks_and_the_mip_for_large_ones():
+    from foon_opt.lab.synthetic import uniform_arrays
+
+    assert choose_backend(_hard_uniform()) == "ihs"
+    a = uniform_arrays(10000, seed=0)
+    big = P(a.n_objects, a.inputs, a.outputs, a.kitchen, int(a.goals[0]))
+    assert choose_backend(big) == "milp"
+
+
+# ---------------------------------------------------------------- real data and the CLI
+def test_course_goals_same_optimum_by_both_backends(course10, course10_ctx):
+    foon, _, goals, _, _ = course10
+    for g in goals:
+        gid = foon.object_id[g]
+        a = retrieve(course10_ctx, gid, "ilp", ilp_backend="milp")
+        b = retrieve(course10_ctx, gid, "ilp", ilp_backend="ihs")
+        assert a.status is b.status and a.n_units == b.n_units, g.label
+        if b.status is Status.OPTIMAL:
+            assert b.valid and b.stats["ilp_backend"] == "ihs"
+        r = retrieve(course10_ctx, gid, "ilp", objective="reliability-units", ilp_backend="ihs")
+        m = retrieve(course10_ctx, gid, "ilp", objective="reliability-units", ilp_backend="milp")
+        assert r.status is m.status and r.reliability == pytest.approx(m.reliability), g.label
+
+
+def test_beef_stroganoff_needs_the_hitting_set_mip(course10, course10_ctx):
+    foon, _, goals, _, _ = course10
+    gid = foon.object_id[next(g for g in goals if g.label == "beef stroganoff")]
+    res = retrieve(course10_ctx, gid, "ilp")
+    assert res.status is Status.OPTIMAL and res.n_units == 46 and res.valid
+    assert res.stats["ilp_backend"] == "ihs" and res.stats["proof"] == "proved by hitting set"
+    assert res.stats["solver"] == "HiGHS" and res.stats["lmcut_bound"] < 46
+
+
+def test_cli_takes_the_backend(capsys):
+    for b in ("milp", "ihs"):
+        rc, out, err = run_cli(capsys, "retrieve", "--goal", "tea cup", "--method", "ilp", "--ilp-backend", b)
+        assert rc == 0 and "optimal" in out, err
+    rc, out, err = run_cli(capsys, "retrieve", "--goal", "tea cup", "--method", "ilp", "--ilp-backend", "x")
+    assert rc == 2 and "--ilp-backend" in err
+
+
+def test_foon_111_both_backends_agree():
+    from foon_opt import load
+
+    ws = load(need_shared("foon", "foon-111"), semantics="strict", warn=lambda m: None)
+    ctx = ws.context()
+    for g in ws.all_goals():
+        gid = ws.foon.object_id[g]
+        a = retrieve(ctx, gid, "ilp", ilp_backend="milp")
+        b = retrieve(ctx, gid, "ilp", ilp_backend="ihs")
+        assert a.status is b.status and a.n_units == b.n_units and (b.valid or not b.status.has_tree), g.label
