@@ -222,7 +222,8 @@ def test_time_limit_carries_a_tree_a_bound_and_a_gap():
     assert s.status in (Status.TIME_LIMIT, Status.OPTIMAL)
     if s.status is Status.TIME_LIMIT:
         assert s.units and is_valid_plan(p, s.units) and s.best_bound is not None and s.gap is not None
-        assert 0.0 <= s.gap < 1.0 and s.best_bound <= s.objective and s.proof == ""
+        assert 0.0 <= s.gap <= 1.0 and 0.0 <= s.best_bound <= s.objective and s.proof == ""
+        assert s.gap == pytest.approx((s.objective - s.best_bound) / s.objective)
 
 
 def test_a_failing_mip_is_a_solver_error_not_a_proof(monkeypatch):
@@ -250,6 +251,11 @@ def test_auto_picks_the_hitting_sets_for_small_tasks_and_the_mip_for_large_ones(
     a = uniform_arrays(10000, seed=0)
     big = P(a.n_objects, a.inputs, a.outputs, a.kitchen, int(a.goals[0]))
     assert choose_backend(big) == "milp"
+    # an easy goal of the same FOON: LM-cut meets Knuth's tree, so auto needs no MIP at all
+    easy = big.with_goal(int(a.goals[4]))
+    s = solve_with("auto", easy, np.ones(easy.n_units))
+    assert s.status is Status.OPTIMAL and s.proof == "proved by LM-cut bound" and s.solver == "none"
+    assert s.backend == "milp" and s.n_units_in_model > 3000 and is_valid_plan(easy, s.units)
 
 
 # ---------------------------------------------------------------- real data and the CLI

@@ -5,12 +5,13 @@
 ``ihs``
     implicit hitting sets over LM-cut landmarks (:mod:`.ihs`);
 ``auto``
-    ``ihs`` when the pruned task has at most :data:`AUTO_IHS_MAX_UNITS` units, else ``milp``
-    with the LM-cut bound computed first (at most :data:`AUTO_LMCUT_SHARE` of the time left):
-    on the hard uniform synthetic FOONs (9,424 relevant units at 1e4) HiGHS's branch and bound
-    raises the bound faster than new landmarks do, while the landmark loop wins by 5-100x on
-    every smaller task measured (experiments/bench_hard.py, results/hard.md), and from 1e5 units
-    HiGHS gives no bound in a minute while LM-cut does.
+    ``ihs``, except for pruned tasks of more than :data:`AUTO_IHS_MAX_UNITS` and at most
+    :data:`AUTO_MILP_MAX_UNITS` units, which go to ``milp`` with the LM-cut bound computed first
+    (at most :data:`AUTO_LMCUT_SHARE` of the time left): on the hard uniform synthetic FOONs at
+    1e4 units (9,424 relevant) HiGHS's branch and bound raises the bound faster than new
+    landmarks do, while the landmark loop wins on every smaller task measured (FOON-shaped data,
+    uniform 1e3: experiments/bench_hard.py, results/hard.md); from 1e5 units HiGHS gives no bound
+    in a minute while LM-cut does.
 
 Every answer is a :class:`~.driver.Solution` under the same status rules.
 """
@@ -21,23 +22,29 @@ import time
 
 import numpy as np
 
-from .bounds import backward_relevant, forward_reachable
+from .bounds import backward_relevant, cheapest_tree, forward_reachable
 from .driver import Query, Solution
 from .ihs import solve_ihs
 from .limits import Deadline, Limits
 from .lmcut import lmcut
+from .plans import is_valid_plan
 from .problem import PlanningProblem
 from .proof import closes, gap, is_integral
 from .status import Status
 from .task import local_task
 
-__all__ = ["ILP_BACKENDS", "AUTO_IHS_MAX_UNITS", "AUTO_LMCUT_SHARE", "choose_backend", "solve_with"]
+__all__ = ["ILP_BACKENDS", "AUTO_IHS_MAX_UNITS", "AUTO_MILP_MAX_UNITS", "AUTO_LMCUT_SHARE", "choose_backend",
+           "solve_with"]
 
 ILP_BACKENDS = ("auto", "milp", "ihs")
 #: Pruned tasks up to this many units go to the hitting-set loop under ``auto`` (measured:
 #: uniform 1e3, 959 units, IHS 5-60x faster than the MIP; uniform 1e4, 9,424 units, the MIP
 #: ahead on the three hard goals).
 AUTO_IHS_MAX_UNITS = 3000
+#: Above this many units HiGHS does not finish its root LP in a minute (uniform 1e5: 94,275 units,
+#: no bound and a time limit overrun while building the model), so ``auto`` goes back to LM-cut and
+#: the hitting sets, which keep the deadline and always carry a bound.
+AUTO_MILP_MAX_UNITS = 30000
 #: The share of the time left that LM-cut may take before the MIP under ``auto``.
 AUTO_LMCUT_SHARE = 0.3
 
@@ -54,7 +61,8 @@ def choose_backend(problem: PlanningProblem) -> str:
     reached, usable = forward_reachable(problem)
     if problem.initial[problem.goal] or not reached[problem.goal]:
         return "ihs"
-    return "ihs" if int(backward_relevant(problem, usable).sum()) <= AUTO_IHS_MAX_UNITS else "milp"
+    n = int(backward_relevant(problem, usable).sum())
+    return "milp" if AUTO_IHS_MAX_UNITS < n <= AUTO_MILP_MAX_UNITS else "ihs"
 
 
 def _milp_with_lmcut(problem: PlanningProblem, c, c2, deadline: Deadline) -> Solution:
@@ -69,6 +77,13 @@ def _milp_with_lmcut(problem: PlanningProblem, c, c2, deadline: Deadline) -> Sol
         task = local_task(problem, units)
         value = lmcut(task, task.local_costs(c), sub).value
         integral = is_integral(np.asarray(c, dtype=float)[units])
+        knuth = cheapest_tree(problem, c, allowed=units)
+        if c2 is None and knuth is not None and closes(knuth[0], value, integral) \
+                and is_valid_plan(problem, knuth[1]):
+            return Solution(Status.OPTIMAL, knuth[1], knuth[0], value, 0.0, None, None, "proved by LM-cut bound",
+                            "cheapest_tree", knuth[0], n_units_in_model=int(units.size),
+                            compile_seconds=time.perf_counter() - t0, backend="milp", lmcut_bound=value,
+                            message="LM-cut meets Knuth's cheapest tree; no MIP needed")
     lm_seconds = time.perf_counter() - t0
     sol = Query(problem, deadline).solve(c, c2)
     sol.backend, sol.lmcut_bound = "milp", value

@@ -40,7 +40,7 @@ from .proof import PROOF_TOL, closes, gap, is_integral
 from .solvers import Outcome, solve_lp, solve_mip
 from .status import Status
 
-__all__ = ["Solution", "Query", "solve", "solve_scipy", "LP_MAX_VARS"]
+__all__ = ["Solution", "Query", "solve", "solve_scipy", "lexicographic", "LP_MAX_VARS"]
 
 #: Larger models skip the Clarabel LP: measured 0.7 s at 15k variables, 10 s at 22k and
 #: about 10 s per interior-point iteration at 147k (the MIP's own root LP is far cheaper).
@@ -333,13 +333,8 @@ class Query:
             stages.append(st2)
             if st2.plan is not None:
                 plan = st2.plan
-            if status is Status.OPTIMAL and st2.status is not Status.OPTIMAL:
-                # the primary optimum stands; the tie-break among its trees is not proved
-                status = Status.SOLVER_ERROR if st2.status is Status.SOLVER_ERROR else (
-                    Status.TIME_LIMIT if st2.status in (Status.TIME_LIMIT, Status.TIME_LIMIT_NO_TREE)
-                    else Status.FEASIBLE)
+            status, proof = lexicographic(status, st.proof, st2.status, st2.proof)
             sol.secondary_objective = plan_cost(c2, plan) if plan is not None else None
-            proof = st.proof if st2.proof in ("", st.proof) else f"{st.proof}; secondary {st2.proof}"
         else:
             proof = st.proof
         last = next((s for s in reversed(stages) if s.solver != "none"), st)
@@ -360,6 +355,23 @@ class Query:
         sol.solver, sol.solver_version = last.solver, last.version
         sol.message = "; ".join(s.message for s in stages if s.message)
         return sol
+
+
+def lexicographic(first: Status, first_proof: str, second: Status, second_proof: str) -> tuple[Status, str]:
+    """The status and proof of a lexicographic query from its two stages.
+
+    The primary optimum stands; when the tie-break among its trees is not proved, the query is
+    not optimal either (a solver error, a time limit, or feasible).
+
+    >>> lexicographic(Status.OPTIMAL, "solver", Status.TIME_LIMIT, "")
+    (<Status.TIME_LIMIT: 'time_limit'>, 'solver')
+    """
+    status = first
+    if first is Status.OPTIMAL and second is not Status.OPTIMAL:
+        status = Status.SOLVER_ERROR if second is Status.SOLVER_ERROR else (
+            Status.TIME_LIMIT if second in (Status.TIME_LIMIT, Status.TIME_LIMIT_NO_TREE) else Status.FEASIBLE)
+    proof = first_proof if second_proof in ("", first_proof) else f"{first_proof}; secondary {second_proof}"
+    return status, proof
 
 
 def solve(problem: PlanningProblem, costs, secondary_costs=None, limits: Limits | Deadline | None = None, *,

@@ -26,41 +26,9 @@ import scipy.sparse as sp
 
 from .limits import Deadline
 from .solvers import Answer, solve_mip
-from .task import LocalTask
+from .task import LocalTask, reach
 
 __all__ = ["reach", "minimal_landmark", "greedy_hitting_set", "extend_hitting_set", "exact_hitting_set", "Landmarks"]
-
-
-def reach(task: LocalTask, chosen) -> tuple[bool, bytearray, list[int]]:
-    """Fire the units of ``chosen`` (a bytearray mask over local units) from ``init``.
-
-    Returns (goal reached, facts reached as a mask, the units fired in firing order).
-
-    Examples
-    --------
-    >>> from foon_opt.planning.problem import PlanningProblem
-    >>> from foon_opt.planning.task import local_task
-    >>> t = local_task(PlanningProblem.from_lists(3, [[0], [1]], [[1], [2]], [0], 2))
-    >>> reach(t, bytearray([1, 1]))[0], reach(t, bytearray([0, 1]))[0]
-    (True, False)
-    """
-    m, pre, eff, cons = task.m, task.pre, task.eff, task.consumers
-    have = bytearray(m + 1)
-    have[m] = 1
-    need = [len(p) for p in pre]
-    stack = [m]
-    fired: list[int] = []
-    while stack:
-        f = stack.pop()
-        for a in cons[f]:
-            need[a] -= 1
-            if need[a] == 0 and chosen[a]:
-                fired.append(a)
-                for e in eff[a]:
-                    if not have[e]:
-                        have[e] = 1
-                        stack.append(e)
-    return bool(have[task.goal]), have, fired
 
 
 def minimal_landmark(task: LocalTask, chosen, cost: list[float], budget: int | None = None,

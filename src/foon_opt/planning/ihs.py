@@ -31,9 +31,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .bounds import backward_relevant, cheapest_tree, check_costs, forward_reachable
-from .driver import Solution
+from .driver import Solution, lexicographic
 from .hitting_set import (Landmarks, exact_hitting_set, extend_hitting_set, greedy_hitting_set, minimal_landmark,
                           reach)
+from .landmarks import LANDMARK_MAX_UNITS
 from .limits import Deadline, Limits
 from .lmcut import lmcut
 from .plans import is_valid_plan, plan_cost, trim_plan
@@ -41,7 +42,6 @@ from .problem import PlanningProblem
 from .proof import PROOF_TOL, closes, gap, is_integral
 from .solvers import Outcome
 from .status import Status
-from .landmarks import LANDMARK_MAX_UNITS
 from .task import LocalTask, landmark_facts, local_task, reduce
 
 __all__ = ["solve_ihs", "IHS_MIP_BACKEND"]
@@ -50,8 +50,9 @@ __all__ = ["solve_ihs", "IHS_MIP_BACKEND"]
 #: call and needs no cvxpy (whose import alone takes 1.0-1.3 s); ``solve_mip`` falls back to
 #: HiGHS through cvxpy if it fails.
 IHS_MIP_BACKEND = "scipy"
-EXTRA_ORDERS = 0
-APPROX = True
+#: Tasks above this many units get an exact hitting set at the start and whenever the number of
+#: landmarks has doubled, not only when the greedy set becomes a plan.
+EARLY_EXACT_UNITS = 3000
 
 
 @dataclass
@@ -87,7 +88,6 @@ class _Search:
         self.best: list[int] | None = None
         self.upper = math.inf
         self.out = _Run()
-        self.ranks = [list(range(task.k - 1, -1, -1))][:EXTRA_ORDERS]
 
     # -- plans -------------------------------------------------------------------------------------
     def admissible(self, plan: list[int]) -> bool:
@@ -124,9 +124,10 @@ class _Search:
         gap_, rows = self.deadline.mip_gap, self.local_rows
         if self.integral and math.isfinite(self.upper):
             # Whole costs: the best plan's units hit every landmark, so the optimum is at most
-            # ``left``; under that cap a relative gap below 1 / left proves the optimum.
+            # ``left``; under the cap ``left + 0.5`` every incumbent is too, and a relative gap
+            # below 1 / (left + 0.5) leaves less than 1 between it and the bound: a proof.
             left = max(self.upper - self.offset, 1.0)
-            gap_ = max(gap_, 0.999 / left)
+            gap_ = max(gap_, 0.999 / (left + 0.5))
             rows = rows + [(self.local, left + 0.5)]
         ans, chosen = exact_hitting_set(self.landmarks, self.local, self.deadline, self.backend, rows,
                                         mip_gap=gap_)
@@ -161,8 +162,12 @@ class _Search:
         if self.closed():
             out.proof = "proved by LM-cut bound"
             return self.finish(Status.OPTIMAL)
-        approximate = not self.rows and APPROX   # a cap cannot be kept by the greedy sets
+        approximate = not self.rows               # a cap cannot be kept by the greedy sets
         H = greedy_hitting_set(self.landmarks, self.local) if approximate else None
+        # On large tasks the greedy set may grow for a long time before it is a plan, and the
+        # bound should not wait for it: an exact set at the start and whenever the landmarks have
+        # doubled (cheap there: 0.1-0.2 s a MIP on uniform 1e5, against 0.5 s a landmark).
+        due = len(self.landmarks) if task.k > EARLY_EXACT_UNITS else math.inf
         while not dl.expired():
             exact = H is None
             if not exact:
@@ -172,9 +177,10 @@ class _Search:
                     if self.closed():
                         out.proof = "proved by hitting set"
                         return self.finish(Status.OPTIMAL)
-                # a greedy set no cheaper than the best plan can only teach landmarks slowly
-                exact = ok or self.offset + sum(c for c, x in zip(self.local, H) if x) >= self.upper
+                exact = ok or len(self.landmarks) >= due
             if exact:
+                if due < math.inf:
+                    due = 2 * len(self.landmarks)
                 H = self.exact()
                 if out.status is Status.SOLVER_ERROR:
                     return self.finish(Status.SOLVER_ERROR)
@@ -196,9 +202,6 @@ class _Search:
                     return self.finish(Status.FEASIBLE)
             before = len(self.landmarks)
             self.landmarks.add(minimal_landmark(task, H, self.local))
-            if exact:
-                for rank in self.ranks:
-                    self.landmarks.add(minimal_landmark(task, H, self.local, rank=rank))
             if approximate:
                 extend_hitting_set(self.landmarks, self.local, H, range(before, len(self.landmarks)))
             else:
@@ -310,11 +313,7 @@ def solve_ihs(problem: PlanningProblem, costs, secondary=None, limits: Limits | 
         runs.append(run2)
         if run2.plan is not None:
             plan = run2.plan
-        if status is Status.OPTIMAL and run2.status is not Status.OPTIMAL:
-            status = Status.SOLVER_ERROR if run2.status is Status.SOLVER_ERROR else (
-                Status.TIME_LIMIT if run2.status in (Status.TIME_LIMIT, Status.TIME_LIMIT_NO_TREE)
-                else Status.FEASIBLE)
-        proof = proof if run2.proof in ("", proof) else f"{proof}; secondary {run2.proof}"
+        status, proof = lexicographic(status, proof, run2.status, run2.proof)
     if status is Status.SOLVER_ERROR:
         plan = None
     if plan is not None and not is_valid_plan(problem, plan):   # a hard check, kept under -O

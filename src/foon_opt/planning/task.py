@@ -24,7 +24,7 @@ from .bounds import backward_relevant, forward_reachable
 from .landmarks import zhu_givan
 from .problem import PlanningProblem, gather_rows
 
-__all__ = ["LocalTask", "local_task", "landmark_facts", "reduce"]
+__all__ = ["LocalTask", "local_task", "reach", "landmark_facts", "reduce"]
 
 
 @dataclass(eq=False)
@@ -136,6 +136,36 @@ def local_task(problem: PlanningProblem, units: np.ndarray | None = None) -> Loc
     return LocalTask(problem, units, facts, goal, pre, eff, consumers, achievers)
 
 
+def reach(task: LocalTask, chosen) -> tuple[bool, bytearray, list[int]]:
+    """Fire the units of ``chosen`` (a bytearray mask over local units) from ``init``.
+
+    Returns (goal reached, facts reached as a mask, the units fired in firing order).
+
+    Examples
+    --------
+    >>> t = local_task(PlanningProblem.from_lists(3, [[0], [1]], [[1], [2]], [0], 2))
+    >>> reach(t, bytearray([1, 1]))[0], reach(t, bytearray([0, 1]))[0]
+    (True, False)
+    """
+    m, pre, eff, cons = task.m, task.pre, task.eff, task.consumers
+    have = bytearray(m + 1)
+    have[m] = 1
+    need = [len(p) for p in pre]
+    stack = [m]
+    fired: list[int] = []
+    while stack:
+        f = stack.pop()
+        for a in cons[f]:
+            need[a] -= 1
+            if need[a] == 0 and chosen[a]:
+                fired.append(a)
+                for e in eff[a]:
+                    if not have[e]:
+                        have[e] = 1
+                        stack.append(e)
+    return bool(have[task.goal]), have, fired
+
+
 def landmark_facts(task: LocalTask, deadline=None) -> list[int]:
     """Local facts every plan reaches (Zhu-Givan; the goal at least), sorted.
 
@@ -175,25 +205,11 @@ def reduce(task: LocalTask, forced: list[int]) -> LocalTask:
     >>> r.base, r.units.tolist(), r.pre, r.done
     ([0], [1, 2], [[1], [1]], False)
     """
-    m, pre, eff, cons = task.m, task.pre, task.eff, task.consumers
+    m, pre, eff = task.m, task.pre, task.eff
     is_forced = bytearray(task.k)
     for u in forced:
         is_forced[u] = 1
-    have = bytearray(m + 1)
-    have[m] = 1
-    need = [len(ps) for ps in pre]
-    fired: list[int] = []
-    stack = [m]
-    while stack:
-        f = stack.pop()
-        for a in cons[f]:
-            need[a] -= 1
-            if need[a] == 0 and is_forced[a]:
-                fired.append(a)
-                for e in eff[a]:
-                    if not have[e]:
-                        have[e] = 1
-                        stack.append(e)
+    _, have, fired = reach(task, is_forced)
     if not fired:
         return task
     base = list(task.base) + task.global_units(fired)
