@@ -172,19 +172,23 @@ def lmcut(task: LocalTask, unit_cost: list[float], deadline=None, max_rounds: in
             for a in ach[f]:
                 if cost[a] == 0.0 and supp[a] >= 0 and not zone[supp[a]]:
                     stack.append(supp[a])
-        before = bytearray(m + 1)        # facts reached from init without entering the zone
+        # facts reached from init over the justification graph (each unit hangs under its
+        # supporter) without entering the zone; the units that would enter it form the cut
+        kids: list[list[int]] = [[] for _ in range(m + 1)]
+        for a, s in enumerate(supp):
+            if s >= 0:
+                kids[s].append(a)
+        before = bytearray(m + 1)
         before[m] = 1
         queue = [m]
         cut: list[int] = []
-        cons = task.consumers
         while queue:
-            f = queue.pop()
-            for a in cons[f]:
-                if supp[a] != f:
-                    continue
+            for a in kids[queue.pop()]:
                 es = eff[a]
-                if any(zone[e] for e in es):
-                    cut.append(a)
+                for e in es:
+                    if zone[e]:
+                        cut.append(a)
+                        break
                 else:
                     for e in es:
                         if not before[e]:
