@@ -223,7 +223,10 @@ def _explain(ctx: Context, variants: list[Variant], avoid: Avoidance) -> str:
 
 
 def _one_model(ctx, matches, avoid, objective, costs, extra, limits: Limits | None = None,
-               time_limit: float | None = None, mip_gap: float | None = None, backend: str = "highs") -> VariantResult:
+               time_limit: float | None = None, mip_gap: float | None = None, backend: str = "highs",
+               ilp_backend: str = "auto") -> VariantResult:
+    # One model over every match: the first-achiever MILP of the extension, whichever ILP
+    # backend was asked for (the landmark backend solves one goal's problem, not this one).
     t0 = time.perf_counter()
     ext = Extension(ctx, avoid.allowed(ctx.foon) if avoid else None)
     goal = ext.any_of(matches, "any matching object")
