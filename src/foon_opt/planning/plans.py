@@ -64,12 +64,13 @@ def run(initial: Sequence[bool], inputs: Sequence[Sequence[int]], outputs: Seque
     need: dict[int, int] = {}
     waiting: dict[int, list[int]] = {}
     heap: list[int] = []
+    wait_get = waiting.get
     for u in dict.fromkeys(units):
         k = 0
         for o in inputs[u]:
             if initial[o]:
                 continue
-            w = waiting.get(o)
+            w = wait_get(o)
             if w is None:
                 waiting[o] = [u]
             elif w[-1] == u:
@@ -82,19 +83,21 @@ def run(initial: Sequence[bool], inputs: Sequence[Sequence[int]], outputs: Seque
         else:
             heap.append(u)
     heapq.heapify(heap)
-    pop, push = heapq.heappop, heapq.heappush
+    pop, push, add, wait_pop = heapq.heappop, heapq.heappush, made.add, waiting.pop
     while heap:
         u = pop(heap)
         fired.append(u)
         for o in outputs[u]:
-            if initial[o] or o in made:
+            if o in made or initial[o]:
                 continue
-            made.add(o)
-            for v in waiting.pop(o, ()):
-                k = need[v] - 1
-                need[v] = k
-                if not k:
-                    push(heap, v)
+            add(o)
+            woken = wait_pop(o, None)
+            if woken is not None:
+                for v in woken:
+                    k = need[v] - 1
+                    need[v] = k
+                    if not k:
+                        push(heap, v)
     return fired, made
 
 

@@ -22,10 +22,13 @@ class Validity(Mapping):
         self._done: dict[Semantics, ValidationReport] = {}
 
     def __getitem__(self, key) -> ValidationReport:
-        s = Semantics.parse(key)
-        if s not in self._done:
-            self._done[s] = self._judge(s)
-        return self._done[s]
+        rep = self._done.get(key)          # a Semantics is also its own value's key (a str enum)
+        if rep is None:
+            s = Semantics.parse(key)
+            rep = self._done.get(s)
+            if rep is None:
+                rep = self._done[s] = self._judge(s)
+        return rep
 
     def __iter__(self) -> Iterator[str]:
         return iter(s.value for s in Semantics)
@@ -97,27 +100,27 @@ def finish(ctx, method: str, goal_id: int, status: Status, unit_ids: list[int], 
     now and the other one when asked) and put them in an execution order."""
     foon = ctx.foon
     unit_ids = list(unit_ids)
-    units = [foon.units[u] for u in unit_ids]
+    units = list(map(foon.units.__getitem__, unit_ids))
 
     def judge_under(semantics: Semantics) -> ValidationReport:
         c = ctx.under(semantics)
-        needs, outs, no_ops = c.missing_needs, c.new_outputs, foon.no_ops
-        return judge(units, [needs[u] for u in unit_ids], [outs[u] for u in unit_ids], c.available_list, goal_id,
-                     foon.objects.__getitem__, semantics, [no_ops[u] for u in unit_ids])
+        return judge(units, list(map(c.missing_needs.__getitem__, unit_ids)),
+                     list(map(c.new_outputs.__getitem__, unit_ids)), c.available_list, goal_id,
+                     foon.objects.__getitem__, semantics, list(map(foon.no_ops.__getitem__, unit_ids)))
 
     validity = Validity(judge_under)
-    order = validity[ctx.semantics.value].order
+    order = validity[ctx.semantics].order
     if order is None and unit_ids:
         other = next(s for s in Semantics if s is not ctx.semantics)
-        order = validity[other.value].order
-    if order is not None:
+        order = validity[other].order
+    if order is not None and order != sorted(order):
         unit_ids = [unit_ids[i] for i in order]
         units = [units[i] for i in order]
     reliability = math.prod(map(ctx.rates.__getitem__, unit_ids)) if unit_ids else 1.0
     return Result(method, foon.objects[goal_id], status, unit_ids, units, reliability,
                   sum(map(ctx.input_counts.__getitem__, unit_ids)), seconds, ctx.semantics, validity,
-                  {k: v for k, v in (stats or {}).items() if v is not None and v != ""},
-                  [foon.objects[b] for b in blockers], message)
+                  {k: v for k, v in stats.items() if v is not None and v != ""} if stats else {},
+                  list(map(foon.objects.__getitem__, blockers)), message)
 
 
 def result_text(res: Result, recipe=None) -> str:
