@@ -13,6 +13,10 @@ import pytest
 from foon_opt.defaults import shared_dir
 
 SHARED = shared_dir()
+# the cache of read FOONs goes to a folder of this test session, never the user's own
+if not os.environ.get("FOON_OPT_CACHE_DIR"):
+    import tempfile
+    os.environ["FOON_OPT_CACHE_DIR"] = tempfile.mkdtemp(prefix="foon_opt-cache-")
 
 
 def need_shared(*parts: str) -> Path:

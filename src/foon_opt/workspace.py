@@ -367,7 +367,7 @@ class Workspace:
 
 def load(data: str | Path | None = None, *, foon=None, kitchen=None, goals=None, profile=None, utensils=None,
          semantics: Semantics | str = Semantics.COURSE, identity: str | None = None, quirks: bool = False,
-         warn: Callable[[str], None] | None = None) -> Workspace:
+         warn: Callable[[str], None] | None = None, cache: bool = True) -> Workspace:
     """Load a data set: a folder (``"models"`` for the embedded demo), and/or its parts.
 
     Parameters
@@ -384,6 +384,9 @@ def load(data: str | Path | None = None, *, foon=None, kitchen=None, goals=None,
         Read official files as the official loader does.
     warn : callable, optional
         Where data-quirk warnings go (default: stderr).
+    cache : bool
+        Look the FOON files' content up in the cache of read FOONs first, and keep what was
+        parsed there (:mod:`foon_opt.io.cache`; ``FOON_OPT_CACHE=0`` turns it off).
 
     Returns
     -------
@@ -391,15 +394,15 @@ def load(data: str | Path | None = None, *, foon=None, kitchen=None, goals=None,
     """
     return load_files(DataFiles.choose(data, foon=foon, kitchen=kitchen, goals=goals, profile=profile,
                                        utensils=utensils), semantics=semantics, identity=identity,
-                      quirks=quirks, warn=warn)
+                      quirks=quirks, warn=warn, cache=cache)
 
 
 def load_files(files: DataFiles, *, semantics: Semantics | str = Semantics.COURSE, identity: str | None = None,
                quirks: bool = False, warn: Callable[[str], None] | None = None, need_kitchen: bool = True,
-               need_foon: bool = True, fmt: str = "auto") -> Workspace:
+               need_foon: bool = True, fmt: str = "auto", cache: bool = False) -> Workspace:
     """Read the parts :class:`DataFiles` names into a :class:`Workspace` (``fmt`` forces the FOON
     format; without ``need_kitchen`` a missing kitchen is an empty one; without ``need_foon`` a
-    missing FOON is an empty one, for judging a tree file on its own)."""
+    missing FOON is an empty one, for judging a tree file on its own; ``cache``: see :func:`load`)."""
     from .io.foonfile import read_foon
     from .io.kitchen import read_goals, read_kitchen
     from .io.profile import read_profile, read_utensils
@@ -407,7 +410,7 @@ def load_files(files: DataFiles, *, semantics: Semantics | str = Semantics.COURS
     if not files.foon and need_foon:
         raise InputError("no FOON given: give --data DIR, or --foon FILE (a FOON file or a folder of subgraphs); "
                          "with none of the data options the embedded models/ are used")
-    foon = read_foon(list(files.foon), fmt, warn=warn, identity=identity, quirks=quirks) if files.foon \
+    foon = read_foon(list(files.foon), fmt, warn=warn, identity=identity, quirks=quirks, cache=cache) if files.foon \
         else Foon.from_units([], identity=identity or "course")
     notes: list[str] = []
     if files.kitchen == OFFICIAL:

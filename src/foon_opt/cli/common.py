@@ -127,6 +127,9 @@ def add_data(p: argparse.ArgumentParser, *, foon: bool = True, goal: str = "one"
         g.add_argument("--official-loader-quirks", action="store_true", dest="quirks",
                        help="read official files as the official FOON loader does (a unit without outputs "
                        "takes in the next one)")
+        g.add_argument("--no-cache", action="store_true", help="parse the FOON files even when the cache of "
+                       "read FOONs (~/.cache/foon_opt, keyed by the files' content) holds them; FOON_OPT_CACHE=0 "
+                       "turns the cache off for good")
     g.add_argument("--kitchen", metavar="FILE", help="objects on hand (a kitchen.json or kitchen.txt), or "
                    "'official' for the official default kitchen of the FOON")
     g.add_argument("--goals", metavar="FILE", help="goal_nodes.json/.txt giving the full goal objects")
@@ -319,7 +322,8 @@ def load(args, console: Console, *, need_kitchen: bool = True, need_foon: bool =
     try:
         ws = load_files(files, semantics=args.semantics, identity=getattr(args, "identity", None),
                         quirks=getattr(args, "quirks", False), warn=console.quirk, need_kitchen=need_kitchen,
-                        need_foon=need_foon, fmt=getattr(args, "format", "auto"))
+                        need_foon=need_foon, fmt=getattr(args, "format", "auto"),
+                        cache=not getattr(args, "no_cache", False))
     finally:
         console.flush()
     for n in ws.notes:

@@ -145,6 +145,13 @@ _RAW_CONTROL = re.compile("[\x01-\x08\x0b\x0c\x0e-\x1f\x7f-\x9f\u2028\u2029]")
 _NOT_C0 = bytes(b for b in range(256) if not (0x01 <= b <= 0x1f and b not in (0x09, 0x0a, 0x0d) or b == 0x7f))
 
 
+def read_binary(path: str | Path, what: str) -> bytes:
+    """The bytes of a regular file, with the checks of :func:`read_text` on the file itself
+    (no FIFO, device or socket; at most :func:`max_input_bytes`), for the readers of binary
+    files (the FOON cache)."""
+    return _read_bytes(path, what)
+
+
 def read_text(path: str | Path, what: str) -> str:
     """Return the text of a regular file (or of standard input for ``-``) with line ends
     normalised to LF.

@@ -7,7 +7,8 @@ from pathlib import Path
 from ..errors import InputError, ParseError
 from ..foon import Foon
 from ..model import IDENTITIES, FunctionalUnit
-from .files import read_text, reader_warning, source_name, write_atomic
+from .cache import cache_enabled, cache_key, lookup, store
+from .files import STDIN, read_text, reader_warning, source_name, write_atomic
 from .jsonfmt import WHAT as JSON_WHAT
 from .jsonfmt import format_foon_api_json, parse_foon_json
 from .text import WHAT as TEXT_WHAT
@@ -29,16 +30,25 @@ def read_parsed(path: str | Path, fmt: str = "auto", identity: str | None = None
     return parsed
 
 
-def _parse(path: str | Path, fmt: str, identity: str | None, quirks: bool) -> ParsedFoon:
-    p = Path(path)
+def _check_options(fmt: str, identity: str | None) -> None:
     if fmt not in FORMATS:
         raise InputError(f"unknown format {fmt!r}; choose from {', '.join(FORMATS)}")
     if identity is not None and identity not in IDENTITIES:
         raise InputError(f"unknown identity {identity!r}; choose from {', '.join(IDENTITIES)}")
+
+
+def _is_json(p: Path, fmt: str) -> bool:
+    return fmt == "json" or (fmt == "auto" and p.suffix.lower() == ".json")
+
+
+def _parse(path: str | Path, fmt: str, identity: str | None, quirks: bool, text: str | None = None) -> ParsedFoon:
+    p = Path(path)
+    _check_options(fmt, identity)
     name = source_name(p)
-    if fmt == "json" or (fmt == "auto" and p.suffix.lower() == ".json"):
-        return parse_foon_json(read_text(p, JSON_WHAT), name, identity)
-    text = read_text(p, TEXT_WHAT)           # read once: never a second open (stdin, a changed file)
+    if _is_json(p, fmt):
+        return parse_foon_json(read_text(p, JSON_WHAT) if text is None else text, name, identity)
+    if text is None:
+        text = read_text(p, TEXT_WHAT)       # read once: never a second open (stdin, a changed file)
     if fmt == "auto" and text.lstrip()[:1] in ("[", "{"):
         return parse_foon_json(text, name, identity)
     return parse_lines(text, name, "auto" if fmt == "auto" else fmt, identity=identity, quirks=quirks)
@@ -53,7 +63,7 @@ def subgraph_files(folder: Path) -> list[Path]:
 
 def read_foon(paths: str | Path | Iterable[str | Path], fmt: str = "auto",
               warn: Callable[[str], None] | None = None, *, identity: str | None = None,
-              quirks: bool = False) -> Foon:
+              quirks: bool = False, cache: bool = False) -> Foon:
     """Read one or more FOON files or folders of subgraphs, merged into one universal FOON.
 
     Objects compare under ``identity`` (``course`` or ``official``); by default under the
@@ -61,16 +71,49 @@ def read_foon(paths: str | Path | Iterable[str | Path], fmt: str = "auto",
     (the finer one), which a warning says. ``quirks`` reads official files as the official
     loader does (:mod:`foon_opt.io.text`). Goal-marked objects become the FOON's ``goals``.
     Warnings (quirks of real files that do not stop the reading) go to ``warn``, by default
-    :func:`~foon_opt.io.files.reader_warning` (stderr).
+    :func:`~foon_opt.io.files.reader_warning` (stderr). ``cache``: look the files' content up
+    in the cache of :mod:`foon_opt.io.cache` first (the same FOON and the same warnings; the
+    cache's own switch, ``FOON_OPT_CACHE=0``, turns it off), and keep what was parsed there.
+
+    >>> from foon_opt.defaults import models_dir
+    >>> read_foon(models_dir() / "foon.txt").n_units
+    39
     """
     if isinstance(paths, (str, Path)):
         paths = [paths]
     files: list[Path] = []
     for p in map(Path, paths):
         files.extend(subgraph_files(p) if p.is_dir() else [p])
+    warn = warn or reader_warning
+    if cache and cache_enabled() and all(str(f) != STDIN for f in files):
+        return _read_cached(files, fmt, identity, quirks, warn)
     with no_gc():
         parsed = [_parse(f, fmt, identity, quirks) for f in files]
-        foon = _merge(files, parsed, identity, warn or reader_warning)
+        foon = _merge(files, parsed, identity, warn)
+    return foon
+
+
+def _read_cached(files: list[Path], fmt: str, identity: str | None, quirks: bool,
+                 warn: Callable[[str], None]) -> Foon:
+    _check_options(fmt, identity)
+    texts = [read_text(f, JSON_WHAT if _is_json(f, fmt) else TEXT_WHAT) for f in files]
+    key = cache_key([(str(f), t) for f, t in zip(files, texts)], fmt, identity, quirks)
+    with no_gc():
+        hit = lookup(key, warn)
+        if hit is not None:
+            foon, warnings = hit
+            for w in warnings:
+                warn(w)
+            return foon
+        said: list[str] = []
+
+        def keep(message: str) -> None:
+            said.append(message)
+            warn(message)
+
+        parsed = [_parse(f, fmt, identity, quirks, t) for f, t in zip(files, texts)]
+        foon = _merge(files, parsed, identity, keep)
+    store(key, foon, said, warn)
     return foon
 
 
