@@ -19,21 +19,46 @@ foon_graph(foon)            a FOON as a networkx DiGraph
 >>> print(ws.retrieve("tea cup", method="h2").status)
 feasible
 """
-from .export.graph import foon_graph
-from .foon import Foon
-from .goals import resolve_goal
-from .io.foonfile import read_foon
-from .io.kitchen import read_goals, read_kitchen
-from .io.profile import read_profile, read_utensils
-from .model import FunctionalUnit, ObjectNode
-from .planning.limits import Limits
-from .profile import Profile
-from .retrieval import RETRIEVERS, retrieve
-from .retrieval.context import Context
-from .retrieval.result import Result, Status
-from .semantics import Rules, Semantics
-from .validate import validate
-from .workspace import Workspace, load
+import sys
+from importlib import import_module
+from types import ModuleType
+
+#: Where each public name lives; imported on first use, so that ``import foon_opt.cli`` (and
+#: ``foon-opt --help``) costs no import of numpy, networkx or a solver.
+_LAZY = {"foon_graph": "export.graph", "Foon": "foon", "resolve_goal": "goals", "read_foon": "io.foonfile",
+         "read_goals": "io.kitchen", "read_kitchen": "io.kitchen", "read_profile": "io.profile",
+         "read_utensils": "io.profile", "FunctionalUnit": "model", "ObjectNode": "model", "Limits": "planning.limits",
+         "Profile": "profile", "RETRIEVERS": "retrieval", "retrieve": "retrieval", "Context": "retrieval.context",
+         "Result": "retrieval.result", "Status": "retrieval.result", "Rules": "semantics", "Semantics": "semantics",
+         "validate": "validate", "Workspace": "workspace", "load": "workspace"}
+
+
+def __getattr__(name: str):
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(import_module(f".{module}", __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *__all__})
+
+
+class _Package(ModuleType):
+    """This package: importing the submodule :mod:`foon_opt.validate` does not hide the function
+    :func:`~foon_opt.validate.validate` of the same name (an eager ``from .validate import
+    validate`` used to rebind it; the name is now resolved on first use)."""
+
+    def __setattr__(self, name: str, value) -> None:
+        if isinstance(value, ModuleType) and _LAZY.get(name) == name:
+            return
+        super().__setattr__(name, value)
+
+
+sys.modules[__name__].__class__ = _Package
+
 
 __all__ = ["Context", "Foon", "FunctionalUnit", "Limits", "ObjectNode", "Profile", "RETRIEVERS", "Result", "Rules",
            "Semantics", "Status", "Workspace", "foon_graph", "load", "read_foon", "read_goals", "read_kitchen",

@@ -26,7 +26,7 @@ MENU_EXAMPLE = ("example: foon-opt menu --data ../shared/foon/course-2021-10 --d
 
 
 def add_parsers(sub, fmt) -> None:
-    from ..retrieval import OBJECTIVES
+    from ..retrieval.names import OBJECTIVES
 
     p = sub.add_parser("menu", help="which dishes a kitchen can make, and the best M of them within a unit budget",
                        epilog=MENU_EXAMPLE, formatter_class=fmt)

@@ -230,10 +230,10 @@ def meal_goals(args, ws) -> list[int] | None:
 
 def add_method(p: argparse.ArgumentParser, default: str | None = "iddfs") -> None:
     """The retriever and its options."""
-    from ..retrieval import OBJECTIVES, RETRIEVERS
+    from ..retrieval.names import METHODS, OBJECTIVES
 
     g = p.add_argument_group("method")
-    g.add_argument("--method", default=default, choices=list(RETRIEVERS),
+    g.add_argument("--method", default=default, choices=list(METHODS),
                    help=f"the retriever (default: {default})" if default else
                    "retrieve a tree with this method (default: none)")
     g.add_argument("--h2-count", default="paper", choices=H2_COUNTS,

@@ -44,9 +44,13 @@ EXAMPLES = {
 }
 
 
-def add_parsers(sub, fmt) -> None:
-    from ..export import FORMATS
+#: :data:`foon_opt.export.FORMATS`, spelled here so that building the parser imports no exporter
+#: (networkx, numpy); a test keeps the two equal.
+EXPORT_FORMATS = ("official", "foon-json", "graphml", "pddl", "dot")
 
+
+def add_parsers(sub, fmt) -> None:
+    FORMATS = EXPORT_FORMATS
     p = sub.add_parser("render", help="draw a task tree (or one object's neighbourhood) with Graphviz",
                        epilog=EXAMPLES["render"], formatter_class=fmt)
     add_data(p, goal="many")

@@ -16,10 +16,10 @@ from ..planning.driver import Query, Solution
 from ..planning.limits import Limits
 from ..planning.status import Status
 from .context import Context
+from .names import OBJECTIVES
 from .result import Result, finish
 from .unreachable import unreachable_message
 
-OBJECTIVES = ("units", "reliability", "inputs", "cost", "units-reliability", "reliability-units")
 
 
 def unit_costs(ctx: Context, kind: str, costs: dict[str, float] | None = None) -> np.ndarray:

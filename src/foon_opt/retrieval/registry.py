@@ -1,0 +1,59 @@
+"""The registry of retrievers (:data:`RETRIEVERS`, re-exported by :mod:`foon_opt.retrieval`).
+
+A retriever is ``(ctx: Context, goal: int, **options) -> Result``; registering one is one line
+here, and its name one entry of :data:`~foon_opt.retrieval.names.METHODS`.
+"""
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+
+from ..errors import InputError
+from ..planning.status import Status
+from .context import Context
+from .greedy import heuristic1, heuristic2
+from .iddfs import iddfs, iddfs_full
+from .ilp import retrieve_ilp
+from .names import OBJECTIVES
+from .result import Result, finish
+from .unreachable import why_no_tree
+
+Retriever = Callable[..., Result]
+
+__all__ = ["Context", "OBJECTIVES", "RETRIEVERS", "Result", "Retriever", "Status", "retrieve"]
+
+
+def _search(name: str, fn, claim: str) -> Retriever:
+    """Wrap a search that returns (unit ids | None, stats, dead objects) into a Retriever."""
+
+    def run(ctx: Context, goal: int, **options) -> Result:
+        ctx.prepare()
+        t0 = time.perf_counter()
+        ids, stats, dead = fn(ctx, goal, **options)
+        seconds = time.perf_counter() - t0
+        if ids is not None:
+            return finish(ctx, name, goal, Status.FEASIBLE, ids, seconds, stats, message=claim)
+        status, blockers, message = why_no_tree(ctx, goal, dead, name)
+        return finish(ctx, name, goal, status, [], seconds, stats, blockers, message)
+
+    run.__name__ = f"retrieve_{name.replace('-', '_')}"
+    run.__doc__ = fn.__doc__
+    return run
+
+
+RETRIEVERS: dict[str, Retriever] = {
+    "iddfs": _search("iddfs", iddfs, "paper's Algorithm 1 (first producer, iterative deepening); no optimality claim"),
+    "iddfs-full": _search("iddfs-full", iddfs_full, "iterative deepening over all producers: minimal depth, not minimal size"),
+    "h1": _search("h1", heuristic1, "Heuristic 1 (highest success rate per object); no optimality claim"),
+    "h2": _search("h2", heuristic2, "Heuristic 2 (fewest inputs per object); no optimality claim"),
+    "ilp": retrieve_ilp,
+}
+
+
+def retrieve(ctx: Context, goal: int, method: str = "iddfs", **options) -> Result:
+    """Run one registered retriever; the result is already checked by the validator."""
+    try:
+        fn = RETRIEVERS[method]
+    except KeyError:
+        raise InputError(f"unknown method {method!r}; choose from {', '.join(RETRIEVERS)}") from None
+    return fn(ctx, goal, **options)
