@@ -313,19 +313,21 @@ class _CachedFoon(Foon):
 
     @classmethod
     def made(cls, identity, ins, outs, prod, cons, dropped, sources, dialects, tables) -> "_CachedFoon":
-        self = object.__new__(cls)
-        d = self.__dict__
-        d.update(unit_inputs=ins, unit_outputs=outs, producers=prod, consumers=cons, duplicates_dropped=dropped,
-                 sources=sources, identity=identity, dialects=dialects, _cache={}, _tables=tables)
+        self = object.__new__(cls)          # not Foon.__init__: the objects and units come later
+        self.unit_inputs, self.unit_outputs, self.producers, self.consumers = ins, outs, prod, cons
+        self.duplicates_dropped, self.sources, self.identity, self.dialects = dropped, sources, identity, dialects
+        self._cache, self._tables = {}, tables
         return self
 
     def _built(self, name: str):
-        d = self.__dict__
-        tables = d.pop("_tables", None)
+        tables = self._tables
         if tables is not None:
-            # filled in the instance, so that every later access is a plain attribute
-            d.update(_materialise(self.identity, *tables))
-        return d[name]
+            built = _materialise(self.identity, *tables)     # may refuse the entry: then nothing changes
+            self._tables = None
+            # set on the instance, so that every later access is a plain attribute
+            for key, value in built.items():
+                setattr(self, key, value)
+        return getattr(self, name)
 
     # non-data descriptors: once built, the instance's own attributes answer
     units = cached_property(lambda self: self._built("units"))

@@ -427,7 +427,9 @@ def no_gc() -> Iterator[None]:
     Reading a FOON makes tens of thousands of objects that live on and form no cycles; the
     collector would walk every live object of the process several times meanwhile (half
     the reading time, measured on course-2021-10 with numpy and scipy loaded), and find
-    nothing to collect.
+    nothing to collect. At the end, what the block made joins the oldest generation at once
+    (``gc.freeze`` then ``gc.unfreeze``: a list splice, not a walk), where a full collection
+    still finds any garbage; skipped when the process keeps frozen objects of its own.
 
     >>> with no_gc():
     ...     gc.isenabled()
@@ -439,6 +441,9 @@ def no_gc() -> Iterator[None]:
         yield
     finally:
         if was:
+            if not gc.get_freeze_count():
+                gc.freeze()
+                gc.unfreeze()
             gc.enable()
 
 
