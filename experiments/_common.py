@@ -258,6 +258,22 @@ def markdown_table(rows: list[dict], cols: list[str], header: list[str] | None =
     return out + ["| " + " | ".join(cell(r.get(c)) for c in cols) + " |" for r in rows]
 
 
+def table(rows: list[dict], cols: list[str]) -> str:
+    """A Markdown table as one string (ends with a newline)."""
+    return "\n".join(markdown_table(rows, cols)) + "\n"
+
+
+def csv_text(rows: list[dict]) -> str:
+    """CSV of dict rows: the union of their keys as columns, in first-seen order; None is empty."""
+    import csv
+
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=list(dict.fromkeys(k for r in rows for k in r)), lineterminator="\n")
+    w.writeheader()
+    w.writerows({k: ("" if v is None else v) for k, v in r.items()} for r in rows)
+    return buf.getvalue()
+
+
 def markdown(rows: list[dict], cols: list[str], title: str, notes: list[str] = ()) -> str:
     lines = [f"# {title}", ""] + [*notes] + ([""] if notes else []) + markdown_table(rows, cols)
     return "\n".join(lines) + "\n"

@@ -6,32 +6,31 @@ reliable of the fewest-units trees, then the best assignment within it).
 
 Human costs: models/human-costs-course.txt (a human step costs 1, knife work and fiddly motions 2-3,
 the human always succeeds). Writes human_fronts.csv, human_joint.csv, human.md, human.png and
-run.json into DIR (default a new folder under experiments/runs/).
+human.run.json into DIR (default a new folder under experiments/runs/).
 """
 from __future__ import annotations
 
 import argparse
 import time
 
-from _beyond import course, finish, markdown, out_dir, write_csv
+from _common import COURSE, add_out_argument, csv_text, dataset, start
+from _common import table as markdown
 from foon_opt import Status
 from foon_opt.analysis.assignment import HumanCosts, assign, assign_after, human_pareto
 from foon_opt.defaults import models_dir
-from foon_opt.io.files import write_atomic
 
 GOALS = ("macaroni", "vinaigrette", "rib")
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", help="the run's folder (default: a new folder under experiments/runs/)")
+    add_out_argument(ap)
     ap.add_argument("--human-costs", default=str(models_dir() / "human-costs-course.txt"))
     ap.add_argument("--goal", action="append", help=f"goals of the fronts (default: {', '.join(GOALS)})")
     ap.add_argument("--max-human", type=int, default=3, help="H = 0 .. this in the joint-against-after table")
     args = ap.parse_args(argv)
-    started = time.time()
-    out = out_dir("human", args.out)
-    ws = course()
+    run = start("human", args, argv)
+    ws = run.data(dataset(COURSE))
     ctx = ws.context()
     human = HumanCosts.read(args.human_costs)
     fronts = []
@@ -44,7 +43,7 @@ def main(argv=None) -> int:
             fronts.append({"goal": label, "point": i, "status": p.status.value, "human_cost": p.human_cost,
                            "reliability": p.reliability, "units": p.n_units, "human_steps": p.human_steps,
                            "front_seconds": round(seconds, 2)})
-    write_csv(out / "human_fronts.csv", fronts)
+    run.write("human_fronts.csv", csv_text(fronts))
     joint_rows = []
     for g in ws.all_goals():
         gid = ws.foon.object_id[g]
@@ -58,7 +57,7 @@ def main(argv=None) -> int:
                                "joint_reliability": j.reliability, "joint_units": j.n_units,
                                "after_status": a.status.value, "after_reliability": a.reliability,
                                "after_units": a.n_units, "ratio": j.reliability / a.reliability})
-    write_csv(out / "human_joint.csv", joint_rows)
+    run.write("human_joint.csv", csv_text(joint_rows))
     better = [r for r in joint_rows if r["ratio"] > 1 + 1e-9]
     best = max(joint_rows, key=lambda r: (r["max_human"] > 0, r["ratio"]))
     headline = {"fronts": {lab: [(p["human_cost"], round(p["reliability"], 4)) for p in fronts if p["goal"] == lab]
@@ -79,7 +78,7 @@ def main(argv=None) -> int:
             f"{best['after_reliability']:.4g} ({best['after_units']} units).", "",
             markdown(better, ["goal", "max_human", "joint_reliability", "joint_units", "after_reliability",
                               "after_units", "ratio"])]
-    write_atomic(out / "human.md", "\n".join(text))
+    run.write("human.md", "\n".join(text))
 
     import matplotlib
     matplotlib.use("Agg")
@@ -110,7 +109,11 @@ def main(argv=None) -> int:
     ax.set_title(f"most reliable with at most H human steps: {len(better)} of {len(joint_rows)} (goal, H) better;\n"
                  f"the {len(joint_rows) // (args.max_human + 1) - len(shown)} other goals: equal", fontsize=10)
     ax.legend(fontsize=8)
-    return finish(fig, out, "human", started, headline)
+    fig.tight_layout()
+    run.figure(fig, "human.png")
+    run.finish(**headline)
+    print(f"human: {headline}")
+    return 0
 
 
 if __name__ == "__main__":

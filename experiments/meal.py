@@ -3,7 +3,7 @@ and the menu curve (the proved fewest units for the best M dishes, M = 1 .. all)
 
     python experiments/meal.py [--out DIR]
 
-Writes meal_pairs.csv, meal.md, menu_curve.csv, meal.png and run.json into DIR (default a new
+Writes meal_pairs.csv, meal.md, menu_curve.csv, meal.png and meal.run.json into DIR (default a new
 folder under experiments/runs/).
 """
 from __future__ import annotations
@@ -12,21 +12,20 @@ import argparse
 import itertools
 import time
 
-from _beyond import course, finish, markdown, out_dir, write_csv
+from _common import COURSE, add_out_argument, csv_text, dataset, start
+from _common import table as markdown
 from foon_opt import Status
 from foon_opt.analysis.menu import menu
-from foon_opt.io.files import write_atomic
 from foon_opt.retrieval.meal import retrieve_meal
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", help="the run's folder (default: a new folder under experiments/runs/)")
+    add_out_argument(ap)
     ap.add_argument("--heuristic", default="h2", help="the heuristic whose goal-by-goal union is compared (h2)")
     args = ap.parse_args(argv)
-    started = time.time()
-    out = out_dir("meal", args.out)
-    ws = course()
+    run = start("meal", args, argv)
+    ws = run.data(dataset(COURSE))
     ctx = ws.context()
     goals = [ws.foon.object_id[g] for g in ws.all_goals()]
     alone = {g: ws.retrieve(g, method="ilp") for g in goals}
@@ -43,7 +42,7 @@ def main(argv=None) -> int:
                      "saving_proved": m.saving_proved, "shared_units": len(m.shared),
                      f"{args.heuristic}_union": h.n_units if h.status.has_tree else None,
                      f"{args.heuristic}_valid": h.valid, "seconds": round(seconds, 3)})
-    write_csv(out / "meal_pairs.csv", rows)
+    run.write("meal_pairs.csv", csv_text(rows))
     curve = []
     for mm in range(1, len(ok) + 1):
         t0 = time.perf_counter()
@@ -51,7 +50,7 @@ def main(argv=None) -> int:
         curve.append({"dishes": mm, "status": r.status.value, "units": r.tree.n_units if r.tree else None,
                       "alone_sum": sum(d.alone.n_units for d in r.chosen) if r.tree else None,
                       "chosen": "; ".join(d.goal.label for d in r.chosen), "seconds": round(time.perf_counter() - t0, 2)})
-    write_csv(out / "menu_curve.csv", curve)
+    run.write("menu_curve.csv", csv_text(curve))
 
     savings = [r["saving"] for r in rows]
     hist = {s: savings.count(s) for s in sorted(set(savings))}
@@ -74,7 +73,7 @@ def main(argv=None) -> int:
             markdown(top, ["goal_a", "goal_b", "alone_a", "alone_b", "meal", "saving", "shared_units", hu]),
             "## The menu curve: the best M dishes (fewest units of the joint tree, proved)", "",
             markdown(curve, ["dishes", "status", "units", "alone_sum", "seconds", "chosen"])]
-    write_atomic(out / "meal.md", "\n".join(text))
+    run.write("meal.md", "\n".join(text))
 
     import matplotlib
     matplotlib.use("Agg")
@@ -112,7 +111,11 @@ def main(argv=None) -> int:
     ax.set_ylabel("fewest units (proved)")
     ax.set_title("menu: the cheapest M dishes of 23")
     ax.legend(fontsize=7)
-    return finish(fig, out, "meal", started, headline)
+    fig.tight_layout()
+    run.figure(fig, "meal.png")
+    run.finish(**headline)
+    print(f"meal: {headline}")
+    return 0
 
 
 if __name__ == "__main__":

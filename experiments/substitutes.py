@@ -7,7 +7,7 @@ substitutes file makes makeable again.
 Cases: for each reachable goal in file order, the kitchen items of its fewest-units tree in recipe
 order whose removal alone makes the goal unreachable (forward reachability, a proof); taken round-robin
 over the goals (the first such item of every goal, then the second, ...) until there are --cases.
-Writes substitutes_cases.csv, substitutes.md, substitutes.png and run.json into DIR.
+Writes substitutes_cases.csv, substitutes.md, substitutes.png and substitutes.run.json into DIR.
 """
 from __future__ import annotations
 
@@ -15,11 +15,11 @@ import argparse
 import time
 from collections import Counter
 
-from _beyond import course, finish, markdown, out_dir, write_csv
+from _common import COURSE, add_out_argument, csv_text, dataset, start
+from _common import table as markdown
 from foon_opt import Context, Status
 from foon_opt.analysis.substitutes import read_substitutes, retrieve_with_substitutes
 from foon_opt.defaults import models_dir
-from foon_opt.io.files import write_atomic
 from foon_opt.present.steps import result_recipe
 from foon_opt.retrieval.unreachable import is_reachable
 
@@ -61,13 +61,12 @@ def cases(ws, n: int) -> list[tuple]:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", help="the run's folder (default: a new folder under experiments/runs/)")
+    add_out_argument(ap)
     ap.add_argument("--substitutes", default=str(models_dir() / "substitutes-course.txt"))
     ap.add_argument("--cases", type=int, default=45)
     args = ap.parse_args(argv)
-    started = time.time()
-    out = out_dir("substitutes", args.out)
-    ws = course()
+    run = start("substitutes", args, argv)
+    ws = run.data(dataset(COURSE))
     rules = read_substitutes(args.substitutes)
     rows = []
     for g, gid, item, c2, fewest in cases(ws, args.cases):
@@ -79,7 +78,7 @@ def main(argv=None) -> int:
                      "substitutions": "; ".join(f"{s.have.describe()} for {s.missing.describe()}" for s in r.used),
                      "kinds": "; ".join(sorted({kind(s.rule) for s in r.used})), "considered": r.considered,
                      "seconds": round(time.perf_counter() - t0, 2)})
-    write_csv(out / "substitutes_cases.csv", rows)
+    run.write("substitutes_cases.csv", csv_text(rows))
     made = [r for r in rows if r["makeable"]]
     by_kind = Counter(k for r in made for k in r["kinds"].split("; ") if k)
     headline = {"cases": len(rows), "makeable": len(made), "goals": len({r["goal"] for r in rows}),
@@ -93,7 +92,7 @@ def main(argv=None) -> int:
             f"{headline['all_proved']}). Substitutions used, by kind: "
             + ", ".join(f"{k} {v}" for k, v in by_kind.items()) + ".", "",
             markdown(rows, ["goal", "removed", "status", "units", "units_with_item", "penalty", "substitutions"])]
-    write_atomic(out / "substitutes.md", "\n".join(text))
+    run.write("substitutes.md", "\n".join(text))
 
     import matplotlib
     matplotlib.use("Agg")
@@ -123,7 +122,11 @@ def main(argv=None) -> int:
     ax.xaxis.get_major_locator().set_params(integer=True)
     ax.set_title("by goal")
     ax.legend(fontsize=7, loc="lower right")
-    return finish(fig, out, "substitutes", started, headline)
+    fig.tight_layout()
+    run.figure(fig, "substitutes.png")
+    run.finish(**headline)
+    print(f"substitutes: {headline}")
+    return 0
 
 
 if __name__ == "__main__":
