@@ -70,6 +70,20 @@ def forward_reachable(problem: PlanningProblem) -> tuple[np.ndarray, np.ndarray]
     return problem.cached("forward", lambda: _forward(problem))
 
 
+#: Below this many objects a level of the fixpoints is walked in Python: a numpy step costs
+#: some 25 us whatever its size, which on a 100k-unit chain (100k levels of one object) was
+#: most of the query.
+SMALL_LEVEL = 16
+
+
+def _rows(indptr: np.ndarray, indices: np.ndarray, rows) -> list[int]:
+    """``gather_rows`` for a few rows, as a list."""
+    out: list[int] = []
+    for r in rows:
+        out.extend(indices[indptr[r]:indptr[r + 1]].tolist())
+    return out
+
+
 def _forward(problem: PlanningProblem) -> tuple[np.ndarray, np.ndarray]:
     pre = problem.pre
     out = problem.add_eff_by_unit
@@ -79,16 +93,28 @@ def _forward(problem: PlanningProblem) -> tuple[np.ndarray, np.ndarray]:
     ready = np.flatnonzero(need == 0)  # units without inputs fire at once
     frontier = np.flatnonzero(reached)
     while True:
-        consumers = gather_rows(pre.indptr, pre.indices, frontier)
-        if consumers.size:
-            units, counts = np.unique(consumers, return_counts=True)
-            need[units] -= counts
-            ready = np.concatenate([ready, units[need[units] == 0]])
-        if ready.size == 0:
-            break
-        usable[ready] = True
-        new = np.unique(gather_rows(out.indptr, out.indices, ready))
-        frontier = new[~reached[new]]
+        if frontier.size < SMALL_LEVEL and ready.size < SMALL_LEVEL:
+            fired = ready.tolist()
+            for u in _rows(pre.indptr, pre.indices, frontier.tolist()):
+                need[u] -= 1
+                if need[u] == 0:
+                    fired.append(u)
+            if not fired:
+                break
+            usable[fired] = True
+            new = [o for o in dict.fromkeys(_rows(out.indptr, out.indices, fired)) if not reached[o]]
+            frontier = np.array(new, dtype=np.int64)
+        else:
+            consumers = gather_rows(pre.indptr, pre.indices, frontier)
+            if consumers.size:
+                units, counts = np.unique(consumers, return_counts=True)
+                need[units] -= counts
+                ready = np.concatenate([ready, units[need[units] == 0]])
+            if ready.size == 0:
+                break
+            usable[ready] = True
+            new = np.unique(gather_rows(out.indptr, out.indices, ready))
+            frontier = new[~reached[new]]
         reached[frontier] = True
         ready = ready[:0]
     return _readonly(reached), _readonly(usable)
@@ -104,16 +130,25 @@ def _backward(problem: PlanningProblem, allowed: np.ndarray | None, stop: np.nda
     frontier = frontier[~stop[frontier]]
     pre_u = problem.pre_by_unit
     while frontier.size:
-        prods = np.unique(gather_rows(add.indptr, add.indices, frontier))
-        keep = ~relevant[prods]
-        if allowed is not None:
-            keep &= allowed[prods]
-        prods = prods[keep]
-        if prods.size == 0:
-            break
-        relevant[prods] = True
-        ins = np.unique(gather_rows(pre_u.indptr, pre_u.indices, prods))
-        ins = ins[~needed[ins]]
+        if frontier.size < SMALL_LEVEL:
+            prods = [p for p in dict.fromkeys(_rows(add.indptr, add.indices, frontier.tolist()))
+                     if not relevant[p] and (allowed is None or allowed[p])]
+            if not prods:
+                break
+            relevant[prods] = True
+            ins = [q for q in dict.fromkeys(_rows(pre_u.indptr, pre_u.indices, prods)) if not needed[q]]
+            ins = np.array(ins, dtype=np.int64)
+        else:
+            prods = np.unique(gather_rows(add.indptr, add.indices, frontier))
+            keep = ~relevant[prods]
+            if allowed is not None:
+                keep &= allowed[prods]
+            prods = prods[keep]
+            if prods.size == 0:
+                break
+            relevant[prods] = True
+            ins = np.unique(gather_rows(pre_u.indptr, pre_u.indices, prods))
+            ins = ins[~needed[ins]]
         needed[ins] = True
         frontier = ins[~stop[ins]]
     return relevant, needed

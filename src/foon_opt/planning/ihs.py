@@ -36,13 +36,13 @@ from .hitting_set import (Landmarks, exact_hitting_set, extend_hitting_set, gree
                           reach)
 from .landmarks import LANDMARK_MAX_UNITS
 from .limits import Deadline, Limits
-from .lmcut import lmcut
+from .lmcut import LMCUT_MAX_WORK, lmcut
 from .plans import is_valid_plan, plan_cost, trim_plan
 from .problem import PlanningProblem
 from .proof import PROOF_TOL, closes, gap, is_integral
 from .solvers import Outcome
 from .status import Status
-from .task import LocalTask, landmark_facts, local_task, reduce
+from .task import LocalTask, landmark_facts, local_task, reduce, sole_achievers
 
 __all__ = ["solve_ihs", "IHS_MIP_BACKEND"]
 
@@ -217,13 +217,21 @@ class _Search:
 
 def _lmcut(task: LocalTask, costs: np.ndarray, deadline: Deadline) -> tuple[list[list[int]], float, float]:
     t0 = time.perf_counter()
-    cut = lmcut(task, task.local_costs(costs), deadline)
+    # LM-cut is this backend's engine: under a time limit the deadline ends it, without one a
+    # budget 25x the default keeps a quadratic case (a long ladder of two-way steps) bounded
+    budget = math.inf if deadline.end is not None else 25 * LMCUT_MAX_WORK
+    cut = lmcut(task, task.local_costs(costs), deadline, max_work=budget)
     return cut.landmarks, cut.value, time.perf_counter() - t0
 
 
 def _prepare(problem: PlanningProblem, units: np.ndarray, deadline: Deadline) -> tuple[LocalTask, list[list[int]]]:
     """The task after landmark substitution, and the achiever sets of its landmark facts."""
     task = local_task(problem, units)
+    # the sole achievers first (linear): on chain-like tasks they are every unit, and the
+    # quadratic landmark sets are never computed
+    task = reduce(task, sole_achievers(task))
+    if task.done:
+        return task, []
     facts = landmark_facts(task, deadline) if task.k <= LANDMARK_MAX_UNITS else [task.goal]
     forced = sorted({task.achievers[f][0] for f in facts if len(task.achievers[f]) == 1})
     kept = task.facts[facts]

@@ -28,10 +28,14 @@ from dataclasses import dataclass, field
 
 from .task import LocalTask
 
-__all__ = ["LmCut", "lmcut", "ZERO"]
+__all__ = ["LmCut", "lmcut", "LMCUT_MAX_WORK", "ZERO"]
 
 #: Relative remainder of a unit's cost below which it counts as spent.
 ZERO = 1e-9
+#: Rounds stop when rounds x task size passes this (each round walks the whole task: a chain of
+#: n units takes n rounds, n^2 in all), about a second here. Stopping early keeps a bound: the
+#: charges so far. The hitting-set backend, for which LM-cut is the engine, gives more.
+LMCUT_MAX_WORK = 2 * 10**6
 
 
 @dataclass
@@ -47,7 +51,8 @@ class LmCut:
     charges : list of float
         What each cut took off its units (they sum to ``value``).
     complete : bool
-        False when the deadline ended the rounds early (``value`` is still a bound).
+        False when the deadline or the work budget ended the rounds early (``value`` is
+        still a bound).
     """
 
     value: float
@@ -120,7 +125,8 @@ def _update(task: LocalTask, cost: list[float], hm: list[float], supp: list[int]
                         push(heap, (val, e))
 
 
-def lmcut(task: LocalTask, unit_cost: list[float], deadline=None, max_rounds: int | None = None) -> LmCut:
+def lmcut(task: LocalTask, unit_cost: list[float], deadline=None, max_rounds: int | None = None,
+          max_work: int = LMCUT_MAX_WORK) -> LmCut:
     """The LM-cut bound of the task under local unit costs, with its landmarks.
 
     Parameters
@@ -132,6 +138,9 @@ def lmcut(task: LocalTask, unit_cost: list[float], deadline=None, max_rounds: in
         Checked every round; when it runs out the rounds stop (``complete`` is False).
     max_rounds : int, optional
         At most this many cuts.
+    max_work : int
+        At most this many rounds x (units + facts + precondition and effect entries): the
+        rounds are what is quadratic on long chains (:data:`LMCUT_MAX_WORK`).
 
     Returns
     -------
@@ -157,8 +166,10 @@ def lmcut(task: LocalTask, unit_cost: list[float], deadline=None, max_rounds: in
         return LmCut(math.inf)
     out = LmCut(0.0)
     rounds = 0
+    size = task.k + m + sum(map(len, task.pre)) + sum(map(len, eff))
     while hm[g] > 0.0:
-        if (deadline is not None and deadline.expired()) or (max_rounds is not None and rounds >= max_rounds):
+        if (deadline is not None and deadline.expired()) or (max_rounds is not None and rounds >= max_rounds) \
+                or rounds * size > max_work:
             out.complete = False
             break
         rounds += 1

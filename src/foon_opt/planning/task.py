@@ -24,7 +24,7 @@ from .bounds import backward_relevant, forward_reachable
 from .landmarks import zhu_givan
 from .problem import PlanningProblem, gather_rows
 
-__all__ = ["LocalTask", "local_task", "reach", "landmark_facts", "reduce"]
+__all__ = ["LocalTask", "local_task", "reach", "landmark_facts", "sole_achievers", "reduce"]
 
 
 @dataclass(eq=False)
@@ -186,6 +186,38 @@ def landmark_facts(task: LocalTask, deadline=None) -> list[int]:
     if bits is None:
         return [task.goal]
     return [f for f in range(m) if bits >> f & 1]
+
+
+def sole_achievers(task: LocalTask) -> list[int]:
+    """Local units every plan uses because they are the only way to a fact every plan needs.
+
+    From the goal backwards: a needed fact with one achiever makes that unit forced, and the
+    unit's preconditions needed. Linear in the task's size; on a chain it finds every unit,
+    where Zhu-Givan's landmark sets (one per fact, each the chain before it) grow
+    quadratically.
+
+    Examples
+    --------
+    >>> # 0 -> 1 -> 2 (goal), and a second way to 1 from 0
+    >>> t = local_task(PlanningProblem.from_lists(3, [[0], [1], [0]], [[1], [2], [1]], [0], 2))
+    >>> sole_achievers(t)
+    [1]
+    """
+    m, pre, ach = task.m, task.pre, task.achievers
+    needed = bytearray(m + 1)
+    needed[task.goal] = 1
+    todo, forced = [task.goal], []
+    while todo:
+        f = todo.pop()
+        if len(ach[f]) != 1:
+            continue
+        a = ach[f][0]
+        forced.append(a)
+        for q in pre[a]:
+            if q < m and not needed[q]:
+                needed[q] = 1
+                todo.append(q)
+    return sorted(set(forced))
 
 
 def reduce(task: LocalTask, forced: list[int]) -> LocalTask:
