@@ -11,19 +11,49 @@ from collections.abc import Iterable
 
 
 class FoonError(ValueError):
-    """Base class of every error foon_opt raises for bad input."""
+    """Base class of every error foon_opt raises for bad input.
+
+    Catch it to tell a user's mistake from a bug; it is a ``ValueError`` too.
+
+    >>> issubclass(ParseError, FoonError), issubclass(FoonError, ValueError)
+    (True, True)
+    """
 
 
 class InputError(FoonError):
-    """A bad option, argument or combination of them (the message says which and why)."""
+    """A bad option, argument or combination of them (the message says which and why).
+
+    >>> raise InputError("--k must be at least 1, got 0")
+    Traceback (most recent call last):
+    ...
+    foon_opt.errors.InputError: --k must be at least 1, got 0
+    """
 
 
 class OutputError(FoonError):
-    """A result could not be written (the message names the file and the reason)."""
+    """A result could not be written (the message names the file and the reason).
+
+    >>> str(OutputError("out/tree.txt: No such file or directory"))
+    'out/tree.txt: No such file or directory'
+    """
 
 
 class ParseError(FoonError):
-    """A malformed input file; carries the file name and the 1-based line number."""
+    """A malformed input file; carries the file name and the 1-based line number.
+
+    Parameters
+    ----------
+    path : str or path
+        The file (``<stdin>`` for standard input).
+    line : int or None
+        1-based; None when the mistake is not on one line (an empty file, say).
+    message : str
+        What is wrong and what was expected.
+
+    >>> e = ParseError("kitchen.json", 3, "expected a list")
+    >>> str(e), e.path, e.line
+    ('kitchen.json:3: expected a list', 'kitchen.json', 3)
+    """
 
     def __init__(self, path: str, line: int | None, message: str):
         self.path, self.line, self.message = str(path), line, message
@@ -32,7 +62,24 @@ class ParseError(FoonError):
 
 
 class UnknownGoalError(FoonError):
-    """A goal label or object that matches nothing in the FOON."""
+    """A goal label or object that matches nothing in the FOON.
+
+    Parameters
+    ----------
+    wanted : str
+        The label (or described object) asked for.
+    known : iterable of str
+        What could have been meant; the closest five are named in the message and kept in
+        ``close_matches``.
+    hint : str
+        A sentence appended to the message, saying what to do.
+
+    >>> e = UnknownGoalError("greek salat", ["greek salad", "salad", "egg"])
+    >>> print(e)
+    goal 'greek salat' is not an object of this FOON; closest labels: 'greek salad', 'salad'
+    >>> e.close_matches
+    ['greek salad', 'salad']
+    """
 
     def __init__(self, wanted: str, known: Iterable[str], hint: str = ""):
         close = difflib.get_close_matches(wanted, sorted(set(known)), n=5, cutoff=0.5)
@@ -46,7 +93,14 @@ class UnknownGoalError(FoonError):
 
 
 class AmbiguousGoalError(FoonError):
-    """A goal label that several objects carry; the message lists them."""
+    """A goal label that several objects carry; the message lists them (the first 20).
+
+    >>> e = AmbiguousGoalError("bowl", ["bowl (empty)", "bowl (contains egg)"])
+    >>> print(str(e).splitlines()[0])
+    goal label 'bowl' names 2 objects; pick one with --goals FILE (a goal_nodes.json or goal_nodes.txt) or add --state/--container:
+    >>> e.candidates
+    ['bowl (empty)', 'bowl (contains egg)']
+    """
 
     def __init__(self, label: str, candidates: list[str]):
         shown = "\n  ".join(candidates[:20])

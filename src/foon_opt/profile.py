@@ -14,6 +14,25 @@ class Profile:
     The paper notes that rates depend on the objects as well as the motion; an override
     applies when the unit has an input with that label (the lowest matching one wins,
     so a profile never makes a unit look safer than its riskiest object).
+
+    Parameters
+    ----------
+    rates : dict of str to float
+        Success rate in (0, 1] by motion name.
+    overrides : dict of (str, str) to float
+        Success rate by (motion, input label).
+    default : float or None
+        The rate of a motion not in ``rates``; None: the lowest rate given (1 when none is).
+    source : str
+        Where the rates came from, for reprs and messages.
+
+    >>> from foon_opt.model import FunctionalUnit as U, ObjectNode as O
+    >>> p = Profile({"slice": 0.9, "pour": 0.8}, {("slice", "onion"): 0.5}, source="motion.txt")
+    >>> slice_onion = U((O.make("onion"),), "slice", (O.make("onion", ["sliced"]),))
+    >>> p.rate(slice_onion), p.rate(U((O.make("bread"),), "slice", ())), p.rate(U((O.make("tea"),), "stir", ()))
+    (0.5, 0.9, 0.8)
+    >>> p
+    <Profile motion.txt: 2 motions, 1 overrides>
     """
 
     rates: dict[str, float]
@@ -50,4 +69,10 @@ class Profile:
 
 
 def uniform_profile(rate: float = 1.0) -> Profile:
+    """A profile that gives every unit the same success rate (what a FOON without one gets).
+
+    >>> p = uniform_profile()
+    >>> p, p.uniform
+    (<Profile <uniform>: 0 motions, 0 overrides, default 1>, True)
+    """
     return Profile({}, {}, rate, "<uniform>")
