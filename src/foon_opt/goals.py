@@ -36,7 +36,10 @@ def resolve_goal(foon: Foon, label: str, goals: list[ObjectNode] | None = None,
         if len(marked) == 1:            # a subgraph's goal marker says which one is meant
             return marked[0]
         made = [h for h in hits if foon.producers[foon.object_id[h]]]
-        raise AmbiguousGoalError(label, [h.describe() for h in (marked or made or hits)])
+        # list the made ones when that narrows to a choice; one made object alone would read
+        # "names 1 object; pick one", so then every object of the label is listed
+        shown = marked or (made if len(made) > 1 else hits)
+        raise AmbiguousGoalError(label, [h.describe() for h in shown])
     return hits[0]
 
 
