@@ -16,6 +16,39 @@ def resolve_goal(foon: Foon, label: str, goals: list[ObjectNode] | None = None,
     With ``goals`` (a goal_nodes file) the full object comes from there; otherwise the
     label must identify one object of the FOON, possibly narrowed by states and container.
     Among several objects with the label, the one a subgraph marks as its goal is meant.
+
+    Parameters
+    ----------
+    foon : Foon
+    label : str
+        Compared stripped and in lower case.
+    goals : list of ObjectNode, optional
+        The objects of a goal file (:func:`~foon_opt.io.kitchen.read_goals`).
+    states, container : optional
+        Narrow the objects with the label to those with every state and this container.
+
+    Returns
+    -------
+    ObjectNode
+        An object of ``foon`` (under its identity rule).
+
+    Raises
+    ------
+    UnknownGoalError
+        No object matches (the message names the closest labels).
+    AmbiguousGoalError
+        Several objects match (the message lists them).
+
+    >>> from foon_opt.retrieval.examples import tiny_context
+    >>> foon = tiny_context()[0].foon
+    >>> resolve_goal(foon, "Egg", states=["scrambled"]).describe()
+    'egg (scrambled; in [bowl])'
+    >>> resolve_goal(foon, "bowl")
+    Traceback (most recent call last):
+    ...
+    foon_opt.errors.AmbiguousGoalError: goal label 'bowl' names 2 objects; pick one with --goals FILE (a goal_nodes.json or goal_nodes.txt) or add --state/--container:
+      bowl (empty)
+      bowl (contains egg)
     """
     label = label.strip().lower()
     if goals is not None:
@@ -45,7 +78,15 @@ def resolve_goal(foon: Foon, label: str, goals: list[ObjectNode] | None = None,
 
 def goal_from_file(goals: list[ObjectNode], label: str, states: list[str] | None = None,
                    container: str | None = None) -> ObjectNode:
-    """The one object of a goal file with this label (narrowed by states and container)."""
+    """The one object of a goal file with this label (narrowed by states and container).
+
+    Raises :class:`~foon_opt.errors.UnknownGoalError` or
+    :class:`~foon_opt.errors.AmbiguousGoalError` as :func:`resolve_goal` does.
+
+    >>> goals = [ObjectNode.make("egg", ["scrambled"], container="bowl"), ObjectNode.make("tea cup")]
+    >>> goal_from_file(goals, "egg").describe()
+    'egg (scrambled; in [bowl])'
+    """
     label = label.strip().lower()
     named = [g for g in goals if g.label == label]
     if not named:
@@ -60,7 +101,14 @@ def goal_from_file(goals: list[ObjectNode], label: str, states: list[str] | None
 
 
 def narrow(objs: list[ObjectNode], states, container) -> list[ObjectNode]:
-    """The objects that have every state in ``states`` and the container ``container``."""
+    """The objects that have every state in ``states`` and the container ``container``.
+
+    A false ``states`` or ``container`` (None, empty) narrows nothing.
+
+    >>> objs = [ObjectNode.make("egg", ["raw"]), ObjectNode.make("egg", ["scrambled"], container="bowl")]
+    >>> [o.describe() for o in narrow(objs, ["raw"], None)], [o.describe() for o in narrow(objs, None, "Bowl")]
+    (['egg (raw)'], ['egg (scrambled; in [bowl])'])
+    """
     if states:
         want = {s.strip().lower() for s in states}
         objs = [o for o in objs if want <= set(o.states)]

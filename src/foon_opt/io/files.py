@@ -30,17 +30,29 @@ _KINDS = ((stat.S_ISFIFO, "a FIFO (named pipe)"), (stat.S_ISCHR, "a character de
 
 
 class Unwritable(OutputError):
-    """A result its output format cannot hold (a label with a line break in a text format, say),
-    found before anything was written. The message names the object; the caller that knows
-    the target (a file, standard output) adds it."""
+    """A result its output format cannot hold (a label with a line break in a text format, say).
+
+    Raised before anything was written. The message names the object; the caller that knows
+    the target (a file, standard output) adds it.
+
+    >>> issubclass(Unwritable, OutputError)
+    True
+    """
 
 
 _SINKS: list[Callable[[str], None]] = []
 
 
 def reader_warning(message: str) -> None:
-    """Where a reader's warning goes when its caller gave no ``warn``: the innermost sink of
-    :func:`reader_warnings` (the command line's console), else stderr."""
+    """Report a reader's warning when its caller gave no ``warn``.
+
+    It goes to the innermost sink of :func:`reader_warnings` (the command line's console),
+    else to stderr as ``warning: MESSAGE``.
+
+    >>> with reader_warnings(print):
+    ...     reader_warning("FOON.txt:12: a unit without outputs")
+    FOON.txt:12: a unit without outputs
+    """
     if _SINKS:
         _SINKS[-1](message)
     else:
@@ -286,9 +298,23 @@ def write_atomic(path: str | Path, data: str | bytes) -> None:
     A new file or a regular file is written to a temporary file beside it and renamed into
     place, keeping the old file's permissions; a symlink is followed (its target is
     replaced). A file with several hard links, a device (``/dev/null``) or a FIFO is written
-    through, so that the links or the device stay what they are. Every failure (a folder,
-    a missing folder, no permission, a full disk, text that is not UTF-8) raises
-    :class:`~foon_opt.errors.OutputError` naming the file.
+    through, so that the links or the device stay what they are.
+
+    Raises
+    ------
+    OutputError
+        On every failure (a folder, a missing folder, no permission, a full disk, text that
+        is not UTF-8), naming the file.
+
+    >>> import pathlib, tempfile
+    >>> d = pathlib.Path(tempfile.mkdtemp())
+    >>> write_atomic(d / "tree.txt", "O\\tegg\\t0\\n")
+    >>> (d / "tree.txt").read_text()
+    'O\\tegg\\t0\\n'
+    >>> write_atomic(d / "missing" / "tree.txt", "")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    foon_opt.errors.OutputError: folder .../missing does not exist; create it first
     """
     p = Path(path)
     if isinstance(data, str):

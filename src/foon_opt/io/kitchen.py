@@ -98,7 +98,24 @@ def _plain_objects(text: str, path: str) -> list[ObjectNode]:
 
 
 def read_objects(path: str | Path) -> list[ObjectNode]:
-    """Read a kitchen or a goal list in any supported layout (detected from the content)."""
+    """Read a kitchen or a goal list in any supported layout (detected from the content).
+
+    The layouts: a JSON list of objects (``kitchen.json``, ``goal_nodes.json``; a label alone
+    is an object without states), O/S lines (``kitchen.txt``), or one object a line
+    (``label<TAB>states<TAB>{ingredients}<TAB>[container]``). ``read_kitchen`` and
+    ``read_goals`` are this function.
+
+    Raises
+    ------
+    ParseError
+        Naming the file and the line of the first mistake.
+
+    >>> import pathlib, tempfile
+    >>> f = pathlib.Path(tempfile.mkdtemp()) / "kitchen.txt"
+    >>> _ = f.write_text("egg\\traw\\nbowl\\t\\t{egg, milk}\\n")
+    >>> [o.describe() for o in read_objects(f)]
+    ['egg (raw)', 'bowl (contains egg, milk)']
+    """
     text = read_text(path, OBJECTS)
     p = source_name(path)
     head = text.lstrip()[:1]

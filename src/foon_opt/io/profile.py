@@ -33,10 +33,24 @@ def _once(seen: dict, key, value: float, path: str, no: int, what: str, noun: st
 
 
 def read_profile(path: str | Path) -> Profile:
-    """Read ``motion.txt``-style files; ``*<TAB>rate`` sets the rate of unlisted motions.
+    """Read a ``motion.txt``-style success-rate profile.
 
-    A motion (``pour`` and ``pour*`` are one motion), a motion and object pair, or the ``*``
-    default given two different rates is an error naming both lines.
+    Lines are ``motion<TAB>rate`` or ``motion<TAB>object<TAB>rate`` (an override for units
+    with that input); ``*<TAB>rate`` sets the rate of unlisted motions. Rates are in (0, 1].
+
+    Raises
+    ------
+    ParseError
+        A malformed line, a rate outside (0, 1], no rates at all, or a motion (``pour`` and
+        ``pour*`` are one motion), a motion and object pair, or the ``*`` default given two
+        different rates (the message names both lines).
+
+    >>> import pathlib, tempfile
+    >>> f = pathlib.Path(tempfile.mkdtemp()) / "motion.txt"
+    >>> _ = f.write_text("slice\\t0.9\\nslice\\tonion\\t0.5\\n*\\t0.7\\n")
+    >>> p = read_profile(f)
+    >>> p.rates, p.overrides, p.default
+    ({'slice': 0.9}, {('slice', 'onion'): 0.5}, 0.7)
     """
     p = source_name(path)
     rates: dict[str, tuple[float, int]] = {}
@@ -65,13 +79,29 @@ def read_profile(path: str | Path) -> Profile:
 
 
 def read_utensils(path: str | Path) -> frozenset[str]:
-    """One utensil label a line (``utensils.txt``)."""
+    """Read a list of utensil labels, one a line (``utensils.txt``); ``#`` lines are skipped.
+
+    >>> import pathlib, tempfile
+    >>> f = pathlib.Path(tempfile.mkdtemp()) / "utensils.txt"
+    >>> _ = f.write_text("# tools\\nbowl\\nKnife\\n")
+    >>> sorted(read_utensils(f))
+    ['bowl', 'knife']
+    """
     text = read_text(path, "a list of utensil labels, one a line")
     return frozenset(l.strip().lower() for l in text.split("\n") if l.strip() and not l.startswith("#"))
 
 
 def table_rows(path: str | Path, what: str):
-    """``(line number, TAB-separated fields, line)`` of a table file, blank and ``#`` lines skipped."""
+    """Yield ``(line number, TAB-separated fields, line)`` of a table file.
+
+    Blank and ``#`` lines are skipped; ``what`` says what the file should be, for errors.
+
+    >>> import pathlib, tempfile
+    >>> f = pathlib.Path(tempfile.mkdtemp()) / "costs.txt"
+    >>> _ = f.write_text("# costs\\nslice\\t2\\n")
+    >>> list(table_rows(f, "a cost table"))
+    [(2, ['slice', '2'], 'slice\\t2')]
+    """
     for no, raw in enumerate(read_text(path, what).split("\n"), 1):
         line = raw.strip()
         if line and not line.startswith("#"):
@@ -79,7 +109,15 @@ def table_rows(path: str | Path, what: str):
 
 
 def nonnegative(text: str, path: str, no: int, what: str = "cost") -> float:
-    """A finite number >= 0 from a table cell, or a ParseError naming the line."""
+    """A finite number >= 0 from a table cell, or a ParseError naming the line.
+
+    >>> nonnegative("2.5", "costs.txt", 3)
+    2.5
+    >>> nonnegative("-1", "costs.txt", 3)
+    Traceback (most recent call last):
+    ...
+    foon_opt.errors.ParseError: costs.txt:3: cost -1 must be a finite number >= 0
+    """
     try:
         value = float(text)
     except ValueError:
@@ -90,9 +128,17 @@ def nonnegative(text: str, path: str, no: int, what: str = "cost") -> float:
 
 
 def read_costs(path: str | Path) -> dict[str, float]:
-    """A cost table: ``name<TAB>cost`` lines (cost >= 0; a motion's cost, or an object's price
-    for ``explain --prices``), ``*<TAB>cost`` as default; a name given two different costs is
-    an error naming both lines."""
+    """Read a cost table: ``name<TAB>cost`` lines, ``*<TAB>cost`` as the default.
+
+    A cost is >= 0: a motion's cost, or an object's price for ``explain --prices``. A name
+    given two different costs is a ParseError naming both lines.
+
+    >>> import pathlib, tempfile
+    >>> f = pathlib.Path(tempfile.mkdtemp()) / "costs.txt"
+    >>> _ = f.write_text("slice\\t2\\n*\\t1\\n")
+    >>> read_costs(f)
+    {'slice': 2.0, '*': 1.0}
+    """
     p = source_name(path)
     out: dict[str, tuple[float, int]] = {}
     for no, fields, line in table_rows(path, "a cost table: 'motion<TAB>cost' lines"):

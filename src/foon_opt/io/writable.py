@@ -27,10 +27,16 @@ _BRACES = re.compile(r"[{}]")
 
 
 def problem(text: str, kind: str) -> str | None:
-    """Why ``text`` cannot be written as a ``kind`` field of the FOON text formats and read
-    back the same, or None. Kinds: ``label`` (object labels, motions), ``related`` (a related
-    object: may be empty), ``state`` (a state word: balanced ``[..]`` as in course-2021-10's
-    ``under [cooking pan]``), ``item`` (an ingredient), ``field`` (times, goal marks: any case)."""
+    """Why ``text`` cannot be written as a ``kind`` field of the text formats, or None.
+
+    None means it reads back the same. Kinds: ``label`` (object labels, motions), ``related``
+    (a related object: may be empty), ``state`` (a state word: balanced ``[..]`` as in
+    course-2021-10's ``under [cooking pan]``), ``item`` (an ingredient), ``field`` (times,
+    goal marks: any case).
+
+    >>> problem("Egg", "label"), problem("egg,yolk", "item"), problem("egg", "label")
+    ('has capitals, which the readers lower-case', "holds ',', which the text formats use to mark ingredient lists", None)
+    """
     bad = _CONTROL.search(text)
     if bad is not None:
         return f"holds the control character {bad.group()!r}"
@@ -52,9 +58,19 @@ def problem(text: str, kind: str) -> str | None:
 
 
 class TextChecker:
-    """Refuses, before anything is written, any object, motion or field the text formats cannot
-    hold: :class:`~foon_opt.io.files.Unwritable` names the unit and the object. Each distinct
-    string is checked once (a set lookup after that), so checking costs little beside formatting."""
+    """Refuses, before anything is written, any object, motion or field the text formats cannot hold.
+
+    :meth:`unit` raises :class:`~foon_opt.io.files.Unwritable` naming the unit and the object.
+    Each distinct string is checked once (a set lookup after that), so checking costs little
+    beside formatting.
+
+    >>> from foon_opt.model import FunctionalUnit as U
+    >>> bowl = ObjectNode.make("bowl", ingredients=["egg,yolk"])
+    >>> TextChecker("course").unit(0, U((ObjectNode.make("egg"),), "crack", (bowl,)))  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    foon_opt.io.files.Unwritable: cannot write unit 1 ('crack'), object 'bowl (contains egg,yolk)' in the course text format: the ingredient 'egg,yolk' holds ',', ...
+    """
 
     def __init__(self, dialect: str):
         self.dialect = dialect
