@@ -11,27 +11,24 @@ process, with its peak memory (targets 20 s and 1.5 GB, 30 s).
 
     python experiments/bench_pathological.py [--sizes 1000 10000 100000] [--repeat 3] [--out DIR]
 
-Writes pathological.csv and pathological.md to ``--out`` (default: a new folder under
-experiments/runs/; experiments/results only when asked).
+Writes pathological.csv, pathological.md and bench_pathological.run.json to ``--out`` (default: a
+new folder under experiments/runs/; experiments/results only when asked).
 """
 from __future__ import annotations
 
 import argparse
 import csv
 import io
-import os
-import platform
 import random
 import statistics
 import subprocess
 import sys
 import tempfile
 import time
-from datetime import datetime
 from pathlib import Path
 
+from _common import add_out_argument, provenance, start
 from foon_opt import Context, Foon, retrieve
-from foon_opt.io.files import write_atomic
 from foon_opt.io.foonfile import format_tree
 from foon_opt.lab.synthetic import foon_like
 from foon_opt.model import FunctionalUnit as U
@@ -156,19 +153,9 @@ sys.exit(code)
 """
 
 
-def machine() -> str:
-    try:
-        commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True,
-                                cwd=Path(__file__).parent).stdout.strip()
-    except OSError:
-        commit = "?"
-    return (f"commit {commit or '?'}, Python {platform.python_version()}, {platform.machine()}, "
-            f"{os.cpu_count()} CPUs, {datetime.now():%Y-%m-%d %H:%M}")
-
-
-def markdown(rows: list[dict], args) -> str:
+def markdown(rows: list[dict], args, run) -> str:
     out = ["# Pathological FOONs: chains, cycles, FOON-shaped graphs", "",
-           f"{machine()}. Medians of {args.repeat} runs (the ILP on cases over 20k units: one run, "
+           f"{provenance(run)}", "", f"Medians of {args.repeat} runs (the ILP on cases over 20k units: one run, "
            f"time limit {args.ilp_limit:g} s); `retrieve` includes validating the tree, as the CLI does. "
            "Ratios are to `retrieve --method h2` on the same case in the same run (target: within 10x "
            "on the 100k-unit chain). Written by experiments/bench_pathological.py.", ""]
@@ -213,11 +200,10 @@ def main(argv=None) -> int:
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--ilp-limit", type=float, default=120.0, help="seconds for the ILP per goal")
     ap.add_argument("--million", action="store_true", help="also the 1e6-unit FOON-shaped file (minutes)")
-    ap.add_argument("--out", help="folder for pathological.csv and .md (default: a new experiments/runs/ folder)")
+    add_out_argument(ap)
     args = ap.parse_args(argv)
-    out = Path(args.out) if args.out else (
-        Path(__file__).parent / "runs" / f"pathological-{datetime.now():%Y%m%d-%H%M%S}")
-    out.mkdir(parents=True, exist_ok=True)
+    run = start("bench_pathological", args, argv)
+    out = run.out
     from foon_opt.retrieval.examples import tiny_context
     retrieve(*tiny_context(), "ilp")           # warm up: the solver's first call compiles and imports
     rows: list[dict] = []
@@ -237,9 +223,11 @@ def main(argv=None) -> int:
     w = csv.DictWriter(buf, fieldnames=[*COLUMNS, "us_per_unit"], lineterminator="\n", extrasaction="ignore")
     w.writeheader()
     w.writerows(rows)
-    write_atomic(out / "pathological.csv", buf.getvalue())
-    write_atomic(out / "pathological.md", markdown(rows, args))
-    print(f"wrote {out / 'pathological.md'}", file=sys.stderr)
+    run.write("pathological.csv", buf.getvalue())
+    run.write("pathological.md", markdown(rows, args, run))
+    over = [f"{r['case']} {r['units']} {r['method']}" for r in rows
+            if r["units"] == 100_000 and r["case"] == "chain" and r["ratio_to_h2"] != "" and r["ratio_to_h2"] > 10]
+    run.finish(chain_100k_over_10x=over)
     return 0
 
 
