@@ -31,7 +31,6 @@ import csv
 import importlib.util
 import io
 import os
-import platform
 import re
 import statistics
 import subprocess
@@ -40,13 +39,14 @@ import tempfile
 import time
 from pathlib import Path
 
+from _common import add_out_argument, provenance, start, table
+
 import foon_opt
 from foon_opt import Context, retrieve
 from foon_opt.defaults import shared_dir
 from foon_opt.export.pddl import format_pddl, relevant_unit_ids
-from foon_opt.io.files import write_atomic
 from foon_opt.lab.synthetic import uniform
-from foon_opt.planning.backends import AUTO_IHS_MAX_UNITS
+from foon_opt.planning.backends import AUTO_IHS_MAX_UNITS, AUTO_MILP_MAX_UNITS
 
 METHODS = ("milp", "ihs", "auto")
 SECTIONS = ("beef", "course", "foon111", "uniform1e4", "uniform1e5")
@@ -209,27 +209,16 @@ def summary(rows: list[dict], fd_rows: list[dict]) -> list[dict]:
     return out
 
 
-def table(rows: list[dict], cols: list[str]) -> str:
-    def cell(v):
-        if v is None or v == "":
-            return ""
-        if isinstance(v, float):
-            return f"{v:.4g}"
-        return str(v)
-    lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
-    return "\n".join(lines + ["| " + " | ".join(cell(r.get(c)) for c in cols) + " |" for r in rows])
-
-
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", type=Path, help="output folder (default: experiments/runs/hard-<time>)")
+    add_out_argument(ap)
     ap.add_argument("--repeat", type=int, default=9, help="timed passes of the fast queries (beef; others /3)")
     ap.add_argument("--time-limit", type=float, default=60.0, help="seconds per query (every method)")
     ap.add_argument("--sections", nargs="+", default=list(SECTIONS), choices=SECTIONS)
     ap.add_argument("--quick", action="store_true", help="small synthetic sizes, 20 foon-111 goals: a smoke run")
     ap.add_argument("--no-fd", action="store_true", help="skip Fast Downward")
     args = ap.parse_args(argv)
-    out = args.out or Path(__file__).resolve().parent / "runs" / time.strftime("hard-%Y%m%d-%H%M%S")
+    run = start("bench_hard", args, argv)
     fd = None if args.no_fd else fd_script()
     fd_note = ("Fast Downward skipped (--no-fd)" if args.no_fd else
                "Fast Downward not installed (pip install -e '.[bench]'): its rows are skipped" if fd is None else
@@ -242,19 +231,18 @@ def main(argv=None) -> int:
         rows += r
         fd_rows += f
     load1 = os.getloadavg()
-    out.mkdir(parents=True, exist_ok=True)
     buf = io.StringIO()
     w = csv.DictWriter(buf, fieldnames=FIELDS)
     w.writeheader()
     w.writerows(rows)
-    write_atomic(out / "hard.csv", buf.getvalue())
+    run.write("hard.csv", buf.getvalue())
     summ = summary(rows, fd_rows)
     md = ["# Hard instances: ihs, milp, auto and Fast Downward (fewest units)", "",
-          f"`python experiments/bench_hard.py {' '.join(argv if argv is not None else sys.argv[1:])}`; "
-          f"{platform.python_version()}, {os.cpu_count()} cores, load average {load0[0]:.1f} at the start and "
+          provenance(run), "",
+          f"Load average {load0[0]:.1f} at the start and "
           f"{load1[0]:.1f} at the end (the machine is shared); time limit {args.time_limit:g} s per query; "
-          f"times are the retriever's own seconds, medians; `auto` = ihs up to {AUTO_IHS_MAX_UNITS} relevant "
-          "units, else milp with the LM-cut bound first.", "", fd_note, "",
+          f"times are the retriever's own seconds, medians; `auto` = ihs up to {AUTO_IHS_MAX_UNITS:,} and above "
+          f"{AUTO_MILP_MAX_UNITS:,} relevant units, milp with the LM-cut bound first in between.", "", fd_note, "",
           "## Summary per section", "",
           table(summ, ["section", "method", "goals", "optimal", "unreachable", "time_limit", "median_ms",
                        "total_s", "max_gap", "ratio_vs_milp", "search_median_ms"]), ""]
@@ -268,10 +256,10 @@ def main(argv=None) -> int:
                      ["section", "label", "status", "units", "search_s", "total_s", "expanded"]), ""]
     md += ["## Checks", "", "\n".join(f"- FAILED: {c}" for c in CHECKS) or "all passed: every tree validated, "
            "the same optimum from every method that proved one, Fast Downward's plan lengths equal ours", ""]
-    write_atomic(out / "hard.md", "\n".join(md))
+    run.write("hard.md", "\n".join(md))
+    run.finish(checks_failed=CHECKS, summary=summ)
     print(table(summ, ["section", "method", "goals", "optimal", "time_limit", "median_ms", "max_gap",
                        "ratio_vs_milp"]))
-    print(f"wrote {out / 'hard.md'} and {out / 'hard.csv'}")
     for c in CHECKS:
         print(f"check failed: {c}", file=sys.stderr)
     return 1 if CHECKS else 0
