@@ -117,3 +117,29 @@ def test_bench_ilp_has_an_out_option(scripts, capsys):
     with pytest.raises(SystemExit) as e:
         bench.main(["--help"])
     assert e.value.code == 0 and "--out" in capsys.readouterr().out
+
+
+def test_the_new_records_of_pathological_hard_and_startup(scripts, tmp_path):
+    need_shared("foon", "course-2021-10")
+    patho = scripts("bench_pathological")
+    out = tmp_path / "bp"
+    assert patho.main(["--sizes", "200", "--writer-sizes", "200", "--repeat", "1", "--out", str(out)]) == 0
+    check_record(record(out, "bench_pathological"), "bench_pathological", {"pathological.md", "pathological.csv"})
+    assert "| chain | 200 |" in (out / "pathological.md").read_text()
+
+    hard = scripts("bench_hard")
+    out = tmp_path / "bh"
+    assert hard.main(["--sections", "beef", "--repeat", "1", "--no-fd", "--out", str(out)]) == 0
+    rec = record(out, "bench_hard")
+    check_record(rec, "bench_hard", {"hard.md", "hard.csv"})
+    assert rec["summary"]["checks_failed"] == []
+    beef = [r for r in csv.DictReader(open(out / "hard.csv")) if r["section"] == "beef"]
+    assert {r["method"] for r in beef} == {"milp", "ihs", "auto"} and {r["units"] for r in beef} == {"46"}
+
+    startup = scripts("bench_startup")
+    out = tmp_path / "bs"
+    assert startup.main(["--goals", "1", "--repeat", "1", "--no-fd", "--out", str(out)]) == 0
+    rec = record(out, "bench_startup")
+    check_record(rec, "bench_startup", {"startup.md", "startup.csv"})
+    rows = list(csv.DictReader(open(out / "startup.csv")))
+    assert len(rows) == 1 and rows[0]["status"] == "unreachable" and float(rows[0]["ilp_over_h2"]) > 0
