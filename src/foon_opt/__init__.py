@@ -20,8 +20,9 @@ foon_graph(foon)            a FOON as a networkx DiGraph
 feasible
 """
 import sys
-from importlib import import_module
 from types import ModuleType
+
+from .planning.lazy import lazy_names
 
 #: Where each public name lives; imported on first use, so that ``import foon_opt.cli`` (and
 #: ``foon-opt --help``) costs no import of numpy, networkx or a solver.
@@ -31,19 +32,6 @@ _LAZY = {"foon_graph": "export.graph", "Foon": "foon", "resolve_goal": "goals", 
          "Profile": "profile", "RETRIEVERS": "retrieval", "retrieve": "retrieval", "Context": "retrieval.context",
          "Result": "retrieval.result", "Status": "retrieval.result", "Rules": "semantics", "Semantics": "semantics",
          "validate": "validate", "Workspace": "workspace", "load": "workspace"}
-
-
-def __getattr__(name: str):
-    module = _LAZY.get(name)
-    if module is None:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(import_module(f".{module}", __name__), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted({*globals(), *__all__})
 
 
 class _Package(ModuleType):
@@ -57,10 +45,9 @@ class _Package(ModuleType):
         super().__setattr__(name, value)
 
 
-sys.modules[__name__].__class__ = _Package
-
-
 __all__ = ["Context", "Foon", "FunctionalUnit", "Limits", "ObjectNode", "Profile", "RETRIEVERS", "Result", "Rules",
            "Semantics", "Status", "Workspace", "foon_graph", "load", "read_foon", "read_goals", "read_kitchen",
            "read_profile", "read_utensils", "resolve_goal", "retrieve", "validate"]
+__getattr__, __dir__ = lazy_names(__name__, _LAZY, __all__)
+sys.modules[__name__].__class__ = _Package
 __version__ = "0.2.0"

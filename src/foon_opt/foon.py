@@ -64,19 +64,23 @@ class Foon:
         kept: list[FunctionalUnit] = []
         ins: list[tuple[int, ...]] = []
         outs: list[tuple[int, ...]] = []
-        seen: set[tuple] = set()
-        for u in units:
-            i = tuple(dict.fromkeys([number(o, len(object_id)) for o in u.inputs]))
-            out = tuple(dict.fromkeys([number(o, len(object_id)) for o in u.outputs]))
-            key = (u.motion, frozenset(i), frozenset(out))
-            if key in seen:
-                continue
-            seen.add(key)
-            kept.append(u)
-            ins.append(i)
-            outs.append(out)
+        cls._keep_new(((u, tuple(dict.fromkeys([number(o, len(object_id)) for o in u.inputs])),
+                        tuple(dict.fromkeys([number(o, len(object_id)) for o in u.outputs]))) for u in units),
+                      set(), kept, ins, outs)
         return cls._assemble(kept, object_id, ins, outs, len(units) - len(kept), sources, identity, dialects,
                              goals, goal_files)
+
+    @staticmethod
+    def _keep_new(numbered, seen: set, kept: list, ins: list, outs: list) -> None:
+        """Keep each (unit, input ids, output ids) whose motion and sets of ids are new (the unit
+        identity rule, on ids), in order."""
+        for u, i, out in numbered:
+            key = (u.motion, frozenset(i), frozenset(out))
+            if key not in seen:
+                seen.add(key)
+                kept.append(u)
+                ins.append(i)
+                outs.append(out)
 
     @classmethod
     def from_numbered(cls, parts: Iterable[tuple[list[FunctionalUnit], list[ObjectNode], list[tuple[int, ...]],
@@ -109,14 +113,7 @@ class Foon:
                 part_outs = [tuple(dict.fromkeys([new[j] for j in t])) for t in part_outs]
             else:
                 object_id = dict(zip(objects, range(len(objects))))
-            for u, i, out in zip(units, part_ins, part_outs):
-                key = (u.motion, frozenset(i), frozenset(out))
-                if key in seen:
-                    continue
-                seen.add(key)
-                kept.append(u)
-                ins.append(i)
-                outs.append(out)
+            cls._keep_new(zip(units, part_ins, part_outs), seen, kept, ins, outs)
         return cls._assemble(kept, object_id, ins, outs, total - len(kept), sources, identity, dialects, goals,
                              goal_files)
 

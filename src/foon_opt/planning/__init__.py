@@ -6,23 +6,11 @@ bounds, :mod:`.plans` is the one simulator, :mod:`.model` the first-achiever MIL
 :mod:`.solvers` the one gateway to HiGHS, scipy and Clarabel, :mod:`.driver` the staged
 solve under one :class:`~.limits.Deadline`, and :mod:`.status` the one status vocabulary.
 """
-from importlib import import_module
+from .lazy import lazy_names
 
+# imported on first use: a module of the core (plans, status) costs no import of the solvers
 _LAZY = {"Query": "driver", "Solution": "driver", "solve": "driver", "solve_scipy": "driver", "Deadline": "limits",
          "Limits": "limits", "PlanningProblem": "problem", "Status": "status"}
 
-
-def __getattr__(name: str):
-    # imported on first use: a module of the core (plans, status) costs no import of the solvers
-    module = _LAZY.get(name)
-    if module is None:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(import_module(f".{module}", __name__), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted({*globals(), *__all__})
-
 __all__ = ["Deadline", "Limits", "PlanningProblem", "Query", "Solution", "Status", "solve", "solve_scipy"]
+__getattr__, __dir__ = lazy_names(__name__, _LAZY, __all__)

@@ -10,23 +10,11 @@ True
 """
 from __future__ import annotations
 
-from importlib import import_module
-
+from ..planning.lazy import lazy_names
 from .names import METHODS, OBJECTIVES
 
 __all__ = ["Context", "METHODS", "OBJECTIVES", "RETRIEVERS", "Result", "Retriever", "Status", "retrieve"]
 _LAZY = {"Context": "registry", "RETRIEVERS": "registry", "Result": "registry", "Retriever": "registry",
          "Status": "registry", "retrieve": "registry"}
 
-
-def __getattr__(name: str):
-    module = _LAZY.get(name)
-    if module is None:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(import_module(f".{module}", __name__), name)
-    globals()[name] = value              # the next access is a plain attribute
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted({*globals(), *__all__})
+__getattr__, __dir__ = lazy_names(__name__, _LAZY, __all__)
