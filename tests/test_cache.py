@@ -187,3 +187,20 @@ def test_workspace_and_cli_load_through_the_cache(folder, capsys):
     assert 1 <= len(kept) <= 2            # the CLI may name the same files by another path
     assert main(["retrieve", "--goal", "tea cup", "--method", "h2", "--no-cache"]) == 0
     assert entries(folder) == kept
+
+
+@pytest.mark.parametrize("how", ["symlink", "hardlink"])
+def test_a_planted_link_is_never_written_through(folder, how):
+    f = folder / "f.txt"
+    f.write_text(UNIT)
+    read_foon(f, cache=True)
+    (entry,) = entries(folder)
+    victim = folder / "victim.txt"
+    victim.write_text("precious\n")
+    entry.unlink()
+    (entry.symlink_to if how == "symlink" else entry.hardlink_to)(victim)
+    said = []
+    assert read_foon(f, warn=said.append, cache=True).n_units == 1
+    assert victim.read_text() == "precious\n"
+    assert read_foon(f, warn=said.append, cache=True).n_units == 1       # a fresh entry took its place
+    assert entry.is_file() and not entry.is_symlink() and entry.stat().st_nlink == 1

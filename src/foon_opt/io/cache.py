@@ -423,13 +423,22 @@ def lookup(key: str, warn: Callable[[str], None]) -> tuple[Foon, list[str]] | No
 
 def store(key: str, foon: Foon, warnings: Sequence[str], warn: Callable[[str], None]) -> None:
     """Keep the FOON under ``key``; a folder that cannot be written gives one warning per
-    process and nothing else."""
+    process and nothing else. Whatever stands at the entry's name and is not a plain file of
+    this user's (a link, say, to a file elsewhere) is removed first, never written through."""
     text = dump_foon(foon, warnings)
     if text is None:
         return
     folder = cache_dir()
+    path = _entry(key)
     try:
         folder.mkdir(mode=0o700, parents=True, exist_ok=True)
-        write_atomic(_entry(key), text)
+        try:
+            st = path.lstat()
+        except FileNotFoundError:
+            st = None
+        if st is not None and (not stat.S_ISREG(st.st_mode) or st.st_nlink != 1 or
+                               (hasattr(os, "getuid") and st.st_uid != os.getuid())):
+            path.unlink()
+        write_atomic(path, text)
     except (OSError, FoonError) as e:
         _warn_once(warn, f"cannot write the cache in {folder} ({e})")
