@@ -147,7 +147,7 @@ def child(repeat: int, shared: Path) -> dict:
     ws_fns = {"workspace": lambda: foon_opt.load(course, **load, **({"cache": False} if has_cache else {}))}
     if has_cache:
         ws_fns["workspace cached"] = lambda: foon_opt.load(course, **load)
-    out["workspace"] = _medians(ws_fns, max(repeat // 3, 5), time.process_time)
+    out["workspace"] = _medians(ws_fns, max(repeat // 3, 1), time.process_time)
 
     ws = foon_opt.load(course, **load)
     ctx = ws.context().prepare()
@@ -244,7 +244,7 @@ def remove_worktree(where: Path) -> None:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=15, help="rounds of the load measurements (15); the searches "
-                    "run 20x as often, the processes a third as often (at least 5)")
+                    "run 20x as often, the processes a third as often")
     ap.add_argument("--before", default="main", help="the code before (a git ref; default main)")
     ap.add_argument("--no-before", action="store_true", help="measure only this code")
     ap.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
@@ -277,7 +277,7 @@ def main(argv=None) -> int:
             log(f"{name}: in-process measurements")
             results[name] = run_child(path, args.repeat, {"FOON_OPT_CACHE_DIR": cache_dir})
             log(f"{name}: whole processes")
-            results[name]["startup"] = startup(path, course, max(args.repeat // 3, 5), cache_dir)
+            results[name]["startup"] = startup(path, course, max(args.repeat // 3, 1), cache_dir)
     finally:
         if tree is not None:
             remove_worktree(tree)
@@ -297,7 +297,7 @@ def main(argv=None) -> int:
                              "note": "ids ready, objects on first use" if k == "cached" else "every object and unit built"})
         for k, v in r["workspace"].items():
             rows.append({"section": "load", "case": f"foon_opt.load course-2021-10 ({k})", "code": name,
-                         "median_ms": v, "runs": max(args.repeat // 3, 5), "note": "CPU ms; kitchen, goals, profile too"})
+                         "median_ms": v, "runs": max(args.repeat // 3, 1), "note": "CPU ms; kitchen, goals, profile too"})
         for v in r["validate"]:
             case = f"{v['goal']} {v['method']} ({v['units']} units)"
             rows.append({"section": "validate", "case": case, "code": name, "median_ms": v["retrieve"],
@@ -309,7 +309,7 @@ def main(argv=None) -> int:
                          "note": "stand-in for the peer programs"})
         for k, v in r["startup"].items():
             rows.append({"section": "startup", "case": f"foon-opt {k}", "code": name, "median_ms": v["cpu_ms"],
-                         "runs": max(args.repeat // 3, 5),
+                         "runs": max(args.repeat // 3, 1),
                          "note": f"CPU ms (wall {v['wall_ms']:.0f}); heavy modules: {', '.join(v['heavy']) or 'none'}"})
     mismatch = []
     if "before" in results:

@@ -143,3 +143,16 @@ def test_the_new_records_of_pathological_hard_and_startup(scripts, tmp_path):
     check_record(rec, "bench_startup", {"startup.md", "startup.csv"})
     rows = list(csv.DictReader(open(out / "startup.csv")))
     assert len(rows) == 1 and rows[0]["status"] == "unreachable" and float(rows[0]["ilp_over_h2"]) > 0
+
+
+def test_bench_speed_records_its_run_and_checks_the_optima(scripts, tmp_path):
+    need_shared("foon", "course-2021-10")
+    speed = scripts("bench_speed")
+    out = tmp_path / "sp"
+    assert speed.main(["--no-before", "--repeat", "1", "--out", str(out)]) == 0
+    rec = record(out, "bench_speed")
+    check_record(rec, "bench_speed", {"speed.md", "speed.csv"})
+    rows = list(csv.DictReader(open(out / "speed.csv")))
+    assert {r["section"] for r in rows} == {"load", "validate", "startup"}
+    assert rec["summary"]["summary"][0]["help_heavy"] == "none"
+    assert all(float(r["median_ms"]) > 0 for r in rows)
