@@ -91,9 +91,13 @@ def judge(units: Sequence[FunctionalUnit], needs: Sequence[Sequence[int]], outpu
     same = [set(u.inputs) == set(u.outputs) for u in units] if no_op is None else no_op
     remarks = [Issue(IssueKind.NO_OP, f"unit {i + 1} ({units[i].motion}) gives back exactly its inputs: it changes "
                      "nothing", (i,)) for i in positions if same[i]] if True in same else []
-    # One run: the lowest position that can run goes first, so the file's own order runs exactly
-    # when this order is 0, 1, ..., n-1 (by induction: unit i is then the lowest that can run).
-    order, made = run(initial, needs, outputs, positions)
+    # The lowest position that can run goes first, so the file's own order runs exactly when
+    # that order is 0, 1, ..., n-1 (by induction: unit i is then the lowest that can run). A
+    # retriever's tree comes in an execution order: the plain pass in file order (no heap, no
+    # waiting lists) then already is that run.
+    order, made = run(initial, needs, outputs, positions, in_order=True)
+    if len(order) < n:
+        order, made = run(initial, needs, outputs, positions)
     goal_made = bool(initial[goal]) or goal in made
     file_ok = goal_made and order == list(positions)
     if goal_made and len(order) == n:         # every unit ran: nothing to explain

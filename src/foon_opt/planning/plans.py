@@ -52,11 +52,15 @@ def run(initial: Sequence[bool], inputs: Sequence[Sequence[int]], outputs: Seque
     made: set[int] = set()
     fired: list[int] = []
     if in_order:
+        add = made.add
         for u in dict.fromkeys(units):
-            if not all(initial[o] or o in made for o in inputs[u]):
-                break
+            for o in inputs[u]:
+                if not initial[o] and o not in made:
+                    return fired, made
             fired.append(u)
-            made.update(o for o in outputs[u] if not initial[o])
+            for o in outputs[u]:
+                if not initial[o]:
+                    add(o)
         return fired, made
     # Each unit counts its distinct inputs not at hand; each such object lists the units that
     # wait for it. (A unit appends itself at most once per object: its own earlier append for
