@@ -42,8 +42,8 @@ ILP_BACKENDS = ("auto", "milp", "ihs")
 #: ahead on the three hard goals).
 AUTO_IHS_MAX_UNITS = 3000
 #: Above this many units HiGHS does not finish its root LP in a minute (uniform 1e5: 94,275 units,
-#: no bound and a time limit overrun while building the model), so ``auto`` goes back to LM-cut and
-#: the hitting sets, which keep the deadline and always carry a bound.
+#: no bound but the landmark bound of 1 after 60 s), so ``auto`` goes back to LM-cut and the
+#: hitting sets, which always carry a bound.
 AUTO_MILP_MAX_UNITS = 30000
 #: The share of the time left that LM-cut may take before the MIP under ``auto``.
 AUTO_LMCUT_SHARE = 0.3

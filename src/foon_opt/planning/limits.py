@@ -64,8 +64,14 @@ class Deadline:
 
     def for_solver(self) -> float | None:
         """The time limit to give a solver: what is left, less a margin for the solver's own
-        overrun (HiGHS checks its clock between steps: measured 0.1-0.7 s past its limit on
-        the uniform 1e4-unit synthetic FOON), so that the query keeps its limit."""
+        overrun (HiGHS checks its clock between steps: measured 0.1-1.7 s past its limit on
+        the uniform 1e4-unit synthetic FOON), so that the query keeps its limit. A solver
+        that may overrun more is run where it can be ended at :attr:`end` (:mod:`.highs`).
+
+        >>> d = Deadline(10.0)
+        >>> 9.3 < d.for_solver() <= 9.4
+        True
+        """
         left = self.remaining()
         if left is None:
             return None

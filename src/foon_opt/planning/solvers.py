@@ -1,121 +1,53 @@
 """The one gateway to the solvers: every MIP and LP of foon_opt is solved here.
 
-``solve_mip`` gives the matrices to HiGHS (through cvxpy) or to ``scipy.optimize.milp``;
-``solve_lp`` gives the relaxation to Clarabel's own Python API (no cvxpy needed). Each
-solver's own status is mapped once, here, to an :class:`Outcome`; a solver that fails
-(raises, or answers with a status that is neither a solution, an infeasibility proof nor a
-limit) is an ``ERROR``, and ``solve_mip`` then retries with the other backend before it
-reports one. Solver output never reaches the user's stdout or stderr: the C libraries'
-writes are captured for the duration of a call (the last captured line goes into the
-message when a solver fails). The MIP is never warm-started: HiGHS 1.16 given a MIP start
+``solve_mip`` gives the matrices to one of three MIP backends and maps each one's own status
+once, here, to an :class:`~.answers.Outcome`:
+
+``highs`` (the default)
+    HiGHS through its own Python API, the matrices passed as sparse arrays (:mod:`.highs`);
+    with a time limit, a large model runs in a child process that is ended at the deadline.
+``scipy``
+    ``scipy.optimize.milp``: scipy's own build of HiGHS, another build on the same matrices;
+``cvxpy``
+    HiGHS through cvxpy (the modelling layer of the project's design), kept as a MIP path.
+
+Why ``highs`` is the default (measured, experiments/results/limits.md): cvxpy's import costs
+1.0-1.9 s and its compile 1.1-1.4 microseconds per nonzero (0.2 s on the uniform 1e4-unit
+model) before HiGHS starts, and neither can be bounded by a time limit, while highspy starts
+at once; and a HiGHS run inside cvxpy cannot be stopped when HiGHS overruns its own limit
+(1.7 s on that model), while the child process of :mod:`.highs` is ended at the deadline
+with the best bound and incumbent HiGHS had streamed.
+
+A backend that fails (raises, or answers with a status that is neither a solution, an
+infeasibility proof nor a limit) is an ``ERROR``, and ``solve_mip`` then tries the others
+before it reports one; an infeasibility claim counts only when the other build (scipy for
+HiGHS, HiGHS for scipy) agrees. Solver output never reaches the user's stdout or stderr
+(:func:`~.answers.quiet_output`). The MIP is never warm-started: HiGHS 1.16 given a MIP start
 through cvxpy's cache mapped it into presolve's space, proved the optimum there and then
 returned the original, worse start as "optimal" (course-2021-10, grilled cheese sandwich).
 """
 from __future__ import annotations
 
-import contextlib
-import ctypes
-import os
 import sys
-import tempfile
 import time
 import warnings
-from dataclasses import dataclass
-from enum import Enum
-from functools import cache
-from importlib import metadata
 
 import numpy as np
 import scipy.sparse as sp
 
+from .answers import Answer, Outcome, last_line, quiet_output, version
+from .highs import solve_highs
 from .limits import Deadline
 
 __all__ = ["Outcome", "Answer", "solve_mip", "solve_lp", "quiet_output", "version", "BACKENDS"]
 
 
-class Outcome(str, Enum):
-    """What a solver established."""
-
-    OPTIMAL = "optimal"          # solved to its tolerances; ``x`` holds the solution
-    INFEASIBLE = "infeasible"    # proved infeasible
-    LIMIT = "limit"              # stopped at the time limit; ``x`` holds an incumbent, if any
-    ERROR = "error"              # failed: nothing is known
-
-
-@dataclass
-class Answer:
-    """One solver call: its outcome, a point, the proved bound, and who said so."""
-
-    outcome: Outcome
-    x: np.ndarray | None = None
-    bound: float | None = None         # proved lower bound (MIP dual bound, LP dual objective)
-    solver: str = ""
-    version: str = ""
-    seconds: float = 0.0
-    compile_seconds: float = 0.0
-    message: str = ""
-
-
-@cache
-def version(dist: str) -> str:
-    """The installed version of a package (``"unknown"`` when it cannot be found)."""
-    try:
-        return metadata.version(dist)
-    except metadata.PackageNotFoundError:  # pragma: no cover - depends on the install
-        return "unknown"
-
-
-# -- quiet output ------------------------------------------------------------------------------
-
-def _c_fflush() -> None:
-    try:
-        ctypes.CDLL(None).fflush(None)
-    except (OSError, AttributeError):  # pragma: no cover - exotic platforms
-        pass
-
-
-@contextlib.contextmanager
-def quiet_output():
-    """Capture C-level writes to file descriptors 1 and 2 (HiGHS prints its banner on stdout
-    the first time it runs, whatever its options say). Yields a list that holds the
-    captured text afterwards. Not thread-safe: file descriptors are process-wide."""
-    captured: list[str] = []
-    for stream in (sys.stdout, sys.stderr):
-        try:
-            stream.flush()
-        except (AttributeError, ValueError, OSError):
-            pass
-    try:
-        saved = [os.dup(1), os.dup(2)]
-    except OSError:                  # no descriptor to protect
-        yield captured
-        return
-    with tempfile.TemporaryFile() as sink:
-        try:
-            os.dup2(sink.fileno(), 1)
-            os.dup2(sink.fileno(), 2)
-            yield captured
-        finally:
-            _c_fflush()
-            os.dup2(saved[0], 1)
-            os.dup2(saved[1], 2)
-            for fd in saved:
-                os.close(fd)
-            sink.seek(0)
-            captured.append(sink.read().decode("utf-8", "replace"))
-
-
-def _last_line(captured: list[str]) -> str:
-    lines = [l.strip() for l in "".join(captured).splitlines() if l.strip()]
-    return f" (solver output: {lines[-1][:200]})" if lines else ""
-
-
 # -- MIP backends --------------------------------------------------------------------------------
 
-def _highs(A, b, c, lb, ub, integer, deadline: Deadline) -> Answer:
+def _cvxpy(A, b, c, lb, ub, integer, deadline: Deadline) -> Answer:
     """HiGHS through cvxpy: one variable vector, one sparse block of rows."""
     t0 = time.perf_counter()
-    name, ver = "HiGHS", version("highspy")
+    name, ver = "HiGHS via cvxpy", f"{version('highspy')} (cvxpy {version('cvxpy')})"
     try:
         import cvxpy as cp
     except ImportError as e:  # pragma: no cover - a dependency
@@ -137,7 +69,7 @@ def _highs(A, b, c, lb, ub, integer, deadline: Deadline) -> Answer:
             prob.solve(solver=cp.HIGHS, verbose=False, **opts)
     except (cp.error.SolverError, ValueError, ArithmeticError) as e:
         return Answer(Outcome.ERROR, solver=name, version=ver, seconds=time.perf_counter() - t0,
-                      message=f"HiGHS failed: {e}{_last_line(captured)}")
+                      message=f"HiGHS failed: {e}{last_line(captured)}")
     seconds = time.perf_counter() - t1
     info = prob.solver_stats.extra_stats if prob.solver_stats is not None else None
     bound = getattr(info, "mip_dual_bound", None)
@@ -152,7 +84,7 @@ def _highs(A, b, c, lb, ub, integer, deadline: Deadline) -> Answer:
         return Answer(Outcome.INFEASIBLE, **common, message="HiGHS: infeasible")
     if prob.status == cp.USER_LIMIT:
         return Answer(Outcome.LIMIT, x, bound, **common, message="HiGHS: time limit")
-    return Answer(Outcome.ERROR, **common, message=f"HiGHS returned status {prob.status}{_last_line(captured)}")
+    return Answer(Outcome.ERROR, **common, message=f"HiGHS returned status {prob.status}{last_line(captured)}")
 
 
 def _scipy(A, b, c, lb, ub, integer, deadline: Deadline) -> Answer:
@@ -172,7 +104,7 @@ def _scipy(A, b, c, lb, ub, integer, deadline: Deadline) -> Answer:
                        constraints=LinearConstraint(A, -np.inf, b), options=opts)
     except (ValueError, ArithmeticError, RuntimeError) as e:
         return Answer(Outcome.ERROR, solver=name, version=ver, seconds=time.perf_counter() - t0,
-                      message=f"scipy.optimize.milp failed: {e}{_last_line(captured)}")
+                      message=f"scipy.optimize.milp failed: {e}{last_line(captured)}")
     common = dict(solver=name, version=ver, seconds=time.perf_counter() - t0)
     bound = getattr(res, "mip_dual_bound", None)
     bound = float(bound) if bound is not None and np.isfinite(bound) else None
@@ -183,13 +115,28 @@ def _scipy(A, b, c, lb, ub, integer, deadline: Deadline) -> Answer:
         return Answer(Outcome.INFEASIBLE, **common, message=f"scipy: {res.message}")
     if res.status == 1:
         return Answer(Outcome.LIMIT, x, bound, **common, message=f"scipy: {res.message}")
-    return Answer(Outcome.ERROR, **common, message=f"scipy.optimize.milp: {res.message}{_last_line(captured)}")
+    return Answer(Outcome.ERROR, **common, message=f"scipy.optimize.milp: {res.message}{last_line(captured)}")
 
 
-#: The MIP backends, by name; ``solve_mip`` tries the one asked for, then the others.
-BACKENDS = {"highs": _highs, "scipy": _scipy}
-#: Seconds ``import cvxpy`` takes here (measured: 1.0-1.3 s, most of it scipy.stats).
+#: The MIP backends, by name; ``solve_mip`` tries the one asked for, then the others in this order.
+BACKENDS = {"highs": solve_highs, "scipy": _scipy, "cvxpy": _cvxpy}
+#: Which build of HiGHS each backend runs (an infeasibility claim is confirmed by another build).
+BUILDS = {"highs": "highspy", "cvxpy": "highspy", "scipy": "scipy"}
+#: Seconds ``import cvxpy`` takes here (measured: 1.0-1.9 s, most of it scipy.stats).
 CVXPY_IMPORT_SECONDS = 1.5
+#: Seconds cvxpy's compile takes per nonzero of the matrix (measured 1.1-1.4 microseconds).
+CVXPY_SECONDS_PER_NNZ = 2e-6
+
+
+def _cvxpy_fits(A, deadline: Deadline) -> str:
+    """Empty when cvxpy can load and compile the model in half the time left; else why not."""
+    left = deadline.remaining()
+    if left is None:
+        return ""
+    need = (0.0 if "cvxpy" in sys.modules else CVXPY_IMPORT_SECONDS) + CVXPY_SECONDS_PER_NNZ * A.nnz
+    if need <= 0.5 * left:
+        return ""
+    return f"{left:.2g} s left is too little to load cvxpy and compile the model (about {need:.2g} s)"
 
 
 def solve_mip(A: sp.csr_matrix, b: np.ndarray, c: np.ndarray, lb: np.ndarray, ub: np.ndarray,
@@ -199,8 +146,9 @@ def solve_mip(A: sp.csr_matrix, b: np.ndarray, c: np.ndarray, lb: np.ndarray, ub
 
     A backend that fails is followed by the next one on the same matrices; only when all
     fail is the answer an ``ERROR``, whose message names every solver, its version and what
-    it said. An ``INFEASIBLE`` is confirmed by the next backend: a proof only when both say
-    so, the other's answer when it finds a point, an ``ERROR`` when it cannot tell.
+    it said. An ``INFEASIBLE`` is confirmed by a backend of another build (:data:`BUILDS`): a
+    proof only when both say so, the other's answer when it finds a point, an ``ERROR`` when it
+    cannot tell. cvxpy is left out when its import and compile would not fit the time left.
     ``mip_gap`` replaces the deadline's relative gap for this call (same end).
     """
     if mip_gap is not None:
@@ -213,21 +161,23 @@ def solve_mip(A: sp.csr_matrix, b: np.ndarray, c: np.ndarray, lb: np.ndarray, ub
     tried: list[str] = []
     spent = compile_s = 0.0
     order = [backend] + [k for k in BACKENDS if k != backend]
-    left = deadline.remaining()
-    if backend == "highs" and "cvxpy" not in sys.modules and left is not None and left < CVXPY_IMPORT_SECONDS:
-        # loading cvxpy alone would spend the time left: scipy's build of HiGHS starts at once
-        order = ["scipy", "highs"]
-        notes.append(f"{left:.2g} s left is too little to load cvxpy, so HiGHS through scipy")
+    too_little = _cvxpy_fits(A, deadline) if "cvxpy" in order else ""
+    if too_little:
+        # cvxpy's import and compile cannot be stopped: HiGHS's own API starts at once
+        order = [k for k in order if k != "cvxpy"]
+        if backend == "cvxpy":
+            notes.append(f"{too_little}, so HiGHS directly")
     for i, name in enumerate(order):
         ans = BACKENDS[name](A, b, c, lb, ub, integer, deadline)
         spent += ans.seconds
         compile_s += ans.compile_seconds
         tried.append(f"{ans.solver} {ans.version}")
-        if ans.outcome is Outcome.INFEASIBLE and i + 1 < len(order):
+        confirm = next((k for k in order[i + 1:] if BUILDS[k] != BUILDS[name]), None)
+        if ans.outcome is Outcome.INFEASIBLE and confirm is not None:
             # An infeasibility claim is confirmed by the other build before it counts as a proof:
             # HiGHS 1.16 through cvxpy called a feasible model with budget rows infeasible
             # (course-2021-10 macaroni, reliability >= 0.5 and a human-cost cap of 3.5).
-            other = BACKENDS[order[i + 1]](A, b, c, lb, ub, integer, deadline)
+            other = BACKENDS[confirm](A, b, c, lb, ub, integer, deadline)
             spent += other.seconds
             tried.append(f"{other.solver} {other.version}")
             if other.outcome is Outcome.INFEASIBLE:
