@@ -153,7 +153,8 @@ def retrieve_meal(ctx: Context, goal_ids: Sequence[int], method: str = "ilp", *,
     limits, time_limit, mip_gap, backend
         For the ILP: one limit for the meal's model, and the same again for each separate optimum.
     **options
-        A heuristic's own options (``count`` for ``h2``).
+        A heuristic's own options (``count`` for ``h2``); for the ILP ``ilp_backend``, which
+        solves each dish alone.
 
     Returns
     -------
@@ -180,8 +181,11 @@ def retrieve_meal(ctx: Context, goal_ids: Sequence[int], method: str = "ilp", *,
     if method != "ilp":
         return _per_goal(ctx, ids, method, objective, c1, RETRIEVERS[method], options)
     limits = limits or Limits(time_limit, mip_gap)
-    separate = [retrieve_ilp(ctx, g, objective, costs, backend=backend, limits=Limits(limits.time_limit,
-                                                                                       limits.mip_gap))
+    # each dish alone by the chosen ILP backend (``ilp_backend`` in ``options``); the meal's own
+    # model is an extended problem, which the first-achiever MIP solves
+    separate = [retrieve_ilp(ctx, g, objective, costs, backend=backend,
+                             limits=Limits(limits.time_limit, limits.mip_gap),
+                             ilp_backend=options.get("ilp_backend", "auto"))
                 for g in ids]
     t0 = time.perf_counter()
     extra = {"objective": objective, "separate": separate}

@@ -172,7 +172,8 @@ def retrieve_variants(ctx: Context, what: GoalPattern | int | Sequence[int], met
         What "best" means (:data:`~foon_opt.retrieval.ilp.OBJECTIVES`): the ILP minimises it,
         the heuristics' trees are ranked by it.
     **options
-        For the ILP ``limits``, ``time_limit``, ``mip_gap``, ``backend``; for a heuristic its
+        For the ILP ``limits``, ``time_limit``, ``mip_gap``, ``backend`` (``ilp_backend`` is
+        accepted; the model over every match is always solved by ``milp``); for a heuristic its
         own options (``count`` for ``h2``).
 
     Returns
@@ -223,7 +224,10 @@ def _explain(ctx: Context, variants: list[Variant], avoid: Avoidance) -> str:
 
 
 def _one_model(ctx, matches, avoid, objective, costs, extra, limits: Limits | None = None,
-               time_limit: float | None = None, mip_gap: float | None = None, backend: str = "highs") -> VariantResult:
+               time_limit: float | None = None, mip_gap: float | None = None, backend: str = "highs",
+               ilp_backend: str = "auto") -> VariantResult:
+    # ``ilp_backend`` is accepted and not used: the model over several matches and an avoidance
+    # is an extended problem, which only the first-achiever MIP (``milp``) solves.
     t0 = time.perf_counter()
     ext = Extension(ctx, avoid.allowed(ctx.foon) if avoid else None)
     goal = ext.any_of(matches, "any matching object")
