@@ -18,7 +18,7 @@ The machine's load average is recorded with every query: on a shared machine wal
 noisy, so re-run this on a quiet machine before trusting a violation.
 
     python experiments/bench_limits.py [--limits 0.5 2 5] [--units 10000] [--seeds 0 1 2] [--goals 4]
-                                       [--variants uniform foon_like] [--out DIR] [--fresh]
+                                       [--variants uniform foon_like] [--ilp-backend auto] [--out DIR] [--fresh]
 
 Writes limits.csv (one row per query; resumable within one --out folder), limits.md, limits.png
 and bench_limits.run.json.
@@ -40,7 +40,7 @@ from foon_opt.lab.synthetic import foon_like, random_profile, uniform
 
 VARIANTS = {"uniform": uniform, "foon_like": foon_like}
 SLACK, GRACE = 1.1, 0.3
-COLUMNS = ["variant", "units", "seed", "goal_index", "goal", "limit_s", "status", "tree_units", "best_bound", "gap",
+COLUMNS = ["variant", "ilp_backend", "units", "seed", "goal_index", "goal", "limit_s", "status", "tree_units", "best_bound", "gap",
            "has_bound", "wall_s", "ilp_s", "build_s", "compile_s", "solve_s", "allowed_s", "within", "load_1min"]
 SUMMARY = ["variant", "limit_s", "queries", "statuses", "median_wall_s", "max_wall_s", "allowed_s", "over",
            "time_limit", "time_limit_without_bound", "max_load_1min"]
@@ -73,12 +73,12 @@ def run_query(task: dict) -> dict:
     gid = ctx.foon.object_id[goal]
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else None
     t0 = time.perf_counter()
-    res = retrieve(ctx, gid, "ilp", time_limit=task["limit_s"])
+    res = retrieve(ctx, gid, "ilp", time_limit=task["limit_s"], ilp_backend=task.get("ilp_backend", "auto"))
     wall = time.perf_counter() - t0
     st = res.stats
     bound, gap = st.get("best_bound"), st.get("gap")
     needs = {Status.TIME_LIMIT: (bound, gap), Status.TIME_LIMIT_NO_TREE: (bound,)}.get(res.status, ())
-    return {"variant": task["variant"], "units": task["units"], "seed": task["seed"],
+    return {"variant": task["variant"], "ilp_backend": task.get("ilp_backend", "auto"), "units": task["units"], "seed": task["seed"],
             "goal_index": task["goal_index"], "goal": goal.label, "limit_s": task["limit_s"],
             "status": res.status.value, "tree_units": res.n_units if res.status.has_tree else None,
             "best_bound": bound, "gap": gap, "has_bound": all(v is not None for v in needs),
@@ -164,6 +164,8 @@ def main(argv=None) -> int:
     ap.add_argument("--seeds", nargs="+", type=int, default=[0, 1, 2])
     ap.add_argument("--goals", type=int, default=4, help="goals per instance, evenly spread (default 4)")
     ap.add_argument("--variants", nargs="+", default=list(VARIANTS), choices=list(VARIANTS))
+    ap.add_argument("--ilp-backend", default="auto", choices=["auto", "milp", "ihs"],
+                    help="the --method ilp algorithm (default auto)")
     ap.add_argument("--fresh", action="store_true", help="ignore the journal in --out instead of resuming")
     add_out_argument(ap)
     args = ap.parse_args(argv)
@@ -174,7 +176,8 @@ def main(argv=None) -> int:
         for s in args.seeds:
             prep[f"{v}/{args.units}/{s}"] = round(instance(v, args.units, s)[2], 3)
             log(f"{v} {args.units} seed {s}: prepared in {prep[f'{v}/{args.units}/{s}']} s")
-    tasks = [{"variant": v, "units": args.units, "seed": s, "goals": args.goals, "goal_index": g, "limit_s": t}
+    tasks = [{"variant": v, "units": args.units, "seed": s, "goals": args.goals, "goal_index": g, "limit_s": t,
+              "ilp_backend": args.ilp_backend}
              for v in args.variants for s in args.seeds for g in range(args.goals) for t in limits]
     rows = run_grid(tasks, run_query, run.out / "limits.csv", columns=COLUMNS, executor="serial", fresh=args.fresh)
     run.output("limits.csv")
@@ -183,7 +186,8 @@ def main(argv=None) -> int:
     unbounded = sum(t["time_limit_without_bound"] for t in table)
     md = ["# Time limits: does every ILP query keep its limit, with its bound and gap?", "", provenance(run), "",
           f"Instances: {', '.join(args.variants)} at {args.units:,} units, seeds {', '.join(map(str, args.seeds))}, "
-          f"{args.goals} goals each (evenly spread over the instance's goals), strict semantics, fewest units. "
+          f"{args.goals} goals each (evenly spread over the instance's goals), strict semantics, fewest units, "
+          f"`--ilp-backend {args.ilp_backend}`. "
           f"Wall time = the whole `retrieve` call; allowed = limit x {SLACK} + {GRACE} s. The goal-independent "
           "planning problem of each instance is built once before its queries (seconds: "
           + ", ".join(f"{k} {v}" for k, v in prep.items()) + "). Queries run one at a time; `max_load_1min` is "

@@ -76,7 +76,8 @@ class Solution:
     n_vars, n_constraints, n_units_in_model : int
         Size of the model (0 when none was needed).
     build_seconds, compile_seconds, solve_seconds : float
-        Pruning, bounds and matrices; cvxpy compilation; solver calls.
+        Pruning, bounds and matrices; handing the model to the solver (arrays to HiGHS, or
+        cvxpy's compile); solver calls.
     solver, solver_version, message : str
         Who decided the status, its version, and a note for people.
     backend : str

@@ -59,8 +59,8 @@ __all__ = ["MilpModel", "build_model"]
 class MilpModel:
     """The pruned first-achiever model of one goal, in matrix form ``A z <= b``.
 
-    Built by :func:`build_model`; shared by the cvxpy (HiGHS, Clarabel) and
-    :func:`solve_scipy` backends.  Local unit ``j`` is global unit ``units[j]``,
+    Built by :func:`build_model`; shared by every backend of :mod:`.solvers` (HiGHS's own
+    API, scipy, cvxpy) and by Clarabel for the LP relaxation.  Local unit ``j`` is global unit ``units[j]``,
     local object ``i`` is global object ``objects[i]`` (non-initial objects only).
 
     Attributes
