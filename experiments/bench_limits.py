@@ -2,8 +2,8 @@
 
 Over seeded synthetic instances, ``uniform`` (the hard random AND/OR graph; 1e4 units by
 default) and, for contrast, ``foon_like`` (shaped like the real FOONs, same size), several
-seeds and goals each, every query runs ``retrieve(ctx, goal, "ilp", time_limit=T)`` for each
-limit T. The wall time measured is the whole ``retrieve`` call (model building, bounds, LP,
+seeds and goals each, every query runs ``retrieve(ctx, goal, "ilp", time_limit=T,
+ilp_backend=B)`` for each limit T and each backend B (``auto``, ``milp``, ``ihs``). The wall time measured is the whole ``retrieve`` call (model building, bounds, LP,
 MIP solves, the validator). Checks:
 
 - the query returns within ``T x 1.1 + 0.3`` seconds (issue 10's bound);
@@ -18,7 +18,9 @@ The machine's load average is recorded with every query: on a shared machine wal
 noisy, so re-run this on a quiet machine before trusting a violation.
 
     python experiments/bench_limits.py [--limits 0.5 2 5] [--units 10000] [--seeds 0 1 2] [--goals 4]
-                                       [--variants uniform foon_like] [--ilp-backend auto] [--out DIR] [--fresh]
+                                       [--variants uniform foon_like] [--ilp-backends auto milp ihs]
+                                       [--objectives units reliability ...]
+                                       [--out DIR] [--fresh]
 
 Writes limits.csv (one row per query; resumable within one --out folder), limits.md, limits.png
 and bench_limits.run.json.
@@ -39,10 +41,11 @@ from foon_opt.lab.grid import run_grid
 from foon_opt.lab.synthetic import foon_like, random_profile, uniform
 
 VARIANTS = {"uniform": uniform, "foon_like": foon_like}
+BACKENDS = ["auto", "milp", "ihs"]
 SLACK, GRACE = 1.1, 0.3
-COLUMNS = ["variant", "ilp_backend", "units", "seed", "goal_index", "goal", "limit_s", "status", "tree_units", "best_bound", "gap",
+COLUMNS = ["variant", "ilp_backend", "objective", "units", "seed", "goal_index", "goal", "limit_s", "status", "tree_units", "best_bound", "gap",
            "has_bound", "wall_s", "ilp_s", "build_s", "compile_s", "solve_s", "allowed_s", "within", "load_1min"]
-SUMMARY = ["variant", "limit_s", "queries", "statuses", "median_wall_s", "max_wall_s", "allowed_s", "over",
+SUMMARY = ["variant", "ilp_backend", "objective", "limit_s", "queries", "statuses", "median_wall_s", "max_wall_s", "allowed_s", "over",
            "time_limit", "time_limit_without_bound", "max_load_1min"]
 
 
@@ -73,12 +76,14 @@ def run_query(task: dict) -> dict:
     gid = ctx.foon.object_id[goal]
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else None
     t0 = time.perf_counter()
-    res = retrieve(ctx, gid, "ilp", time_limit=task["limit_s"], ilp_backend=task.get("ilp_backend", "auto"))
+    res = retrieve(ctx, gid, "ilp", time_limit=task["limit_s"], ilp_backend=task.get("ilp_backend", "auto"),
+                   objective=task.get("objective", "units"))
     wall = time.perf_counter() - t0
     st = res.stats
     bound, gap = st.get("best_bound"), st.get("gap")
     needs = {Status.TIME_LIMIT: (bound, gap), Status.TIME_LIMIT_NO_TREE: (bound,)}.get(res.status, ())
-    return {"variant": task["variant"], "ilp_backend": task.get("ilp_backend", "auto"), "units": task["units"], "seed": task["seed"],
+    return {"variant": task["variant"], "ilp_backend": task.get("ilp_backend", "auto"),
+            "objective": task.get("objective", "units"), "units": task["units"], "seed": task["seed"],
             "goal_index": task["goal_index"], "goal": goal.label, "limit_s": task["limit_s"],
             "status": res.status.value, "tree_units": res.n_units if res.status.has_tree else None,
             "best_bound": bound, "gap": gap, "has_bound": all(v is not None for v in needs),
@@ -91,16 +96,16 @@ def run_query(task: dict) -> dict:
 
 def summarise(rows: list[dict]) -> list[dict]:
     out = []
-    for v in dict.fromkeys(r["variant"] for r in rows):
+    for v, b, o in dict.fromkeys((r["variant"], r["ilp_backend"], r["objective"]) for r in rows):
         for limit in sorted({r["limit_s"] for r in rows if r["variant"] == v}):
-            sub = [r for r in rows if r["variant"] == v and r["limit_s"] == limit]
+            sub = [r for r in rows if (r["variant"], r["ilp_backend"], r["objective"], r["limit_s"]) == (v, b, o, limit)]
             walls = [r["wall_s"] for r in sub]
             counts: dict[str, int] = {}
             for r in sub:
                 counts[r["status"]] = counts.get(r["status"], 0) + 1
             limited = [r for r in sub if r["status"] in ("time_limit", "time_limit_no_tree")]
             loads = [r["load_1min"] for r in sub if r["load_1min"] is not None]
-            out.append({"variant": f"{v} {sub[0]['units']:,}", "limit_s": limit, "queries": len(sub),
+            out.append({"variant": f"{v} {sub[0]['units']:,}", "ilp_backend": b, "objective": o, "limit_s": limit, "queries": len(sub),
                         "statuses": ", ".join(f"{k} {n}" for k, n in sorted(counts.items())),
                         "median_wall_s": round(statistics.median(walls), 3), "max_wall_s": round(max(walls), 3),
                         "allowed_s": round(allowed(limit), 3), "over": sum(not r["within"] for r in sub),
@@ -120,7 +125,7 @@ def plot(plt, rows, limits):
     for ax, v in zip(axes[0], variants):
         sub = [r for r in rows if r["variant"] == v]
         for i, limit in enumerate(limits):
-            here = [r for r in sub if r["limit_s"] == limit]
+            here = sorted((r for r in sub if r["limit_s"] == limit), key=lambda r: BACKENDS.index(r["ilp_backend"]))
             for k, r in enumerate(here):
                 x = i + (k - (len(here) - 1) / 2) * min(0.6 / max(len(here), 1), 0.04)
                 ax.scatter([x], [r["wall_s"]], s=16, color=STATUS_COLOURS.get(r["status"], "k"),
@@ -148,7 +153,9 @@ def plot(plt, rows, limits):
     labels += ["time limit result without bound/gap", "the limit", f"allowed: limit x {SLACK} + {GRACE} s"]
     legend_outside(fig, handles, labels, ncol=3)
     loads = [r["load_1min"] for r in rows if r["load_1min"] is not None]
-    title = "ILP time limits: wall time of every query against its allowed time (one dot per query)"
+    used = [b for b in BACKENDS if any(r["ilp_backend"] == b for r in rows)]
+    title = ("ILP time limits: wall time of every query against its allowed time (one dot per query; "
+             f"left to right within a limit: {', '.join(used)})")
     if loads:
         title += (f"\n1-minute load average during the queries {min(loads):.1f} to {max(loads):.1f} on "
                   f"{os.cpu_count()} CPUs: on a loaded machine wall times are noisy")
@@ -164,8 +171,9 @@ def main(argv=None) -> int:
     ap.add_argument("--seeds", nargs="+", type=int, default=[0, 1, 2])
     ap.add_argument("--goals", type=int, default=4, help="goals per instance, evenly spread (default 4)")
     ap.add_argument("--variants", nargs="+", default=list(VARIANTS), choices=list(VARIANTS))
-    ap.add_argument("--ilp-backend", default="auto", choices=["auto", "milp", "ihs"],
-                    help="the --method ilp algorithm (default auto)")
+    ap.add_argument("--objectives", nargs="+", default=["units"], help="--objective values (default units)")
+    ap.add_argument("--ilp-backends", nargs="+", default=list(BACKENDS), choices=BACKENDS,
+                    help="the --method ilp algorithms, each query run by each (default: all)")
     ap.add_argument("--fresh", action="store_true", help="ignore the journal in --out instead of resuming")
     add_out_argument(ap)
     args = ap.parse_args(argv)
@@ -177,8 +185,9 @@ def main(argv=None) -> int:
             prep[f"{v}/{args.units}/{s}"] = round(instance(v, args.units, s)[2], 3)
             log(f"{v} {args.units} seed {s}: prepared in {prep[f'{v}/{args.units}/{s}']} s")
     tasks = [{"variant": v, "units": args.units, "seed": s, "goals": args.goals, "goal_index": g, "limit_s": t,
-              "ilp_backend": args.ilp_backend}
-             for v in args.variants for s in args.seeds for g in range(args.goals) for t in limits]
+              "ilp_backend": b, "objective": o}
+             for v in args.variants for s in args.seeds for g in range(args.goals) for t in limits
+             for b in args.ilp_backends for o in args.objectives]
     rows = run_grid(tasks, run_query, run.out / "limits.csv", columns=COLUMNS, executor="serial", fresh=args.fresh)
     run.output("limits.csv")
     table = summarise(rows)
@@ -186,8 +195,9 @@ def main(argv=None) -> int:
     unbounded = sum(t["time_limit_without_bound"] for t in table)
     md = ["# Time limits: does every ILP query keep its limit, with its bound and gap?", "", provenance(run), "",
           f"Instances: {', '.join(args.variants)} at {args.units:,} units, seeds {', '.join(map(str, args.seeds))}, "
-          f"{args.goals} goals each (evenly spread over the instance's goals), strict semantics, fewest units, "
-          f"`--ilp-backend {args.ilp_backend}`. "
+          f"{args.goals} goals each (evenly spread over the instance's goals), strict semantics, objectives "
+          f"{', '.join(args.objectives)}, "
+          f"each query by every `--ilp-backend` of {', '.join(args.ilp_backends)}. "
           f"Wall time = the whole `retrieve` call; allowed = limit x {SLACK} + {GRACE} s. The goal-independent "
           "planning problem of each instance is built once before its queries (seconds: "
           + ", ".join(f"{k} {v}" for k, v in prep.items()) + "). Queries run one at a time; `max_load_1min` is "
