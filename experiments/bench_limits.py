@@ -207,7 +207,7 @@ def main(argv=None) -> int:
     md += markdown_table(table, SUMMARY)
     slow = sorted(rows, key=lambda r: r["wall_s"] - r["allowed_s"], reverse=True)[:5]
     md += ["", "Closest to (or over) the allowed time:", ""]
-    md += markdown_table(slow, ["variant", "seed", "goal", "limit_s", "status", "wall_s", "allowed_s", "build_s",
+    md += markdown_table(slow, ["variant", "ilp_backend", "objective", "seed", "goal", "limit_s", "status", "wall_s", "allowed_s", "build_s",
                                 "compile_s", "solve_s", "gap", "load_1min"])
     run.write("limits.md", "\n".join(md) + "\n")
     run.figure(plot(pyplot(), rows, limits), "limits.png")
