@@ -81,7 +81,8 @@ def test_bench_limits_checks_every_query(scripts, tmp_path):
     check_record(record(out, "bench_limits"), "bench_limits", {"limits.md", "limits.png", "limits.csv"})
     assert header(out / "limits.csv") == limits.COLUMNS
     rows = list(csv.DictReader(open(out / "limits.csv")))
-    assert {r["variant"] for r in rows} == {"uniform", "foon_like"} and len(rows) == 2
+    assert {r["variant"] for r in rows} == {"uniform", "foon_like"} and len(rows) == 2 * len(limits.BACKENDS)
+    assert {r["ilp_backend"] for r in rows} == {"auto", "milp", "ihs"}          # each query by every backend
     assert all(r["allowed_s"] == "1.4" and r["within"] in ("True", "False") for r in rows)
     assert "queries over the allowed time" in (out / "limits.md").read_text()
 
