@@ -140,10 +140,15 @@ def _read_bytes(path: str | Path, what: str) -> bytes:
     except OSError as e:
         raise ParseError(p, None, f"cannot read it ({e.strerror or e}); expected {what}") from None
     with os.fdopen(fd, "rb") as f:
-        if not stat.S_ISREG(os.fstat(f.fileno()).st_mode):
+        st = os.fstat(f.fileno())
+        if not stat.S_ISREG(st.st_mode):
             raise ParseError(p, None, f"is not a regular file; expected {what}")
         try:
-            data = f.read(cap + 1)
+            # read(cap + 1) would reserve the whole cap (512 MiB) for any file; a file that grew
+            # since the stat is read on up to the cap
+            data = f.read(min(cap, st.st_size) + 1)
+            if len(data) > st.st_size:
+                data += f.read(cap + 1 - len(data))
         except OSError as e:
             raise ParseError(p, None, f"cannot read it ({e.strerror or e}); expected {what}") from None
     if len(data) > cap:
@@ -202,7 +207,8 @@ def read_text(path: str | Path, what: str) -> str:
                                      "be written in JSON, as an escape)")
     if not text.strip():
         raise ParseError(name, None, f"empty file; expected {what}")
-    return text.replace("\r\n", "\n").replace("\r", "\n")
+    del data                                  # a 1e6-unit file is 127 MB: not three copies at once
+    return text.replace("\r\n", "\n").replace("\r", "\n") if "\r" in text else text
 
 
 # -- JSON ----------------------------------------------------------------------------------------

@@ -169,6 +169,8 @@ class _Reader:
         self.distinct: list[ObjectNode] = []
         self.unit_inputs: list[tuple[int, ...]] = []
         self.unit_outputs: list[tuple[int, ...]] = []
+        # a unit's flag and mark tuples repeat (all False, all ""): one shared copy of each
+        self.same: dict[tuple, tuple] = {}
 
     # -- the records ------------------------------------------------------------------------------
     def feed(self, text: str) -> None:
@@ -180,7 +182,9 @@ class _Reader:
         seen: dict[str, tuple] = {}         # a line -> what record() made of it
         known = seen.get
         no = 1
-        for chunk in _RECORD.findall(text if text.endswith("\n") else text + "\n"):
+        # finditer, not findall: a list of every record of a 1e6-unit file held 4e6 strings at once
+        for m in _RECORD.finditer(text if text.endswith("\n") else text + "\n"):
+            chunk = m.group()
             c = chunk[:1]
             if c == "O":
                 obj = blocks.get(chunk)
@@ -372,8 +376,10 @@ class _Reader:
             out_nodes, out_moving, out_marks, out_ids = zip(*outs) if outs else ((), (), (), ())
             self.unit_inputs.append(tuple(dict.fromkeys(in_ids)))
             self.unit_outputs.append(tuple(dict.fromkeys(out_ids)))
-            self.units.append(FunctionalUnit(in_nodes, label, out_nodes, in_moving, out_moving, times, self.name,
-                                             mid, in_marks, out_marks))
+            same = self.same.setdefault
+            self.units.append(FunctionalUnit(in_nodes, label, out_nodes, same(in_moving, in_moving),
+                                             same(out_moving, out_moving), times, self.name, mid,
+                                             same(in_marks, in_marks), same(out_marks, out_marks)))
         elif inputs:
             self.no_motion.append(start or no)
             self.warnings.append(f"{path}:{start or no}: a unit without an M line (motion); "
