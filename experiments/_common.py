@@ -246,6 +246,18 @@ def goals_of(ws: foon_opt.Workspace) -> list:
     return ws.all_goals()
 
 
+def fd_script() -> Path | None:
+    """Fast Downward's driver script from the ``up-fast-downward`` wheel (the ``[bench]`` extra),
+    or None when it is not installed."""
+    import importlib.util
+
+    spec = importlib.util.find_spec("up_fast_downward")
+    if spec is None or not spec.submodule_search_locations:
+        return None
+    path = Path(list(spec.submodule_search_locations)[0]) / "downward" / "fast-downward.py"
+    return path if path.is_file() else None
+
+
 # ------------------------------------------------------------------------------------ tables
 def cell(v) -> str:
     if isinstance(v, float):

@@ -28,7 +28,6 @@ from __future__ import annotations
 
 import argparse
 import csv
-import importlib.util
 import io
 import os
 import re
@@ -39,7 +38,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from _common import add_out_argument, provenance, start, table
+from _common import add_out_argument, fd_script, provenance, start, table
 
 import foon_opt
 from foon_opt import Context, retrieve
@@ -65,14 +64,6 @@ def med(xs):
 
 
 # -- Fast Downward ---------------------------------------------------------------------------------
-def fd_script() -> Path | None:
-    spec = importlib.util.find_spec("up_fast_downward")
-    if spec is None or not spec.submodule_search_locations:
-        return None
-    path = Path(list(spec.submodule_search_locations)[0]) / "downward" / "fast-downward.py"
-    return path if path.is_file() else None
-
-
 def run_fd(script: Path, ctx, goal: int, time_limit: float) -> dict:
     """FD on the pruned task: status, plan length, search and whole-process seconds."""
     domain, problem = format_pddl(ctx, goal, relevant_unit_ids(ctx, goal))

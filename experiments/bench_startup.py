@@ -32,19 +32,9 @@ import tempfile
 import time
 from pathlib import Path
 
-from _common import COURSE, add_out_argument, dataset, log, markdown_table, provenance, shared, start
+from _common import COURSE, add_out_argument, dataset, fd_script, log, markdown_table, provenance, shared, start
 
 FD_SEARCH = "astar(lmcut(), pruning=stubborn_sets_simple())"
-
-
-def fd_script() -> Path | None:
-    import importlib.util
-
-    spec = importlib.util.find_spec("up_fast_downward")
-    if spec is None or not spec.submodule_search_locations:
-        return None
-    path = Path(list(spec.submodule_search_locations)[0]) / "downward" / "fast-downward.py"
-    return path if path.is_file() else None
 
 
 def timed(argv: list[str], cwd: str) -> tuple[float, float, subprocess.CompletedProcess]:
