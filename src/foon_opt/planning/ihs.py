@@ -46,10 +46,11 @@ from .task import LocalTask, landmark_facts, local_task, reduce, sole_achievers
 
 __all__ = ["solve_ihs", "IHS_MIP_BACKEND"]
 
-#: The MIP backend of the exact hitting sets: scipy's build of HiGHS starts in about 1 ms a
-#: call and needs no cvxpy (whose import alone takes 1.0-1.3 s); ``solve_mip`` falls back to
-#: HiGHS through cvxpy if it fails.
-IHS_MIP_BACKEND = "scipy"
+#: The MIP backend of the exact hitting sets: HiGHS through highspy. Importing highspy takes
+#: about 12 ms, ``scipy.optimize`` about 200 ms, which a one-goal command pays whole (measured
+#: on the 25 course goals in one process, scipy's build is 0.5 ms a goal faster: less than
+#: the import). ``solve_mip`` falls back to scipy, then cvxpy, if it fails.
+IHS_MIP_BACKEND = "highs"
 #: Tasks above this many units get an exact hitting set at the start and whenever the number of
 #: landmarks has doubled, not only when the greedy set becomes a plan.
 EARLY_EXACT_UNITS = 3000
