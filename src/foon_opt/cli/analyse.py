@@ -97,12 +97,17 @@ def cmd_compare(args, console: Console) -> int:
         for name, files in found.items():
             trees[name if name not in trees else f"{Path(folder).name}/{name}"] = files
     rows = compare(ws.context(), chosen, tuple(args.method or DEFAULT_METHODS), trees, args.time_limit)
+    return _emit_rows(args, rows, lambda: format_csv(rows), lambda: format_table(rows))
+
+
+def _emit_rows(args, rows, csv_text, table_text) -> int:
+    """A compare table on stdout: ``--json``, ``--csv`` or the text table (built only when asked)."""
     if args.json:
         dump({"semantics": args.semantics, "rows": [r.to_dict() for r in rows]})
     elif args.csv:
-        sys.stdout.write(format_csv(rows))
+        sys.stdout.write(csv_text())
     else:
-        print(format_table(rows))
+        print(table_text())
     return 0
 
 
@@ -117,13 +122,7 @@ def cmd_compare_meal(args, console: Console) -> int:
     ws = load(args, console)
     rows = compare_meal(ws.context(), meal_goals(args, ws), tuple(args.method or DEFAULT_MEAL_METHODS),
                         args.time_limit)
-    if args.json:
-        dump({"semantics": args.semantics, "rows": [r.to_dict() for r in rows]})
-    elif args.csv:
-        sys.stdout.write(format_csv(rows, MEAL_COLUMNS))
-    else:
-        print(format_meal(rows))
-    return 0
+    return _emit_rows(args, rows, lambda: format_csv(rows, MEAL_COLUMNS), lambda: format_meal(rows))
 
 
 def cmd_compare_variants(args, console: Console) -> int:
@@ -136,13 +135,8 @@ def cmd_compare_variants(args, console: Console) -> int:
     tables = [compare_variants(ws.context(), what, avoid, tuple(args.method or DEFAULT_METHODS), args.time_limit)
               for what, avoid in chosen_variants(args, ws)]
     rows = [r for t in tables for r in t]
-    if args.json:
-        dump({"semantics": args.semantics, "rows": [r.to_dict() for r in rows]})
-    elif args.csv:
-        sys.stdout.write(format_csv(rows, VARIANT_COLUMNS))
-    else:
-        print("\n\n".join(format_variants(t) for t in tables))
-    return 0
+    return _emit_rows(args, rows, lambda: format_csv(rows, VARIANT_COLUMNS),
+                      lambda: "\n\n".join(format_variants(t) for t in tables))
 
 
 def cmd_pareto(args, console: Console) -> int:

@@ -76,12 +76,12 @@ def forward_reachable(problem: PlanningProblem) -> tuple[np.ndarray, np.ndarray]
 SMALL_LEVEL = 16
 
 
-def _rows(indptr: np.ndarray, indices: np.ndarray, rows) -> list[int]:
-    """``gather_rows`` for a few rows, as a list."""
+def _fresh(indptr: np.ndarray, indices: np.ndarray, rows, skip) -> list[int]:
+    """The distinct column indices of a few CSR rows, in order, leaving out those ``skip`` marks."""
     out: list[int] = []
     for r in rows:
         out.extend(indices[indptr[r]:indptr[r + 1]].tolist())
-    return out
+    return [i for i in dict.fromkeys(out) if not skip(i)]
 
 
 def _forward(problem: PlanningProblem) -> tuple[np.ndarray, np.ndarray]:
@@ -95,15 +95,15 @@ def _forward(problem: PlanningProblem) -> tuple[np.ndarray, np.ndarray]:
     while True:
         if frontier.size < SMALL_LEVEL and ready.size < SMALL_LEVEL:
             fired = ready.tolist()
-            for u in _rows(pre.indptr, pre.indices, frontier.tolist()):
-                need[u] -= 1
-                if need[u] == 0:
-                    fired.append(u)
+            for o in frontier.tolist():
+                for u in pre.indices[pre.indptr[o]:pre.indptr[o + 1]].tolist():
+                    need[u] -= 1
+                    if need[u] == 0:
+                        fired.append(u)
             if not fired:
                 break
             usable[fired] = True
-            new = [o for o in dict.fromkeys(_rows(out.indptr, out.indices, fired)) if not reached[o]]
-            frontier = np.array(new, dtype=np.int64)
+            frontier = np.array(_fresh(out.indptr, out.indices, fired, reached.__getitem__), dtype=np.int64)
         else:
             consumers = gather_rows(pre.indptr, pre.indices, frontier)
             if consumers.size:
@@ -129,15 +129,14 @@ def _backward(problem: PlanningProblem, allowed: np.ndarray | None, stop: np.nda
     frontier = np.array([problem.goal], dtype=np.int64)
     frontier = frontier[~stop[frontier]]
     pre_u = problem.pre_by_unit
+    barred = relevant.__getitem__ if allowed is None else (lambda p: relevant[p] or not allowed[p])
     while frontier.size:
         if frontier.size < SMALL_LEVEL:
-            prods = [p for p in dict.fromkeys(_rows(add.indptr, add.indices, frontier.tolist()))
-                     if not relevant[p] and (allowed is None or allowed[p])]
+            prods = _fresh(add.indptr, add.indices, frontier.tolist(), barred)
             if not prods:
                 break
             relevant[prods] = True
-            ins = [q for q in dict.fromkeys(_rows(pre_u.indptr, pre_u.indices, prods)) if not needed[q]]
-            ins = np.array(ins, dtype=np.int64)
+            ins = np.array(_fresh(pre_u.indptr, pre_u.indices, prods, needed.__getitem__), dtype=np.int64)
         else:
             prods = np.unique(gather_rows(add.indptr, add.indices, frontier))
             keep = ~relevant[prods]
