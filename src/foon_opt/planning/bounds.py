@@ -181,7 +181,14 @@ def backward_relevant(problem: PlanningProblem, usable_units: np.ndarray) -> np.
     [True, True, False]
     """
     usable_units = np.asarray(usable_units, dtype=bool)
-    return _backward(problem, usable_units, problem.initial, problem.add_eff)[0]
+    # one slot: the backend choice and the backend it chose ask for the same goal in a row
+    # (a slot per goal would keep n_units bytes for every goal of a batch)
+    last = problem.cached("relevant_last", dict)
+    if last.get("goal") == problem.goal and last.get("usable") is usable_units:
+        return last["relevant"]
+    relevant = _readonly(_backward(problem, usable_units, problem.initial, problem.add_eff)[0])
+    last.update(goal=problem.goal, usable=usable_units, relevant=relevant)
+    return relevant
 
 
 def relevant_units(problem: PlanningProblem) -> np.ndarray:
