@@ -22,7 +22,8 @@ import time
 
 import numpy as np
 
-from .bounds import backward_relevant, cheapest_tree, forward_reachable
+from .bounds import backward_relevant, forward_reachable
+from .knuth import cheapest_tree
 from .driver import Query, Solution
 from .ihs import solve_ihs
 from .limits import Deadline, Limits

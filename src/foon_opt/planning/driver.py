@@ -5,7 +5,7 @@
 cost and with extra rows over the unit variables (caps, no-good cuts). Each stage:
 
 1. trivial or unreachable goals need no solver (forward reachability is a proof);
-2. the cheapest executable tree known (Knuth's, :func:`~.bounds.cheapest_tree`, when it
+2. the cheapest executable tree known (Knuth's, :func:`~.knuth.cheapest_tree`, when it
    satisfies the extra rows) is the upper bound; the landmark bound, always at hand, may
    already meet it;
 3. else Clarabel's LP relaxation gives a bound, and an LP-guided Knuth tree (costs
@@ -30,7 +30,8 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sp
 
-from .bounds import backward_relevant, cheapest_tree, check_costs, forward_reachable
+from .bounds import backward_relevant, forward_reachable
+from .knuth import cheapest_tree, check_costs
 from .landmarks import landmark_bound
 from .limits import Deadline, Limits
 from .model import MilpModel, build_model

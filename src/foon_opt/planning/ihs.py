@@ -30,7 +30,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .bounds import backward_relevant, cheapest_tree, check_costs, forward_reachable
+from .bounds import backward_relevant, forward_reachable
+from .knuth import cheapest_tree, check_costs
 from .driver import Solution, lexicographic
 from .hitting_set import (Landmarks, exact_hitting_set, extend_hitting_set, greedy_hitting_set, minimal_landmark,
                           reach)
