@@ -27,11 +27,11 @@ from foon_opt.planning import driver as M
 from foon_opt.planning.bounds import (
     backward_relevant,
     blocking_objects,
-    cheapest_tree,
     explain_unreachable,
     forward_reachable,
     relevant_units,
 )
+from foon_opt.planning.knuth import cheapest_tree
 from foon_opt.planning.limits import Deadline, Limits
 from foon_opt.planning.model import build_model
 from foon_opt.planning.plans import execution_order, is_valid_plan, plan_cost, trim_plan
