@@ -314,7 +314,8 @@ def add_limits(p) -> None:
 
 def load(args, console: Console, *, need_kitchen: bool = True, need_foon: bool = True):
     """The :class:`~foon_opt.workspace.Workspace` the options name; notes on what was assumed."""
-    from ..workspace import DataFiles, load_files
+    from ..io.datafolder import DataFiles
+    from ..workspace import load_files
 
     files = DataFiles.choose(getattr(args, "data", None), foon=getattr(args, "foon", None),
                              kitchen=args.kitchen, goals=args.goals, profile=getattr(args, "profile", None),
