@@ -36,7 +36,7 @@ __all__ = ["CACHE_VERSION", "MAX_ENTRY_BYTES", "cache_dir", "cache_enabled", "ca
 
 MAX_ENTRY_BYTES = 256 << 20
 _OFF = ("0", "off", "no", "false")
-_CODE = ("text.py", "textwrite.py", "jsonfmt.py", "foonfile.py", "cache.py", "cacheformat.py")
+_CODE = ("text.py", "textlines.py", "textwrite.py", "jsonfmt.py", "foonfile.py", "cache.py", "cacheformat.py")
 _warned: list[str] = []
 
 

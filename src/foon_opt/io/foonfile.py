@@ -12,7 +12,8 @@ from .files import STDIN, read_text, reader_warning, source_name, write_atomic
 from .jsonfmt import WHAT as JSON_WHAT
 from .jsonfmt import format_foon_api_json, parse_foon_json
 from .text import WHAT as TEXT_WHAT
-from .text import ParsedFoon, format_course, format_official, no_gc, parse_lines
+from .text import ParsedFoon, format_course, format_official, parse_lines
+from .textlines import no_gc
 
 FORMATS = ("auto", "course", "official", "fig3", "json")
 _SUFFIXES = (".txt", ".foon", ".json")

@@ -22,27 +22,23 @@ a line-by-line reading gives.
 """
 from __future__ import annotations
 
-import gc
 import re
-from collections.abc import Iterator
-from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..errors import InputError, ParseError
-from ..model import INGREDIENTS, PLAIN, RELATION, FunctionalUnit, ObjectNode, StateLine
+from ..model import FunctionalUnit, ObjectNode, StateLine
 from .files import read_text, source_name
+from .textlines import check_field, dialect_of, no_gc, split_record, state_line
 from .textwrite import DEFAULT_IDENTITY, IDENTITY_LINE, IdTable, format_course, format_official
 
 __all__ = ["DEFAULT_IDENTITY", "DIALECTS", "IdTable", "ParsedFoon", "format_course", "format_official",
-           "no_gc", "parse_lines", "read_foon_text", "read_objects_text"]
+           "parse_lines", "read_foon_text", "read_objects_text"]
 
 DIALECTS = ("course", "official", "fig3")
-_TAG = re.compile(r"^([OSM])(\d*)$")
 #: One record per match: an ``O`` line with the ``S`` lines right under it, or any one line.
 _RECORD = re.compile(r"O[^\n]*\n(?:S[^\n]*\n)*|[^\n]*\n")
 _FLAGS = ("0", "1", "00", "01")
-_BRACKET = re.compile(r"[{}\[\]]")
 WHAT = "a FOON text file (O/S/M lines and // separators)"
 
 
@@ -88,61 +84,6 @@ class _Obj:
 
     def copy(self) -> "_Obj":
         return _Obj(self.label, self.oid, self.moving, self.mark, list(self.states))
-
-
-def _split_record(raw: str, path: str, no: int) -> tuple[str, str, list[str]]:
-    fields = raw.split("\t")
-    head = fields[0].strip()
-    m = _TAG.match(head)
-    if not m and _TAG.match(head.split(" ")[0]):
-        raise ParseError(path, no, f"fields must be separated by TAB, got {raw[:40]!r}")
-    if not m:
-        raise ParseError(path, no, f"expected a line starting with O, S, M, // or #, got {raw[:40]!r}")
-    return m.group(1), m.group(2), [f.strip() for f in fields[1:]]
-
-
-def _check_brackets(text: str, path: str, no: int) -> None:
-    for o, c in ("{}", "[]"):
-        if text.count(o) != text.count(c):
-            raise ParseError(path, no, f"unbalanced '{o}' in {text!r}; expected {o}...{c} closed on the same line")
-
-
-def _check_field(text: str, what: str, marks: str, path: str, no: int) -> None:
-    """A label, motion or state word holds no ``{..}`` (nor, but for state words, ``[..]``):
-    those mark their own TAB-separated field, so one here means a lost TAB."""
-    if _BRACKET.search(text) is None:            # nearly every field: nothing to check
-        return
-    _check_brackets(text, path, no)
-    hit = next((c for c in text if c in marks), None)
-    if hit is not None:
-        raise ParseError(path, no, f"{hit!r} in the {what} {text[:60]!r}: ingredients {{a,b}} and related objects "
-                                   "[x] go in their own field after a TAB; expected a TAB before it")
-
-
-def _state_line(fields: list[str], sid: str, path: str, no: int) -> StateLine:
-    if not fields or not fields[0]:
-        raise ParseError(path, no, "expected S<TAB>state")
-    word = fields[0].lower()
-    _check_field(word, "state", "{}", path, no)      # "under [cooking pan]" occurs in course-2021-10
-    sid_ = int(sid) if sid else None
-    rel = next((f for f in fields[1:] if f), None)
-    if rel is None:
-        return StateLine(word, PLAIN, "", sid_)
-    if rel.startswith("{"):
-        if not rel.endswith("}"):
-            raise ParseError(path, no, f"unclosed '{{' in {rel!r}; expected {{a,b,...}}")
-        return StateLine(word, INGREDIENTS, tuple(s.lower() for s in rel[1:-1].split(",")), sid_)
-    if rel.startswith("["):
-        if not rel.endswith("]"):
-            raise ParseError(path, no, f"unclosed '[' in {rel!r}; expected [label]")
-        return StateLine(word, RELATION, rel[1:-1].strip().lower(), sid_)
-    raise ParseError(path, no, f"expected {{ingredients}} or [related object] after the state, got {rel!r}")
-
-
-def _dialect_of(tag_id: str, fields: list[str]) -> str:
-    if tag_id:
-        return "official"
-    return "fig3" if len(fields) > 1 and fields[1] in ("0", "1", "00", "01") else "course"
 
 
 class _Reader:
@@ -289,11 +230,11 @@ class _Reader:
         if self.block_start is None:
             self.block_start = no
         self.open_block = True
-        tag, tag_id, fields = _split_record(line, path, no)
+        tag, tag_id, fields = split_record(line, path, no)
         if not self.seen_record:
             self.seen_record, self.forced, self.first_id = True, self.dialect != "auto", bool(tag_id)
             if not self.forced:
-                self.dialect = _dialect_of(tag_id, fields)
+                self.dialect = dialect_of(tag_id, fields)
             self.ident = self.ident or DEFAULT_IDENTITY[self.dialect]
         dialect = self.dialect
         if self.forced and dialect == "official" and not tag_id:
@@ -310,7 +251,7 @@ class _Reader:
                 raise ParseError(path, no, "S line before any O line; expected O<TAB>label first")
             if self.cur.shared:
                 self.cur = self.cur.copy()
-            state = _state_line(fields, tag_id, path, no)
+            state = state_line(fields, tag_id, path, no)
             self.cur.states.append(state)
             return state
         else:  # M
@@ -321,7 +262,7 @@ class _Reader:
                 raise ParseError(path, no, "a second M line in one unit; expected // before it")
             if not fields or not fields[0]:
                 raise ParseError(path, no, "expected M<TAB>motion")
-            _check_field(fields[0], "motion", "{}[]", path, no)
+            check_field(fields[0], "motion", "{}[]", path, no)
             self.motion = (fields[0].lower(), tuple(f for f in fields[1:] if f), int(tag_id) if tag_id else None)
             return self.motion
 
@@ -330,7 +271,7 @@ class _Reader:
         self.flush_obj()
         if not fields or not fields[0]:
             raise ParseError(path, no, "expected O<TAB>label")
-        _check_field(fields[0], "label", "{}[]", path, no)
+        check_field(fields[0], "label", "{}[]", path, no)
         cur = self.cur = _Obj(fields[0].lower(), int(tag_id) if tag_id else None)
         extra = fields[1:]
         if extra:
@@ -424,33 +365,6 @@ class _Reader:
         return ParsedFoon(path, self.dialect, self.units, self.goals, [o.node(self.ident) for o in self.loose],
                           self.header, self.warnings, self.ident,
                           (self.distinct, self.unit_inputs, self.unit_outputs))
-
-
-@contextmanager
-def no_gc() -> Iterator[None]:
-    """Pause Python's cycle collector inside the block (nested blocks are fine).
-
-    Reading a FOON makes tens of thousands of objects that live on and form no cycles; the
-    collector would walk every live object of the process several times meanwhile (half
-    the reading time, measured on course-2021-10 with numpy and scipy loaded), and find
-    nothing to collect. At the end, what the block made joins the oldest generation at once
-    (``gc.freeze`` then ``gc.unfreeze``: a list splice, not a walk), where a full collection
-    still finds any garbage; skipped when the process keeps frozen objects of its own.
-
-    >>> with no_gc():
-    ...     gc.isenabled()
-    False
-    """
-    was = gc.isenabled()
-    gc.disable()
-    try:
-        yield
-    finally:
-        if was:
-            if not gc.get_freeze_count():
-                gc.freeze()
-                gc.unfreeze()
-            gc.enable()
 
 
 def parse_lines(text: str, path: str, dialect: str = "auto", objects_only: bool = False,

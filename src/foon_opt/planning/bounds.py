@@ -82,6 +82,12 @@ def _fresh(indptr: np.ndarray, indices: np.ndarray, rows, skip) -> list[int]:
     return [i for i in dict.fromkeys(out) if not skip(i)]
 
 
+def _unseen(indptr: np.ndarray, indices: np.ndarray, rows: np.ndarray, seen: np.ndarray) -> np.ndarray:
+    """``_fresh`` for a large level, in numpy: the distinct indices of ``rows`` not ``seen``."""
+    new = np.unique(gather_rows(indptr, indices, rows))
+    return new[~seen[new]]
+
+
 def _forward(problem: PlanningProblem) -> tuple[np.ndarray, np.ndarray]:
     pre = problem.pre
     out = problem.add_eff_by_unit
@@ -111,8 +117,7 @@ def _forward(problem: PlanningProblem) -> tuple[np.ndarray, np.ndarray]:
             if ready.size == 0:
                 break
             usable[ready] = True
-            new = np.unique(gather_rows(out.indptr, out.indices, ready))
-            frontier = new[~reached[new]]
+            frontier = _unseen(out.indptr, out.indices, ready, reached)
         reached[frontier] = True
         ready = ready[:0]
     return _readonly(reached), _readonly(usable)
@@ -144,8 +149,7 @@ def _backward(problem: PlanningProblem, allowed: np.ndarray | None, stop: np.nda
             if prods.size == 0:
                 break
             relevant[prods] = True
-            ins = np.unique(gather_rows(pre_u.indptr, pre_u.indices, prods))
-            ins = ins[~needed[ins]]
+            ins = _unseen(pre_u.indptr, pre_u.indices, prods, needed)
         needed[ins] = True
         frontier = ins[~stop[ins]]
     return relevant, needed

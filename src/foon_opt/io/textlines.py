@@ -1,0 +1,102 @@
+"""One line of the FOON text formats: its fields, its checks, its state line; and the reader's GC pause.
+
+:mod:`.text` reads records; these functions read the fields of one line and say, with the file
+and line, what is wrong with it.
+"""
+from __future__ import annotations
+
+import gc
+import re
+from collections.abc import Iterator
+from contextlib import contextmanager
+
+from ..errors import ParseError
+from ..model import INGREDIENTS, PLAIN, RELATION, StateLine
+
+__all__ = ["split_record", "check_brackets", "check_field", "state_line", "dialect_of", "no_gc"]
+
+_TAG = re.compile(r"^([OSM])(\d*)$")
+_BRACKET = re.compile(r"[{}\[\]]")
+
+
+def split_record(raw: str, path: str, no: int) -> tuple[str, str, list[str]]:
+    fields = raw.split("\t")
+    head = fields[0].strip()
+    m = _TAG.match(head)
+    if not m and _TAG.match(head.split(" ")[0]):
+        raise ParseError(path, no, f"fields must be separated by TAB, got {raw[:40]!r}")
+    if not m:
+        raise ParseError(path, no, f"expected a line starting with O, S, M, // or #, got {raw[:40]!r}")
+    return m.group(1), m.group(2), [f.strip() for f in fields[1:]]
+
+
+def check_brackets(text: str, path: str, no: int) -> None:
+    for o, c in ("{}", "[]"):
+        if text.count(o) != text.count(c):
+            raise ParseError(path, no, f"unbalanced '{o}' in {text!r}; expected {o}...{c} closed on the same line")
+
+
+def check_field(text: str, what: str, marks: str, path: str, no: int) -> None:
+    """A label, motion or state word holds no ``{..}`` (nor, but for state words, ``[..]``):
+    those mark their own TAB-separated field, so one here means a lost TAB."""
+    if _BRACKET.search(text) is None:            # nearly every field: nothing to check
+        return
+    check_brackets(text, path, no)
+    hit = next((c for c in text if c in marks), None)
+    if hit is not None:
+        raise ParseError(path, no, f"{hit!r} in the {what} {text[:60]!r}: ingredients {{a,b}} and related objects "
+                                   "[x] go in their own field after a TAB; expected a TAB before it")
+
+
+def state_line(fields: list[str], sid: str, path: str, no: int) -> StateLine:
+    if not fields or not fields[0]:
+        raise ParseError(path, no, "expected S<TAB>state")
+    word = fields[0].lower()
+    check_field(word, "state", "{}", path, no)      # "under [cooking pan]" occurs in course-2021-10
+    sid_ = int(sid) if sid else None
+    rel = next((f for f in fields[1:] if f), None)
+    if rel is None:
+        return StateLine(word, PLAIN, "", sid_)
+    if rel.startswith("{"):
+        if not rel.endswith("}"):
+            raise ParseError(path, no, f"unclosed '{{' in {rel!r}; expected {{a,b,...}}")
+        return StateLine(word, INGREDIENTS, tuple(s.lower() for s in rel[1:-1].split(",")), sid_)
+    if rel.startswith("["):
+        if not rel.endswith("]"):
+            raise ParseError(path, no, f"unclosed '[' in {rel!r}; expected [label]")
+        return StateLine(word, RELATION, rel[1:-1].strip().lower(), sid_)
+    raise ParseError(path, no, f"expected {{ingredients}} or [related object] after the state, got {rel!r}")
+
+
+def dialect_of(tag_id: str, fields: list[str]) -> str:
+    if tag_id:
+        return "official"
+    return "fig3" if len(fields) > 1 and fields[1] in ("0", "1", "00", "01") else "course"
+
+
+
+@contextmanager
+def no_gc() -> Iterator[None]:
+    """Pause Python's cycle collector inside the block (nested blocks are fine).
+
+    Reading a FOON makes tens of thousands of objects that live on and form no cycles; the
+    collector would walk every live object of the process several times meanwhile (half
+    the reading time, measured on course-2021-10 with numpy and scipy loaded), and find
+    nothing to collect. At the end, what the block made joins the oldest generation at once
+    (``gc.freeze`` then ``gc.unfreeze``: a list splice, not a walk), where a full collection
+    still finds any garbage; skipped when the process keeps frozen objects of its own.
+
+    >>> with no_gc():
+    ...     gc.isenabled()
+    False
+    """
+    was = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was:
+            if not gc.get_freeze_count():
+                gc.freeze()
+                gc.unfreeze()
+            gc.enable()
