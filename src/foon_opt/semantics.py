@@ -72,9 +72,14 @@ class Rules:
             return False
         return any(o.label == obj.ingredients[0] and o.container == obj.label for o in inputs)
 
+    @property
+    def every_input_needed(self) -> bool:
+        """Every input of every unit must be available (strict semantics, or no utensils to pair)."""
+        return self.semantics is Semantics.STRICT or not self.utensils
+
     def needed_positions(self, unit: FunctionalUnit) -> list[int]:
         """Positions of the inputs that must be available for ``unit`` to run."""
-        if self.semantics is Semantics.STRICT or not self.utensils:
+        if self.every_input_needed:
             return list(range(len(unit.inputs)))
         return [i for i, o in enumerate(unit.inputs) if not self._paired_utensil(o, unit.inputs)]
 

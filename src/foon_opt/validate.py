@@ -88,7 +88,10 @@ def judge(units: Sequence[FunctionalUnit], needs: Sequence[Sequence[int]], outpu
     """
     n = len(units)
     positions = range(n)
-    same = [set(u.inputs) == set(u.outputs) for u in units] if no_op is None else no_op
+    # a unit gives back exactly its inputs only if its first output is one of them: that test
+    # (one comparison) spares building two sets of objects for nearly every unit
+    same = [u.outputs[0] in u.inputs and set(u.inputs) == set(u.outputs) if u.outputs else not u.inputs
+            for u in units] if no_op is None else no_op
     remarks = [Issue(IssueKind.NO_OP, f"unit {i + 1} ({units[i].motion}) gives back exactly its inputs: it changes "
                      "nothing", (i,)) for i in positions if same[i]] if True in same else []
     # The lowest position that can run goes first, so the file's own order runs exactly when
@@ -165,15 +168,22 @@ def validate(units: Sequence[FunctionalUnit], kitchen: Iterable[ObjectNode], goa
     goal = goal.with_identity(identity)
     ids: dict[ObjectNode, int] = {}
     objects: list[ObjectNode] = []
+    # the same object instance recurs (made by one unit, taken by the next): looked up by its
+    # address first, which hashes in C; the units keep every instance alive meanwhile
+    by_address: dict[int, int] = {}
 
     def id_of(o: ObjectNode) -> int:
-        i = ids.get(o)
+        i = by_address.get(id(o))
         if i is None:
-            i = ids[o] = len(objects)
-            objects.append(o)
+            i = ids.get(o)
+            if i is None:
+                i = ids[o] = len(objects)
+                objects.append(o)
+            by_address[id(o)] = i
         return i
 
-    needs = [[id_of(o) for o in rules.needed_inputs(u)] for u in units]
+    every = rules.every_input_needed
+    needs = [[id_of(o) for o in (u.inputs if every else rules.needed_inputs(u))] for u in units]
     outputs = [[id_of(o) for o in u.outputs] for u in units]
     g = id_of(goal)
     initial = [o in kitchen or rules.is_free(o) for o in objects]
