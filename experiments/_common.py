@@ -190,6 +190,15 @@ class Run:
         self.save()
         log(f"wrote {self.out}")
 
+    def finish_figure(self, fig, name: str, **summary) -> int:
+        """Save ``fig`` as ``NAME.png`` (laid out tight), finish the record with ``summary``, print
+        the summary on stdout; the script's exit status 0."""
+        fig.tight_layout()
+        self.figure(fig, f"{name}.png")
+        self.finish(**summary)
+        print(f"{name}: {summary}")
+        return 0
+
     def save(self) -> None:
         text = json.dumps(self.record, indent=2, default=str) + "\n"
         write_atomic(self.out / f"{self.record['script']}.run.json", text)

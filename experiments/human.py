@@ -109,11 +109,7 @@ def main(argv=None) -> int:
     ax.set_title(f"most reliable with at most H human steps: {len(better)} of {len(joint_rows)} (goal, H) better;\n"
                  f"the {len(joint_rows) // (args.max_human + 1) - len(shown)} other goals: equal", fontsize=10)
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    run.figure(fig, "human.png")
-    run.finish(**headline)
-    print(f"human: {headline}")
-    return 0
+    return run.finish_figure(fig, "human", **headline)
 
 
 if __name__ == "__main__":

@@ -111,11 +111,7 @@ def main(argv=None) -> int:
     ax.set_ylabel("fewest units (proved)")
     ax.set_title("menu: the cheapest M dishes of 23")
     ax.legend(fontsize=7)
-    fig.tight_layout()
-    run.figure(fig, "meal.png")
-    run.finish(**headline)
-    print(f"meal: {headline}")
-    return 0
+    return run.finish_figure(fig, "meal", **headline)
 
 
 if __name__ == "__main__":

@@ -122,11 +122,7 @@ def main(argv=None) -> int:
     ax.xaxis.get_major_locator().set_params(integer=True)
     ax.set_title("by goal")
     ax.legend(fontsize=7, loc="lower right")
-    fig.tight_layout()
-    run.figure(fig, "substitutes.png")
-    run.finish(**headline)
-    print(f"substitutes: {headline}")
-    return 0
+    return run.finish_figure(fig, "substitutes", **headline)
 
 
 if __name__ == "__main__":

@@ -168,18 +168,12 @@ def validate(units: Sequence[FunctionalUnit], kitchen: Iterable[ObjectNode], goa
     goal = goal.with_identity(identity)
     ids: dict[ObjectNode, int] = {}
     objects: list[ObjectNode] = []
-    # the same object instance recurs (made by one unit, taken by the next): looked up by its
-    # address first, which hashes in C; the units keep every instance alive meanwhile
-    by_address: dict[int, int] = {}
 
     def id_of(o: ObjectNode) -> int:
-        i = by_address.get(id(o))
+        i = ids.get(o)
         if i is None:
-            i = ids.get(o)
-            if i is None:
-                i = ids[o] = len(objects)
-                objects.append(o)
-            by_address[id(o)] = i
+            i = ids[o] = len(objects)
+            objects.append(o)
         return i
 
     every = rules.every_input_needed

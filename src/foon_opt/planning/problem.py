@@ -251,7 +251,8 @@ class PlanningProblem:
         return len(self.unit_inputs)
 
     def cached(self, key, build):
-        """A goal-independent value, built once and shared by every :meth:`with_goal` copy."""
+        """A value built once and shared by every :meth:`with_goal` copy: goal-independent, or
+        holding its goal (as :func:`~.bounds.backward_relevant`'s one-goal slot does)."""
         value = self._shared.get(key)
         if value is None:
             value = self._shared[key] = build()
