@@ -139,3 +139,25 @@ def test_compare_a_meal_shows_each_methods_gap(capsys):
     rc, out, _ = run_cli(capsys, "compare", "--goal", "tea cup", "--goal", "whipped cream", "--method", "h2",
                          "--method", "ilp", "--csv")
     assert rc == 0 and out.startswith("meal,method,status") and "ilp,optimal" in out
+
+
+def test_one_time_limit_covers_the_separate_dishes_and_the_joint_model(monkeypatch):
+    # the separate optima share the first half of the limit (what one leaves passes on), the joint
+    # model gets what is left: every separate query must end by half time
+    import time
+
+    import foon_opt.retrieval.meal as meal_module
+    ends = []
+    real = meal_module.retrieve_ilp
+
+    def recording(*args, limits=None, **kw):
+        ends.append((time.perf_counter(), limits.time_limit))
+        return real(*args, limits=limits, **kw)
+
+    monkeypatch.setattr(meal_module, "retrieve_ilp", recording)
+    cx = ctx()
+    t0 = time.perf_counter()
+    m = retrieve_meal(cx, ids(cx, p, q, g), time_limit=9.0)
+    assert m.status is Status.OPTIMAL and m.valid
+    assert len(ends) == 3 and ends[0][1] <= 1.5 + 1e-9           # the first of three: a third of half
+    assert all(0 < t and at - t0 + t <= 4.5 + 0.2 for at, t in ends), (t0, ends)

@@ -92,3 +92,27 @@ def test_cli_menu(capsys):
     assert rc == 0 and '"curve"' in out
     rc, _, err = run_cli(capsys, "menu")
     assert rc == 2 and "--dishes" in err
+
+
+def test_one_time_limit_covers_the_whole_menu(monkeypatch):
+    # the dishes alone share the first half of the limit; every solve ends by the one deadline
+    import time
+
+    from foon_opt.planning.limits import Deadline
+    shares = []
+    real = Deadline.share
+
+    def recording(self, parts=1, keep=0.0):
+        lim = real(self, parts, keep)
+        shares.append((time.perf_counter(), lim.time_limit, self.end))
+        return lim
+
+    monkeypatch.setattr(Deadline, "share", recording)
+    cx = ctx()
+    ids = [cx.foon.object_id[d] for d in (p, q, w, c)]
+    r = menu(cx, ids, dishes=2, time_limit=8.0)
+    assert r.status is Status.OPTIMAL and len(shares) >= 5
+    assert len({end for _, _, end in shares}) == 1             # one deadline for everything
+    assert all(now + t <= end + 1e-3 for now, t, end in shares)
+    alone = shares[:3]                                          # p, q and c (w cannot be made)
+    assert all(now + t <= end - 4.0 + 1e-3 for now, t, end in alone)

@@ -36,7 +36,7 @@ import scipy.sparse as sp
 from ..errors import InputError
 from ..model import ObjectNode
 from ..planning.driver import Query, Solution
-from ..planning.limits import Limits
+from ..planning.limits import Deadline, Limits
 from ..planning.plans import plan_cost
 from ..planning.proof import closes, gap, is_integral
 from ..planning.solvers import Outcome, solve_mip
@@ -146,12 +146,12 @@ def _choose(ctx: Context, dishes: list[int], m: int, budget: int | None, c1, lim
     return ans, ans.bound, sorted(made, key=dishes.index)
 
 
-def _select(ctx: Context, dishes: list[int], m: int, budget: int | None, c1, c2, limits: Limits, backend: str):
+def _select(ctx: Context, dishes: list[int], m: int, budget: int | None, c1, c2, deadline: Deadline, backend: str):
     """The best set of at least ``m`` dishes and its tree: phase 1 (:func:`_choose`) picks the set
     and proves a lower bound for every set; phase 2 solves the meal of that set by the planning
     core (its tree, validated later). Optimal when phase 1 is optimal and its bound meets the meal's
-    proved optimum."""
-    ans, bound, made = _choose(ctx, dishes, m, budget, c1, limits, backend)
+    proved optimum. Phase 1 may take half of the time left, phase 2 the rest."""
+    ans, bound, made = _choose(ctx, dishes, m, budget, c1, deadline.share(2), backend)
     outcome = ans if isinstance(ans, Outcome) else ans.outcome
     if outcome is Outcome.INFEASIBLE:
         return Solution(Status.UNREACHABLE, message="the selection model is infeasible"), [], []
@@ -161,7 +161,8 @@ def _select(ctx: Context, dishes: list[int], m: int, budget: int | None, c1, c2,
     ext = Extension(ctx)
     meal = ext.build(ext.all_of(made, "the chosen dishes"))
     rows = [(meal.vector(np.ones(ctx.foon.n_units), pseudo=0.0), float(budget))] if budget is not None else []
-    sol = meal.solve(meal.vector(c1), meal.vector(c2) if c2 is not None else None, limits, backend=backend, rows=rows)
+    sol = meal.solve(meal.vector(c1), meal.vector(c2) if c2 is not None else None, deadline.share(), backend=backend,
+                     rows=rows)
     units, _ = meal.split(sol.units)
     if not sol.status.has_tree:
         return sol, [], []
@@ -192,7 +193,8 @@ def menu(ctx: Context, goal_ids: Sequence[int], dishes: int | None = None, max_u
     objective, costs
         What the joint tree minimises (:data:`~foon_opt.retrieval.ilp.OBJECTIVES`).
     limits, time_limit, mip_gap, backend
-        One limit per selection model.
+        One limit for the whole menu: the dishes alone share its first half, the
+        selection models (one per number of dishes tried) the rest.
 
     Returns
     -------
@@ -222,10 +224,13 @@ def menu(ctx: Context, goal_ids: Sequence[int], dishes: int | None = None, max_u
     ctx.prepare()
     t0 = time.perf_counter()
     limits = limits or Limits(time_limit, mip_gap)
+    # one limit for the whole menu: the dishes alone share its first half, the selections the rest
+    deadline = limits.start()
+    keep = 0.0 if limits.time_limit is None else limits.time_limit / 2
     table = []
     for n, g in enumerate(ids, 1):
         ok = is_reachable(ctx, g)
-        alone = retrieve_ilp(ctx, g, objective, costs, limits=Limits(limits.time_limit, limits.mip_gap),
+        alone = retrieve_ilp(ctx, g, objective, costs, limits=deadline.share(len(ids) - n + 1, keep=keep),
                              backend=backend) if ok else None
         table.append(Dish(n, ctx.foon.objects[g], g, ok, alone))
     makeable = [d.goal_id for d in table if d.makeable]
@@ -238,8 +243,7 @@ def menu(ctx: Context, goal_ids: Sequence[int], dishes: int | None = None, max_u
         return res
     best = None
     for m in wanted:
-        sol, units, taken = _select(ctx, makeable, m, max_units, c1, c2, Limits(limits.time_limit, limits.mip_gap),
-                                    backend)
+        sol, units, taken = _select(ctx, makeable, m, max_units, c1, c2, deadline, backend)
         res.curve.append((m, plan_cost(c1, units) if sol.status.has_tree else None, sol.status.value))
         if sol.status is Status.UNREACHABLE or not sol.status.has_tree:
             if best is None:

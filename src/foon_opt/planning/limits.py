@@ -77,6 +77,22 @@ class Deadline:
             return None
         return max(left - min(SOLVER_MARGIN, SOLVER_SHARE * left), MIN_SECONDS)
 
+    def share(self, parts: int = 1, keep: float = 0.0) -> Limits:
+        """The limits of the next of ``parts`` sub-queries that split the time left, less
+        ``keep`` seconds saved for what comes after them. A query made of several (a meal's
+        separate dishes, then its joint model) stays within one limit this way.
+
+        >>> d = Deadline(10.0)
+        >>> 3.9 < d.share(2, keep=2.0).time_limit <= 4.0
+        True
+        >>> Deadline().share(3).time_limit is None
+        True
+        """
+        left = self.remaining()
+        if left is None:
+            return Limits(None, self.mip_gap)
+        return Limits(max((left - keep) / max(parts, 1), MIN_SECONDS), self.mip_gap)
+
     def expired(self) -> bool:
         return self.end is not None and time.perf_counter() >= self.end
 

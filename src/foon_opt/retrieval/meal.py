@@ -151,7 +151,8 @@ def retrieve_meal(ctx: Context, goal_ids: Sequence[int], method: str = "ilp", *,
         What the ILP minimises, and what every method's tree is scored by
         (:data:`~foon_opt.retrieval.ilp.OBJECTIVES`).
     limits, time_limit, mip_gap, backend
-        For the ILP: one limit for the meal's model, and the same again for each separate optimum.
+        For the ILP: one limit for the whole meal. The separate optima share its first half,
+        and the meal's own model gets the rest.
     **options
         A heuristic's own options (``count`` for ``h2``); for the ILP ``ilp_backend``, which
         solves each dish alone.
@@ -181,19 +182,24 @@ def retrieve_meal(ctx: Context, goal_ids: Sequence[int], method: str = "ilp", *,
     if method != "ilp":
         return _per_goal(ctx, ids, method, objective, c1, RETRIEVERS[method], options)
     limits = limits or Limits(time_limit, mip_gap)
+    # one limit for the whole meal: the separate dishes share its first half (what one leaves
+    # passes to the next), and the joint model gets all that is left, at least half
+    deadline = limits.start()
+    keep = 0.0 if limits.time_limit is None else limits.time_limit / 2
     # each dish alone by the chosen ILP backend (``ilp_backend`` in ``options``); the meal's own
     # model is an extended problem, which the first-achiever MIP solves
     separate = [retrieve_ilp(ctx, g, objective, costs, backend=backend,
-                             limits=Limits(limits.time_limit, limits.mip_gap),
+                             limits=deadline.share(len(ids) - i, keep=keep),
                              ilp_backend=options.get("ilp_backend", "auto"))
-                for g in ids]
+                for i, g in enumerate(ids)]
     t0 = time.perf_counter()
     extra = {"objective": objective, "separate": separate}
     if blocked:
         return _blocked(ctx, ids, blocked, "ilp", time.perf_counter() - t0, extra)
     ext = Extension(ctx)
     meal = ext.build(ext.all_of(ids, "the meal"))
-    sol = meal.solve(meal.vector(c1), meal.vector(c2) if c2 is not None else None, limits, backend=backend)
+    sol = meal.solve(meal.vector(c1), meal.vector(c2) if c2 is not None else None, deadline.share(),
+                     backend=backend)
     seconds = time.perf_counter() - t0
     stats, timings = solution_stats(sol, objective)
     stats["goals"] = len(ids)
