@@ -335,6 +335,10 @@ def test_cli_salad_bowl(capsys):
     assert "variants  1 matching object considered; chosen #1" in out
     steps = [line for line in out.splitlines() if re.match(r"\s+\d+\. ", line)]
     assert len(steps) == 24 and not any("black pepper" in s for s in steps)
+    rc, ihs_out, err = run_cli(capsys, "retrieve", "--data", data, "--goal", "salad bowl", "--with", "avocado",
+                               "--with", "salt", "--without", "black pepper", "--method", "ilp", "--ilp-backend", "ihs")
+    assert rc == 0 and "--ilp-backend ihs does not apply to a pattern" in err      # said, not silent
+    assert [x for x in ihs_out.splitlines() if re.match(r"\s+\d+\. ", x)] == steps and "status    optimal" in ihs_out
     rc, out, _ = run_cli(capsys, "retrieve", "--data", data, "--goal", "salad bowl", "--with", "avocado",
                          "--method", "h2", "--json")
     d = json.loads(out)
