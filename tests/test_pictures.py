@@ -277,9 +277,27 @@ def test_cli_around_is_capped_with_a_note(capsys, tmp_path):
     assert rc == 0 and "warning: drew 12 units; " in err and "left out (" in err and "through bowl (empty)" in err
     width, height = png_size(out)
     assert width * height < 4837 * 7436 / 10                 # a tenth of the area it had
+    assert width <= SCREEN, (width, height)                  # LR was 2593 px: its parts are TB panels now
+    rc, _, _ = run(capsys, "render", "--data", d, "--around", "whipped cream", "--levels", "2", "--layout", "plain",
+                   "-o", tmp_path / "plain.png")
+    assert rc == 0 and png_size(tmp_path / "plain.png")[0] > SCREEN      # what plain gives, kept on request
     rc, _, _ = run(capsys, "render", "--data", d, "--around", "whipped cream", "--levels", "2", "-o", tmp_path / "a.svg")
     texts, _ = svg_texts((tmp_path / "a.svg").read_bytes())
     assert rc == 0 and any("more units within 2 levels left out" in t for t in texts)
+
+
+def test_a_neighbourhood_is_cut_only_into_its_connected_parts():
+    need_graphviz()
+    # two parts: a -> cut -> b and x -> fry -> y; each part is a panel titled by its unit numbers
+    a, b, x, y = o("a"), o("b"), o("x"), o("y")
+    foon = Foon.from_units([U((a,), "cut", (b,)), U((x,), "fry", (y,))])
+    g, _ = neighbourhood_graph(foon, [foon.object_id[b], foon.object_id[y]], layout="panels")
+    panels = g.panels(measure=True)
+    assert [p.title for p in panels] == ["unit #1", "unit #2"]
+    assert sorted(n.title for p in panels for n in p.nodes) == sorted(n.title for n in g.nodes)
+    assert "rankdir=TB" in g.to_dot(measure=True) and "rankdir=LR" in g.to_dot()   # panels TB, plain LR
+    g, _ = neighbourhood_graph(foon, [foon.object_id[b]], layout="auto")
+    assert g.panels(measure=True) == []                          # narrow: plain
 
 
 # -- hostile labels ---------------------------------------------------------------------------------------

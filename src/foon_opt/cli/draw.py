@@ -64,11 +64,12 @@ def add_parsers(sub, fmt) -> None:
                    help="at most N units around --around (12: about a screen); what is left out is said in the "
                         "picture and on stderr")
     p.add_argument("--rankdir", choices=["TB", "LR", "BT", "RL"],
-                   help="layout direction (default: TB for trees, LR for --around)")
+                   help="layout direction (default: TB for trees, LR for --around, whose parts are drawn "
+                        "TB as panels when the LR picture is wider than 1600 px)")
     p.add_argument("--layout", choices=["auto", "plain", "panels"], default="auto",
                    help="trees: 'panels' frames each sub-dish and packs the frames in rows that fit a 1600 px "
                         "screen; 'plain' draws one graph; 'auto' (default) uses panels when the plain picture would be "
-                        "wider than 1600 px")
+                        "wider than 1600 px; --around: the same for its connected parts")
     p.add_argument("-o", "--output", metavar="FILE", help="out.svg, out.png, out.pdf or out.dot (default: DOT on "
                    "stdout); with --all-goals a folder")
     add_beyond(p, substitutes=False)
@@ -219,7 +220,7 @@ def _render_around(args, console: Console) -> int:
                                "No object with that label has those states/container")
     rates = None if ws.profile.uniform else [ws.profile.rate(u) for u in foon.units]
     g, hood = neighbourhood_graph(foon, [foon.object_id[o] for o in objs], args.levels, rates,
-                                  args.max_units, args.rankdir or "LR")
+                                  args.max_units, args.rankdir, args.layout)
     if hood.truncated:
         console.note(f"warning: drew {len(hood.unit_ids)} units; {hood.summary(foon)}")
     code, rep = _picture(g, args.output, console)

@@ -85,8 +85,13 @@ def neighbourhood(foon, centres: Iterable[int], levels: int = 1, max_units: int 
 
 
 def neighbourhood_graph(foon, centres: Iterable[int], levels: int = 1, rates: Sequence[float] | None = None,
-                        max_units: int = MAX_UNITS, rankdir: str = "LR") -> tuple[Graph, Neighbourhood]:
-    """The producers and consumers of one object (or several) in a universal FOON, ``levels`` deep."""
+                        max_units: int = MAX_UNITS, rankdir: str | None = None, layout: str = "auto"
+                        ) -> tuple[Graph, Neighbourhood]:
+    """The producers and consumers of one object (or several) in a universal FOON, ``levels`` deep.
+
+    Drawn left to right; when that picture is wider than a 1600 px screen (``layout="auto"``),
+    its connected parts are drawn top-down as panels packed in rows (``rankdir`` given: the
+    panels keep it too; ``layout="plain"``: never panels, ``"panels"``: always)."""
     hood = neighbourhood(foon, centres, levels, max_units)
     units = [foon.units[u] for u in hood.unit_ids]
     highlight = {foon.objects[c]: "centre" for c in hood.centres}
@@ -99,8 +104,8 @@ def neighbourhood_graph(foon, centres: Iterable[int], levels: int = 1, rates: Se
     caption = "\n".join(filter(None, [title, hood.summary(foon), legend]))
     g = draw_units(units, steps=[None] * len(units),
                    rates=[rates[u] for u in hood.unit_ids] if rates is not None else [None] * len(units),
-                   highlight=highlight, caption=caption, rankdir=rankdir)
-    g.compact = True
+                   highlight=highlight, caption=caption, rankdir=rankdir or "LR")
+    g.compact, g.layout, g.panel_rankdir = True, layout, "" if rankdir else "TB"
     for node, u in zip((n for n in g.nodes if n.kind == "motion"), hood.unit_ids):
         node.title = f"#{u + 1} {node.title}"
     return g, hood

@@ -104,6 +104,8 @@ def _steps_text(steps: list[int]) -> str:
         else:
             runs.append([s])
     parts = [f"{r[0]}" if len(r) == 1 else f"{r[0]}-{r[-1]}" if len(r) > 2 else f"{r[0]}, {r[1]}" for r in runs]
+    if not steps:
+        return ""
     return ("step " if len(steps) == 1 else "steps ") + ", ".join(parts)
 
 
@@ -267,6 +269,42 @@ def _top(panel: Panel) -> str:
     return inputs[0] if inputs else first
 
 
+def component_panels(nodes: Sequence[Node], edges, most_named: int = 10) -> list[Panel]:
+    """One panel per connected part of a drawing that is not a tree (a neighbourhood), in the
+    order of each part's first node, titled by its FOON unit numbers; many kitchen inputs of one
+    unit are listed in one box, as in a tree's panels.
+
+    >>> nodes = [Node("m0", "motion", "#3 cut"), Node("a", "start", "a"), Node("m1", "motion", "#9 fry"),
+    ...          Node("b", "start", "b")]
+    >>> [p.title for p in component_panels(nodes, [("a", "m0", "in"), ("b", "m1", "in")])]
+    ['unit #3', 'unit #9']
+    """
+    root = {n.id: n.id for n in nodes}
+
+    def find(x: str) -> str:
+        while root[x] != x:
+            root[x] = root[root[x]]
+            x = root[x]
+        return x
+
+    for a, b, _ in edges:
+        root[find(a)] = find(b)
+    parts: dict[str, list[Node]] = {}
+    for n in nodes:
+        parts.setdefault(find(n.id), []).append(n)
+    by_part: dict[str, list] = {}
+    for e in edges:
+        by_part.setdefault(find(e[0]), []).append(e)
+    panels = []
+    for key, members in parts.items():
+        numbers = [n.title.split(" ", 1)[0] for n in members if n.kind == "motion"]
+        shown = ", ".join(numbers[:most_named]) + (f" and {len(numbers) - most_named} more"
+                                                   if len(numbers) > most_named else "")
+        panels.append(Panel(f"unit{'s' if len(numbers) != 1 else ''} {shown}", [], members, by_part.get(key, [])))
+        _boxes(panels[-1])
+    return panels
+
+
 def tree_width(nodes: Sequence[Node], edges) -> float:
     """An estimate of the plain picture's width in px (the whole tree as one panel)."""
     t = tree_of(nodes, edges)
@@ -300,7 +338,8 @@ def panel_dot(panels: Sequence[Panel], caption: str, rankdir: str = "TB", anchor
     red = alert_edges(all_nodes, all_edges)
     heavy = spine(all_nodes, all_edges)
     for k, p in enumerate(panels):
-        label = f'<<b>{html_text(p.title)}</b>  <font point-size="9">{_steps_text(p.steps)}</font>>'
+        steps = _steps_text(p.steps)
+        label = f'<<b>{html_text(p.title)}</b>' + (f'  <font point-size="9">{steps}</font>>' if steps else ">")
         out.append(f'  subgraph cluster_p{k} {{')
         out.append(f'    label={label}; style="rounded"; color="#bdbdbd"; bgcolor="#fcfcfc"; fontsize=11; '
                    f'margin=10;')
@@ -322,9 +361,9 @@ def _box_width(bb: str) -> float:
     return (x1 - x0) * PX
 
 
-def measure(panels: Sequence[Panel]) -> bool:
+def measure(panels: Sequence[Panel], rankdir: str = "TB") -> bool:
     """Replace the estimated widths by the ones Graphviz draws (one ``dot`` run); False without Graphviz."""
-    layout = graphviz_json(panel_dot(panels, "", anchors=False))
+    layout = graphviz_json(panel_dot(panels, "", rankdir, anchors=False))
     if layout is None:
         return False
     for o in layout.get("objects", []):

@@ -45,7 +45,7 @@ from .layout import (
     Node,
     plain_dot,
 )
-from .panels import Panel, cut_panels, drawn_width, panel_dot, tree_width
+from .panels import Panel, component_panels, cut_panels, drawn_width, panel_dot, tree_width
 from .panels import measure as measure_panels
 from .picture import (
     GraphvizError,
@@ -79,6 +79,7 @@ class Graph:
     layout: str = "auto"            # auto | plain | panels
     goal_title: str = ""
     compact: bool = False           # plain layout in the panels' style (boxes, smaller fonts): neighbourhoods
+    panel_rankdir: str = ""         # the panels' direction when it is not ``rankdir`` (a neighbourhood's: TB)
 
     def counts(self) -> dict[str, int]:
         kinds = [n.kind for n in self.nodes]
@@ -94,8 +95,10 @@ class Graph:
         them with Graphviz (when installed) instead of estimating from the label lengths."""
         if self.layout not in LAYOUTS:
             raise InputError(f"unknown layout {self.layout!r}; choose from {', '.join(LAYOUTS)}")
-        if self.layout == "plain" or not self.numbered:
+        if self.layout == "plain":
             return []
+        if not self.numbered:
+            return self._part_panels(measure)
         if self.layout == "auto":
             # a tree stays plain unless its plain picture is wider than the screen
             width = drawn_width(plain_dot(self.nodes, self.edges, "", self.rankdir, True)) if measure else None
@@ -114,11 +117,26 @@ class Graph:
                 break
         return best
 
+    def _part_panels(self, measure: bool) -> list[Panel]:
+        # a drawing that is not a tree (a neighbourhood) is cut only into its connected parts,
+        # and only when Graphviz says that the plain picture is wider than the screen
+        if not self.compact or not measure:
+            return []
+        if self.layout == "auto":
+            width = drawn_width(plain_dot(self.nodes, self.edges, "", self.rankdir, False, True))
+            if width is None or width <= SCREEN:
+                return []
+        found = component_panels(self.nodes, self.edges)
+        if len(found) < 2 and self.panel_rankdir in ("", self.rankdir):
+            return []                   # one part in the same direction: nothing to gain
+        measure_panels(found, self.panel_rankdir or self.rankdir)
+        return found
+
     def to_dot(self, measure: bool = False) -> str:
         """The Graphviz text; ``measure``: lay panels out by the widths Graphviz draws (needs it installed)."""
         panels = self.panels(measure)
         if panels:
-            return panel_dot(panels, self.caption, self.rankdir)
+            return panel_dot(panels, self.caption, self.panel_rankdir or self.rankdir)
         return plain_dot(self.nodes, self.edges, self.caption, self.rankdir, self.numbered, self.compact)
 
     def __repr__(self) -> str:
