@@ -11,6 +11,26 @@ from functools import cached_property
 
 from .model import FunctionalUnit, ObjectNode
 
+def _unit_key(u: FunctionalUnit, i: tuple[int, ...], out: tuple[int, ...]) -> tuple:
+    return (u.motion, i if len(i) < 2 else frozenset(i), out if len(out) < 2 else frozenset(out))
+
+
+def _incidence(sides: list[tuple[int, ...]], n: int) -> list[tuple[int, ...]]:
+    """For each of ``n`` objects, the units (in order) whose ``sides`` entry holds it. A list
+    is made only for an object of two units or more (most objects have one producer)."""
+    at: list = [None] * n
+    for uid, side in enumerate(sides):
+        for x in side:
+            p = at[x]
+            if p is None:
+                at[x] = uid
+            elif p.__class__ is int:
+                at[x] = [p, uid]
+            else:
+                p.append(uid)
+    return [() if p is None else (p,) if p.__class__ is int else tuple(p) for p in at]
+
+
 #: The states of the official code's default kitchen (FOON_API ``_isBaseState``).
 OFFICIAL_RAW_STATES = frozenset({"empty", "off", "off (ready)", "clean", "whole", "unpeeled", "clove"})
 
@@ -66,31 +86,43 @@ class Foon:
         outs: list[tuple[int, ...]] = []
         cls._keep_new(((u, tuple(dict.fromkeys([number(o, len(object_id)) for o in u.inputs])),
                         tuple(dict.fromkeys([number(o, len(object_id)) for o in u.outputs]))) for u in units),
-                      set(), kept, ins, outs)
+                      {}, {}, kept, ins, outs)
         return cls._assemble(kept, object_id, ins, outs, len(units) - len(kept), sources, identity, dialects,
                              goals, goal_files)
 
     @staticmethod
-    def _keep_new(numbered, seen: set, kept: list, ins: list, outs: list) -> None:
+    def _keep_new(numbered, first: dict, more: dict, kept: list, ins: list, outs: list) -> None:
         """Keep each (unit, input ids, output ids) whose motion and sets of ids are new (the unit
-        identity rule, on ids), in order."""
+        identity rule, on ids), in order. Only the hash of each kept unit's key is held (``first``:
+        hash -> its first kept unit, ``more``: the rare others of an equal hash), not the key: a
+        million units would hold two frozensets each."""
         for u, i, out in numbered:
-            key = (u.motion, frozenset(i), frozenset(out))
-            if key not in seen:
-                seen.add(key)
-                kept.append(u)
-                ins.append(i)
-                outs.append(out)
+            # a set of one id stands as its 1-tuple (the id tuples hold each id once)
+            key = (u.motion, i if len(i) < 2 else frozenset(i), out if len(out) < 2 else frozenset(out))
+            h = hash(key)
+            k = first.get(h)
+            if k is not None:
+                if any(_unit_key(kept[j], ins[j], outs[j]) == key for j in (k, *more.get(h, ()))):
+                    continue
+                more.setdefault(h, []).append(len(kept))
+            else:
+                first[h] = len(kept)
+            kept.append(u)
+            ins.append(i)
+            outs.append(out)
 
     @classmethod
-    def from_numbered(cls, parts: Iterable[tuple[list[FunctionalUnit], list[ObjectNode], list[tuple[int, ...]],
-                                                 list[tuple[int, ...]]]], sources: Iterable[str] = (), *,
+    def from_numbered(cls, parts: Iterable[tuple[list[FunctionalUnit], list[ObjectNode] | dict[ObjectNode, int],
+                                                 list[tuple[int, ...]], list[tuple[int, ...]]]],
+                      sources: Iterable[str] = (), *,
                       identity: str, dialects: Iterable[str] = (), goals: Iterable[ObjectNode] = (),
                       goal_files: dict[ObjectNode, str] | None = None) -> "Foon":
         """:meth:`from_units` for units whose objects are numbered already: each part is (units,
         the distinct objects under ``identity`` in order of first use, each unit's input ids,
         each unit's output ids), as the text reader gives them. The same FOON as
-        :meth:`from_units` of all the units, with each object compared once per part.
+        :meth:`from_units` of all the units, with each object compared once per part. The
+        objects may come as a dict (object -> its id, in id order); a lone part's dict becomes
+        the FOON's ``object_id`` (not copied: a million objects).
 
         >>> from foon_opt.model import ObjectNode as O, FunctionalUnit as U
         >>> cup, tea = O.make("cup", ["empty"]), O.make("cup", ingredients=["tea"])
@@ -98,11 +130,13 @@ class Foon:
         >>> f.unit_inputs, f.unit_outputs
         ([(0,)], [(1,)])
         """
+        parts = list(parts)
         object_id: dict[ObjectNode, int] = {}
         kept: list[FunctionalUnit] = []
         ins: list[tuple[int, ...]] = []
         outs: list[tuple[int, ...]] = []
-        seen: set[tuple] = set()
+        first: dict[int, int] = {}
+        more: dict[int, list[int]] = {}
         total = 0
         for units, objects, part_ins, part_outs in parts:
             total += len(units)
@@ -111,28 +145,23 @@ class Foon:
                 new = [number(o, len(object_id)) for o in objects]
                 part_ins = [tuple(dict.fromkeys([new[j] for j in t])) for t in part_ins]
                 part_outs = [tuple(dict.fromkeys([new[j] for j in t])) for t in part_outs]
+            elif isinstance(objects, dict) and len(parts) == 1:
+                object_id = objects
             else:
                 object_id = dict(zip(objects, range(len(objects))))
-            cls._keep_new(zip(units, part_ins, part_outs), seen, kept, ins, outs)
+            cls._keep_new(zip(units, part_ins, part_outs), first, more, kept, ins, outs)
         return cls._assemble(kept, object_id, ins, outs, total - len(kept), sources, identity, dialects, goals,
                              goal_files)
 
     @classmethod
     def _assemble(cls, kept, object_id, ins, outs, dropped, sources, identity, dialects, goals, goal_files):
-        prod: list[list[int]] = [[] for _ in object_id]
-        cons: list[list[int]] = [[] for _ in object_id]
-        for uid, (i, o) in enumerate(zip(ins, outs)):
-            for x in o:
-                prod[x].append(uid)
-            for x in i:
-                cons[x].append(uid)
         marked: dict[ObjectNode, str] = {}
         for g in goals:
             g = g.with_identity(identity)
             marked.setdefault(g, (goal_files or {}).get(g, ""))
-        return cls(kept, list(object_id), object_id, ins, outs,
-                   [tuple(p) for p in prod], [tuple(c) for c in cons], dropped, list(sources),
-                   identity, tuple(sorted(set(dialects))), list(marked), marked)
+        n = len(object_id)
+        return cls(kept, list(object_id), object_id, ins, outs, _incidence(outs, n), _incidence(ins, n), dropped,
+                   list(sources), identity, tuple(sorted(set(dialects))), list(marked), marked)
 
     @classmethod
     def merge(cls, foons: Iterable["Foon"], identity: str | None = None) -> "Foon":

@@ -24,7 +24,6 @@ motion flags, times, goal marks, source file).
 from __future__ import annotations
 
 from collections.abc import Iterable
-from dataclasses import dataclass, field
 from typing import NamedTuple
 
 from .errors import InputError
@@ -63,6 +62,16 @@ def identity_key(identity: str, label: str, lines: tuple[StateLine, ...]) -> tup
     >>> identity_key("official", "water", a)
     ('official', 'water', (('from', 'faucet'), ('in', 'bowl')), ())
     """
+    return (identity, label) + identity_tail(identity, lines)
+
+
+def identity_tail(identity: str, lines: tuple[StateLine, ...]) -> tuple:
+    """What the state lines add to the identity key after the rule and the label: objects of
+    different labels with the same lines share it (readers keep one per distinct lines).
+
+    >>> identity_tail("course", (StateLine("empty"), StateLine("in", "[", "bowl")))
+    (('empty',), (), 'bowl')
+    """
     ingredients: tuple[str, ...] = ()
     if identity == "course":
         states, container = [], ""
@@ -76,22 +85,42 @@ def identity_key(identity: str, label: str, lines: tuple[StateLine, ...]) -> tup
         ingredients = tuple(sorted([s.strip() for s in ingredients])) if ingredients else ()
         if len(states) > 1:
             states.sort()
-        return ("course", label, tuple(states), ingredients, container)
+        return (tuple(states), ingredients, container)
     if identity == "official":
         pairs = set()
         for line in lines:
             pairs.add((line.word, line.value if line.kind == RELATION else ""))
             if line.kind == INGREDIENTS:
                 ingredients = _items(line)
-        return ("official", label, tuple(sorted(pairs)), ingredients)
+        return (tuple(sorted(pairs)), ingredients)
     raise InputError(f"unknown identity {identity!r}; use 'course' or 'official'")
 
 
-class ObjectNode:
+class _NodeSlots:
+    """The layout of an :class:`ObjectNode`."""
+
+    __slots__ = ("label", "lines", "identity", "oid", "key", "_hash")
+
+
+class _OpenNode(_NodeSlots):
+    """An ObjectNode being filled in: the same layout without the guard against assignment.
+
+    Plain slot assignment is a third of the time of the slots' own setters and a quarter of
+    ``object.__setattr__`` (readers build a million objects for a large FOON); once filled
+    in, the node becomes an :class:`ObjectNode` (``__class__`` set: same layout)."""
+
+    __slots__ = ()
+
+
+_new = object.__new__
+
+
+class ObjectNode(_NodeSlots):
     """An object in a state, as its file wrote it, compared under one identity rule.
 
     Build one with :meth:`make` (label, states, ingredients, container) or from the lines
-    of a file (the readers do). Equal objects hash equal; the hash is computed once.
+    of a file (the readers do, passing the lines' :func:`identity_tail` when they have it).
+    Equal objects hash equal; the hash is computed once.
 
     >>> ObjectNode.make("tea cup", ingredients=["tea", "sugar"]) == ObjectNode.make(
     ...     "tea cup", ingredients=["sugar", "tea"])
@@ -100,22 +129,27 @@ class ObjectNode:
     'bowl (mixed; contains egg, milk; in [fridge])'
     """
 
-    __slots__ = ("label", "lines", "identity", "oid", "key", "_hash")
+    __slots__ = ()
 
-    def __init__(self, label: str, lines: Iterable[StateLine] = (), identity: str = "course",
-                 oid: int | None = None):
+    def __new__(cls, label: str, lines: Iterable[StateLine] = (), identity: str = "course",
+                oid: int | None = None, tail: tuple | None = None):
         lines = tuple(lines)
-        key = identity_key(identity, label, lines)
-        # the slots' own setters: immutable to everyone else, and a third of the time of a
-        # loop of object.__setattr__ (readers build thousands of objects)
-        _set_label(self, label)
-        _set_lines(self, lines)
-        _set_identity(self, identity)
-        _set_oid(self, oid)
-        _set_key(self, key)
-        _set_hash(self, hash(key))
+        # tail: identity_tail(identity, lines), when the caller has it (readers: once per lines)
+        key = (identity, label) + (identity_tail(identity, lines) if tail is None else tail)
+        node = _new(_OpenNode)
+        node.label = label
+        node.lines = lines
+        node.identity = identity
+        node.oid = oid
+        node.key = key
+        node._hash = hash(key)
+        node.__class__ = cls
+        return node
 
     def __setattr__(self, name, value):
+        raise AttributeError("ObjectNode is immutable")
+
+    def __delattr__(self, name):
         raise AttributeError("ObjectNode is immutable")
 
     def __reduce__(self):
@@ -226,31 +260,74 @@ class ObjectNode:
         return d
 
 
-_set_label, _set_lines, _set_identity, _set_oid, _set_key, _set_hash = (
-    vars(ObjectNode)[name].__set__ for name in ObjectNode.__slots__)
+_UNIT_FIELDS = ("inputs", "motion", "outputs", "input_moving", "output_moving", "times", "source", "motion_id",
+                "input_marks", "output_marks")
 
 
-@dataclass(frozen=True, slots=True, eq=False)
-class FunctionalUnit:
-    """Input objects -> motion -> output objects.
+class _UnitSlots:
+    """The layout of a :class:`FunctionalUnit`."""
+
+    __slots__ = _UNIT_FIELDS
+
+
+class _OpenUnit(_UnitSlots):
+    """A FunctionalUnit being filled in (as :class:`_OpenNode` for objects)."""
+
+    __slots__ = ()
+
+
+class FunctionalUnit(_UnitSlots):
+    """Input objects -> motion -> output objects; an immutable value.
 
     Annotations that are not identity, kept so that writers give back what was read:
     ``input_moving``/``output_moving`` (the 0/1 motion flags), ``times`` (the fields after
     the motion label: start and end times, and any further fields), ``source`` (file name),
     ``motion_id`` (the file's motion id), ``input_marks``/``output_marks`` (an O line's goal
     field, ``""`` when there is none).
+
+    >>> egg = ObjectNode.make("egg", ["whole"])
+    >>> FunctionalUnit((egg,), "crack", (ObjectNode.make("egg", ["cracked"]),)).describe()
+    'crack: egg (whole) -> egg (cracked)'
     """
 
+    __slots__ = ()
     inputs: tuple[ObjectNode, ...]
     motion: str
     outputs: tuple[ObjectNode, ...]
-    input_moving: tuple[bool, ...] = field(default=())
-    output_moving: tuple[bool, ...] = field(default=())
-    times: tuple[str, ...] | None = None
-    source: str | None = None
-    motion_id: int | None = None
-    input_marks: tuple[str, ...] = field(default=())
-    output_marks: tuple[str, ...] = field(default=())
+    input_moving: tuple[bool, ...]
+    output_moving: tuple[bool, ...]
+    times: tuple[str, ...] | None
+    source: str | None
+    motion_id: int | None
+    input_marks: tuple[str, ...]
+    output_marks: tuple[str, ...]
+
+    def __new__(cls, inputs: tuple[ObjectNode, ...], motion: str, outputs: tuple[ObjectNode, ...],
+                input_moving: tuple[bool, ...] = (), output_moving: tuple[bool, ...] = (),
+                times: tuple[str, ...] | None = None, source: str | None = None, motion_id: int | None = None,
+                input_marks: tuple[str, ...] = (), output_marks: tuple[str, ...] = ()):
+        u = _new(_OpenUnit)
+        u.inputs = inputs
+        u.motion = motion
+        u.outputs = outputs
+        u.input_moving = input_moving
+        u.output_moving = output_moving
+        u.times = times
+        u.source = source
+        u.motion_id = motion_id
+        u.input_marks = input_marks
+        u.output_marks = output_marks
+        u.__class__ = cls
+        return u
+
+    def __setattr__(self, name, value):
+        raise AttributeError("FunctionalUnit is immutable")
+
+    def __delattr__(self, name):
+        raise AttributeError("FunctionalUnit is immutable")
+
+    def __reduce__(self):
+        return FunctionalUnit, tuple(getattr(self, name) for name in _UNIT_FIELDS)
 
     @property
     def key(self) -> tuple:

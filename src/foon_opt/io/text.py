@@ -22,23 +22,20 @@ a line-by-line reading gives.
 """
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..errors import InputError, ParseError
-from ..model import FunctionalUnit, ObjectNode, StateLine
+from ..model import FunctionalUnit, ObjectNode
 from .files import read_text, source_name
-from .textlines import check_field, dialect_of, no_gc, split_record, state_line
+from .textlines import Block, dialect_of, no_gc, split_record, state_line
+from .textunits import UnitReader
 from .textwrite import DEFAULT_IDENTITY, IDENTITY_LINE, IdTable, format_course, format_official
 
 __all__ = ["DEFAULT_IDENTITY", "DIALECTS", "IdTable", "ParsedFoon", "format_course", "format_official",
            "parse_lines", "read_foon_text", "read_objects_text"]
 
 DIALECTS = ("course", "official", "fig3")
-#: One record per match: an ``O`` line with the ``S`` lines right under it, or any one line.
-_RECORD = re.compile(r"O[^\n]*\n(?:S[^\n]*\n)*|[^\n]*\n")
-_FLAGS = ("0", "1", "00", "01")
 WHAT = "a FOON text file (O/S/M lines and // separators)"
 
 
@@ -54,161 +51,106 @@ class ParsedFoon:
     header: list[str] = field(default_factory=list)
     warnings: list[str] = field(default_factory=list)
     identity: str = "course"
-    #: The distinct objects of ``units`` under ``identity`` in order of first appearance, and the
-    #: ids (into that list) of each unit's inputs and outputs; set by the text reader, so that
-    #: :meth:`~foon_opt.foon.Foon.from_numbered` need not compare objects again.
-    numbered: tuple[list[ObjectNode], list[tuple[int, ...]], list[tuple[int, ...]]] | None = None
+    #: The distinct objects of ``units`` under ``identity`` in order of first appearance (a dict:
+    #: object -> its id, in id order), and the ids of each unit's inputs and outputs; set by the
+    #: text reader, so that :meth:`~foon_opt.foon.Foon.from_numbered` need not compare objects again.
+    numbered: tuple[dict[ObjectNode, int], list[tuple[int, ...]], list[tuple[int, ...]]] | None = None
 
 
-class _Obj:
-    """An object as read: its O line's fields and its state lines. ``shared``: the object of
-    every block of the same text, never changed (a later S line changes a copy)."""
-
-    __slots__ = ("label", "oid", "moving", "mark", "states", "shared", "n_lines", "built", "unit_fields")
-
-    def __init__(self, label: str, oid: int | None = None, moving: bool = False, mark: str = "",
-                 states: list[StateLine] | None = None):
-        self.label, self.oid, self.moving, self.mark = label, oid, moving, mark
-        self.states = [] if states is None else states
-        self.shared = False
-        self.n_lines = 0
-        self.built: ObjectNode | None = None
-        # (object, motion flag, goal mark, id in the reading), set when a unit first takes it
-        self.unit_fields: tuple[ObjectNode, bool, str, int] | None = None
-
-    def node(self, identity: str) -> ObjectNode:
-        n = self.built
-        if n is None or n.identity != identity:
-            n = self.built = ObjectNode(self.label, self.states, identity, self.oid)
-        return n
-
-    def copy(self) -> "_Obj":
-        return _Obj(self.label, self.oid, self.moving, self.mark, list(self.states))
-
-
-class _Reader:
-    """The state of one reading: the unit being read, the dialect, what was found so far."""
+class _Reader(UnitReader):
+    """The state of one reading: the unit being read line by line, what was found so far."""
 
     def __init__(self, path: str, dialect: str, objects_only: bool, identity: str | None, quirks: bool):
-        self.path, self.dialect, self.objects_only, self.identity, self.quirks = \
-            path, dialect, objects_only, identity, quirks
-        self.name = Path(path).name
-        self.units: list[FunctionalUnit] = []
-        self.goals: list[ObjectNode] = []
+        super().__init__(path, Path(path).name)
+        self.dialect, self.objects_only, self.identity, self.quirks = dialect, objects_only, identity, quirks
         self.header: list[str] = []
-        self.warnings: list[str] = []
-        self.inputs: list[_Obj] = []
-        self.outputs: list[_Obj] = []
-        self.loose: list[_Obj] = []          # objects_only mode
+        self.inputs: list[Block] = []
+        self.outputs: list[Block] = []
+        self.loose: list[Block] = []         # objects_only mode
         self.motion: tuple[str, tuple[str, ...], int | None] | None = None
-        self.cur: _Obj | None = None
+        self.cur: Block | None = None
         self.block_start: int | None = None  # line of the current block's first record
         self.no_motion: list[int] = []       # first lines of blocks skipped for lacking an M line
-        self.seen_record = self.mixed = self.forced = self.first_id = self.open_block = False
+        self.seen_record = self.open_block = False
         self.ident = identity
-        self.ids: dict[ObjectNode, int] = {}
-        self.distinct: list[ObjectNode] = []
-        self.unit_inputs: list[tuple[int, ...]] = []
-        self.unit_outputs: list[tuple[int, ...]] = []
-        # a unit's flag and mark tuples repeat (all False, all ""): one shared copy of each
-        self.same: dict[tuple, tuple] = {}
 
-    # -- the records ------------------------------------------------------------------------------
+    # -- the text ---------------------------------------------------------------------------------
     def feed(self, text: str) -> None:
-        """Read every record of ``text``. A record's text read before without a warning is not
-        read again: an object block gives back its object, a line its parsed value. (What read
-        without a warning once does so again: the dialect, the id convention and the identity
-        rule are fixed by the first record, and the mixed-ids warning is given once.)"""
-        blocks: dict[str, _Obj] = {}
-        seen: dict[str, tuple] = {}         # a line -> what record() made of it
-        known = seen.get
-        no = 1
-        # finditer, not findall: a list of every record of a 1e6-unit file held 4e6 strings at once
-        for m in _RECORD.finditer(text if text.endswith("\n") else text + "\n"):
-            chunk = m.group()
-            c = chunk[:1]
-            if c == "O":
-                obj = blocks.get(chunk)
-                if obj is None:
-                    lines = chunk.split("\n")
-                    del lines[-1]
-                    values = list(map(known, lines))
-                    if None in values:
-                        obj = self.block(lines, no, seen)
-                        if obj is not None:
-                            blocks[chunk] = obj
-                        no += len(lines)
-                        continue
-                    head = values[0]
-                    del values[0]
-                    obj = blocks[chunk] = _Obj(head[0], head[1], head[2], head[3], values)
-                    obj.shared, obj.n_lines = True, len(lines)
-                if self.cur is not None:
-                    self.flush_obj()
-                self.cur = obj
-                if self.block_start is None:
-                    self.block_start = no
-                self.open_block = True
-                no += obj.n_lines
-                continue
-            if c == "/" and chunk.startswith("//"):
-                self.open_block = False
-                if self.objects_only:
-                    self.flush_obj()
-                else:
-                    self.flush_unit(no)
-                no += 1
-                continue
-            if c == "M" and self.motion is None:
-                line = chunk[:-1]
-                motion = known(line)
-                if motion is not None:
-                    if self.block_start is None:
-                        self.block_start = no
-                    self.open_block = True
-                    self.flush_obj()
-                    self.motion = motion
-                else:
-                    self.learn(seen, line, no)
-                no += 1
-                continue
-            self.record(chunk[:-1], no)
-            no += 1
+        """Read ``text``: cut at its ``//`` lines, each unit read at once when it can be
+        (:meth:`~foon_opt.io.textunits.UnitReader.fast_unit`), else line by line. Line numbers
+        are counted only where a unit is read line by line."""
+        if not text.endswith("\n"):
+            text += "\n"
+        fast = not (self.objects_only or self.quirks)
+        n = len(text)
+        pos, at, at_no = 0, 0, 1            # at: a position whose line number (at_no) is known
+        find = text.find
+        fast_unit = self.fast_unit
+        while pos < n:
+            if text.startswith("//", pos):
+                sep = pos
+            else:
+                sep = find("\n//", pos) + 1 or n
+            done = False                    # the unit before the // line was read at once
+            if sep > pos:
+                chunk = text[pos:sep]
+                done = fast and sep < n and self.seen_record and fast_unit(chunk)
+                if not done:
+                    at_no += text.count("\n", at, pos)
+                    at = pos
+                    self.lines(chunk, at_no)
+            if sep == n:
+                break
+            pos = find("\n", sep) + 1
+            if not done:
+                at_no += text.count("\n", at, sep)
+                at = sep
+                self.separator(at_no)
 
-    def block(self, lines: list[str], no: int, seen: dict[str, tuple]) -> "_Obj | None":
-        """An object block with a line not read before: every line read on its own; the
-        object, when it read without a warning."""
-        before = len(self.warnings)
+    def lines(self, chunk: str, no: int) -> None:
+        """Read ``chunk`` line by line; a line read cleanly before gives its value again."""
+        seen = self.seen.get
+        lines = chunk.split("\n")
+        del lines[-1]
         for line in lines:
-            value = seen.get(line)
+            value = seen(line)
+            c = line[:1]
             if value is None:
-                self.learn(seen, line, no)
-            elif line[0] == "S":
+                value = self.seen_old.get(line)
+            if value is not None and c == "S" and self.cur is not None:
                 if self.cur.shared:
                     self.cur = self.cur.copy()
                 self.cur.states.append(value)
-            else:
+            elif value is not None and c == "O":
                 self.flush_obj()
-                self.cur = _Obj(*value)
-                if self.block_start is None:
-                    self.block_start = no
-                self.open_block = True
+                self.cur = Block(*value)
+                self.start(no)
+            elif value is not None and c == "M" and self.motion is None and not self.objects_only:
+                self.start(no)
+                self.flush_obj()
+                self.motion = value
+            else:
+                before = len(self.warnings)
+                value = self.record(line, no)
+                if value is not None and len(self.warnings) == before:
+                    self.remember(line, value)
             no += 1
-        cur = self.cur
-        if len(self.warnings) > before or cur is None or cur.shared:
-            return None
-        cur.shared, cur.n_lines = True, len(lines)
-        return cur
 
-    def learn(self, seen: dict[str, tuple], line: str, no: int) -> None:
-        """Read ``line`` with every check; remember what it gave when it gave no warning."""
-        before = len(self.warnings)
-        value = self.record(line, no)
-        if value is not None and len(self.warnings) == before:
-            seen[line] = value
+    def start(self, no: int) -> None:
+        if self.block_start is None:
+            self.block_start = no
+        self.open_block = True
+
+    def separator(self, no: int) -> None:
+        """A ``//`` line."""
+        self.open_block = False
+        if self.objects_only:
+            self.flush_obj()
+        else:
+            self.flush_unit(no)
 
     def record(self, raw: str, no: int):
-        """One line, read and checked on its own; what an O, S or M line gave (for :meth:`learn`)."""
+        """One line, read and checked on its own; what an O, S or M line gave (to remember)."""
         line = raw.rstrip()
         if not line.strip():
             return
@@ -221,31 +163,28 @@ class _Reader:
                     self.ident = m.group(1)
             return
         if line.startswith("//"):
-            self.open_block = False
-            if self.objects_only:
-                self.flush_obj()
-            else:
-                self.flush_unit(no)
+            self.separator(no)
             return
-        if self.block_start is None:
-            self.block_start = no
-        self.open_block = True
+        self.start(no)
         tag, tag_id, fields = split_record(line, path, no)
         if not self.seen_record:
             self.seen_record, self.forced, self.first_id = True, self.dialect != "auto", bool(tag_id)
             if not self.forced:
                 self.dialect = dialect_of(tag_id, fields)
             self.ident = self.ident or DEFAULT_IDENTITY[self.dialect]
-        dialect = self.dialect
-        if self.forced and dialect == "official" and not tag_id:
-            raise ParseError(path, no, f"expected an id after {tag} (official format, e.g. {tag}12)")
-        if self.forced and dialect != "official" and tag_id:
-            raise ParseError(path, no, f"unexpected id {tag}{tag_id} in the {dialect} format")
-        if not self.forced and not self.mixed and bool(tag_id) != self.first_id:
+        issue = self.id_issue(tag, tag_id)
+        if issue:
+            raise ParseError(path, no, issue)
+        if issue is not None:
             self.mixed = True
             self.warnings.append(f"{path}:{no}: mixes lines with and without ids")
         if tag == "O":
-            return self.object_line(fields, tag_id, no)
+            self.flush_obj()
+            value, warning = self.object_value(fields, tag_id, no)
+            if warning is not None:
+                self.warnings.append(warning)
+            self.cur = Block(*value)
+            return value
         if tag == "S":
             if self.cur is None:
                 raise ParseError(path, no, "S line before any O line; expected O<TAB>label first")
@@ -254,37 +193,13 @@ class _Reader:
             state = state_line(fields, tag_id, path, no)
             self.cur.states.append(state)
             return state
-        else:  # M
-            if self.objects_only:
-                raise ParseError(path, no, "unexpected M line: a kitchen or goal file holds only O/S lines")
-            self.flush_obj()
-            if self.motion is not None and not self.quirks:
-                raise ParseError(path, no, "a second M line in one unit; expected // before it")
-            if not fields or not fields[0]:
-                raise ParseError(path, no, "expected M<TAB>motion")
-            check_field(fields[0], "motion", "{}[]", path, no)
-            self.motion = (fields[0].lower(), tuple(f for f in fields[1:] if f), int(tag_id) if tag_id else None)
-            return self.motion
-
-    def object_line(self, fields: list[str], tag_id: str, no: int) -> tuple:
-        path = self.path
+        if self.objects_only:
+            raise ParseError(path, no, "unexpected M line: a kitchen or goal file holds only O/S lines")
         self.flush_obj()
-        if not fields or not fields[0]:
-            raise ParseError(path, no, "expected O<TAB>label")
-        check_field(fields[0], "label", "{}[]", path, no)
-        cur = self.cur = _Obj(fields[0].lower(), int(tag_id) if tag_id else None)
-        extra = fields[1:]
-        if extra:
-            flag = extra[0]
-            if flag in _FLAGS:
-                cur.moving = flag.endswith("1")
-            elif flag == "!":
-                cur.mark = "!"
-            elif flag:
-                self.warnings.append(f"{path}:{no}: motion flag {flag!r} is not 0 or 1; read as 0")
-        if len(extra) > 1 and extra[1]:
-            cur.mark = extra[1]
-        return cur.label, cur.oid, cur.moving, cur.mark
+        if self.motion is not None and not self.quirks:
+            raise ParseError(path, no, "a second M line in one unit; expected // before it")
+        self.motion = self.motion_value(fields, tag_id, no)
+        return self.motion
 
     # -- objects and units ------------------------------------------------------------------------
     def flush_obj(self) -> None:
@@ -307,36 +222,16 @@ class _Reader:
                                      "so it is not closed here and takes in the next block")
             return
         if motion is not None:
-            label, times, mid = motion
             if not outputs:
-                self.warnings.append(f"{path}:{start}: unit '{label}' has no output objects")
-            fields = self.unit_fields
-            ins = [o.unit_fields or fields(o) for o in inputs]
-            outs = [o.unit_fields or fields(o) for o in outputs]
-            in_nodes, in_moving, in_marks, in_ids = zip(*ins) if ins else ((), (), (), ())
-            out_nodes, out_moving, out_marks, out_ids = zip(*outs) if outs else ((), (), (), ())
-            self.unit_inputs.append(tuple(dict.fromkeys(in_ids)))
-            self.unit_outputs.append(tuple(dict.fromkeys(out_ids)))
-            same = self.same.setdefault
-            self.units.append(FunctionalUnit(in_nodes, label, out_nodes, same(in_moving, in_moving),
-                                             same(out_moving, out_moving), times, self.name, mid,
-                                             same(in_marks, in_marks), same(out_marks, out_marks)))
+                self.warnings.append(f"{path}:{start}: unit '{motion[0]}' has no output objects")
+            fields = self.block_fields
+            self.unit([fields(b) for b in inputs], [fields(b) for b in outputs], motion)
         elif inputs:
             self.no_motion.append(start or no)
             self.warnings.append(f"{path}:{start or no}: a unit without an M line (motion); "
                                  f"its {len(inputs)} object(s) were skipped")
         self.inputs, self.outputs, self.motion = [], [], None
         self.block_start = None
-
-    def unit_fields(self, obj: _Obj) -> tuple[ObjectNode, bool, str, int]:
-        """What a unit keeps of ``obj``: its object, motion flag, goal mark and id in this reading
-        (objects are numbered in order of first use; the identity rule is fixed by then)."""
-        node = obj.node(self.ident)
-        n = self.ids.setdefault(node, len(self.ids))
-        if n == len(self.distinct):
-            self.distinct.append(node)
-        obj.unit_fields = (node, obj.moving, obj.mark, n)
-        return obj.unit_fields
 
     def result(self, last: int) -> ParsedFoon:
         """What was read, once every line is in (``last``: the number of lines)."""
@@ -364,7 +259,7 @@ class _Reader:
                                              "for each unit")
         return ParsedFoon(path, self.dialect, self.units, self.goals, [o.node(self.ident) for o in self.loose],
                           self.header, self.warnings, self.ident,
-                          (self.distinct, self.unit_inputs, self.unit_outputs))
+                          (self.ids, self.unit_inputs, self.unit_outputs))
 
 
 def parse_lines(text: str, path: str, dialect: str = "auto", objects_only: bool = False,

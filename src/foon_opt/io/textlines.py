@@ -1,7 +1,8 @@
-"""One line of the FOON text formats: its fields, its checks, its state line; and the reader's GC pause.
+"""One line of the FOON text formats: its fields, its checks, its state line; an object as read;
+and the reader's GC pause.
 
-:mod:`.text` reads records; these functions read the fields of one line and say, with the file
-and line, what is wrong with it.
+:mod:`.text` and :mod:`.textunits` read units; these functions read the fields of one line and
+say, with the file and line, what is wrong with it.
 """
 from __future__ import annotations
 
@@ -11,9 +12,9 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 
 from ..errors import ParseError
-from ..model import INGREDIENTS, PLAIN, RELATION, StateLine
+from ..model import INGREDIENTS, PLAIN, RELATION, ObjectNode, StateLine
 
-__all__ = ["split_record", "check_brackets", "check_field", "state_line", "dialect_of", "no_gc"]
+__all__ = ["Block", "split_record", "check_brackets", "check_field", "state_line", "dialect_of", "no_gc"]
 
 _TAG = re.compile(r"^([OSM])(\d*)$")
 _BRACKET = re.compile(r"[{}\[\]]")
@@ -72,6 +73,39 @@ def dialect_of(tag_id: str, fields: list[str]) -> str:
     if tag_id:
         return "official"
     return "fig3" if len(fields) > 1 and fields[1] in ("0", "1", "00", "01") else "course"
+
+
+class Block:
+    """An object as read: its O line's fields and its state lines.
+
+    ``shared``: the object of every block of the same text, never changed (a later S line
+    changes a copy). ``fields``: what a unit keeps of it (object, motion flag, goal mark),
+    set when a unit first takes it.
+
+    >>> b = Block("egg", states=[StateLine("whole")])
+    >>> b.node("course").describe()
+    'egg (whole)'
+    """
+
+    __slots__ = ("label", "oid", "moving", "mark", "states", "shared", "built", "fields")
+
+    def __init__(self, label: str, oid: int | None = None, moving: bool = False, mark: str = "",
+                 states: list[StateLine] | None = None):
+        self.label, self.oid, self.moving, self.mark = label, oid, moving, mark
+        self.states = [] if states is None else states
+        self.shared = False
+        self.built: ObjectNode | None = None
+        self.fields: tuple[ObjectNode, bool, str] | None = None
+
+    def node(self, identity: str) -> ObjectNode:
+        """The object, built once per identity rule."""
+        n = self.built
+        if n is None or n.identity != identity:
+            n = self.built = ObjectNode(self.label, self.states, identity, self.oid)
+        return n
+
+    def copy(self) -> "Block":
+        return Block(self.label, self.oid, self.moving, self.mark, list(self.states))
 
 
 
