@@ -9,12 +9,14 @@ quirks of the real files (a block without an M line, a unit without outputs, an 
 flag) become warnings that carry ``file:line``; structural errors raise
 :class:`~foon_opt.errors.ParseError`.
 
-Speed: the file is cut into records by one regular expression, an ``O`` line with the ``S``
-lines under it being one record; a record's text seen before (FOON files repeat most object
-blocks: course-2021-10 has 11,625 blocks for 4,305 objects) gives back the object read the
-first time, without splitting or checking its lines again. Only a block that read cleanly
-(no warning) under the same id convention is re-used, so every check and warning is the one
-a line-by-line reading gives.
+Speed: the text is cut at its ``//`` lines, and a unit whose every line reads cleanly is read
+at once (:mod:`.textunits`: a few ``str.find``/``str.split`` calls per unit, each object block
+looked up by its raw text; FOON files repeat most blocks: course-2021-10 has 11,625 blocks
+for 4,361 distinct block texts and 2,126 distinct lines). Every line is read with every check
+the first time it is met; a unit with anything unusual (a warning, an error, a comment, a blank
+line, no outputs) is read line by line, so every check and warning is the one a line-by-line
+reading gives (``by_line=True`` forces that reading; the tests hold both to the same result).
+Line numbers are counted only where a unit is read line by line.
 
 ``quirks=True`` reads an official file as the official FOON code's loader does
 (FOON_API ``_loadFOON_txt``): a block without a motion or without outputs is not closed at its
@@ -71,7 +73,7 @@ class _Reader(UnitReader):
         self.cur: Block | None = None
         self.block_start: int | None = None  # line of the current block's first record
         self.no_motion: list[int] = []       # first lines of blocks skipped for lacking an M line
-        self.seen_record = self.open_block = False
+        self.seen_record = self.open_block = self.by_line = False
         self.ident = identity
 
     # -- the text ---------------------------------------------------------------------------------
@@ -81,7 +83,7 @@ class _Reader(UnitReader):
         are counted only where a unit is read line by line."""
         if not text.endswith("\n"):
             text += "\n"
-        fast = not (self.objects_only or self.quirks)
+        fast = not (self.objects_only or self.quirks or self.by_line)
         n = len(text)
         pos, at, at_no = 0, 0, 1            # at: a position whose line number (at_no) is known
         find = text.find
@@ -263,11 +265,13 @@ class _Reader(UnitReader):
 
 
 def parse_lines(text: str, path: str, dialect: str = "auto", objects_only: bool = False,
-                identity: str | None = None, quirks: bool = False) -> ParsedFoon:
+                identity: str | None = None, quirks: bool = False, *, by_line: bool = False) -> ParsedFoon:
     """Parse FOON text. ``objects_only`` reads a kitchen or goal file (O/S lines, no units).
 
     ``identity`` (``course`` or ``official``) overrides the dialect's default rule;
-    ``quirks`` reads as the official loader does (see the module notes).
+    ``quirks`` reads as the official loader does (see the module notes). ``by_line`` reads
+    every unit line by line (the same result, slower: the reference the tests hold the
+    whole-unit reading to).
 
     >>> p = parse_lines("O\\tegg\\nS\\twhole\\nM\\tcrack\\nO\\tegg\\nS\\tcracked\\n//\\n", "f.txt")
     >>> p.dialect, [u.describe() for u in p.units]
@@ -276,6 +280,7 @@ def parse_lines(text: str, path: str, dialect: str = "auto", objects_only: bool 
     if dialect not in ("auto", *DIALECTS):
         raise InputError(f"unknown dialect {dialect!r}")
     reader = _Reader(path, dialect, objects_only, identity, quirks)
+    reader.by_line = by_line
     with no_gc():
         reader.feed(text)
         return reader.result(text.count("\n") + 1)

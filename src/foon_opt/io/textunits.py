@@ -138,7 +138,7 @@ class UnitReader:
     def new_block(self, piece: str) -> tuple | None:
         """What a unit keeps of the O block whose text is ``piece`` (without its first ``O`` and
         its last line end), not in the newer cache; None when one of its lines is not clean."""
-        fields = self.blocks_old.get(piece)
+        fields = self.blocks_old.get(piece) or self.blocks.get(piece)     # (newer: if it turned over)
         if fields is None:
             head, _, part = piece.partition("\n")
             head = "O" + head

@@ -1,0 +1,150 @@
+"""The text reader's whole-unit reading against its line-by-line reading.
+
+:func:`~foon_opt.io.text.parse_lines` reads a unit's text at once when every line of it reads
+cleanly and line by line otherwise; ``by_line=True`` reads every unit line by line. On real
+files and on thousands of damaged copies of them (lines deleted, repeated, swapped; blank,
+comment and ``//`` lines put in; ids, flags, goal marks, brackets, stray blanks and spaces
+for TABs) both readings must give the same units (every annotation), objects, ids, goal
+marks, header, warnings (with their lines), or the same error.
+"""
+from __future__ import annotations
+
+import random
+
+import pytest
+from conftest import need_shared
+
+from foon_opt.defaults import models_dir
+from foon_opt.errors import FoonError
+from foon_opt.io import textunits
+from foon_opt.io.text import parse_lines
+from foon_opt.io.textwrite import format_course
+
+
+def _obj(o):
+    return (o.label, tuple(tuple(ln) for ln in o.lines), o.identity, o.oid)
+
+
+def _reading(text: str, **options):
+    """Everything a reading gives, as plain values (or the error it stops with)."""
+    try:
+        pf = parse_lines(text, "f.txt", **options)
+    except FoonError as e:
+        return ("error", type(e).__name__, str(e))
+    units = [(tuple(map(_obj, u.inputs)), u.motion, tuple(map(_obj, u.outputs)), u.input_moving, u.output_moving,
+              u.times, u.source, u.motion_id, u.input_marks, u.output_marks) for u in pf.units]
+    numbered = None if pf.numbered is None else ([_obj(o) for o in pf.numbered[0]], list(pf.numbered[1]),
+                                                 list(pf.numbered[2]))
+    return (pf.dialect, units, [_obj(g) for g in pf.goals], [_obj(o) for o in pf.objects], pf.header,
+            pf.warnings, pf.identity, numbered)
+
+
+_MUTATIONS = ("delete", "repeat", "blank", "comment", "separator", "trailing", "id", "bracket", "space", "mark",
+              "flag", "swap", "state", "motion", "leading", "identity")
+
+
+def _damaged(text: str, rng: random.Random) -> str:
+    lines = text.split("\n")
+    if len(lines) > 400:
+        a = rng.randrange(len(lines) - 300)
+        lines = lines[a:a + rng.randrange(20, 300)]
+    for _ in range(rng.randrange(0, 4)):
+        i, m = rng.randrange(len(lines)), rng.choice(_MUTATIONS)
+        line = lines[i]
+        if m == "delete":
+            del lines[i]
+        elif m == "repeat":
+            lines.insert(i, line)
+        elif m == "blank":
+            lines.insert(i, rng.choice(["", "  ", "\t"]))
+        elif m == "comment":
+            lines.insert(i, "# note")
+        elif m == "separator":
+            lines.insert(i, rng.choice(["//", "// x", "//x "]))
+        elif m == "trailing":
+            lines[i] = line + rng.choice([" ", "\t", "  \t"])
+        elif m == "id":
+            lines[i] = line[:1] + str(rng.randrange(9)) + line[1:]
+        elif m == "bracket":
+            lines[i] = line + rng.choice(["{", "]", "\t[x]", "\t{a,b}", "[y]"])
+        elif m == "space":
+            lines[i] = line.replace("\t", " ", 1)
+        elif m == "mark" and line.startswith("O"):
+            lines[i] = line + "\t\t!"
+        elif m == "flag" and line.startswith("O"):
+            lines[i] = line + rng.choice(["\t0", "\t1", "\t7", "\t!", "\t01"])
+        elif m == "swap" and i + 1 < len(lines):
+            lines[i], lines[i + 1] = lines[i + 1], line
+        elif m == "state":
+            lines.insert(i, "S\tempty")
+        elif m == "motion":
+            lines.insert(i, "M\tpour")
+        elif m == "leading":
+            lines[i] = " " + line
+        elif m == "identity":
+            lines.insert(0, "# Identity:\tofficial")
+    out = "\n".join(lines)
+    return out.rstrip("\n") if rng.random() < 0.2 else out
+
+
+def _sources() -> list[str]:
+    texts = [(models_dir() / "foon.txt").read_text(encoding="utf-8")]
+    try:
+        course = need_shared("foon", "course-2021-10", "FOON.txt")
+        official = need_shared("foon", "foon-111")
+    except pytest.skip.Exception:
+        return texts
+    texts.append(course.read_text(encoding="utf-8"))
+    texts += [p.read_text(encoding="utf-8") for p in sorted(official.glob("*.txt"))[:12]]
+    return texts
+
+
+OPTIONS = ({}, {"dialect": "official"}, {"dialect": "course"}, {"identity": "official"})
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_whole_units_read_as_line_by_line_on_damaged_files(seed):
+    rng = random.Random(seed)
+    sources = _sources()
+    for _ in range(60):
+        text = _damaged(rng.choice(sources), rng)
+        options = rng.choice(OPTIONS)
+        assert _reading(text, **options) == _reading(text, by_line=True, **options), (seed, options, text[:300])
+
+
+def test_whole_units_read_as_line_by_line_on_real_files():
+    for text in _sources():
+        for options in OPTIONS:
+            fast = _reading(text, **options)
+            assert fast == _reading(text, by_line=True, **options)
+    course = need_shared("foon", "course-2021-10", "FOON.txt").read_text(encoding="utf-8")
+    reading = _reading(course)
+    assert reading[0] != "error" and len(reading[1]) == 2376 and len(reading[7][0]) == 4305
+    assert reading[5] == ["f.txt:25423: unit 'pick-and-place' has no output objects"]
+
+
+def test_small_caches_drop_blocks_and_make_no_extra_objects(monkeypatch):
+    """With caches of 4 entries, blocks and lines leave them all the time: the reading is the
+    same, and a block met again after it left gives back the object a unit took before (no
+    more object instances than with caches that keep every block)."""
+    text = (models_dir() / "foon.txt").read_text(encoding="utf-8")
+    expected = _reading(text)
+
+    def instances():
+        return len({id(o) for u in parse_lines(text, "f.txt").units for o in (*u.inputs, *u.outputs)})
+
+    kept_all = instances()
+    monkeypatch.setattr(textunits, "CACHE_LIMIT", 4)
+    assert _reading(text) == expected
+    assert instances() <= kept_all
+
+
+def test_the_reading_round_trips():
+    """text -> units -> course text -> the same units (every state line as read)."""
+    pf = parse_lines((models_dir() / "foon.txt").read_text(encoding="utf-8"), "f.txt")
+    again = parse_lines(format_course(pf.units, pf.header), "f.txt")
+    assert [(_obj_all(u)) for u in again.units] == [_obj_all(u) for u in pf.units]
+
+
+def _obj_all(u):
+    return (tuple(map(_obj, u.inputs)), u.motion, tuple(map(_obj, u.outputs)), u.input_moving, u.output_moving)
