@@ -204,3 +204,14 @@ def test_a_planted_link_is_never_written_through(folder, how):
     assert victim.read_text() == "precious\n"
     assert read_foon(f, warn=said.append, cache=True).n_units == 1       # a fresh entry took its place
     assert entry.is_file() and not entry.is_symlink() and entry.stat().st_nlink == 1
+
+
+def test_a_large_foon_is_parsed_each_time_not_kept(folder, monkeypatch):
+    """Above MAX_CACHED_UNITS units no entry is written (there it saves nothing), and the
+    reading is the parse's."""
+    monkeypatch.setattr(cache, "MAX_CACHED_UNITS", 10)
+    path = models_dir() / "foon.txt"
+    first = read_foon(path, cache=True)
+    assert first.n_units > 10 and entries(folder) == []
+    same(read_foon(path, cache=True), read_foon(path))
+    assert entries(folder) == []

@@ -8,8 +8,12 @@ from __future__ import annotations
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 from functools import cached_property
+from operator import attrgetter
 
 from .model import FunctionalUnit, ObjectNode
+
+_MOTION = attrgetter("motion")
+
 
 def _unit_key(u: FunctionalUnit, i: tuple[int, ...], out: tuple[int, ...]) -> tuple:
     return (u.motion, i if len(i) < 2 else frozenset(i), out if len(out) < 2 else frozenset(out))
@@ -194,7 +198,8 @@ class Foon:
     @cached_property
     def motions(self) -> list[str]:
         """Distinct motion names (``*`` stripped), in first-use order."""
-        return list(dict.fromkeys(u.motion_name for u in self.units))
+        labels = dict.fromkeys(map(_MOTION, self.units))          # a few distinct labels, in order
+        return list(dict.fromkeys(m.rstrip("*").strip() for m in labels))
 
     @cached_property
     def by_label(self) -> dict[str, list[int]]:
@@ -219,7 +224,10 @@ class Foon:
     @cached_property
     def self_loops(self) -> list[int]:
         """Units that take an object (not a bare tool) and give it back unchanged."""
-        return [u for u, unit in enumerate(self.units) if unit.loop_objects]
+        units = self.units
+        # only a unit whose input and output ids meet can give an object back
+        return [u for u, (i, o) in enumerate(zip(self.unit_inputs, self.unit_outputs))
+                if (o[0] in i if len(o) == 1 else not set(i).isdisjoint(o)) and units[u].loop_objects]
 
     def official_kitchen(self) -> frozenset[ObjectNode]:
         """The default kitchen of the official FOON code (FOON_API ``_findNodes_InputOnly``).

@@ -31,10 +31,15 @@ from ..foon import Foon
 from .cacheformat import CACHE_VERSION, dump_foon, load_foon
 from .files import read_binary, write_atomic
 
-__all__ = ["CACHE_VERSION", "MAX_ENTRY_BYTES", "cache_dir", "cache_enabled", "cache_key", "dump_foon",
+__all__ = ["CACHE_VERSION", "MAX_CACHED_UNITS", "MAX_ENTRY_BYTES", "cache_dir", "cache_enabled", "cache_key", "dump_foon",
            "forget_warnings", "load_foon", "lookup", "store"]
 
 MAX_ENTRY_BYTES = 256 << 20
+#: Larger FOONs are parsed each time, not kept: there the entry saves nothing. Measured on the
+#: FOON-shaped file of 1e5 units (experiments/bench_pathological.py): parsing 1.65 s, storing
+#: the entry 1.4 s more (and twice the memory), building every object and unit from it 2.8 s;
+#: on course-2021-10 (2,376 units) the entry is 6.7x faster than parsing.
+MAX_CACHED_UNITS = 50_000
 _OFF = ("0", "off", "no", "false")
 _CODE = ("text.py", "textlines.py", "textwrite.py", "jsonfmt.py", "foonfile.py", "cache.py", "cacheformat.py")
 _warned: list[str] = []
@@ -129,7 +134,10 @@ def lookup(key: str, warn: Callable[[str], None]) -> tuple[Foon, list[str]] | No
 def store(key: str, foon: Foon, warnings: Sequence[str], warn: Callable[[str], None]) -> None:
     """Keep the FOON under ``key``; a folder that cannot be written gives one warning per
     process and nothing else. Whatever stands at the entry's name and is not a plain file of
-    this user's (a link, say, to a file elsewhere) is removed first, never written through."""
+    this user's (a link, say, to a file elsewhere) is removed first, never written through.
+    A FOON of more than :data:`MAX_CACHED_UNITS` units is not kept."""
+    if foon.n_units > MAX_CACHED_UNITS:
+        return
     text = dump_foon(foon, warnings)
     if text is None:
         return

@@ -223,7 +223,15 @@ class UnitReader:
         in_ids = tuple(map(get, in_nodes))
         if None in in_ids:
             in_ids = self.number(in_nodes)
-        out_ids = self.number(out_nodes)          # outputs: mostly new objects
+        if len(out_nodes) == 1:                   # outputs: mostly one new object
+            node = out_nodes[0]
+            ids = self.ids
+            n = ids.setdefault(node, len(ids))
+            if n == len(self.distinct):
+                self.distinct.append(node)
+            out_ids = (n,)
+        else:
+            out_ids = self.number(out_nodes)
         self.unit_inputs.append(in_ids if len(in_ids) < 2 else tuple(dict.fromkeys(in_ids)))
         self.unit_outputs.append(out_ids if len(out_ids) < 2 else tuple(dict.fromkeys(out_ids)))
         same = self.same.setdefault
