@@ -46,7 +46,7 @@ class UnitReader:
         self.distinct: list[ObjectNode] = []
         self.unit_inputs: list[tuple[int, ...]] = []
         self.unit_outputs: list[tuple[int, ...]] = []
-        # a unit's flag and mark tuples repeat (all False, all ""): one shared copy of each
+        # a unit's flag and mark tuples, (in_moving, out_moving, in_marks, out_marks): one copy
         self.same: dict[tuple, tuple] = {}
         # a line -> its value, for lines that read without a warning (their value never
         # changes: the dialect, the id convention and the identity rule are fixed by the first
@@ -219,30 +219,32 @@ class UnitReader:
         first use by a unit (the identity rule is fixed by then)."""
         in_nodes, in_moving, in_marks = zip(*ins) if ins else ((), (), ())
         out_nodes, out_moving, out_marks = zip(*outs) if outs else ((), (), ())
-        get = self.ids.get
-        in_ids = tuple(map(get, in_nodes))
+        ids = self.ids
+        in_ids = tuple(map(ids.get, in_nodes))
         if None in in_ids:
             in_ids = self.number(in_nodes)
+        elif len(in_ids) > 1:
+            in_ids = tuple(dict.fromkeys(in_ids))
         if len(out_nodes) == 1:                   # outputs: mostly one new object
             node = out_nodes[0]
-            ids = self.ids
             n = ids.setdefault(node, len(ids))
             if n == len(self.distinct):
                 self.distinct.append(node)
             out_ids = (n,)
         else:
             out_ids = self.number(out_nodes)
-        self.unit_inputs.append(in_ids if len(in_ids) < 2 else tuple(dict.fromkeys(in_ids)))
-        self.unit_outputs.append(out_ids if len(out_ids) < 2 else tuple(dict.fromkeys(out_ids)))
-        same = self.same.setdefault
+        self.unit_inputs.append(in_ids)
+        self.unit_outputs.append(out_ids)
+        # the flag and mark tuples repeat (all False, all ""): one shared copy of each four
+        flags = (in_moving, out_moving, in_marks, out_marks)
+        flags = self.same.setdefault(flags, flags)
         label, times, mid = motion
-        self.units.append(FunctionalUnit(in_nodes, label, out_nodes, same(in_moving, in_moving),
-                                         same(out_moving, out_moving), times, self.name, mid,
-                                         same(in_marks, in_marks), same(out_marks, out_marks)))
+        self.units.append(FunctionalUnit(in_nodes, label, out_nodes, flags[0], flags[1], times, self.name, mid,
+                                         flags[2], flags[3]))
         return any(in_marks) or any(out_marks)
 
     def number(self, nodes: tuple[ObjectNode, ...]) -> tuple[int, ...]:
-        """The ids of ``nodes``, the new ones numbered in order."""
+        """The ids of ``nodes``, each once, the new ones numbered in order."""
         ids, distinct = self.ids, self.distinct
         out = []
         for node in nodes:
@@ -250,7 +252,7 @@ class UnitReader:
             if n == len(distinct):
                 distinct.append(node)
             out.append(n)
-        return tuple(out)
+        return tuple(dict.fromkeys(out)) if len(out) > 1 else tuple(out)
 
     def block_fields(self, b: Block) -> tuple[ObjectNode, bool, str]:
         """What a unit keeps of a Block read line by line: its object, motion flag, goal mark."""
