@@ -148,3 +148,47 @@ def test_the_reading_round_trips():
 
 def _obj_all(u):
     return (tuple(map(_obj, u.inputs)), u.motion, tuple(map(_obj, u.outputs)), u.input_moving, u.output_moving)
+
+
+# -- the FOON built from what was read: ids, duplicates, incidence -----------------------------
+
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+from foon_opt.foon import Foon  # noqa: E402
+from foon_opt.model import FunctionalUnit, ObjectNode  # noqa: E402
+
+_POOL = [ObjectNode.make(label, states) for label in ("cup", "tea") for states in ((), ("empty",), ("hot",))]
+_unit = st.builds(lambda i, m, o: FunctionalUnit(tuple(_POOL[x] for x in i), m, tuple(_POOL[x] for x in o)),
+                  st.lists(st.integers(0, 5), max_size=3), st.sampled_from(["pour", "stir"]),
+                  st.lists(st.integers(0, 5), max_size=2))
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(_unit, max_size=12))
+def test_foon_ids_duplicates_and_incidence_against_brute_force(units):
+    foon = Foon.from_units(units)
+    ids: dict = {}
+    for u in units:                       # first appearance, inputs before outputs, unit by unit
+        for o in (*u.inputs, *u.outputs):
+            ids.setdefault(o, len(ids))
+    assert foon.objects == list(ids) and foon.object_id == ids
+    keys, kept = set(), []
+    for u in units:
+        key = (u.motion, frozenset(ids[o] for o in u.inputs), frozenset(ids[o] for o in u.outputs))
+        if key not in keys:
+            keys.add(key)
+            kept.append(u)
+    assert [id(u) for u in foon.units] == [id(u) for u in kept]
+    assert foon.duplicates_dropped == len(units) - len(kept)
+    for x in range(len(ids)):
+        assert foon.producers[x] == tuple(u for u, out in enumerate(foon.unit_outputs) if x in out)
+        assert foon.consumers[x] == tuple(u for u, i in enumerate(foon.unit_inputs) if x in i)
+    assert foon.self_loops == [u for u, unit in enumerate(foon.units) if unit.loop_objects]
+    assert foon.motions == list(dict.fromkeys(u.motion_name for u in foon.units))
+    text = format_course(units) if units else ""
+    if units and all(u.outputs for u in units):
+        read = parse_lines(text, "f.txt")
+        again = Foon.from_numbered([(read.units, *read.numbered)], identity="course")
+        assert again.objects == foon.objects and again.unit_inputs == foon.unit_inputs
+        assert again.unit_outputs == foon.unit_outputs and again.duplicates_dropped == foon.duplicates_dropped

@@ -85,35 +85,42 @@ class Foon:
         # belong to the unit it repeats, so no object gets its id from a dropped unit.
         object_id: dict[ObjectNode, int] = {}
         number = object_id.setdefault
-        kept: list[FunctionalUnit] = []
         ins: list[tuple[int, ...]] = []
         outs: list[tuple[int, ...]] = []
-        cls._keep_new(((u, tuple(dict.fromkeys([number(o, len(object_id)) for o in u.inputs])),
-                        tuple(dict.fromkeys([number(o, len(object_id)) for o in u.outputs]))) for u in units),
-                      {}, {}, kept, ins, outs)
-        return cls._assemble(kept, object_id, ins, outs, len(units) - len(kept), sources, identity, dialects,
-                             goals, goal_files)
+        for u in units:                         # inputs before outputs, unit by unit
+            ins.append(tuple(dict.fromkeys([number(o, len(object_id)) for o in u.inputs])))
+            outs.append(tuple(dict.fromkeys([number(o, len(object_id)) for o in u.outputs])))
+        return cls._kept(units, object_id, ins, outs, sources, identity, dialects, goals, goal_files)
 
-    @staticmethod
-    def _keep_new(numbered, first: dict, more: dict, kept: list, ins: list, outs: list) -> None:
-        """Keep each (unit, input ids, output ids) whose motion and sets of ids are new (the unit
-        identity rule, on ids), in order. Only the hash of each kept unit's key is held (``first``:
-        hash -> its first kept unit, ``more``: the rare others of an equal hash), not the key: a
-        million units would hold two frozensets each."""
-        for u, i, out in numbered:
-            # a set of one id stands as its 1-tuple (the id tuples hold each id once)
-            key = (u.motion, i if len(i) < 2 else frozenset(i), out if len(out) < 2 else frozenset(out))
+    @classmethod
+    def _kept(cls, units, object_id, ins, outs, sources, identity, dialects, goals, goal_files) -> "Foon":
+        """The FOON of ``units`` (with their input and output ids) without the duplicates: a
+        unit whose motion and sets of ids are an earlier unit's (the unit identity rule, on
+        ids). Only the hash of each kept unit's key is held (``first``: hash -> its position,
+        ``more``: the rare others of an equal hash), not the key: a million units would hold
+        two frozensets each; when nothing is dropped, the lists are the FOON's as they are."""
+        first: dict[int, int] = {}
+        more: dict[int, list[int]] = {}
+        kept: list[int] | None = None           # positions kept, made at the first duplicate
+        for p, (u, i, out) in enumerate(zip(units, ins, outs)):
+            key = _unit_key(u, i, out)
             h = hash(key)
             k = first.get(h)
             if k is not None:
-                if any(_unit_key(kept[j], ins[j], outs[j]) == key for j in (k, *more.get(h, ()))):
+                if any(_unit_key(units[j], ins[j], outs[j]) == key for j in (k, *more.get(h, ()))):
+                    if kept is None:
+                        kept = list(range(p))
                     continue
-                more.setdefault(h, []).append(len(kept))
+                more.setdefault(h, []).append(p)
             else:
-                first[h] = len(kept)
-            kept.append(u)
-            ins.append(i)
-            outs.append(out)
+                first[h] = p
+            if kept is not None:
+                kept.append(p)
+        dropped = 0
+        if kept is not None:
+            dropped = len(units) - len(kept)
+            units, ins, outs = [units[p] for p in kept], [ins[p] for p in kept], [outs[p] for p in kept]
+        return cls._assemble(units, object_id, ins, outs, dropped, sources, identity, dialects, goals, goal_files)
 
     @classmethod
     def from_numbered(cls, parts: Iterable[tuple[list[FunctionalUnit], list[ObjectNode] | dict[ObjectNode, int],
@@ -135,27 +142,25 @@ class Foon:
         ([(0,)], [(1,)])
         """
         parts = list(parts)
+        if len(parts) == 1 and isinstance(parts[0][1], dict):
+            units, object_id, ins, outs = parts[0]
+            return cls._kept(units, object_id, ins, outs, sources, identity, dialects, goals, goal_files)
         object_id: dict[ObjectNode, int] = {}
-        kept: list[FunctionalUnit] = []
+        all_units: list[FunctionalUnit] = []
         ins: list[tuple[int, ...]] = []
         outs: list[tuple[int, ...]] = []
-        first: dict[int, int] = {}
-        more: dict[int, list[int]] = {}
-        total = 0
         for units, objects, part_ins, part_outs in parts:
-            total += len(units)
             if object_id:
                 number = object_id.setdefault
                 new = [number(o, len(object_id)) for o in objects]
                 part_ins = [tuple(dict.fromkeys([new[j] for j in t])) for t in part_ins]
                 part_outs = [tuple(dict.fromkeys([new[j] for j in t])) for t in part_outs]
-            elif isinstance(objects, dict) and len(parts) == 1:
-                object_id = objects
             else:
                 object_id = dict(zip(objects, range(len(objects))))
-            cls._keep_new(zip(units, part_ins, part_outs), first, more, kept, ins, outs)
-        return cls._assemble(kept, object_id, ins, outs, total - len(kept), sources, identity, dialects, goals,
-                             goal_files)
+            all_units += units
+            ins += part_ins
+            outs += part_outs
+        return cls._kept(all_units, object_id, ins, outs, sources, identity, dialects, goals, goal_files)
 
     @classmethod
     def _assemble(cls, kept, object_id, ins, outs, dropped, sources, identity, dialects, goals, goal_files):
