@@ -159,6 +159,7 @@ from foon_opt.foon import Foon  # noqa: E402
 from foon_opt.model import FunctionalUnit, ObjectNode  # noqa: E402
 
 _POOL = [ObjectNode.make(label, states) for label in ("cup", "tea") for states in ((), ("empty",), ("hot",))]
+# (the official raw states met here: "empty" is one, "hot" is not)
 _unit = st.builds(lambda i, m, o: FunctionalUnit(tuple(_POOL[x] for x in i), m, tuple(_POOL[x] for x in o)),
                   st.lists(st.integers(0, 5), max_size=3), st.sampled_from(["pour", "stir"]),
                   st.lists(st.integers(0, 5), max_size=2))
@@ -186,6 +187,9 @@ def test_foon_ids_duplicates_and_incidence_against_brute_force(units):
         assert foon.consumers[x] == tuple(u for u, i in enumerate(foon.unit_inputs) if x in i)
     assert foon.self_loops == [u for u, unit in enumerate(foon.units) if unit.loop_objects]
     assert foon.motions == list(dict.fromkeys(u.motion_name for u in foon.units))
+    assert foon.official_kitchen() == frozenset(
+        o for x, o in enumerate(foon.objects) if not foon.producers[x] or
+        (foon.consumers[x] and all(ln.word in ("empty", "off", "clean", "whole") for ln in o.lines)))
     text = format_course(units) if units else ""
     if units and all(u.outputs for u in units):
         read = parse_lines(text, "f.txt")

@@ -8,6 +8,7 @@ from __future__ import annotations
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 from functools import cached_property
+from itertools import count
 from operator import attrgetter
 
 from .model import FunctionalUnit, ObjectNode
@@ -96,31 +97,34 @@ class Foon:
     def _kept(cls, units, object_id, ins, outs, sources, identity, dialects, goals, goal_files) -> "Foon":
         """The FOON of ``units`` (with their input and output ids) without the duplicates: a
         unit whose motion and sets of ids are an earlier unit's (the unit identity rule, on
-        ids). Only the hash of each kept unit's key is held (``first``: hash -> its position,
-        ``more``: the rare others of an equal hash), not the key: a million units would hold
-        two frozensets each; when nothing is dropped, the lists are the FOON's as they are."""
+        ids). Two such units give the same outputs, so each one's first output has another
+        producer (or both have none): only those units are compared, by the hash of their
+        keys (``first``: hash -> position, ``more``: the rare others of an equal hash). When
+        nothing is dropped, the lists are the FOON's as they are."""
+        n = len(object_id)
+        producers = _incidence(outs, n)
         first: dict[int, int] = {}
         more: dict[int, list[int]] = {}
-        kept: list[int] | None = None           # positions kept, made at the first duplicate
+        dropped: set[int] = set()
         for p, (u, i, out) in enumerate(zip(units, ins, outs)):
+            if out and len(producers[out[0]]) == 1:
+                continue                         # the only unit giving this object: no twin
             key = _unit_key(u, i, out)
             h = hash(key)
             k = first.get(h)
             if k is not None:
                 if any(_unit_key(units[j], ins[j], outs[j]) == key for j in (k, *more.get(h, ()))):
-                    if kept is None:
-                        kept = list(range(p))
+                    dropped.add(p)
                     continue
                 more.setdefault(h, []).append(p)
             else:
                 first[h] = p
-            if kept is not None:
-                kept.append(p)
-        dropped = 0
-        if kept is not None:
-            dropped = len(units) - len(kept)
+        if dropped:
+            kept = [p for p in range(len(units)) if p not in dropped]
             units, ins, outs = [units[p] for p in kept], [ins[p] for p in kept], [outs[p] for p in kept]
-        return cls._assemble(units, object_id, ins, outs, dropped, sources, identity, dialects, goals, goal_files)
+            producers = _incidence(outs, n)
+        return cls._assemble(units, object_id, ins, outs, producers, len(dropped), sources, identity, dialects,
+                             goals, goal_files)
 
     @classmethod
     def from_numbered(cls, parts: Iterable[tuple[list[FunctionalUnit], list[ObjectNode] | dict[ObjectNode, int],
@@ -163,13 +167,14 @@ class Foon:
         return cls._kept(all_units, object_id, ins, outs, sources, identity, dialects, goals, goal_files)
 
     @classmethod
-    def _assemble(cls, kept, object_id, ins, outs, dropped, sources, identity, dialects, goals, goal_files):
+    def _assemble(cls, kept, object_id, ins, outs, producers, dropped, sources, identity, dialects, goals,
+                  goal_files):
         marked: dict[ObjectNode, str] = {}
         for g in goals:
             g = g.with_identity(identity)
             marked.setdefault(g, (goal_files or {}).get(g, ""))
         n = len(object_id)
-        return cls(kept, list(object_id), object_id, ins, outs, _incidence(outs, n), _incidence(ins, n), dropped,
+        return cls(kept, list(object_id), object_id, ins, outs, producers, _incidence(ins, n), dropped,
                    list(sources), identity, tuple(sorted(set(dialects))), list(marked), marked)
 
     @classmethod
@@ -231,8 +236,9 @@ class Foon:
         """Units that take an object (not a bare tool) and give it back unchanged."""
         units = self.units
         # only a unit whose input and output ids meet can give an object back
-        return [u for u, (i, o) in enumerate(zip(self.unit_inputs, self.unit_outputs))
-                if (o[0] in i if len(o) == 1 else not set(i).isdisjoint(o)) and units[u].loop_objects]
+        meet = [u for u, i, o in zip(count(), self.unit_inputs, self.unit_outputs)
+                if o and (o[0] in i or len(o) > 1 and not set(i).isdisjoint(o))]
+        return [u for u in meet if units[u].loop_objects]
 
     def official_kitchen(self) -> frozenset[ObjectNode]:
         """The default kitchen of the official FOON code (FOON_API ``_findNodes_InputOnly``).
@@ -241,9 +247,19 @@ class Foon:
         state lines (plain, ``contains {..}`` and relation lines alike) have a word in
         :data:`OFFICIAL_RAW_STATES`; an object with no state line passes (FORMATS.md, section 5).
         """
-        return frozenset(o for i, o in enumerate(self.objects)
-                         if not self.producers[i] or (self.consumers[i] and all(l.word in OFFICIAL_RAW_STATES
-                                                                             for l in o.lines)))
+        raw: dict[int, bool] = {}      # by the lines tuple (readers share one among objects)
+        kitchen = []
+        for o, p, c in zip(self.objects, self.producers, self.consumers):
+            if not p:
+                kitchen.append(o)
+            elif c:
+                lines = o.lines
+                v = raw.get(id(lines))
+                if v is None:
+                    v = raw[id(lines)] = all(l.word in OFFICIAL_RAW_STATES for l in lines)
+                if v:
+                    kitchen.append(o)
+        return frozenset(kitchen)
 
     def cached(self, key, build):
         """A value derived from this FOON (compiled rules, planning arrays), built once."""
