@@ -5,9 +5,9 @@ distinct objects) and reads a unit's text at once when every line of it reads cl
 :meth:`UnitReader.fast_unit` cuts the text between two ``//`` lines at its one ``M`` line,
 cuts each side at its ``O`` lines (a few ``str.find``/``str.split`` calls, no per-line
 regular expression), and looks each object block up by its raw text. A block met before
-gives back its :class:`~foon_opt.io.textlines.Block` (and the object a unit took from it);
-a new block's lines are looked up one by one, each line read with every check the first
-time it is met. Anything unusual (a line that warns or fails, a comment, a blank line, a
+gives back what a unit keeps of it (its object, motion flag and goal mark); a new block's
+O line and its S lines (as one text) are looked up, each line read with every check the
+first time it is met, and objects are numbered when a unit takes them. Anything unusual (a line that warns or fails, a comment, a blank line, a
 unit without outputs, a second ``M``) makes ``fast_unit`` give up before it changed anything,
 and :mod:`.text` reads that unit line by line, with the very warnings and errors a
 line-by-line reading gives.
@@ -24,8 +24,9 @@ from .textlines import Block, check_field, split_record, state_line
 
 __all__ = ["CACHE_LIMIT", "UnitReader"]
 
-#: Entries of one generation of the block cache and the line cache; the older generation is
-#: dropped when the newer one is full (memory stays bounded on files of millions of units).
+#: Entries of one generation of the line, block and S-lines caches; the older generation is
+#: dropped when the newer one is full (memory stays bounded on files of millions of units:
+#: the 1e6-unit FOON-shaped file has 1.24 million distinct blocks).
 CACHE_LIMIT = 1 << 16
 _FLAGS = ("0", "1", "00", "01")
 
