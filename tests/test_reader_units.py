@@ -99,7 +99,7 @@ def _sources() -> list[str]:
     return texts
 
 
-OPTIONS = ({}, {"dialect": "official"}, {"dialect": "course"}, {"identity": "official"})
+OPTIONS = ({}, {"dialect": "official"}, {"dialect": "course"}, {"identity": "official"}, {"quirks": True})
 
 
 @pytest.mark.parametrize("seed", range(8))

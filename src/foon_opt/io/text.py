@@ -83,7 +83,8 @@ class _Reader(UnitReader):
         are counted only where a unit is read line by line."""
         if not text.endswith("\n"):
             text += "\n"
-        fast = not (self.objects_only or self.quirks or self.by_line)
+        fast = not (self.objects_only or self.by_line)
+        quirks = self.quirks
         n = len(text)
         pos, at, at_no = 0, 0, 1            # at: a position whose line number (at_no) is known
         find = text.find
@@ -96,7 +97,9 @@ class _Reader(UnitReader):
             done = False                    # the unit before the // line was read at once
             if sep > pos:
                 chunk = text[pos:sep]
-                done = fast and sep < n and self.seen_record and fast_unit(chunk)
+                # (with quirks, a block left open at its // takes in the next: read that one by line)
+                done = fast and sep < n and self.seen_record and \
+                    (not quirks or not self.inputs and self.motion is None and self.cur is None) and fast_unit(chunk)
                 if not done:
                     at_no += text.count("\n", at, pos)
                     at = pos
