@@ -8,8 +8,33 @@ from __future__ import annotations
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 from functools import cached_property
+from itertools import count
+from operator import attrgetter
 
 from .model import FunctionalUnit, ObjectNode
+
+_MOTION = attrgetter("motion")
+
+
+def _unit_key(u: FunctionalUnit, i: tuple[int, ...], out: tuple[int, ...]) -> tuple:
+    return (u.motion, i if len(i) < 2 else frozenset(i), out if len(out) < 2 else frozenset(out))
+
+
+def _incidence(sides: list[tuple[int, ...]], n: int) -> list[tuple[int, ...]]:
+    """For each of ``n`` objects, the units (in order) whose ``sides`` entry holds it. A list
+    is made only for an object of two units or more (most objects have one producer)."""
+    at: list = [None] * n
+    for uid, side in enumerate(sides):
+        for x in side:
+            p = at[x]
+            if p is None:
+                at[x] = uid
+            elif p.__class__ is int:
+                at[x] = [p, uid]
+            else:
+                p.append(uid)
+    return [() if p is None else (p,) if p.__class__ is int else tuple(p) for p in at]
+
 
 #: The states of the official code's default kitchen (FOON_API ``_isBaseState``).
 OFFICIAL_RAW_STATES = frozenset({"empty", "off", "off (ready)", "clean", "whole", "unpeeled", "clove"})
@@ -61,36 +86,58 @@ class Foon:
         # belong to the unit it repeats, so no object gets its id from a dropped unit.
         object_id: dict[ObjectNode, int] = {}
         number = object_id.setdefault
-        kept: list[FunctionalUnit] = []
         ins: list[tuple[int, ...]] = []
         outs: list[tuple[int, ...]] = []
-        cls._keep_new(((u, tuple(dict.fromkeys([number(o, len(object_id)) for o in u.inputs])),
-                        tuple(dict.fromkeys([number(o, len(object_id)) for o in u.outputs]))) for u in units),
-                      set(), kept, ins, outs)
-        return cls._assemble(kept, object_id, ins, outs, len(units) - len(kept), sources, identity, dialects,
-                             goals, goal_files)
-
-    @staticmethod
-    def _keep_new(numbered, seen: set, kept: list, ins: list, outs: list) -> None:
-        """Keep each (unit, input ids, output ids) whose motion and sets of ids are new (the unit
-        identity rule, on ids), in order."""
-        for u, i, out in numbered:
-            key = (u.motion, frozenset(i), frozenset(out))
-            if key not in seen:
-                seen.add(key)
-                kept.append(u)
-                ins.append(i)
-                outs.append(out)
+        for u in units:                         # inputs before outputs, unit by unit
+            ins.append(tuple(dict.fromkeys([number(o, len(object_id)) for o in u.inputs])))
+            outs.append(tuple(dict.fromkeys([number(o, len(object_id)) for o in u.outputs])))
+        return cls._kept(units, object_id, ins, outs, sources, identity, dialects, goals, goal_files)
 
     @classmethod
-    def from_numbered(cls, parts: Iterable[tuple[list[FunctionalUnit], list[ObjectNode], list[tuple[int, ...]],
-                                                 list[tuple[int, ...]]]], sources: Iterable[str] = (), *,
+    def _kept(cls, units, object_id, ins, outs, sources, identity, dialects, goals, goal_files) -> "Foon":
+        """The FOON of ``units`` (with their input and output ids) without the duplicates: a
+        unit whose motion and sets of ids are an earlier unit's (the unit identity rule, on
+        ids). Two such units give the same outputs, so each one's first output has another
+        producer (or both have none): only those units are compared, by the hash of their
+        keys (``first``: hash -> position, ``more``: the rare others of an equal hash). When
+        nothing is dropped, the lists are the FOON's as they are."""
+        n = len(object_id)
+        producers = _incidence(outs, n)
+        first: dict[int, int] = {}
+        more: dict[int, list[int]] = {}
+        dropped: set[int] = set()
+        for p, (u, i, out) in enumerate(zip(units, ins, outs)):
+            if out and len(producers[out[0]]) == 1:
+                continue                         # the only unit giving this object: no twin
+            key = _unit_key(u, i, out)
+            h = hash(key)
+            k = first.get(h)
+            if k is not None:
+                if any(_unit_key(units[j], ins[j], outs[j]) == key for j in (k, *more.get(h, ()))):
+                    dropped.add(p)
+                    continue
+                more.setdefault(h, []).append(p)
+            else:
+                first[h] = p
+        if dropped:
+            kept = [p for p in range(len(units)) if p not in dropped]
+            units, ins, outs = [units[p] for p in kept], [ins[p] for p in kept], [outs[p] for p in kept]
+            producers = _incidence(outs, n)
+        return cls._assemble(units, object_id, ins, outs, producers, len(dropped), sources, identity, dialects,
+                             goals, goal_files)
+
+    @classmethod
+    def from_numbered(cls, parts: Iterable[tuple[list[FunctionalUnit], list[ObjectNode] | dict[ObjectNode, int],
+                                                 list[tuple[int, ...]], list[tuple[int, ...]]]],
+                      sources: Iterable[str] = (), *,
                       identity: str, dialects: Iterable[str] = (), goals: Iterable[ObjectNode] = (),
                       goal_files: dict[ObjectNode, str] | None = None) -> "Foon":
         """:meth:`from_units` for units whose objects are numbered already: each part is (units,
         the distinct objects under ``identity`` in order of first use, each unit's input ids,
         each unit's output ids), as the text reader gives them. The same FOON as
-        :meth:`from_units` of all the units, with each object compared once per part.
+        :meth:`from_units` of all the units, with each object compared once per part. The
+        objects may come as a dict (object -> its id, in id order); a lone part's dict becomes
+        the FOON's ``object_id`` (not copied: a million objects).
 
         >>> from foon_opt.model import ObjectNode as O, FunctionalUnit as U
         >>> cup, tea = O.make("cup", ["empty"]), O.make("cup", ingredients=["tea"])
@@ -98,14 +145,15 @@ class Foon:
         >>> f.unit_inputs, f.unit_outputs
         ([(0,)], [(1,)])
         """
+        parts = list(parts)
+        if len(parts) == 1 and isinstance(parts[0][1], dict):
+            units, object_id, ins, outs = parts[0]
+            return cls._kept(units, object_id, ins, outs, sources, identity, dialects, goals, goal_files)
         object_id: dict[ObjectNode, int] = {}
-        kept: list[FunctionalUnit] = []
+        all_units: list[FunctionalUnit] = []
         ins: list[tuple[int, ...]] = []
         outs: list[tuple[int, ...]] = []
-        seen: set[tuple] = set()
-        total = 0
         for units, objects, part_ins, part_outs in parts:
-            total += len(units)
             if object_id:
                 number = object_id.setdefault
                 new = [number(o, len(object_id)) for o in objects]
@@ -113,26 +161,21 @@ class Foon:
                 part_outs = [tuple(dict.fromkeys([new[j] for j in t])) for t in part_outs]
             else:
                 object_id = dict(zip(objects, range(len(objects))))
-            cls._keep_new(zip(units, part_ins, part_outs), seen, kept, ins, outs)
-        return cls._assemble(kept, object_id, ins, outs, total - len(kept), sources, identity, dialects, goals,
-                             goal_files)
+            all_units += units
+            ins += part_ins
+            outs += part_outs
+        return cls._kept(all_units, object_id, ins, outs, sources, identity, dialects, goals, goal_files)
 
     @classmethod
-    def _assemble(cls, kept, object_id, ins, outs, dropped, sources, identity, dialects, goals, goal_files):
-        prod: list[list[int]] = [[] for _ in object_id]
-        cons: list[list[int]] = [[] for _ in object_id]
-        for uid, (i, o) in enumerate(zip(ins, outs)):
-            for x in o:
-                prod[x].append(uid)
-            for x in i:
-                cons[x].append(uid)
+    def _assemble(cls, kept, object_id, ins, outs, producers, dropped, sources, identity, dialects, goals,
+                  goal_files):
         marked: dict[ObjectNode, str] = {}
         for g in goals:
             g = g.with_identity(identity)
             marked.setdefault(g, (goal_files or {}).get(g, ""))
-        return cls(kept, list(object_id), object_id, ins, outs,
-                   [tuple(p) for p in prod], [tuple(c) for c in cons], dropped, list(sources),
-                   identity, tuple(sorted(set(dialects))), list(marked), marked)
+        n = len(object_id)
+        return cls(kept, list(object_id), object_id, ins, outs, producers, _incidence(ins, n), dropped,
+                   list(sources), identity, tuple(sorted(set(dialects))), list(marked), marked)
 
     @classmethod
     def merge(cls, foons: Iterable["Foon"], identity: str | None = None) -> "Foon":
@@ -165,7 +208,8 @@ class Foon:
     @cached_property
     def motions(self) -> list[str]:
         """Distinct motion names (``*`` stripped), in first-use order."""
-        return list(dict.fromkeys(u.motion_name for u in self.units))
+        labels = dict.fromkeys(map(_MOTION, self.units))          # a few distinct labels, in order
+        return list(dict.fromkeys(m.rstrip("*").strip() for m in labels))
 
     @cached_property
     def by_label(self) -> dict[str, list[int]]:
@@ -190,7 +234,11 @@ class Foon:
     @cached_property
     def self_loops(self) -> list[int]:
         """Units that take an object (not a bare tool) and give it back unchanged."""
-        return [u for u, unit in enumerate(self.units) if unit.loop_objects]
+        units = self.units
+        # only a unit whose input and output ids meet can give an object back
+        meet = [u for u, i, o in zip(count(), self.unit_inputs, self.unit_outputs)
+                if o and (o[0] in i or len(o) > 1 and not set(i).isdisjoint(o))]
+        return [u for u in meet if units[u].loop_objects]
 
     def official_kitchen(self) -> frozenset[ObjectNode]:
         """The default kitchen of the official FOON code (FOON_API ``_findNodes_InputOnly``).
@@ -199,9 +247,19 @@ class Foon:
         state lines (plain, ``contains {..}`` and relation lines alike) have a word in
         :data:`OFFICIAL_RAW_STATES`; an object with no state line passes (FORMATS.md, section 5).
         """
-        return frozenset(o for i, o in enumerate(self.objects)
-                         if not self.producers[i] or (self.consumers[i] and all(l.word in OFFICIAL_RAW_STATES
-                                                                             for l in o.lines)))
+        raw: dict[int, bool] = {}      # by the lines tuple (readers share one among objects)
+        kitchen = []
+        for o, p, c in zip(self.objects, self.producers, self.consumers):
+            if not p:
+                kitchen.append(o)
+            elif c:
+                lines = o.lines
+                v = raw.get(id(lines))
+                if v is None:
+                    v = raw[id(lines)] = all(l.word in OFFICIAL_RAW_STATES for l in lines)
+                if v:
+                    kitchen.append(o)
+        return frozenset(kitchen)
 
     def cached(self, key, build):
         """A value derived from this FOON (compiled rules, planning arrays), built once."""
