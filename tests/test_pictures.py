@@ -225,11 +225,11 @@ def test_course_trees_that_cannot_run(course10_ctx, course10):
     """macaroni by H1: three units in a cycle; whipped cream by H1: units that need their own output."""
     mac = result_graph(course_tree(course10_ctx, course10[2], "macaroni", "h1"), course10_ctx)
     red = {n.title: n.alert for n in mac.nodes if n.kind == "motion" and n.alert}
-    assert set(red) == {"2. pick-and-place", "3. pour", "4. remove"}
-    assert all(a == "cycle: steps 2 -> 4 -> 3 -> 2" for a in red.values())
+    assert set(red) == {"1. pick-and-place", "3. pour", "4. remove"}     # H1's tree in its post-order
+    assert all(a == "cycle: steps 1 -> 4 -> 3 -> 1" for a in red.values())
     cream = result_graph(course_tree(course10_ctx, course10[2], "whipped cream", "h1"), course10_ctx)
     red = {n.title: n.alert for n in cream.nodes if n.kind == "motion" and n.alert}
-    assert "4. pour and blend" in red and "which only it makes" in red["4. pour and blend"]
+    assert "1. pour and blend" in red and "which only it makes" in red["1. pour and blend"]
     assert any("only the unit taking it makes it" in n.alert for n in cream.nodes if n.kind != "motion")
     assert "cannot run under course" in cream.caption
     # a tree that runs has no red at all
@@ -247,7 +247,7 @@ def test_cli_render_of_trees_that_cannot_run_warns_and_draws_red(capsys, tmp_pat
     rc, out, err = run(capsys, "render", "--tree", tree, "--data", d, "--goal", "macaroni", "-o", tmp_path / "t.dot")
     dot = (tmp_path / "t.dot").read_text()
     assert rc == 0 and "warning: the tree cannot run" in err and "drawn in file order" in dot
-    assert dot.count(f'fillcolor="{COLOURS["alert"][0]}"') == 3 and "cycle: steps 2 -&gt; 4 -&gt; 3 -&gt; 2" in dot
+    assert dot.count(f'fillcolor="{COLOURS["alert"][0]}"') == 3 and "cycle: steps 1 -&gt; 4 -&gt; 3 -&gt; 1" in dot
 
 
 # -- neighbourhoods ----------------------------------------------------------------------------------

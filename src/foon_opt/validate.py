@@ -11,6 +11,7 @@ from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from enum import Enum
 
+from .io.textlines import no_gc
 from .model import FunctionalUnit, ObjectNode
 from .planning.graphs import find_cycle
 from .planning.plans import run
@@ -146,6 +147,37 @@ def judge(units: Sequence[FunctionalUnit], needs: Sequence[Sequence[int]], outpu
     return ValidationReport(semantics, valid, n, order if valid else None, file_ok, goal_made, problems, remarks)
 
 
+def judge_tree(tree: Sequence[int], units: Sequence[FunctionalUnit], needs: Sequence[Sequence[int]],
+               outputs: Sequence[Sequence[int]], initial: Sequence[bool], goal: int,
+               obj: Callable[[int], ObjectNode], semantics: Semantics,
+               no_op: Sequence[bool] | None = None) -> ValidationReport:
+    """:func:`judge` for a tree given as unit ids ``tree`` into tables of a whole FOON: ``units``,
+    ``needs``, ``outputs`` and ``no_op`` are indexed by the FOON's unit ids (no per-tree copies).
+    The report's unit numbers are positions in ``tree``, as :func:`judge` gives them.
+
+    The tree is simulated in its own order first; only when that does not run are the tree's
+    rows copied out and handed to :func:`judge`, which looks for another order and explains.
+
+    >>> from foon_opt.model import ObjectNode as O, FunctionalUnit as U
+    >>> a, b, c = O.make("a"), O.make("b", ["cut"]), O.make("c", ["cooked"])
+    >>> units = [U((b,), "cook", (c,)), U((a,), "cut", (b,))]
+    >>> judge_tree([1, 0], units, [[1], [0]], [[2], [1]], [True, False, False], 2, [a, b, c].__getitem__,
+    ...            Semantics.STRICT).order
+    [0, 1]
+    >>> judge_tree([0, 1], units, [[1], [0]], [[2], [1]], [True, False, False], 2, [a, b, c].__getitem__,
+    ...            Semantics.STRICT).order
+    [1, 0]
+    """
+    n = len(tree)
+    # a repeated id runs again where it recurs, as judge() runs each position
+    fired, made = run(initial, needs, outputs, tree, in_order=True, once=False)
+    if len(fired) == n and (initial[goal] or goal in made):
+        if no_op is not None and True not in map(no_op.__getitem__, tree):
+            return ValidationReport(semantics, True, n, list(range(n)), True, True, [], [])
+    return judge([units[u] for u in tree], [needs[u] for u in tree], [outputs[u] for u in tree], initial,
+                 goal, obj, semantics, None if no_op is None else [no_op[u] for u in tree])
+
+
 def validate(units: Sequence[FunctionalUnit], kitchen: Iterable[ObjectNode], goal: ObjectNode,
              semantics: Semantics | str = Semantics.STRICT,
              utensils: frozenset[str] = frozenset()) -> ValidationReport:
@@ -166,19 +198,24 @@ def validate(units: Sequence[FunctionalUnit], kitchen: Iterable[ObjectNode], goa
     identity = next((o.identity for u in units for o in u.inputs), goal.identity)
     kitchen = {o.with_identity(identity) for o in kitchen}
     goal = goal.with_identity(identity)
-    ids: dict[ObjectNode, int] = {}
-    objects: list[ObjectNode] = []
-
-    def id_of(o: ObjectNode) -> int:
-        i = ids.get(o)
-        if i is None:
-            i = ids[o] = len(objects)
-            objects.append(o)
-        return i
-
-    every = rules.every_input_needed
-    needs = [[id_of(o) for o in (u.inputs if every else rules.needed_inputs(u))] for u in units]
-    outputs = [[id_of(o) for o in u.outputs] for u in units]
-    g = id_of(goal)
-    initial = [o in kitchen or rules.is_free(o) for o in objects]
-    return judge(units, needs, outputs, initial, g, objects.__getitem__, rules.semantics)
+    # The cycle collector is paused: the lists made here form no cycles, and on a large tree it
+    # would walk every live object of the process several times (measured: 45 % of the time on a
+    # 100k-unit chain). Objects are numbered by setdefault (one hash per occurrence).
+    with no_gc():
+        ids: dict[ObjectNode, int] = {}
+        number = ids.setdefault
+        every = rules.every_input_needed
+        needs = [[number(o, len(ids)) for o in (u.inputs if every else rules.needed_inputs(u))] for u in units]
+        outputs = [[number(o, len(ids)) for o in u.outputs] for u in units]
+        g = number(goal, len(ids))
+        objects = list(ids)
+        free = rules.is_free
+        initial = [free(o) for o in objects]
+        for o in kitchen:                   # the kitchen looked up in the tree, not each object in it
+            i = ids.get(o)
+            if i is not None:
+                initial[i] = True
+        # with every input needed, ids compare as the objects do: the no-op test on ints
+        same = [outs[0] in ins and set(ins) == set(outs) if outs else not ins
+                for ins, outs in zip(needs, outputs)] if every else None
+        return judge(units, needs, outputs, initial, g, objects.__getitem__, rules.semantics, same)

@@ -21,8 +21,8 @@ __all__ = ["run", "is_valid_plan", "execution_order", "runnable", "trim_plan", "
 
 
 def run(initial: Sequence[bool], inputs: Sequence[Sequence[int]], outputs: Sequence[Sequence[int]],
-        units: Iterable[int], *, in_order: bool = False) -> tuple[list[int], set[int]]:
-    """Fire ``units`` from the objects ``initial`` marks; the fired units and the objects made.
+        units: Iterable[int], *, in_order: bool = False, once: bool = True) -> tuple[list[int], set[int]]:
+    """Fire ``units`` from the objects ``initial`` marks; the fired units and what they made.
 
     Parameters
     ----------
@@ -35,11 +35,15 @@ def run(initial: Sequence[bool], inputs: Sequence[Sequence[int]], outputs: Seque
     in_order : bool
         True: run them in the order given and stop at the first that cannot run. False: run
         any unit that can run, the lowest id first, until none can.
+    once : bool
+        With ``in_order``, False runs a repeated unit again where it recurs (as the validator
+        runs the positions of a tree) and spares the de-duplication; ignored otherwise.
 
     Returns
     -------
     (list of int, set of int)
-        The units fired, in firing order, and the objects they made that were not at hand.
+        The units fired, in firing order, and every object they output (objects at hand
+        included: what is at hand after the run is ``initial`` or this set).
 
     Examples
     --------
@@ -51,25 +55,32 @@ def run(initial: Sequence[bool], inputs: Sequence[Sequence[int]], outputs: Seque
     """
     made: set[int] = set()
     fired: list[int] = []
+    # a range has no repeats: the de-duplicating dict is spared (the validator passes positions)
+    plan = units if type(units) is range or (in_order and not once) else dict.fromkeys(units)
     if in_order:
         add = made.add
-        for u in dict.fromkeys(units):
+        for u in plan:
+            # made first: inputs given without the objects at hand (the retrievers' trees) never
+            # look at `initial`
             for o in inputs[u]:
-                if not initial[o] and o not in made:
+                if o not in made and not initial[o]:
                     return fired, made
             fired.append(u)
             for o in outputs[u]:
-                if not initial[o]:
-                    add(o)
+                add(o)
         return fired, made
     # Each unit counts its distinct inputs not at hand; each such object lists the units that
     # wait for it. (A unit appends itself at most once per object: its own earlier append for
-    # that object is the list's last entry, since no other unit runs meanwhile.)
-    need: dict[int, int] = {}
-    waiting: dict[int, list[int]] = {}
+    # that object is the list's last entry, since no other unit runs meanwhile.) Positions
+    # 0..n-1 with about as many objects (the validator's case) keep both in lists, whose
+    # indexing is cheaper than a dict's hashing; ids into a large FOON keep dicts.
+    n = len(plan)
+    dense = type(plan) is range and plan.start == 0 and plan.step == 1 and len(initial) <= 4 * n + 64
+    need: dict[int, int] | list[int] = [0] * n if dense else {}
+    waiting: dict[int, list[int] | None] | list[list[int] | None] = [None] * len(initial) if dense else {}
+    wait_get = waiting.__getitem__ if dense else waiting.get
     heap: list[int] = []
-    wait_get = waiting.get
-    for u in dict.fromkeys(units):
+    for u in plan:
         k = 0
         for o in inputs[u]:
             if initial[o]:
@@ -87,16 +98,17 @@ def run(initial: Sequence[bool], inputs: Sequence[Sequence[int]], outputs: Seque
         else:
             heap.append(u)
     heapq.heapify(heap)
-    pop, push, add, wait_pop = heapq.heappop, heapq.heappush, made.add, waiting.pop
+    pop, push, add = heapq.heappop, heapq.heappush, made.add
     while heap:
         u = pop(heap)
         fired.append(u)
         for o in outputs[u]:
-            if o in made or initial[o]:
+            if o in made:
                 continue
             add(o)
-            woken = wait_pop(o, None)
+            woken = wait_get(o)            # nobody waits for an object at hand
             if woken is not None:
+                waiting[o] = None
                 for v in woken:
                     k = need[v] - 1
                     need[v] = k

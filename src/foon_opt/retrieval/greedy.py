@@ -13,22 +13,41 @@ from .context import Context
 
 
 def level_search(ctx: Context, goal: int, score: Sequence[float]) -> tuple[list[int] | None, dict, list[int]]:
-    """Breadth-first from the goal; each object not in the kitchen gets its lowest-score producer.
+    """From the goal, each object not in the kitchen gets its lowest-score producer.
 
     Ties go to the first producer in FOON order. Each object is explored once, each unit
-    taken once; the list of chosen units is reversed at the end, as in the paper.
-    Returns ``(unit ids or None, stats, dead objects)``.
+    taken once. Returns ``(unit ids or None, stats, dead objects)``; the units come in
+    post-order (a unit after the units that make its inputs), an execution order whenever
+    the chosen units do not wait on each other in a cycle.
+
+    The paper explores level by level and reverses the list of chosen units; the choice of
+    an object's producer does not depend on when the object is reached, so the units chosen
+    (and the objects explored, and the dead ones) are the same in any order of exploration.
+    Depth first gives the post-order for free, where the reversed level order is often no
+    execution order (a unit reached late may need an object whose producer was reached
+    early) and the validator would have to look for one.
+
+    >>> from foon_opt.retrieval.examples import tiny_context
+    >>> ctx, goal = tiny_context()
+    >>> level_search(ctx, goal, ctx.input_counts)[0]
+    [0, 1]
     """
     avail, producers, needs = ctx.available_list, ctx.foon.producers, ctx.needs
-    queue = [goal]
-    seen = {goal}
+    # An explicit stack of objects; ~u (a negative number) closes unit u once its inputs are done.
+    stack = [goal]
+    explored: set[int] = set()
     tree: list[int] = []
     in_tree: set[int] = set()
     dead: list[int] = []
-    head = 0
-    while head < len(queue):
-        o = queue[head]
-        head += 1
+    pop, push, explore, close = stack.pop, stack.append, explored.add, tree.append
+    while stack:
+        o = pop()
+        if o < 0:
+            close(~o)
+            continue
+        if o in explored:
+            continue
+        explore(o)
         if avail[o]:
             continue
         cands = producers[o]
@@ -36,21 +55,24 @@ def level_search(ctx: Context, goal: int, score: Sequence[float]) -> tuple[list[
             dead.append(o)
             continue
         best = cands[0]
-        for u in cands[1:]:
-            if score[u] < score[best]:
-                best = u
+        if len(cands) > 1:
+            low = score[best]
+            for u in cands[1:]:
+                if score[u] < low:
+                    best, low = u, score[u]
         if best in in_tree:
             continue
         in_tree.add(best)
-        tree.append(best)
-        for n in needs[best]:
-            if n not in seen:
-                seen.add(n)
-                queue.append(n)
-    stats = {"expanded": head, "levels": None}
+        push(~best)
+        for n in reversed(needs[best]):            # the first input's units come first
+            if n not in explored:
+                if avail[n]:
+                    explore(n)                     # at hand: nothing to wait for
+                else:
+                    push(n)
+    stats = {"expanded": len(explored), "levels": None}
     if dead:
         return None, stats, sorted(set(dead))
-    tree.reverse()
     return tree, stats, []
 
 

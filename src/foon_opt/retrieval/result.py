@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 from ..model import FunctionalUnit, ObjectNode
 from ..planning.status import Status
 from ..semantics import Semantics
-from ..validate import ValidationReport, judge
+from ..validate import ValidationReport, judge_tree
 
 __all__ = ["Result", "Status", "Validity", "finish", "result_text"]
 
@@ -24,7 +24,7 @@ class Validity(Mapping):
     def __getitem__(self, key) -> ValidationReport:
         rep = self._done.get(key)          # a Semantics is also its own value's key (a str enum)
         if rep is None:
-            s = Semantics.parse(key)
+            s = key if key.__class__ is Semantics else Semantics.parse(key)
             rep = self._done.get(s)
             if rep is None:
                 rep = self._done[s] = self._judge(s)
@@ -97,30 +97,36 @@ class Result:
 def finish(ctx, method: str, goal_id: int, status: Status, unit_ids: list[int], seconds: float,
            stats: dict | None = None, blockers: list[int] = (), message: str = "") -> Result:
     """Judge ``unit_ids`` by the validator (on the FOON's ids, under the context's semantics
-    now and the other one when asked) and put them in an execution order."""
+    now and the other one when asked) and put them in an execution order.
+
+    The retrievers hand their trees over in an execution order, so that the validator's plain
+    pass in the tree's order is the whole simulation; the validator does not rely on it (it
+    looks for an order itself when that pass stops), and the tree is reordered to what it found.
+    """
     foon = ctx.foon
     unit_ids = list(unit_ids)
-    units = list(map(foon.units.__getitem__, unit_ids))
+    semantics = ctx.semantics
 
-    def judge_under(semantics: Semantics) -> ValidationReport:
-        c = ctx.under(semantics)
-        return judge(units, list(map(c.missing_needs.__getitem__, unit_ids)),
-                     list(map(c.new_outputs.__getitem__, unit_ids)), c.available_list, goal_id,
-                     foon.objects.__getitem__, semantics, list(map(foon.no_ops.__getitem__, unit_ids)))
+    def judge_under(s: Semantics) -> ValidationReport:
+        c = ctx if s is semantics else ctx.under(s)
+        return judge_tree(unit_ids, foon.units, c.missing_needs, c.new_outputs, c.available_list, goal_id,
+                          foon.objects.__getitem__, s, foon.no_ops)
 
     validity = Validity(judge_under)
-    order = validity[ctx.semantics].order
-    if order is None and unit_ids:
-        other = next(s for s in Semantics if s is not ctx.semantics)
-        order = validity[other].order
-    if order is not None and order != sorted(order):
-        unit_ids = [unit_ids[i] for i in order]
-        units = [units[i] for i in order]
+    rep = validity[semantics]
+    units = list(map(foon.units.__getitem__, unit_ids))
+    if not rep.file_order_ok and unit_ids:
+        order = rep.order
+        if order is None:
+            order = validity[next(s for s in Semantics if s is not semantics)].order
+        if order is not None and order != sorted(order):
+            unit_ids = [unit_ids[i] for i in order]
+            units = [units[i] for i in order]
     reliability = math.prod(map(ctx.rates.__getitem__, unit_ids)) if unit_ids else 1.0
     return Result(method, foon.objects[goal_id], status, unit_ids, units, reliability,
-                  sum(map(ctx.input_counts.__getitem__, unit_ids)), seconds, ctx.semantics, validity,
+                  sum(map(ctx.input_counts.__getitem__, unit_ids)), seconds, semantics, validity,
                   {k: v for k, v in stats.items() if v is not None and v != ""} if stats else {},
-                  list(map(foon.objects.__getitem__, blockers)), message)
+                  list(map(foon.objects.__getitem__, blockers)) if blockers else [], message)
 
 
 def result_text(res: Result, recipe=None) -> str:
