@@ -205,8 +205,12 @@ def validate(units: Sequence[FunctionalUnit], kitchen: Iterable[ObjectNode], goa
         ids: dict[ObjectNode, int] = {}
         number = ids.setdefault
         every = rules.every_input_needed
-        needs = [[number(o, len(ids)) for o in (u.inputs if every else rules.needed_inputs(u))] for u in units]
-        outputs = [[number(o, len(ids)) for o in u.outputs] for u in units]
+        needs: list[list[int]] = []
+        outputs: list[list[int]] = []
+        need, out = needs.append, outputs.append
+        for u in units:                     # each unit visited once (a cache miss on a shuffled tree)
+            need([number(o, len(ids)) for o in (u.inputs if every else rules.needed_inputs(u))])
+            out([number(o, len(ids)) for o in u.outputs])
         g = number(goal, len(ids))
         objects = list(ids)
         free = rules.is_free

@@ -70,15 +70,18 @@ def run(initial: Sequence[bool], inputs: Sequence[Sequence[int]], outputs: Seque
                 add(o)
         return fired, made
     # Each unit counts its distinct inputs not at hand; each such object lists the units that
-    # wait for it. (A unit appends itself at most once per object: its own earlier append for
-    # that object is the list's last entry, since no other unit runs meanwhile.) Positions
-    # 0..n-1 with about as many objects (the validator's case) keep both in lists, whose
-    # indexing is cheaper than a dict's hashing; ids into a large FOON keep dicts.
+    # wait for it: one unit as a plain int (the common case: no list to make), several in a list.
+    # (A unit adds itself at most once per object: its own earlier entry for that object is the
+    # last one, since no other unit registers meanwhile.) `need` holds the count minus one, so a
+    # unit that waits for one object needs no entry. Positions 0..n-1 with about as many objects
+    # (the validator's case) keep both in lists, whose indexing is cheaper than a dict's hashing;
+    # ids into a large FOON keep dicts.
     n = len(plan)
     dense = type(plan) is range and plan.start == 0 and plan.step == 1 and len(initial) <= 4 * n + 64
     need: dict[int, int] | list[int] = [0] * n if dense else {}
-    waiting: dict[int, list[int] | None] | list[list[int] | None] = [None] * len(initial) if dense else {}
+    waiting: dict | list = [None] * len(initial) if dense else {}
     wait_get = waiting.__getitem__ if dense else waiting.get
+    need_get = need.__getitem__ if dense else need.get
     heap: list[int] = []
     for u in plan:
         k = 0
@@ -87,15 +90,19 @@ def run(initial: Sequence[bool], inputs: Sequence[Sequence[int]], outputs: Seque
                 continue
             w = wait_get(o)
             if w is None:
-                waiting[o] = [u]
+                waiting[o] = u
+            elif w.__class__ is int:
+                if w == u:
+                    continue
+                waiting[o] = [w, u]
             elif w[-1] == u:
                 continue
             else:
                 w.append(u)
             k += 1
-        if k:
-            need[u] = k
-        else:
+        if k > 1:
+            need[u] = k - 1
+        elif not k:
             heap.append(u)
     heapq.heapify(heap)
     pop, push, add = heapq.heappop, heapq.heappush, made.add
@@ -106,14 +113,22 @@ def run(initial: Sequence[bool], inputs: Sequence[Sequence[int]], outputs: Seque
             if o in made:
                 continue
             add(o)
-            woken = wait_get(o)            # nobody waits for an object at hand
-            if woken is not None:
-                waiting[o] = None
-                for v in woken:
-                    k = need[v] - 1
-                    need[v] = k
-                    if not k:
-                        push(heap, v)
+            w = wait_get(o)               # nobody waits for an object at hand
+            if w is None:
+                continue
+            if w.__class__ is int:
+                k = need_get(w)
+                if k:
+                    need[w] = k - 1
+                else:
+                    push(heap, w)
+                continue
+            for v in w:
+                k = need_get(v)
+                if k:
+                    need[v] = k - 1
+                else:
+                    push(heap, v)
     return fired, made
 
 
