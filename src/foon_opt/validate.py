@@ -125,15 +125,16 @@ def judge(units: Sequence[FunctionalUnit], needs: Sequence[Sequence[int]], outpu
                     continue
                 makers = made_by.get(o, [])
                 others = [j for j in makers if j != i]
+                if others:                  # (the common case on a long cycle: no message to write)
+                    waits.setdefault(i, []).extend(others)
+                    continue
                 what = f"unit {i + 1} ({units[i].motion}) needs {obj(o).describe()}, which "
                 if not makers:
                     problems.append(Issue(IssueKind.MISSING, what + "is neither in the kitchen nor made by "
                                           "another unit of the tree", (i,), (obj(o),)))
-                elif not others:
+                else:
                     problems.append(Issue(IssueKind.NEEDS_OWN_OUTPUT, what + "only it makes itself", (i,),
                                           (obj(o),)))
-                else:
-                    waits.setdefault(i, []).extend(others)
         blocked = any(p.kind in (IssueKind.MISSING, IssueKind.NEEDS_OWN_OUTPUT) for p in problems)
         cycle = [] if blocked else find_cycle(waits)
         if cycle:
