@@ -215,7 +215,7 @@ def validate(units: Sequence[FunctionalUnit], kitchen: Iterable[ObjectNode], goa
         g = number(goal, len(ids))
         objects = list(ids)
         free = rules.is_free
-        initial = [free(o) for o in objects]
+        initial = list(map(free, objects))
         for o in kitchen:                   # the kitchen looked up in the tree, not each object in it
             i = ids.get(o)
             if i is not None:
