@@ -21,8 +21,8 @@ __all__ = ["run", "is_valid_plan", "execution_order", "runnable", "trim_plan", "
 
 
 def run(initial: Sequence[bool], inputs: Sequence[Sequence[int]], outputs: Sequence[Sequence[int]],
-        units: Iterable[int], *, in_order: bool = False) -> tuple[list[int], set[int]]:
-    """Fire ``units`` from the objects ``initial`` marks; the fired units and the objects made.
+        units: Iterable[int], *, in_order: bool = False, once: bool = True) -> tuple[list[int], set[int]]:
+    """Fire ``units`` from the objects ``initial`` marks; the fired units and what they made.
 
     Parameters
     ----------
@@ -35,11 +35,15 @@ def run(initial: Sequence[bool], inputs: Sequence[Sequence[int]], outputs: Seque
     in_order : bool
         True: run them in the order given and stop at the first that cannot run. False: run
         any unit that can run, the lowest id first, until none can.
+    once : bool
+        With ``in_order``, False runs a repeated unit again where it recurs (as the validator
+        runs the positions of a tree) and spares the de-duplication; ignored otherwise.
 
     Returns
     -------
     (list of int, set of int)
-        The units fired, in firing order, and the objects they made that were not at hand.
+        The units fired, in firing order, and every object they output (objects at hand
+        included: what is at hand after the run is ``initial`` or this set).
 
     Examples
     --------
@@ -51,57 +55,80 @@ def run(initial: Sequence[bool], inputs: Sequence[Sequence[int]], outputs: Seque
     """
     made: set[int] = set()
     fired: list[int] = []
+    # a range has no repeats: the de-duplicating dict is spared (the validator passes positions)
+    plan = units if type(units) is range or (in_order and not once) else dict.fromkeys(units)
     if in_order:
         add = made.add
-        for u in dict.fromkeys(units):
+        for u in plan:
+            # made first: inputs given without the objects at hand (the retrievers' trees) never
+            # look at `initial`
             for o in inputs[u]:
-                if not initial[o] and o not in made:
+                if o not in made and not initial[o]:
                     return fired, made
             fired.append(u)
             for o in outputs[u]:
-                if not initial[o]:
-                    add(o)
+                add(o)
         return fired, made
     # Each unit counts its distinct inputs not at hand; each such object lists the units that
-    # wait for it. (A unit appends itself at most once per object: its own earlier append for
-    # that object is the list's last entry, since no other unit runs meanwhile.)
-    need: dict[int, int] = {}
-    waiting: dict[int, list[int]] = {}
+    # wait for it: one unit as a plain int (the common case: no list to make), several in a list.
+    # (A unit adds itself at most once per object: its own earlier entry for that object is the
+    # last one, since no other unit registers meanwhile.) `need` holds the count minus one, so a
+    # unit that waits for one object needs no entry. Positions 0..n-1 with about as many objects
+    # (the validator's case) keep both in lists, whose indexing is cheaper than a dict's hashing;
+    # ids into a large FOON keep dicts.
+    n = len(plan)
+    dense = type(plan) is range and plan.start == 0 and plan.step == 1 and len(initial) <= 4 * n + 64
+    need: dict[int, int] | list[int] = [0] * n if dense else {}
+    waiting: dict | list = [None] * len(initial) if dense else {}
+    wait_get = waiting.__getitem__ if dense else waiting.get
+    need_get = need.__getitem__ if dense else need.get
     heap: list[int] = []
-    wait_get = waiting.get
-    for u in dict.fromkeys(units):
+    for u in plan:
         k = 0
         for o in inputs[u]:
             if initial[o]:
                 continue
             w = wait_get(o)
             if w is None:
-                waiting[o] = [u]
+                waiting[o] = u
+            elif w.__class__ is int:
+                if w == u:
+                    continue
+                waiting[o] = [w, u]
             elif w[-1] == u:
                 continue
             else:
                 w.append(u)
             k += 1
-        if k:
-            need[u] = k
-        else:
+        if k > 1:
+            need[u] = k - 1
+        elif not k:
             heap.append(u)
     heapq.heapify(heap)
-    pop, push, add, wait_pop = heapq.heappop, heapq.heappush, made.add, waiting.pop
+    pop, push, add = heapq.heappop, heapq.heappush, made.add
     while heap:
         u = pop(heap)
         fired.append(u)
         for o in outputs[u]:
-            if o in made or initial[o]:
+            if o in made:
                 continue
             add(o)
-            woken = wait_pop(o, None)
-            if woken is not None:
-                for v in woken:
-                    k = need[v] - 1
-                    need[v] = k
-                    if not k:
-                        push(heap, v)
+            w = wait_get(o)               # nobody waits for an object at hand
+            if w is None:
+                continue
+            if w.__class__ is int:
+                k = need_get(w)
+                if k:
+                    need[w] = k - 1
+                else:
+                    push(heap, w)
+                continue
+            for v in w:
+                k = need_get(v)
+                if k:
+                    need[v] = k - 1
+                else:
+                    push(heap, v)
     return fired, made
 
 
