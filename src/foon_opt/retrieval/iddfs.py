@@ -173,38 +173,44 @@ def depth_levels(avail: Sequence[bool], needs: Sequence[Sequence[int]], outputs:
     users: dict[int, list[int]] = {}
     waiting: dict[int, int] = {}
     buckets: list[list[int]] = [[]]
+    ready: list[int] = []
     for u in units:
-        distinct = set(needs[u])
+        ins = needs[u]
+        distinct = ins if len(ins) < 2 else set(ins)      # one input (a chain's units): no set to build
         waiting[u] = len(distinct)
+        if not distinct:
+            ready.append(u)
         for o in distinct:
-            users.setdefault(o, []).append(u)
+            if o in users:
+                users[o].append(u)
+            else:
+                users[o] = [u]
             if avail[o] and o not in level:
                 level[o] = 0
                 buckets[0].append(o)
 
-    def fire(u: int, at: int) -> None:
-        for o in outputs[u]:
-            if level.get(o, at + 2) > at + 1 and o not in needs[u]:   # a unit's own output never serves itself
-                level[o] = at + 1
-                while len(buckets) <= at + 1:
-                    buckets.append([])
-                buckets[at + 1].append(o)
-
-    for u in units:
-        if waiting[u] == 0:
-            fire(u, 0)
     settled: set[int] = set()
-    at = 0
+    at, fired = 0, ready         # the units whose inputs' largest level is `at`
     while at < len(buckets):
         for o in buckets[at]:
             if o in settled or level[o] != at:
                 continue
             settled.add(o)
             for u in users.get(o, ()):
-                waiting[u] -= 1
-                if waiting[u] == 0:       # o is its last input to settle: its inputs' largest level is `at`
-                    fire(u, at)
+                left = waiting[u] - 1
+                waiting[u] = left
+                if left == 0:            # o is its last input to settle: its inputs' largest level is `at`
+                    fired.append(u)
         at += 1
+        for u in fired:              # their outputs are made at level `at` (never serving the unit itself)
+            ins = needs[u]
+            for o in outputs[u]:
+                if level.get(o, at + 1) > at and o not in ins:
+                    level[o] = at
+                    if len(buckets) <= at:
+                        buckets.append([])
+                    buckets[at].append(o)
+        fired = []
     return level
 
 
@@ -234,44 +240,43 @@ def iddfs_full(ctx: Context, goal: int, max_depth: int | None = None) -> tuple[l
         return None, stats, []
     depth = level[goal]
     stats["depth"] = depth
-    choice: dict[tuple[int, int], int] = {}
 
     def choose(o: int, r: int) -> int:
         """The first unit in FOON order that makes ``o`` from inputs solvable within ``r - 1``."""
-        key = (o, r)
-        if key not in choice:
-            choice[key] = next(u for u in producers[o]
-                               if o not in needs[u] and all(level.get(n, inf) <= r - 1 for n in needs[u]))
-        return choice[key]
+        for u in producers[o]:
+            ins = needs[u]
+            if o not in ins and all(level.get(n, inf) < r for n in ins):
+                return u
+        raise RuntimeError(f"internal error: no producer of object {o} within depth {r - 1}")   # levels say one exists
 
     tree: list[int] = []
     in_tree: set[int] = set()
     done: set[int] = set()
     on_path: set[int] = set()
-    # The post-order walk of the bound-by-bound search, with an explicit stack of
-    # [object, remaining depth, chosen unit, next input]: an object already made elsewhere in
-    # the tree is reused, unless it is an ancestor.
-    stack: list[list[int]] = []
-
-    def enter(o: int, r: int) -> None:
-        if avail[o] or (o in done and o not in on_path):
-            return
-        on_path.add(o)
-        stack.append([o, r, choose(o, r), 0])
-
-    enter(goal, depth)
+    # The post-order walk of the bound-by-bound search, with an explicit stack of (object,
+    # remaining depth) to enter and (object, ~unit) to leave; a unit's inputs are pushed in
+    # reverse, so each is entered after the ones before it are done, as the recursion does.
+    # An object is entered once (no choice is cached): one already made elsewhere in the tree
+    # is reused, unless it is an ancestor, which is entered again with less depth left.
+    stack: list[tuple[int, int]] = [(goal, depth)]
     while stack:
-        frame = stack[-1]
-        o, r, u, i = frame
-        ins = needs[u]
-        if i < len(ins):
-            frame[3] = i + 1
-            enter(ins[i], r - 1)
+        o, r = stack.pop()
+        if r < 0:                                  # leaving o, made by unit ~r
+            on_path.discard(o)
+            done.add(o)
+            u = ~r
+            if u not in in_tree:
+                in_tree.add(u)
+                tree.append(u)
             continue
-        stack.pop()
-        on_path.discard(o)
-        done.add(o)
-        if u not in in_tree:
-            in_tree.add(u)
-            tree.append(u)
+        if avail[o] or (o in done and o not in on_path):
+            continue
+        on_path.add(o)
+        u = choose(o, r)
+        stack.append((o, ~u))
+        ins = needs[u]
+        if len(ins) == 1:
+            stack.append((ins[0], r - 1))
+        else:
+            stack += [(n, r - 1) for n in reversed(ins)]
     return tree, stats, []
