@@ -33,6 +33,7 @@ import numpy as np
 from .bounds import backward_relevant, forward_reachable
 from .knuth import cheapest_tree, check_costs
 from .driver import Solution, lexicographic
+from .improve import improve_plan
 from .hitting_set import (Landmarks, exact_hitting_set, extend_hitting_set, greedy_hitting_set, minimal_landmark,
                           reach)
 from .landmarks import LANDMARK_MAX_UNITS
@@ -40,6 +41,7 @@ from .limits import Deadline, Limits
 from .lmcut import LMCUT_MAX_WORK, lmcut
 from .plans import is_valid_plan, plan_cost, trim_plan
 from .problem import PlanningProblem
+from .relaxation import LP_MAX_UNITS, lp_guided_costs, reachability_lp
 from .proof import PROOF_TOL, closes, gap, is_integral
 from .solvers import Outcome
 from .status import Status
@@ -55,6 +57,8 @@ IHS_MIP_BACKEND = "highs"
 #: Tasks above this many units get an exact hitting set at the start and whenever the number of
 #: landmarks has doubled, not only when the greedy set becomes a plan.
 EARLY_EXACT_UNITS = 3000
+#: The share of the time left that local search may spend on the first plan of a large task.
+IMPROVE_SHARE = 0.3
 
 
 @dataclass
@@ -152,9 +156,11 @@ class _Search:
             out.bound = max(out.bound, self.offset + sum(c for c, x in zip(self.local, chosen) if x))
         return chosen if ans.outcome is Outcome.OPTIMAL else None
 
-    def run(self, seeds: list[list[int]], lower: float, plans: list[list[int] | None]) -> _Run:
+    def run(self, seeds: list[list[int]], lower: float, plans: list[list[int] | None],
+            lower_proof: str = "proved by LM-cut bound") -> _Run:
         """The loop from the landmarks ``seeds`` and a lower bound ``lower`` of the task left
-        (without :attr:`offset`), and known plans (global)."""
+        (without :attr:`offset`; ``lower_proof`` names it), and known plans (global; the first
+        valid cheapest one names the source)."""
         out, task, dl = self.out, self.task, self.deadline
         out.bound = self.offset + lower
         for s in seeds:
@@ -162,7 +168,7 @@ class _Search:
         for p in plans:
             self.offer(p, "cheapest_tree")
         if self.closed():
-            out.proof = "proved by LM-cut bound"
+            out.proof = lower_proof
             return self.finish(Status.OPTIMAL)
         approximate = not self.rows               # a cap cannot be kept by the greedy sets
         H = greedy_hitting_set(self.landmarks, self.local) if approximate else None
@@ -224,6 +230,40 @@ def _lmcut(task: LocalTask, costs: np.ndarray, deadline: Deadline) -> tuple[list
     budget = math.inf if deadline.end is not None else 25 * LMCUT_MAX_WORK
     cut = lmcut(task, task.local_costs(costs), deadline, max_work=budget)
     return cut.landmarks, cut.value, time.perf_counter() - t0
+
+
+def _large_task_start(problem: PlanningProblem, task: LocalTask, c: np.ndarray, units: np.ndarray,
+                      first: list[int] | None, lower: float, deadline: Deadline
+                      ) -> tuple[list[list[int] | None], float, str]:
+    """Plans and a bound for the loop to start from; more than Knuth and LM-cut on large tasks.
+
+    Above :data:`EARLY_EXACT_UNITS` units: the reachability LP (:mod:`.relaxation`, up to
+    :data:`~.relaxation.LP_MAX_UNITS` units) when it beats LM-cut, Knuth's tree on costs the LP
+    makes cheap, and local search (:func:`~.improve.improve_plan`) on the best of them for at
+    most :data:`IMPROVE_SHARE` of the time left: on uniform 1e4 (item 1983) LM-cut gives 42, the
+    LP 72.6, the hitting sets 65 after 60 s; Knuth's 117 units go down to 100.
+    """
+    plans, proof = [first], "proved by LM-cut bound"
+    if task.k <= EARLY_EXACT_UNITS or first is None:
+        return plans, lower, proof
+    local = task.local_costs(c)
+    if task.k <= LP_MAX_UNITS:
+        value, x = reachability_lp(task, local, deadline)
+        if value is not None:
+            if value > lower:
+                lower, proof = value, "proved by LP bound"
+            guided = c.copy()
+            guided[task.units] = lp_guided_costs(c[task.units], x)
+            found = cheapest_tree(problem, guided, allowed=units)
+            if found is not None:
+                plans.append(found[1])
+    start = min((p for p in plans if p is not None), key=lambda p: (plan_cost(c, p), len(p)))
+    if closes(plan_cost(c, start), plan_cost(c, task.base) + lower, is_integral(np.asarray(local))):
+        return plans, lower, proof
+    left = deadline.remaining()
+    share = None if left is None else Deadline(IMPROVE_SHARE * left, deadline.mip_gap)
+    plans.append(improve_plan(problem, c, start, units, share))
+    return plans, lower, proof
 
 
 def _prepare(problem: PlanningProblem, units: np.ndarray, deadline: Deadline) -> tuple[LocalTask, list[list[int]]]:
@@ -306,7 +346,9 @@ def solve_ihs(problem: PlanningProblem, costs, secondary=None, limits: Limits | 
     else:
         seeds, lower, lm_seconds = _lmcut(task, c, deadline)
         lm_value = plan_cost(c, task.base) + lower
-        run = _Search(task, c, deadline, landmarks, [], backend).run(landmark_seeds + seeds, lower, [first_plan])
+        plans, lower, lower_proof = _large_task_start(problem, task, c, units, first_plan, lower, deadline)
+        run = _Search(task, c, deadline, landmarks, [], backend).run(landmark_seeds + seeds, lower, plans,
+                                                                     lower_proof)
     runs = [run]
     plan, status, proof = run.plan, run.status, run.proof
     if c2 is not None and plan is not None and status in (Status.OPTIMAL, Status.TIME_LIMIT, Status.FEASIBLE):
