@@ -57,8 +57,13 @@ IHS_MIP_BACKEND = "highs"
 #: Tasks above this many units get an exact hitting set at the start and whenever the number of
 #: landmarks has doubled, not only when the greedy set becomes a plan.
 EARLY_EXACT_UNITS = 3000
-#: The share of the time left that local search may spend on the first plan of a large task.
+#: The share of the time left that local search may spend on the first plan of a large task
+#: (up to :data:`~.relaxation.LP_MAX_UNITS` units; the hitting-set loop gets the rest).
 IMPROVE_SHARE = 0.3
+#: The same above :data:`~.relaxation.LP_MAX_UNITS` units, where the loop raised no bound above
+#: LM-cut's in a minute (uniform 1e5: 175-187 landmarks, the bound LM-cut's on all four hard
+#: goals) while local search took item 23355 from 55 units to 34.
+IMPROVE_SHARE_HUGE = 0.8
 
 
 @dataclass
@@ -233,22 +238,23 @@ def _lmcut(task: LocalTask, costs: np.ndarray, deadline: Deadline) -> tuple[list
 
 
 def _large_task_start(problem: PlanningProblem, task: LocalTask, c: np.ndarray, units: np.ndarray,
-                      first: list[int] | None, lower: float, deadline: Deadline
+                      first: list[int] | None, lower: float, deadline: Deadline, landmarks: list[list[int]]
                       ) -> tuple[list[list[int] | None], float, str]:
     """Plans and a bound for the loop to start from; more than Knuth and LM-cut on large tasks.
 
     Above :data:`EARLY_EXACT_UNITS` units: the reachability LP (:mod:`.relaxation`, up to
     :data:`~.relaxation.LP_MAX_UNITS` units) when it beats LM-cut, Knuth's tree on costs the LP
     makes cheap, and local search (:func:`~.improve.improve_plan`) on the best of them for at
-    most :data:`IMPROVE_SHARE` of the time left: on uniform 1e4 (item 1983) LM-cut gives 42, the
-    LP 72.6, the hitting sets 65 after 60 s; Knuth's 117 units go down to 100.
+    most :data:`IMPROVE_SHARE` of the time left (:data:`IMPROVE_SHARE_HUGE` above the LP's size):
+    on uniform 1e4 (item 1983) LM-cut gives 42, the LP with LM-cut's cuts 75.0, the hitting
+    sets alone 65 after 60 s; Knuth's 117 units go down to 100.
     """
     plans, proof = [first], "proved by LM-cut bound"
     if task.k <= EARLY_EXACT_UNITS or first is None:
         return plans, lower, proof
     local = task.local_costs(c)
     if task.k <= LP_MAX_UNITS:
-        value, x = reachability_lp(task, local, deadline)
+        value, x = reachability_lp(task, local, deadline, landmarks)
         if value is not None:
             if value > lower:
                 lower, proof = value, "proved by LP bound"
@@ -261,7 +267,8 @@ def _large_task_start(problem: PlanningProblem, task: LocalTask, c: np.ndarray, 
     if closes(plan_cost(c, start), plan_cost(c, task.base) + lower, is_integral(np.asarray(local))):
         return plans, lower, proof
     left = deadline.remaining()
-    share = None if left is None else Deadline(IMPROVE_SHARE * left, deadline.mip_gap)
+    part = IMPROVE_SHARE if task.k <= LP_MAX_UNITS else IMPROVE_SHARE_HUGE
+    share = None if left is None else Deadline(part * left, deadline.mip_gap)
     plans.append(improve_plan(problem, c, start, units, share))
     return plans, lower, proof
 
@@ -346,7 +353,8 @@ def solve_ihs(problem: PlanningProblem, costs, secondary=None, limits: Limits | 
     else:
         seeds, lower, lm_seconds = _lmcut(task, c, deadline)
         lm_value = plan_cost(c, task.base) + lower
-        plans, lower, lower_proof = _large_task_start(problem, task, c, units, first_plan, lower, deadline)
+        plans, lower, lower_proof = _large_task_start(problem, task, c, units, first_plan, lower, deadline,
+                                                      landmark_seeds + seeds)
         run = _Search(task, c, deadline, landmarks, [], backend).run(landmark_seeds + seeds, lower, plans,
                                                                      lower_proof)
     runs = [run]

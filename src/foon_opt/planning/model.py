@@ -210,7 +210,7 @@ class MilpModel:
 
 
 def build_model(problem: PlanningProblem, units: np.ndarray | None = None,
-                landmarks: bool = True, deadline=None, t_max: int | None = None) -> MilpModel:
+                landmarks: bool = True, deadline=None) -> MilpModel:
     """Assemble the first-achiever IP of the goal over the given (pruned) units.
 
     Parameters
@@ -267,7 +267,7 @@ def build_model(problem: PlanningProblem, units: np.ndarray | None = None,
     p, q = pair_unit.size, in_unit.size
     goal_index = int(np.searchsorted(objects, problem.goal))
 
-    t_max = int(max(1, min(k, m) if t_max is None else min(k, m, t_max)))
+    t_max = int(max(1, min(k, m)))
     big_m = float(t_max + 1)
     ox, of, orr, otu, oto = 0, k, k + p, k + p + m, 2 * k + p + m
     n = 2 * k + p + 2 * m

@@ -54,14 +54,14 @@ def _matrix(task: LocalTask) -> sp.csr_matrix:
     return sp.csr_matrix((vals, (rows, cols)), shape=(m + q, k + m))
 
 
-def _solve(A: sp.csr_matrix, c: np.ndarray, lb: np.ndarray, ub: np.ndarray, deadline: Deadline
+def _solve(A: sp.csr_matrix, b: np.ndarray, c: np.ndarray, lb: np.ndarray, ub: np.ndarray, deadline: Deadline
            ) -> tuple[np.ndarray, np.ndarray] | None:
-    """HiGHS's primal and row duals of ``min c z, A z <= 0, lb <= z <= ub``; None if not optimal."""
+    """HiGHS's primal and row duals of ``min c z, A z <= b, lb <= z <= ub``; None if not optimal."""
     n, rows = A.shape[1], A.shape[0]
     csc = A.tocsc()
     csc.sort_indices()
     arrays = {"shape": np.array(csc.shape), "start": csc.indptr, "index": csc.indices, "value": csc.data,
-              "b": np.zeros(rows), "c": c, "lb": lb, "ub": ub, "integer": np.zeros(n, dtype=np.int32)}
+              "b": b, "c": c, "lb": lb, "ub": ub, "integer": np.zeros(n, dtype=np.int32)}
     options: dict = {"solver": "simplex"}
     left = deadline.for_solver()
     if left is not None:
@@ -82,9 +82,14 @@ def _solve(A: sp.csr_matrix, c: np.ndarray, lb: np.ndarray, ub: np.ndarray, dead
     return x, y
 
 
-def reachability_lp(task: LocalTask, cost: list[float], deadline: Deadline | None = None
-                    ) -> tuple[float | None, np.ndarray | None]:
+def reachability_lp(task: LocalTask, cost: list[float], deadline: Deadline | None = None,
+                    landmarks=()) -> tuple[float | None, np.ndarray | None]:
     """The reachability LP's bound on ``task`` under local unit costs, and its ``x``.
+
+    ``landmarks`` (lists of local units, e.g. LM-cut's cuts) join as rows ``sum x_u >= 1``:
+    the LP lets cycles support each other fractionally, which a landmark cuts off (uniform
+    1e4, item 1983: 72.6 alone, 75.0 with LM-cut's 42 cuts; more cuts, separated by a
+    min cut in the justification graph, crept to 75.4 in 200 s: not worth it).
 
     Returns ``(None, None)`` when the solver gave no proved optimum (time limit, failure).
 
@@ -98,17 +103,26 @@ def reachability_lp(task: LocalTask, cost: list[float], deadline: Deadline | Non
     >>> bound, x = reachability_lp(t, t.local_costs([2, 3, 1, 1]))
     >>> round(bound, 6), (x > 0.5).tolist()
     (4.0, [True, False, True, True])
+    >>> round(reachability_lp(t, t.local_costs([2, 3, 1, 1]), landmarks=[[0, 1], [2]])[0], 6)
+    4.0
     """
     k, m = task.k, task.m
     A = _matrix(task)
     c = np.concatenate([np.asarray(cost, dtype=float), np.zeros(m)])
     lb, ub = np.zeros(k + m), np.ones(k + m)
     lb[k + task.goal] = 1.0
-    got = _solve(A, c, lb, ub, deadline or Deadline())
+    b = np.zeros(A.shape[0])
+    landmarks = [sorted(set(int(u) for u in L)) for L in landmarks]
+    if landmarks:
+        rows = np.repeat(np.arange(len(landmarks)), [len(L) for L in landmarks])
+        cols = np.fromiter((u for L in landmarks for u in L), dtype=np.int64, count=rows.size)
+        cuts = sp.csr_matrix((-np.ones(rows.size), (rows, cols)), shape=(len(landmarks), k + m))
+        A, b = sp.vstack([A, cuts]).tocsr(), np.concatenate([b, -np.ones(len(landmarks))])
+    got = _solve(A, b, c, lb, ub, deadline or Deadline())
     if got is None:
         return None, None
     x, y = got
-    return max(0.0, dual_bound(A, np.zeros(A.shape[0]), c, lb, ub, y)), np.clip(x[:k], 0.0, 1.0)
+    return max(0.0, dual_bound(A, b, c, lb, ub, y)), np.clip(x[:k], 0.0, 1.0)
 
 
 def dual_bound(A: sp.csr_matrix, b: np.ndarray, c: np.ndarray, lb: np.ndarray, ub: np.ndarray,
