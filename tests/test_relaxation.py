@@ -24,23 +24,27 @@ from foon_opt.planning.relaxation import dual_bound, reachability_lp
 from foon_opt.planning.task import local_task
 
 
-def _solvable(problem, c):
-    if problem.initial[problem.goal]:
-        return None
-    return brute_force(problem, c)
-
-
-@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(small_problems(), st.lists(st.integers(0, 4), min_size=8, max_size=8))
-def test_reachability_lp_never_passes_the_optimum(problem, ints):
+def _solvable(problem, ints):
+    """The costs and the brute-force optimum, or None for a trivial or unreachable goal."""
     c = np.array(ints[: problem.n_units], dtype=float)
-    bf = _solvable(problem, c)
+    return c, None if problem.initial[problem.goal] else brute_force(problem, c)
+
+
+@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(small_problems(), st.lists(st.integers(0, 4), min_size=8, max_size=8))
+def test_lp_bound_below_and_local_search_above_the_optimum(problem, ints):
+    """The LP never passes the optimum; local search keeps a valid plan, never dearer."""
+    c, bf = _solvable(problem, ints)
     if bf is None:
         return
     task = local_task(problem)
     bound, x = reachability_lp(task, task.local_costs(c))
     assert bound is not None and x is not None and x.shape == (task.k,)
     assert 0.0 <= bound <= bf[0][0] + 1e-7
+    start = cheapest_tree(problem, c)[1]
+    better = improve_plan(problem, c, start)
+    assert is_valid_plan(problem, better)
+    assert bf[0][0] - 1e-9 <= plan_cost(c, better) <= plan_cost(c, start) + 1e-9
 
 
 def test_the_lp_bound_meets_a_chain_with_a_shared_input():
@@ -58,19 +62,6 @@ def test_dual_bound_is_weak_duality_for_any_duals():
     for y in ([-2.0, -1.0], [0.0, 0.0], [-1.0, 0.0], [5.0, -3.0]):
         assert dual_bound(A, b, c, lb, ub, np.array(y)) <= 2.0 + 1e-12
     assert dual_bound(A, b, c, lb, ub, np.array([-2.0, -1.0])) == pytest.approx(2.0)
-
-
-@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(small_problems(), st.lists(st.integers(0, 4), min_size=8, max_size=8))
-def test_local_search_keeps_a_valid_plan_never_dearer_never_below_the_optimum(problem, ints):
-    c = np.array(ints[: problem.n_units], dtype=float)
-    bf = _solvable(problem, c)
-    if bf is None:
-        return
-    start = cheapest_tree(problem, c)[1]
-    better = improve_plan(problem, c, start)
-    assert is_valid_plan(problem, better)
-    assert bf[0][0] - 1e-9 <= plan_cost(c, better) <= plan_cost(c, start) + 1e-9
 
 
 def test_local_search_undoes_a_double_count_of_knuth():

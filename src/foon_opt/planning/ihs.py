@@ -99,6 +99,13 @@ class _Search:
         self.best: list[int] | None = None
         self.upper = math.inf
         self.out = _Run()
+        self.start_bound, self.lower_proof = -math.inf, ""
+
+    def loop_proof(self) -> str:
+        """What proved a plan optimal inside the loop: the LP, while no MIP raised its bound."""
+        if self.lower_proof == "proved by LP bound" and self.out.bound <= self.start_bound:
+            return self.lower_proof
+        return "proved by hitting set"
 
     # -- plans -------------------------------------------------------------------------------------
     def admissible(self, plan: list[int]) -> bool:
@@ -167,7 +174,8 @@ class _Search:
         (without :attr:`offset`; ``lower_proof`` names it), and known plans (global; the first
         valid cheapest one names the source)."""
         out, task, dl = self.out, self.task, self.deadline
-        out.bound = self.offset + lower
+        out.bound = self.start_bound = self.offset + lower
+        self.lower_proof = lower_proof
         for s in seeds:
             self.landmarks.add(s)
         for p in plans:
@@ -188,7 +196,7 @@ class _Search:
                 if ok:
                     self.offer(self.plan_of(fired), "ihs")
                     if self.closed():
-                        out.proof = "proved by hitting set"
+                        out.proof = self.loop_proof()
                         return self.finish(Status.OPTIMAL)
                 exact = ok or len(self.landmarks) >= due
             if exact:
@@ -198,7 +206,7 @@ class _Search:
                 if out.status is Status.SOLVER_ERROR:
                     return self.finish(Status.SOLVER_ERROR)
                 if self.closed():
-                    out.proof = "proved by hitting set"
+                    out.proof = self.loop_proof()
                     return self.finish(Status.OPTIMAL)
                 if H is None:                     # the MIP stopped at the deadline
                     break
@@ -208,7 +216,7 @@ class _Search:
                 else:
                     self.complete(H)
                 if self.closed():
-                    out.proof = "proved by hitting set"
+                    out.proof = self.loop_proof()
                     return self.finish(Status.OPTIMAL)
                 if ok:                            # a plan that the bound does not meet: cannot be
                     out.notes.append("an optimal hitting set is a plan but the bound does not meet it")
@@ -250,7 +258,7 @@ def _large_task_start(problem: PlanningProblem, task: LocalTask, c: np.ndarray, 
     sets alone 65 after 60 s; Knuth's 117 units go down to 100.
     """
     plans, proof = [first], "proved by LM-cut bound"
-    if task.k <= EARLY_EXACT_UNITS or first is None:
+    if task.k <= EARLY_EXACT_UNITS or first is None or deadline.expired():
         return plans, lower, proof
     local = task.local_costs(c)
     if task.k <= LP_MAX_UNITS:

@@ -127,7 +127,7 @@ def improve_plan(problem: PlanningProblem, costs, plan: list[int], allowed=None,
     [0, 1, 3]
     """
     c = np.asarray(costs, dtype=float)
-    if not plan:
+    if not plan or (deadline is not None and deadline.expired()):
         return list(plan)
     if allowed is not None:
         allowed = np.asarray(allowed)

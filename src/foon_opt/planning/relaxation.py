@@ -95,15 +95,13 @@ def reachability_lp(task: LocalTask, cost: list[float], deadline: Deadline | Non
 
     Examples
     --------
-    >>> from foon_opt.planning.problem import PlanningProblem
-    >>> from foon_opt.planning.task import local_task
-    >>> # goal 3 needs 1 and 2; 1 by unit 0 (cost 2) or unit 1 (cost 3), 2 by unit 2 (cost 1)
-    >>> p = PlanningProblem.from_lists(4, [[0], [0], [0], [1, 2]], [[1], [1], [2], [3]], [0], 3)
-    >>> t = local_task(p)
-    >>> bound, x = reachability_lp(t, t.local_costs([2, 3, 1, 1]))
-    >>> round(bound, 6), (x > 0.5).tolist()
+    >>> from foon_opt.planning.problem import PlanningProblem as P
+    >>> from foon_opt.planning import task
+    >>> # the goal 3 needs 1 and 2: unit 0 or 1 makes 1 (cost 2 or 3), unit 2 makes 2 (cost 1)
+    >>> t = task.local_task(P.from_lists(4, [[0], [0], [0], [1, 2]], [[1], [1], [2], [3]], [0], 3))
+    >>> bound, x = reachability_lp(t, [2.0, 3.0, 1.0, 1.0]); (round(bound, 6), (x > 0.5).tolist())
     (4.0, [True, False, True, True])
-    >>> round(reachability_lp(t, t.local_costs([2, 3, 1, 1]), landmarks=[[0, 1], [2]])[0], 6)
+    >>> round(reachability_lp(t, [2.0, 3.0, 1.0, 1.0], landmarks=[[0, 1], [2]])[0], 6)
     4.0
     """
     k, m = task.k, task.m
