@@ -63,7 +63,7 @@ IMPROVE_SHARE = 0.3
 #: The same above :data:`~.relaxation.LP_MAX_UNITS` units, where the loop raised no bound above
 #: LM-cut's in a minute (uniform 1e5: 175-187 landmarks, the bound LM-cut's on all four hard
 #: goals) while local search took item 23355 from 55 units to 34.
-IMPROVE_SHARE_HUGE = 0.8
+IMPROVE_SHARE_HUGE = 0.9
 
 
 @dataclass

@@ -28,9 +28,11 @@ from .task import LocalTask, local_task
 __all__ = ["improve_plan", "repair_tree"]
 
 
-def repair_tree(task: LocalTask, cost: list[float], free, banned=()) -> list[int] | None:
+def repair_tree(task: LocalTask, cost: list[float], free, banned=(), lens: list[int] | None = None
+                ) -> list[int] | None:
     """Knuth's cheapest tree on a local task with the units of ``free`` at no cost and the
     units of ``banned`` left out: the local units of the tree (``free`` ones included), or None.
+    ``lens`` (the number of preconditions per unit) saves recounting them on every call.
 
     Unlike :func:`~.knuth.cheapest_tree` it touches only the facts it settles (it stops at the
     goal), so a repair near a plan is cheap on a large task. Ties break on the unit id.
@@ -43,36 +45,35 @@ def repair_tree(task: LocalTask, cost: list[float], free, banned=()) -> list[int
     ([0, 2, 3], [0, 1, 3])
     """
     pre, eff, cons, goal = task.pre, task.eff, task.consumers, task.goal
-    settled: dict[int, float] = {}
-    pred: dict[int, int] = {}
-    need: dict[int, int] = {}
-    acc: dict[int, float] = {}
-    best: dict[int, tuple[float, int]] = {}
+    inf = float("inf")
+    # flat lists, not dicts: a repair on uniform 1e5 visits about 150,000 consumers
+    settled = bytearray(task.m + 1)
+    pred = [-1] * (task.m + 1)
+    need = list(lens) if lens is not None else [len(p) for p in pre]
+    acc = [0.0] * task.k
+    best_v, best_u = [inf] * (task.m + 1), [-1] * (task.m + 1)
     heap: list[tuple[float, int, int]] = [(0.0, -1, task.init)]
     pop, push = heapq.heappop, heapq.heappush
     while heap:
         val, u, f = pop(heap)
-        if f in settled:
+        if settled[f]:
             continue
-        settled[f] = val
+        settled[f] = 1
         pred[f] = u
         if f == goal:
             break
         for a in cons[f]:
             if a in banned:
                 continue
-            n = need.get(a, len(pre[a])) - 1
-            need[a] = n
-            acc[a] = acc.get(a, 0.0) + val
-            if n == 0:
+            need[a] -= 1
+            acc[a] += val
+            if need[a] == 0:
                 v = acc[a] + (0.0 if free[a] else cost[a])
                 for e in eff[a]:
-                    if e not in settled:
-                        old = best.get(e)
-                        if old is None or (v, a) < old:
-                            best[e] = (v, a)
-                            push(heap, (v, a, e))
-    if goal not in settled:
+                    if not settled[e] and (v < best_v[e] or (v == best_v[e] and a < best_u[e])):
+                        best_v[e], best_u[e] = v, a
+                        push(heap, (v, a, e))
+    if not settled[goal]:
         return None
     units: set[int] = set()
     stack = [goal]
@@ -138,6 +139,7 @@ def improve_plan(problem: PlanningProblem, costs, plan: list[int], allowed=None,
     task = local_task(problem, ids)
     where = {int(g): j for j, g in enumerate(task.units.tolist())}
     local_cost = task.local_costs(c)
+    lens = [len(p) for p in task.pre]
     best, value = list(plan), plan_cost(c, plan)
 
     def attempt(out: tuple[int, ...]) -> bool:
@@ -147,7 +149,7 @@ def improve_plan(problem: PlanningProblem, costs, plan: list[int], allowed=None,
         free = bytearray(task.k)
         for v in rest:
             free[where[v]] = 1
-        tree = repair_tree(task, local_cost, free, {where[v] for v in out})
+        tree = repair_tree(task, local_cost, free, {where[v] for v in out}, lens)
         if tree is None:
             return False
         mine = set(rest)
