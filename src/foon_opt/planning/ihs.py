@@ -3,7 +3,9 @@
 The loop of Haslum, Slaney and Thiebaux (ICAPS 2012), for one goal:
 
 1. LM-cut (:mod:`.lmcut`) gives the first landmarks and an admissible bound at once; Knuth's
-   cheapest tree is the first plan. When they meet, the plan is proved optimal.
+   cheapest tree is the first plan. When they meet, the plan is proved optimal. On large
+   tasks the reachability LP (:mod:`.relaxation`) may raise the bound and local search
+   (:mod:`.improve`) lower the plan first (:func:`_large_task_start`).
 2. A greedy hitting set ``H`` of the landmarks grows one landmark at a time: while its units do
    not reach the goal, the facts they reach give a new, minimal landmark that ``H`` misses
    (:func:`~.hitting_set.minimal_landmark`), and ``H`` takes its cheapest unit.
@@ -13,8 +15,8 @@ The loop of Haslum, Slaney and Thiebaux (ICAPS 2012), for one goal:
    (Knuth with its units free) for the upper bound, gives a new landmark, and step 2 goes on
    from it.
 
-Statuses are proofs, as in :mod:`.driver`: ``OPTIMAL`` only when a proved bound (LM-cut, or a
-hitting-set MIP's dual bound) meets a plan the simulator accepts; at the deadline the best plan
+Statuses are proofs, as in :mod:`.driver`: ``OPTIMAL`` only when a proved bound (LM-cut, the
+reachability LP's duals, or a hitting-set MIP's dual bound) meets a plan the simulator accepts; at the deadline the best plan
 and the best bound (``TIME_LIMIT``); a MIP that fails is ``SOLVER_ERROR``.
 
 References
@@ -60,9 +62,8 @@ EARLY_EXACT_UNITS = 3000
 #: The share of the time left that local search may spend on the first plan of a large task
 #: (up to :data:`~.relaxation.LP_MAX_UNITS` units; the hitting-set loop gets the rest).
 IMPROVE_SHARE = 0.3
-#: The same above :data:`~.relaxation.LP_MAX_UNITS` units, where the loop raised no bound above
-#: LM-cut's in a minute (uniform 1e5: 175-187 landmarks, the bound LM-cut's on all four hard
-#: goals) while local search took item 23355 from 55 units to 34.
+#: The same above the LP's size, where the loop raised no bound above LM-cut's in a minute
+#: (uniform 1e5, all four hard goals) while local search took item 23355 from 55 units to 34.
 IMPROVE_SHARE_HUGE = 0.9
 
 
@@ -268,9 +269,7 @@ def _large_task_start(problem: PlanningProblem, task: LocalTask, c: np.ndarray, 
                 lower, proof = value, "proved by LP bound"
             guided = c.copy()
             guided[task.units] = lp_guided_costs(c[task.units], x)
-            found = cheapest_tree(problem, guided, allowed=units)
-            if found is not None:
-                plans.append(found[1])
+            plans.append((cheapest_tree(problem, guided, allowed=units) or (None, None))[1])
     start = min((p for p in plans if p is not None), key=lambda p: (plan_cost(c, p), len(p)))
     if closes(plan_cost(c, start), plan_cost(c, task.base) + lower, is_integral(np.asarray(local))):
         return plans, lower, proof

@@ -1,17 +1,18 @@
 """Incumbent improvement: local search over a valid plan, one unit replaced at a time.
 
 The move: take unit ``u`` out of the plan, make every other unit of the plan free, forbid
-``u``, and let Knuth's cheapest tree (:func:`~.knuth.cheapest_tree`) complete the rest to the
-goal (:func:`repair_tree`); the plan's units and the new tree, simulated and trimmed (:func:`~.plans.trim_plan`),
-replace the plan when they cost less. Units are tried dearest first (then by id); after an
-improvement the sweep goes on from the next unit. When a whole sweep improves nothing, pairs of
-units are replaced the same way (the first pair that improves goes back to single units); the
-search stops when no pair improves either, or the time is up. Only valid plans are ever kept, so the result is an upper bound
-like the plan it started from; it proves nothing on its own.
+``u``, and let Knuth's cheapest tree complete the rest to the goal (:func:`repair_tree`, a
+Knuth search that stops at the goal and touches only what it settles); the plan's units and
+the new tree, simulated and trimmed (:func:`~.plans.trim_plan`), replace the plan when they
+cost less. Units are tried dearest first (then by id); after an improvement the sweep goes on
+from the next unit. When a whole sweep improves nothing, pairs of units are replaced the same
+way (the first pair that improves goes back to single units); the search stops when no pair
+improves either, or the time is up. Only valid plans are ever kept: the result is an upper
+bound like the plan it started from and proves nothing on its own.
 
-Measured on the uniform synthetic FOONs (fewest units): at 1e4 units Knuth's tree of item 1983
-(117 units) goes down to 100 in 9 s (30 ms a move); at 1e5 units item 20853 goes from 102 to
-96 in 60 s (0.25 s a move).
+Measured on the uniform synthetic FOONs (fewest units, a loaded 2-core machine): at 1e4 units
+Knuth's tree of item 1983 (117 units) goes down to 100 in 5 s; at 1e5 units (0.4 s a move)
+item 21687 goes from 96 to 79 in 30 s, item 23355 from 55 to 34 in 22 s.
 """
 from __future__ import annotations
 
