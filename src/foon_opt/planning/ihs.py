@@ -3,7 +3,9 @@
 The loop of Haslum, Slaney and Thiebaux (ICAPS 2012), for one goal:
 
 1. LM-cut (:mod:`.lmcut`) gives the first landmarks and an admissible bound at once; Knuth's
-   cheapest tree is the first plan. When they meet, the plan is proved optimal.
+   cheapest tree is the first plan. When they meet, the plan is proved optimal. On large
+   tasks the reachability LP (:mod:`.relaxation`) may raise the bound and local search
+   (:mod:`.improve`) lower the plan first (:func:`_large_task_start`).
 2. A greedy hitting set ``H`` of the landmarks grows one landmark at a time: while its units do
    not reach the goal, the facts they reach give a new, minimal landmark that ``H`` misses
    (:func:`~.hitting_set.minimal_landmark`), and ``H`` takes its cheapest unit.
@@ -13,8 +15,8 @@ The loop of Haslum, Slaney and Thiebaux (ICAPS 2012), for one goal:
    (Knuth with its units free) for the upper bound, gives a new landmark, and step 2 goes on
    from it.
 
-Statuses are proofs, as in :mod:`.driver`: ``OPTIMAL`` only when a proved bound (LM-cut, or a
-hitting-set MIP's dual bound) meets a plan the simulator accepts; at the deadline the best plan
+Statuses are proofs, as in :mod:`.driver`: ``OPTIMAL`` only when a proved bound (LM-cut, the
+reachability LP's duals, or a hitting-set MIP's dual bound) meets a plan the simulator accepts; at the deadline the best plan
 and the best bound (``TIME_LIMIT``); a MIP that fails is ``SOLVER_ERROR``.
 
 References
@@ -33,6 +35,7 @@ import numpy as np
 from .bounds import backward_relevant, forward_reachable
 from .knuth import cheapest_tree, check_costs
 from .driver import Solution, lexicographic
+from .improve import improve_plan
 from .hitting_set import (Landmarks, exact_hitting_set, extend_hitting_set, greedy_hitting_set, minimal_landmark,
                           reach)
 from .landmarks import LANDMARK_MAX_UNITS
@@ -40,6 +43,7 @@ from .limits import Deadline, Limits
 from .lmcut import LMCUT_MAX_WORK, lmcut
 from .plans import is_valid_plan, plan_cost, trim_plan
 from .problem import PlanningProblem
+from .relaxation import LP_MAX_UNITS, lp_guided_costs, reachability_lp
 from .proof import PROOF_TOL, closes, gap, is_integral
 from .solvers import Outcome
 from .status import Status
@@ -55,6 +59,12 @@ IHS_MIP_BACKEND = "highs"
 #: Tasks above this many units get an exact hitting set at the start and whenever the number of
 #: landmarks has doubled, not only when the greedy set becomes a plan.
 EARLY_EXACT_UNITS = 3000
+#: The share of the time left that local search may spend on the first plan of a large task
+#: (up to :data:`~.relaxation.LP_MAX_UNITS` units; the hitting-set loop gets the rest).
+IMPROVE_SHARE = 0.3
+#: The same above the LP's size, where the loop raised no bound above LM-cut's in a minute
+#: (uniform 1e5, all four hard goals) while local search took item 23355 from 55 units to 34.
+IMPROVE_SHARE_HUGE = 0.9
 
 
 @dataclass
@@ -90,6 +100,13 @@ class _Search:
         self.best: list[int] | None = None
         self.upper = math.inf
         self.out = _Run()
+        self.start_bound, self.lower_proof = -math.inf, ""
+
+    def loop_proof(self) -> str:
+        """What proved a plan optimal inside the loop: the LP, while no MIP raised its bound."""
+        if self.lower_proof == "proved by LP bound" and self.out.bound <= self.start_bound:
+            return self.lower_proof
+        return "proved by hitting set"
 
     # -- plans -------------------------------------------------------------------------------------
     def admissible(self, plan: list[int]) -> bool:
@@ -152,17 +169,20 @@ class _Search:
             out.bound = max(out.bound, self.offset + sum(c for c, x in zip(self.local, chosen) if x))
         return chosen if ans.outcome is Outcome.OPTIMAL else None
 
-    def run(self, seeds: list[list[int]], lower: float, plans: list[list[int] | None]) -> _Run:
+    def run(self, seeds: list[list[int]], lower: float, plans: list[list[int] | None],
+            lower_proof: str = "proved by LM-cut bound") -> _Run:
         """The loop from the landmarks ``seeds`` and a lower bound ``lower`` of the task left
-        (without :attr:`offset`), and known plans (global)."""
+        (without :attr:`offset`; ``lower_proof`` names it), and known plans (global; the first
+        valid cheapest one names the source)."""
         out, task, dl = self.out, self.task, self.deadline
-        out.bound = self.offset + lower
+        out.bound = self.start_bound = self.offset + lower
+        self.lower_proof = lower_proof
         for s in seeds:
             self.landmarks.add(s)
         for p in plans:
             self.offer(p, "cheapest_tree")
         if self.closed():
-            out.proof = "proved by LM-cut bound"
+            out.proof = lower_proof
             return self.finish(Status.OPTIMAL)
         approximate = not self.rows               # a cap cannot be kept by the greedy sets
         H = greedy_hitting_set(self.landmarks, self.local) if approximate else None
@@ -177,7 +197,7 @@ class _Search:
                 if ok:
                     self.offer(self.plan_of(fired), "ihs")
                     if self.closed():
-                        out.proof = "proved by hitting set"
+                        out.proof = self.loop_proof()
                         return self.finish(Status.OPTIMAL)
                 exact = ok or len(self.landmarks) >= due
             if exact:
@@ -187,7 +207,7 @@ class _Search:
                 if out.status is Status.SOLVER_ERROR:
                     return self.finish(Status.SOLVER_ERROR)
                 if self.closed():
-                    out.proof = "proved by hitting set"
+                    out.proof = self.loop_proof()
                     return self.finish(Status.OPTIMAL)
                 if H is None:                     # the MIP stopped at the deadline
                     break
@@ -197,7 +217,7 @@ class _Search:
                 else:
                     self.complete(H)
                 if self.closed():
-                    out.proof = "proved by hitting set"
+                    out.proof = self.loop_proof()
                     return self.finish(Status.OPTIMAL)
                 if ok:                            # a plan that the bound does not meet: cannot be
                     out.notes.append("an optimal hitting set is a plan but the bound does not meet it")
@@ -224,6 +244,40 @@ def _lmcut(task: LocalTask, costs: np.ndarray, deadline: Deadline) -> tuple[list
     budget = math.inf if deadline.end is not None else 25 * LMCUT_MAX_WORK
     cut = lmcut(task, task.local_costs(costs), deadline, max_work=budget)
     return cut.landmarks, cut.value, time.perf_counter() - t0
+
+
+def _large_task_start(problem: PlanningProblem, task: LocalTask, c: np.ndarray, units: np.ndarray,
+                      first: list[int] | None, lower: float, deadline: Deadline, landmarks: list[list[int]]
+                      ) -> tuple[list[list[int] | None], float, str]:
+    """Plans and a bound for the loop to start from; more than Knuth and LM-cut on large tasks.
+
+    Above :data:`EARLY_EXACT_UNITS` units: the reachability LP (:mod:`.relaxation`, up to
+    :data:`~.relaxation.LP_MAX_UNITS` units) when it beats LM-cut, Knuth's tree on costs the LP
+    makes cheap, and local search (:func:`~.improve.improve_plan`) on the best of them for at
+    most :data:`IMPROVE_SHARE` of the time left (:data:`IMPROVE_SHARE_HUGE` above the LP's size):
+    on uniform 1e4 (item 1983) LM-cut gives 42, the LP with LM-cut's cuts 75.0, the hitting
+    sets alone 65 after 60 s; Knuth's 117 units go down to 100.
+    """
+    plans, proof = [first], "proved by LM-cut bound"
+    if task.k <= EARLY_EXACT_UNITS or first is None or deadline.expired():
+        return plans, lower, proof
+    local = task.local_costs(c)
+    if task.k <= LP_MAX_UNITS:
+        value, x = reachability_lp(task, local, deadline, landmarks)
+        if value is not None:
+            if value > lower:
+                lower, proof = value, "proved by LP bound"
+            guided = c.copy()
+            guided[task.units] = lp_guided_costs(c[task.units], x)
+            plans.append((cheapest_tree(problem, guided, allowed=units) or (None, None))[1])
+    start = min((p for p in plans if p is not None), key=lambda p: (plan_cost(c, p), len(p)))
+    if closes(plan_cost(c, start), plan_cost(c, task.base) + lower, is_integral(np.asarray(local))):
+        return plans, lower, proof
+    left = deadline.remaining()
+    part = IMPROVE_SHARE if task.k <= LP_MAX_UNITS else IMPROVE_SHARE_HUGE
+    share = None if left is None else Deadline(part * left, deadline.mip_gap)
+    plans.append(improve_plan(problem, c, start, units, share))
+    return plans, lower, proof
 
 
 def _prepare(problem: PlanningProblem, units: np.ndarray, deadline: Deadline) -> tuple[LocalTask, list[list[int]]]:
@@ -306,7 +360,10 @@ def solve_ihs(problem: PlanningProblem, costs, secondary=None, limits: Limits | 
     else:
         seeds, lower, lm_seconds = _lmcut(task, c, deadline)
         lm_value = plan_cost(c, task.base) + lower
-        run = _Search(task, c, deadline, landmarks, [], backend).run(landmark_seeds + seeds, lower, [first_plan])
+        plans, lower, lower_proof = _large_task_start(problem, task, c, units, first_plan, lower, deadline,
+                                                      landmark_seeds + seeds)
+        run = _Search(task, c, deadline, landmarks, [], backend).run(landmark_seeds + seeds, lower, plans,
+                                                                     lower_proof)
     runs = [run]
     plan, status, proof = run.plan, run.status, run.proof
     if c2 is not None and plan is not None and status in (Status.OPTIMAL, Status.TIME_LIMIT, Status.FEASIBLE):
