@@ -111,8 +111,16 @@ class Compiled:
 
 
 def _compile(foon: "Foon", rules: Rules) -> Compiled:
-    needs = []
-    for unit in foon.units:
-        ids = [foon.object_id[unit.inputs[i]] for i in rules.needed_positions(unit)]
-        needs.append(tuple(dict.fromkeys(ids)))
-    return Compiled(rules, tuple(needs), tuple(rules.is_free(o) for o in foon.objects))
+    if rules.every_input_needed:
+        # every input is needed: the ids the FOON gave each unit's inputs (distinct, in order),
+        # without looking up a million objects again
+        needs = tuple(foon.unit_inputs)
+    else:
+        needs = []
+        for unit in foon.units:
+            ids = [foon.object_id[unit.inputs[i]] for i in rules.needed_positions(unit)]
+            needs.append(tuple(dict.fromkeys(ids)))
+        needs = tuple(needs)
+    if rules.semantics is Semantics.STRICT:
+        return Compiled(rules, needs, (False,) * foon.n_objects)
+    return Compiled(rules, needs, tuple(rules.is_free(o) for o in foon.objects))

@@ -25,6 +25,7 @@ import numpy as np
 from .bounds import backward_relevant, forward_reachable
 from .knuth import cheapest_tree
 from .driver import Query, Solution
+from .forced import solve_forced
 from .ihs import solve_ihs
 from .limits import Deadline, Limits
 from .lmcut import lmcut
@@ -113,6 +114,10 @@ def solve_with(backend: str, problem: PlanningProblem, costs, secondary=None,
     if backend not in ILP_BACKENDS:
         raise ValueError(f"unknown ILP backend {backend!r}; choose from {', '.join(ILP_BACKENDS)}")
     deadline = limits if isinstance(limits, Deadline) else (limits or Limits()).start()
+    if backend != "milp":                # the units every plan uses may make the goal alone
+        sol = solve_forced(problem, costs, secondary)
+        if sol is not None:
+            return sol
     if backend == "auto":
         backend = choose_backend(problem)
         if backend == "milp":

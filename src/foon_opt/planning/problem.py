@@ -13,6 +13,7 @@ JAIR 54 (2015) 631-677.
 """
 from __future__ import annotations
 
+import array
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from itertools import chain
@@ -57,29 +58,82 @@ def gather_rows(indptr: np.ndarray, indices: np.ndarray, rows: np.ndarray) -> np
     return indices[pos]
 
 
+class _Rows(Sequence):
+    """Per-unit sorted id arrays as views of one flat array: a row is made when asked for, so
+    that a million units cost two arrays, not a million array objects (about 100 bytes and
+    0.3 us each)."""
+
+    __slots__ = ("indptr", "indices", "_ptr")
+
+    def __init__(self, indptr: np.ndarray, indices: np.ndarray):
+        self.indptr, self.indices, self._ptr = indptr, indices, None
+
+    def __len__(self) -> int:
+        return len(self.indptr) - 1
+
+    def __getitem__(self, u):
+        if isinstance(u, slice):
+            return tuple(self[i] for i in range(*u.indices(len(self))))
+        p = self.indptr
+        return self.indices[p[u]:p[u + 1]]
+
+    def __repr__(self) -> str:
+        return f"<{len(self)} rows, {self.indices.size} ids>"
+
+    def lists(self) -> "_RowLists":
+        """The rows as sequences of Python ints, one at a time (for the simulator of :mod:`.plans`)."""
+        if self._ptr is None:
+            # plain offsets and a flat array.array: slicing one is a C call that yields ints,
+            # as fast as a list's and without a numpy view per row (8 bytes an id, as in numpy)
+            flat = array.array("q")
+            flat.frombytes(self.indices.astype(np.int64, copy=False).tobytes())
+            self._ptr = (self.indptr.tolist(), flat)
+        return _RowLists(*self._ptr)
+
+
+class _RowLists:
+    """Rows of :class:`_Rows` as array.array slices (iterate to Python ints)."""
+
+    __slots__ = ("_ptr", "_flat")
+
+    def __init__(self, ptr: list[int], flat: array.array):
+        self._ptr, self._flat = ptr, flat
+
+    def __getitem__(self, u: int) -> array.array:
+        p = self._ptr
+        return self._flat[p[u]:p[u + 1]]
+
+    def __len__(self) -> int:
+        return len(self._ptr) - 1
+
+
 def _flatten(lists: Sequence[Iterable[int]]) -> tuple[np.ndarray, np.ndarray]:
     """(unit id, object id) pairs of a list of id lists."""
+    if isinstance(lists, _Rows):
+        return np.repeat(np.arange(len(lists), dtype=_INT), np.diff(lists.indptr)), lists.indices
     if all(isinstance(a, np.ndarray) for a in lists):
         lens = np.fromiter((a.size for a in lists), dtype=_INT, count=len(lists))
         objs = (np.concatenate([a.ravel() for a in lists]).astype(_INT, copy=False)
                 if len(lists) else np.empty(0, dtype=_INT))
     else:
-        lists = [a if isinstance(a, (list, tuple, np.ndarray)) else list(a) for a in lists]
-        lens = np.fromiter(map(len, lists), dtype=_INT, count=len(lists))
+        try:                                  # sized rows (lists, tuples): no copy of the outer list
+            lens = np.fromiter(map(len, lists), dtype=_INT, count=len(lists))
+        except TypeError:
+            lists = [a if isinstance(a, (list, tuple, np.ndarray)) else list(a) for a in lists]
+            lens = np.fromiter(map(len, lists), dtype=_INT, count=len(lists))
         objs = np.fromiter(chain.from_iterable(lists), dtype=_INT, count=int(lens.sum()))
     units = np.repeat(np.arange(len(lists), dtype=_INT), lens)
     return units, objs
 
 
 def _split_sorted_unique(units: np.ndarray, objs: np.ndarray, n_units: int, n_objects: int
-                         ) -> tuple[tuple[np.ndarray, ...], tuple[np.ndarray, np.ndarray]]:
+                         ) -> tuple[_Rows, tuple[np.ndarray, np.ndarray]]:
     """Per-unit sorted unique object arrays, and their (unit, object) pairs, vectorised."""
     key = np.sort(units * max(n_objects, 1) + objs)  # by unit, then object
     key = key[np.concatenate(([True], key[1:] != key[:-1]))] if key.size else key
     u = key // max(n_objects, 1)
     o = key - u * max(n_objects, 1)
-    bounds = np.searchsorted(u, np.arange(n_units + 1, dtype=_INT))
-    return tuple(o[bounds[i]:bounds[i + 1]] for i in range(n_units)), (u, o)
+    return _Rows(np.searchsorted(u, np.arange(n_units + 1, dtype=_INT)), o), (u, o)
 
 
 def _is_sorted_unique(arrays: tuple[np.ndarray, ...]) -> bool:
@@ -95,7 +149,7 @@ class _Lists:
 
     __slots__ = ("_arrays",)
 
-    def __init__(self, arrays: tuple[np.ndarray, ...]):
+    def __init__(self, arrays: Sequence[np.ndarray]):
         self._arrays = arrays
 
     def __getitem__(self, u: int) -> list[int]:
@@ -113,9 +167,10 @@ class PlanningProblem:
     ----------
     n_objects : int
         Number of objects; ids are ``0 .. n_objects-1``.
-    unit_inputs : tuple of numpy.ndarray
-        Per unit, the sorted unique object ids it requires.
-    unit_outputs : tuple of numpy.ndarray
+    unit_inputs : sequence of numpy.ndarray
+        Per unit, the sorted unique object ids it requires (from :meth:`from_lists`: views
+        of one flat array, made when asked for).
+    unit_outputs : sequence of numpy.ndarray
         Per unit, the sorted unique object ids it produces (may be empty).
     initial : numpy.ndarray
         ``bool[n_objects]``: available at the start (the kitchen).
@@ -145,8 +200,8 @@ class PlanningProblem:
     """
 
     n_objects: int
-    unit_inputs: tuple[np.ndarray, ...]
-    unit_outputs: tuple[np.ndarray, ...]
+    unit_inputs: Sequence[np.ndarray]
+    unit_outputs: Sequence[np.ndarray]
     initial: np.ndarray
     goal: int
     _shared: dict = field(default_factory=dict, repr=False, compare=False)
@@ -248,7 +303,10 @@ class PlanningProblem:
     @property
     def n_units(self) -> int:
         """Number of functional units."""
-        return len(self.unit_inputs)
+        n = self._shared.get("n_units")          # asked once per unit by the simulator's checks
+        if n is None:
+            n = self._shared["n_units"] = len(self.unit_inputs)
+        return n
 
     def cached(self, key, build):
         """A value built once and shared by every :meth:`with_goal` copy: goal-independent, or
@@ -301,14 +359,16 @@ class PlanningProblem:
         return self.cached("add_eff_T", lambda: self.add_eff.T.tocsr())
 
     @property
-    def unit_input_lists(self) -> "_Lists":
-        """Per unit, its inputs as a Python list (for the simulator of :mod:`.plans`)."""
-        return _Lists(self.unit_inputs)
+    def unit_input_lists(self):
+        """Per unit, its inputs as a sequence of Python ints (for the simulator of :mod:`.plans`)."""
+        rows = self.unit_inputs
+        return rows.lists() if isinstance(rows, _Rows) else _Lists(rows)
 
     @property
-    def unit_output_lists(self) -> "_Lists":
+    def unit_output_lists(self):
         """Per unit, its outputs as a Python list."""
-        return _Lists(self.unit_outputs)
+        rows = self.unit_outputs
+        return rows.lists() if isinstance(rows, _Rows) else _Lists(rows)
 
     @property
     def n_inputs(self) -> np.ndarray:

@@ -1,8 +1,10 @@
 """Everything a query needs, compiled once: the FOON under a semantics, the kitchen, rates."""
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
+from itertools import filterfalse
 
 from ..foon import Foon
 from ..model import ObjectNode
@@ -60,16 +62,15 @@ class Context:
         return self.compiled.available(self.foon, self.kitchen)
 
     @cached_property
-    def missing_needs(self) -> tuple[tuple[int, ...], ...]:
-        """Per unit, the inputs it needs that are not at hand (what the validator waits for)."""
-        avail = self.available_list
-        return tuple(tuple(o for o in need if not avail[o]) for need in self.needs)
+    def missing_needs(self) -> Sequence[tuple[int, ...]]:
+        """Per unit, the inputs it needs that are not at hand (what the validator waits for);
+        each made when asked for (a tree's units, not a million)."""
+        return Without(self.needs, self.available_list)
 
     @cached_property
-    def new_outputs(self) -> tuple[tuple[int, ...], ...]:
-        """Per unit, the outputs that were not at hand already."""
-        avail = self.available_list
-        return tuple(tuple(o for o in out if not avail[o]) for out in self.foon.unit_outputs)
+    def new_outputs(self) -> Sequence[tuple[int, ...]]:
+        """Per unit, the outputs that were not at hand already (made when asked for)."""
+        return Without(self.foon.unit_outputs, self.available_list)
 
     @cached_property
     def available(self):
@@ -80,6 +81,9 @@ class Context:
 
     @cached_property
     def rates(self) -> list[float]:
+        units = self.foon.units
+        if self.profile.uniform and units:    # one rate for every unit: ask for the first one's
+            return [self.profile.rate(units[0])] * len(units)
         return [self.profile.rate(u) for u in self.foon.units]
 
     @cached_property
@@ -110,9 +114,13 @@ class Context:
             value = self._siblings[key] = build()
         return value
 
-    def prepare(self) -> "Context":
-        """Compute the cached indexes now, so that timings measure the search alone."""
-        self.available_list, self.neg_rates, self.h2_counts, self.input_counts  # noqa: B018
+    def prepare(self, *, heuristics: bool = True) -> "Context":
+        """Compute the cached indexes now, so that timings measure the search alone; without
+        ``heuristics``, only what judging and reporting a tree needs (the ILP's case: the
+        heuristics' per-unit counts are whole-FOON passes it never reads)."""
+        if heuristics:
+            self.neg_rates, self.h2_counts  # noqa: B018
+        self.available_list, self.input_counts, self.rates  # noqa: B018
         self.missing_needs, self.new_outputs, self.foon.no_ops  # noqa: B018
         return self
 
@@ -125,3 +133,27 @@ class Context:
                                                       self.utensils))
 
     with_semantics = under
+
+
+class Without(Sequence):
+    """``rows`` (tuples of object ids) without the objects ``avail`` marks, row by row when
+    asked for: judging a tree reads its own units' rows, and building every row of a
+    million-unit FOON took a second per semantics.
+
+    >>> w = Without(((0, 1), (2,)), [True, False, False])
+    >>> w[0], list(w), len(w)
+    ((1,), [(1,), (2,)], 2)
+    """
+
+    __slots__ = ("_rows", "_have")
+
+    def __init__(self, rows: Sequence[tuple[int, ...]], avail: list[bool]):
+        self._rows, self._have = rows, avail.__getitem__
+
+    def __len__(self) -> int:
+        return len(self._rows)
+
+    def __getitem__(self, u):
+        if isinstance(u, slice):
+            return tuple(self[i] for i in range(*u.indices(len(self))))
+        return tuple(filterfalse(self._have, self._rows[u]))

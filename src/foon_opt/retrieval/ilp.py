@@ -108,7 +108,7 @@ def retrieve_ilp(ctx: Context, goal: int, objective: str = "units", costs: dict[
         raise InputError(f"unknown ILP backend {ilp_backend!r}; choose from {', '.join(ILP_BACKENDS)}")
     c1, c2 = objective_costs(ctx, objective, costs)
     limits = limits or Limits(time_limit, mip_gap)
-    ctx.prepare()
+    ctx.prepare(heuristics=False)
     t0 = time.perf_counter()
     if backend == "scipy":
         sol = Query(ctx.problem(goal), limits).solve(c1, c2, use_bounds=False, lp="never", backend="scipy")
