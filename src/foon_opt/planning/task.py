@@ -118,22 +118,26 @@ def local_task(problem: PlanningProblem, units: np.ndarray | None = None) -> Loc
     where = np.searchsorted(facts, eff_obj).clip(max=m - 1)
     hit = facts[where] == eff_obj
     eff_owner, eff_fact = eff_owner[hit], where[hit]
-    pre: list[list[int]] = [[] for _ in range(k)]
-    eff: list[list[int]] = [[] for _ in range(k)]
-    consumers: list[list[int]] = [[] for _ in range(m + 1)]
-    achievers: list[list[int]] = [[] for _ in range(m + 1)]
-    for u, f in zip(pre_owner.tolist(), pre_fact.tolist()):
-        pre[u].append(f)
-        consumers[f].append(u)
-    for u, f in zip(eff_owner.tolist(), eff_fact.tolist()):
-        eff[u].append(f)
-        achievers[f].append(u)
-    for u in range(k):
-        if not pre[u]:
-            pre[u].append(m)
-            consumers[m].append(u)
+    # the pairs are sorted by unit (then fact): each list is a slice, cut in one pass
+    pre = _cut(pre_fact, pre_owner, k)
+    eff = _cut(eff_fact, eff_owner, k)
+    starters = np.flatnonzero(np.bincount(pre_owner, minlength=k) == 0)
+    for u in starters.tolist():
+        pre[u] = [m]
+    by_fact = np.argsort(pre_fact, kind="stable")      # consumers in unit order, as appended
+    consumers = _cut(pre_owner[by_fact], pre_fact[by_fact], m + 1)
+    consumers[m] = starters.tolist()
+    by_fact = np.argsort(eff_fact, kind="stable")
+    achievers = _cut(eff_owner[by_fact], eff_fact[by_fact], m + 1)
     goal = int(np.searchsorted(facts, problem.goal))
     return LocalTask(problem, units, facts, goal, pre, eff, consumers, achievers)
+
+
+def _cut(values: np.ndarray, keys: np.ndarray, n: int) -> list[list[int]]:
+    """``values`` grouped by ``keys`` (sorted) into ``n`` Python lists, in their order."""
+    ptr = np.searchsorted(keys, np.arange(n + 1)).tolist()
+    flat = values.tolist()
+    return [flat[a:b] for a, b in zip(ptr[:-1], ptr[1:])]
 
 
 def reach(task: LocalTask, chosen) -> tuple[bool, bytearray, list[int]]:
