@@ -4,7 +4,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
-from itertools import filterfalse
+from itertools import filterfalse, repeat
 
 from ..foon import Foon
 from ..model import ObjectNode
@@ -117,9 +117,16 @@ class Context:
     def prepare(self, *, heuristics: bool = True) -> "Context":
         """Compute the cached indexes now, so that timings measure the search alone; without
         ``heuristics``, only what judging and reporting a tree needs (the ILP's case: the
-        heuristics' per-unit counts are whole-FOON passes it never reads)."""
+        heuristics' per-unit counts are whole-FOON passes it never reads, and the rows of
+        :attr:`missing_needs` and :attr:`new_outputs` are made for the tree's units only)."""
         if heuristics:
             self.neg_rates, self.h2_counts  # noqa: B018
+            # the searches judge trees of any size: every row made now, outside their timings,
+            # and read as plain tuples (as before the rows were made lazily)
+            if isinstance(self.missing_needs, Without):
+                self.missing_needs = self.missing_needs.every_row()
+            if isinstance(self.new_outputs, Without):
+                self.new_outputs = self.new_outputs.every_row()
         self.available_list, self.input_counts, self.rates  # noqa: B018
         self.missing_needs, self.new_outputs, self.foon.no_ops  # noqa: B018
         return self
@@ -137,18 +144,22 @@ class Context:
 
 class Without(Sequence):
     """``rows`` (tuples of object ids) without the objects ``avail`` marks, row by row when
-    asked for: judging a tree reads its own units' rows, and building every row of a
-    million-unit FOON took a second per semantics.
+    asked for (judging a tree reads its own units' rows, and making every row of a
+    million-unit FOON took a second per semantics), or all at once by :meth:`every_row`.
 
     >>> w = Without(((0, 1), (2,)), [True, False, False])
-    >>> w[0], list(w), len(w)
-    ((1,), [(1,), (2,)], 2)
+    >>> w[0], list(w), len(w), w.every_row()
+    ((1,), [(1,), (2,)], 2, ((1,), (2,)))
     """
 
     __slots__ = ("_rows", "_have")
 
     def __init__(self, rows: Sequence[tuple[int, ...]], avail: list[bool]):
         self._rows, self._have = rows, avail.__getitem__
+
+    def every_row(self) -> tuple[tuple[int, ...], ...]:
+        """Every row as one tuple, made in a loop that runs in C."""
+        return tuple(map(tuple, map(filterfalse, repeat(self._have), self._rows)))
 
     def __len__(self) -> int:
         return len(self._rows)
