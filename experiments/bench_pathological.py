@@ -142,13 +142,24 @@ def bench_million(out: Path) -> list[dict]:
     return rows
 
 
+# The child's own peak: VmHWM of /proc/self/status. Not ru_maxrss: Linux carries it over
+# fork and exec, so a child of this process (which holds the 1e6-unit FOON it generated)
+# would report the parent's peak (2.49 GB for both commands, whatever they used).
 MEASURED = """
 import resource, sys
 from foon_opt.cli import main
+def peak():
+    try:
+        for line in open("/proc/self/status"):
+            if line.startswith("VmHWM:"):
+                return int(line.split()[1]) / 1024
+    except OSError:
+        pass
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 try:
     code = main(sys.argv[1:])
 finally:
-    print(f"{resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f} MB", file=sys.stderr)
+    print(f"{peak():.0f} MB", file=sys.stderr)
 sys.exit(code)
 """
 

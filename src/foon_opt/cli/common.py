@@ -243,7 +243,8 @@ def add_method(p: argparse.ArgumentParser, default: str | None = "iddfs") -> Non
     g.add_argument("--costs", metavar="FILE", help="motion<TAB>cost table for --objective cost")
     g.add_argument("--ilp-backend", default="auto", choices=("auto", "milp", "ihs"),
                    help="how --method ilp solves: milp (first-achiever MIP), ihs (hitting sets over LM-cut "
-                        "landmarks), auto (ihs up to 3,000 relevant units, else milp; default)")
+                        "landmarks), auto (ihs up to 3,000 and above 30,000 relevant units, milp in between; "
+                        "default)")
     add_limits(g)
 
 
