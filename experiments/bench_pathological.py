@@ -1,7 +1,8 @@
 """Pathological but valid FOONs: long chains, long cycles, FOON-shaped graphs (issue 14).
 
 Every retriever and the validator (the tree in forward, reverse and shuffled file order) on
-generated chains of 1e3, 1e4 and 1e5 units, on cycles of the same sizes and on FOON-shaped
+generated chains of 1e3, 1e4 and 1e5 units, on the same chains with a fork in the middle, on
+cycles of the same sizes and on FOON-shaped
 graphs (:func:`foon_opt.lab.synthetic.foon_like`); medians of ``--repeat`` runs, each as a
 ratio to ``retrieve --method h2`` measured in the same run (the target: within 10x on the
 100k-unit chain). Then the official writer (``export --format official``) on FOON-shaped
@@ -46,6 +47,17 @@ def chain(n: int):
     """dough s0 (in the kitchen) -> knead -> dough s1 -> ... -> dough sn, the goal."""
     objs = [O.make("dough", [f"s{i}"]) for i in range(n + 1)]
     return [U((objs[i],), "knead", (objs[i + 1],)) for i in range(n)], frozenset(objs[:1]), objs[n]
+
+
+def forked_chain(n: int):
+    """The chain with a second way around two of its middle units (fold, then roll): the half
+    after the fork has sole makers that never fire forward (the hitting-set backend was
+    quadratic there, and HiGHS took 82 s at 10,000 units)."""
+    units, kitchen, goal = chain(n)
+    objs = [u.inputs[0] for u in units] + [goal]
+    k = n // 2
+    folded = O.make("dough", ["folded"])
+    return units + [U((objs[k],), "fold", (folded,)), U((folded,), "roll", (objs[k + 2],))], kitchen, goal
 
 
 def ring(n: int):
@@ -219,7 +231,7 @@ def main(argv=None) -> int:
     retrieve(*tiny_context(), "ilp")           # warm up: the solver's first call compiles and imports
     rows: list[dict] = []
     for n in args.sizes:
-        for name, make in (("chain", chain), ("cycle", ring)):
+        for name, make in (("chain", chain), ("forked chain", forked_chain), ("cycle", ring)):
             units, kitchen, goal = make(n)
             rows += bench_case(name, units, kitchen, [goal], args.repeat, args.ilp_limit)
             print(f"{name} {n}: done", file=sys.stderr)
@@ -237,7 +249,7 @@ def main(argv=None) -> int:
     run.write("pathological.csv", buf.getvalue())
     run.write("pathological.md", markdown(rows, args, run))
     over = [f"{r['case']} {r['units']} {r['method']}" for r in rows
-            if r["units"] == 100_000 and r["case"] == "chain" and r["ratio_to_h2"] != "" and r["ratio_to_h2"] > 10]
+            if r["units"] == 100_000 and r["case"] in ("chain", "forked chain") and r["ratio_to_h2"] != "" and r["ratio_to_h2"] > 10]
     run.finish(chain_100k_over_10x=over)
     return 0
 

@@ -3,7 +3,8 @@
 Both ILP backends (``milp``, ``ihs``) and ``auto`` are checked on random small tasks against a
 brute force over every subset of units (unreachable goals, cyclic support, goals in the
 kitchen, zero costs, whole and fractional costs, lexicographic pairs); LM-cut against the
-optimum (admissible) and its cuts against every plan (landmarks); the status rules under a
+optimum (admissible) and its cuts against every plan (landmarks); the units every plan uses
+(Zhu-Givan, the goal's dominators, the goal's end) against every plan; the status rules under a
 time limit and a failing solver.
 """
 from __future__ import annotations
@@ -20,7 +21,7 @@ from test_milp_core import _fires_all, brute_force, small_problems
 from cases import CASES
 from conftest import need_shared, run_cli
 from foon_opt import Status, retrieve
-from foon_opt.planning import solvers
+from foon_opt.planning import backends, solvers
 from foon_opt.planning.backends import ILP_BACKENDS, choose_backend, solve_with
 from foon_opt.planning.hitting_set import Landmarks, greedy_hitting_set, minimal_landmark, reach
 from foon_opt.planning.ihs import solve_ihs
@@ -29,7 +30,8 @@ from foon_opt.planning.lmcut import lmcut
 from foon_opt.planning.plans import is_valid_plan, plan_cost, run
 from foon_opt.planning.problem import PlanningProblem
 from foon_opt.planning.solvers import Answer, Outcome
-from foon_opt.planning.task import landmark_facts, local_task, reduce
+from foon_opt.planning.dominators import goal_dominators
+from foon_opt.planning.task import landmark_facts, local_task, reduce, shorten_goal, sole_achievers
 
 
 def P(n, ins, outs, init, goal):
@@ -88,6 +90,25 @@ def test_every_backend_matches_brute_force_on_reliability_and_lexicographic_pair
             assert s.objective == pytest.approx(bf[0][0], abs=1e-9)
             if c2 is not None:
                 assert s.secondary_objective == pytest.approx(bf[0][1], abs=1e-9)
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(small_problems(), st.lists(st.integers(0, 4), min_size=8, max_size=8))
+def test_auto_on_the_mip_side_matches_brute_force(problem, ints):
+    # auto sends mid-sized tasks to the MIP with LM-cut's bound (on the substituted task) first;
+    # here every task is mid-sized
+    c = np.array(ints[: problem.n_units], dtype=float)
+    bf = brute_force(problem, c)
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(backends, "AUTO_IHS_MAX_UNITS", -1)
+        s = solve_with("auto", problem, c)
+    if bf is None:
+        assert s.status is Status.UNREACHABLE, s
+        return
+    event(s.proof)
+    assert s.status is Status.OPTIMAL and s.objective == pytest.approx(bf[0][0]), s
+    assert s.lmcut_bound is None or s.lmcut_bound <= bf[0][0] + 1e-9
+    assert is_valid_plan(problem, s.units)
 
 
 # ---------------------------------------------------------------- LM-cut and landmarks
@@ -149,6 +170,70 @@ def test_reduction_by_units_every_plan_uses_keeps_the_optimum(problem):
         assert len(r.base) == len(brute_force(problem, np.ones(problem.n_units))[1])
     else:
         assert r.goal == r.facts.tolist().index(problem.goal) and r.k > 0
+
+
+@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(small_problems())
+def test_the_goals_dominators_are_in_every_plan(problem):
+    task = _reachable_task(problem)
+    if task is None:
+        return
+    units, facts = goal_dominators(task)
+    event(f"{len(units)} dominating units")
+    plans = _plans(problem)
+    assert all(set(task.global_units(units)) <= p for p in plans)
+    for f in task.facts[facts].tolist():              # and every plan makes the facts
+        assert all(any(f in problem.unit_outputs[u] for u in p) for p in plans)
+
+
+@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(small_problems(), st.lists(st.integers(0, 4), min_size=8, max_size=8))
+def test_shortening_the_goal_keeps_every_plan_and_the_optimum(problem, ints):
+    task = _reachable_task(problem)
+    if task is None:
+        return
+    c = np.array(ints[: problem.n_units], dtype=float)
+    r = shorten_goal(reduce(task, sole_achievers(task)))
+    event("shortened" if r.tail else "unchanged")
+    plans = _plans(problem)
+    assert all(set(r.fixed) <= p for p in plans)      # every plan uses the base and the tail
+    # the plans of the task left, with its base and tail, are plans; the cheapest is the optimum
+    best = math.inf
+    for n in range(r.k + 1):
+        for s in itertools.combinations(range(r.k), n):
+            mask = bytearray(r.k)
+            for j in s:
+                mask[j] = 1
+            ok, _, fired = reach(r, mask)
+            if ok or r.done:
+                plan = r.plan(fired)
+                assert is_valid_plan(problem, plan), (plan, r)
+                best = min(best, plan_cost(c, r.fixed + r.global_units(s)))
+    assert best == pytest.approx(brute_force(problem, c)[0][0])
+
+
+def forked_chain(n):
+    """0 in the kitchen; unit i: i -> i + 1 for i < n (the goal n), and a second way from n // 2
+    to n // 2 + 2 through object n + 1 (units n and n + 1)."""
+    k = n // 2
+    ins = [[i] for i in range(n)] + [[k], [n + 1]]
+    outs = [[i + 1] for i in range(n)] + [[n + 1], [k + 2]]
+    return P(n + 2, ins, outs, [0], n)
+
+
+@pytest.mark.parametrize("n", [20, 2000])
+def test_a_forked_chain_leaves_only_the_fork(n):
+    # the hitting-set backend was quadratic here: the half after the fork has sole makers that
+    # never fire forward, and LM-cut took them one round each
+    problem = forked_chain(n)
+    task = local_task(problem)
+    units, facts = goal_dominators(task)
+    assert task.global_units(units) == list(range(n // 2)) + list(range(n // 2 + 2, n))
+    r = shorten_goal(reduce(task, sorted(set(units) | set(sole_achievers(task)))))
+    assert sorted(r.global_units(range(r.k))) == [n // 2, n // 2 + 1, n, n + 1]
+    assert r.tail == list(range(n // 2 + 2, n)) and r.base == list(range(n // 2))
+    s = solve_ihs(problem, np.ones(n + 2))
+    assert s.status is Status.OPTIMAL and s.objective == n and is_valid_plan(problem, s.units)
 
 
 # ---------------------------------------------------------------- hand-made cases

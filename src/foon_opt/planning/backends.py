@@ -7,7 +7,9 @@
 ``auto``
     ``ihs``, except for pruned tasks of more than :data:`AUTO_IHS_MAX_UNITS` and at most
     :data:`AUTO_MILP_MAX_UNITS` units, which go to ``milp`` with the LM-cut bound computed first
-    (at most :data:`AUTO_LMCUT_SHARE` of the time left): on the hard uniform synthetic FOONs at
+    (at most :data:`AUTO_LMCUT_SHARE` of the time left, on what the linear landmark
+    substitutions of :func:`~.dominators.substitute_forced` leave, plus the cost of the units
+    they took; when it meets Knuth's tree no MIP is solved): on the hard uniform synthetic FOONs at
     1e4 units (9,424 relevant) HiGHS's branch and bound raises the bound faster than new
     landmarks do, while the landmark loop wins on every smaller task measured (FOON-shaped data,
     uniform 1e3: experiments/bench_hard.py, results/hard.md); from 1e5 units HiGHS gives no bound
@@ -24,12 +26,13 @@ import numpy as np
 
 from .bounds import backward_relevant, forward_reachable
 from .knuth import cheapest_tree
+from .dominators import substitute_forced
 from .driver import Query, Solution
 from .forced import solve_forced
 from .ihs import solve_ihs
 from .limits import Deadline, Limits
 from .lmcut import lmcut
-from .plans import is_valid_plan
+from .plans import is_valid_plan, plan_cost
 from .problem import PlanningProblem
 from .proof import closes, gap, is_integral
 from .status import Status
@@ -76,8 +79,10 @@ def _milp_with_lmcut(problem: PlanningProblem, c, c2, deadline: Deadline) -> Sol
         left = deadline.remaining()
         sub = deadline if left is None else Deadline(AUTO_LMCUT_SHARE * left, deadline.mip_gap)
         units = np.flatnonzero(backward_relevant(problem, usable))
-        task = local_task(problem, units)
-        value = lmcut(task, task.local_costs(c), sub).value
+        # LM-cut on what the linear substitutions leave (the units every plan uses, at their
+        # cost): on a forked chain of 10,000 units the MIP took 82 s that this bound saves
+        task = substitute_forced(local_task(problem, units))
+        value = plan_cost(c, task.fixed) + (lmcut(task, task.local_costs(c), sub).value if not task.done else 0.0)
         integral = is_integral(np.asarray(c, dtype=float)[units])
         knuth = cheapest_tree(problem, c, allowed=units)
         if c2 is None and knuth is not None and closes(knuth[0], value, integral) \

@@ -34,6 +34,7 @@ import numpy as np
 
 from .bounds import backward_relevant, forward_reachable
 from .knuth import cheapest_tree, check_costs
+from .dominators import substitute_forced
 from .driver import Solution, lexicographic
 from .improve import improve_plan
 from .hitting_set import (Landmarks, exact_hitting_set, extend_hitting_set, greedy_hitting_set, minimal_landmark,
@@ -47,7 +48,7 @@ from .relaxation import LP_MAX_UNITS, lp_guided_costs, reachability_lp
 from .proof import PROOF_TOL, closes, gap, is_integral
 from .solvers import Outcome
 from .status import Status
-from .task import LocalTask, landmark_facts, local_task, reduce, sole_achievers
+from .task import LocalTask, landmark_facts, local_task, reduce
 
 __all__ = ["solve_ihs", "IHS_MIP_BACKEND"]
 
@@ -94,7 +95,7 @@ class _Search:
         self.integral = is_integral(self.local)
         self.landmarks, self.backend = landmarks, backend
         self.rows = rows                                   # caps over global unit costs
-        base = np.asarray(task.base, dtype=np.int64)
+        base = np.asarray(task.fixed, dtype=np.int64)
         self.offset = float(costs[base].sum())            # what the units every plan uses cost
         self.local_rows = [(w[task.units], r - float(w[base].sum())) for w, r in rows]
         self.best: list[int] | None = None
@@ -121,15 +122,16 @@ class _Search:
             self.best, self.upper, self.out.source = plan, value, source
 
     def plan_of(self, fired: list[int]) -> list[int]:
-        return trim_plan(self.task.problem, self.task.base + self.task.global_units(fired))
+        return trim_plan(self.task.problem, self.task.plan(fired))
 
     def complete(self, chosen: bytearray) -> None:
         """Knuth's cheapest tree with the units of ``chosen`` free: a plan near a non-plan."""
         task = self.task
         free = self.costs.copy()
         free[task.units[np.frombuffer(bytes(chosen), dtype=np.uint8).astype(bool)]] = 0.0
-        free[task.base] = 0.0
-        found = cheapest_tree(task.problem, free, allowed=np.concatenate([task.units, task.base]).astype(np.int64))
+        fixed = np.asarray(task.fixed, dtype=np.int64)
+        free[fixed] = 0.0
+        found = cheapest_tree(task.problem, free, allowed=np.concatenate([task.units, fixed]))
         if found is not None:
             self.offer(found[1], "ihs")
 
@@ -271,7 +273,7 @@ def _large_task_start(problem: PlanningProblem, task: LocalTask, c: np.ndarray, 
             guided[task.units] = lp_guided_costs(c[task.units], x)
             plans.append((cheapest_tree(problem, guided, allowed=units) or (None, None))[1])
     start = min((p for p in plans if p is not None), key=lambda p: (plan_cost(c, p), len(p)))
-    if closes(plan_cost(c, start), plan_cost(c, task.base) + lower, is_integral(np.asarray(local))):
+    if closes(plan_cost(c, start), plan_cost(c, task.fixed) + lower, is_integral(np.asarray(local))):
         return plans, lower, proof
     left = deadline.remaining()
     part = IMPROVE_SHARE if task.k <= LP_MAX_UNITS else IMPROVE_SHARE_HUGE
@@ -281,11 +283,15 @@ def _large_task_start(problem: PlanningProblem, task: LocalTask, c: np.ndarray, 
 
 
 def _prepare(problem: PlanningProblem, units: np.ndarray, deadline: Deadline) -> tuple[LocalTask, list[list[int]]]:
-    """The task after landmark substitution, and the achiever sets of its landmark facts."""
+    """The task after landmark substitution, and the achiever sets of its landmark facts.
+
+    The landmark facts are computed after the goal has moved (:func:`~.task.shorten_goal`):
+    a landmark of the original goal need not be one of the new goal's.
+    """
     task = local_task(problem, units)
-    # the sole achievers first (linear): on chain-like tasks they are every unit, and the
-    # quadratic landmark sets are never computed
-    task = reduce(task, sole_achievers(task))
+    # the linear substitutions first: on chain-like tasks they take every unit but the forks,
+    # and the quadratic landmark sets are computed on what is left, if anything
+    task = substitute_forced(task)
     if task.done:
         return task, []
     facts = landmark_facts(task, deadline) if task.k <= LANDMARK_MAX_UNITS else [task.goal]
@@ -355,11 +361,11 @@ def solve_ihs(problem: PlanningProblem, costs, secondary=None, limits: Limits | 
     landmarks = Landmarks(task.k)
     lm_seconds, lm_value = 0.0, None
     if task.done:                 # the units every plan uses make the goal on their own
-        run = _Run(Status.OPTIMAL, trim_plan(problem, task.base), plan_cost(c, task.base),
+        run = _Run(Status.OPTIMAL, trim_plan(problem, task.plan([])), plan_cost(c, task.fixed),
                    "proved by landmarks (units every tree uses)", "landmarks")
     else:
         seeds, lower, lm_seconds = _lmcut(task, c, deadline)
-        lm_value = plan_cost(c, task.base) + lower
+        lm_value = plan_cost(c, task.fixed) + lower
         plans, lower, lower_proof = _large_task_start(problem, task, c, units, first_plan, lower, deadline,
                                                       landmark_seeds + seeds)
         run = _Search(task, c, deadline, landmarks, [], backend).run(landmark_seeds + seeds, lower, plans,
@@ -371,7 +377,7 @@ def solve_ihs(problem: PlanningProblem, costs, secondary=None, limits: Limits | 
         cap = value + (0.5 if is_integral(c[units]) else PROOF_TOL * max(1.0, abs(value)))
         second = cheapest_tree(problem, c2, allowed=units)
         if task.done:
-            run2 = _Run(Status.OPTIMAL, plan, plan_cost(c2, task.base), run.proof, "landmarks")
+            run2 = _Run(Status.OPTIMAL, plan, plan_cost(c2, task.fixed), run.proof, "landmarks")
         else:
             seeds2, lower2, more = _lmcut(task, c2, deadline)
             lm_seconds += more
@@ -393,7 +399,7 @@ def solve_ihs(problem: PlanningProblem, costs, secondary=None, limits: Limits | 
         plan_cost(c2, plan) if c2 is not None and plan is not None else None,
         proof if status is Status.OPTIMAL else "", runs[-1].source or run.source if plan is not None else "",
         plan_cost(c, first_plan) if first_plan is not None else None,
-        n_vars=max(r.columns for r in runs), n_constraints=len(landmarks), n_units_in_model=task.k + len(task.base),
+        n_vars=max(r.columns for r in runs), n_constraints=len(landmarks), n_units_in_model=task.k + len(task.fixed),
         build_seconds=build, compile_seconds=lm_seconds, solve_seconds=sum(r.mip_seconds for r in runs),
         solver=last.solver, solver_version=last.version,
         message="; ".join(dict.fromkeys(n for r in runs for n in r.notes)), backend="ihs", lmcut_bound=lm_value)

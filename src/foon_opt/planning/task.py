@@ -24,7 +24,7 @@ from .bounds import backward_relevant, forward_reachable
 from .landmarks import zhu_givan
 from .problem import PlanningProblem, gather_rows
 
-__all__ = ["LocalTask", "local_task", "reach", "landmark_facts", "sole_achievers", "reduce"]
+__all__ = ["LocalTask", "local_task", "reach", "landmark_facts", "sole_achievers", "reduce", "shorten_goal"]
 
 
 @dataclass(eq=False)
@@ -46,6 +46,12 @@ class LocalTask:
         effects among the task's facts.
     consumers, achievers : list of list of int
         Per local fact (``init`` included), the units that need it and the units that add it.
+    base, tail : list of int
+        Global units every plan uses that have left the task: ``base`` runs before a plan of
+        the task (it made facts of ``init``), ``tail`` after it (it makes the original goal
+        from the task's goal), each in execution order.
+    done : bool
+        True when ``base`` and ``tail`` alone make the goal (the task is then empty).
     """
 
     problem: PlanningProblem
@@ -58,6 +64,7 @@ class LocalTask:
     achievers: list
     base: list = field(default_factory=list)
     done: bool = False
+    tail: list = field(default_factory=list)
 
     @property
     def k(self) -> int:
@@ -74,6 +81,15 @@ class LocalTask:
 
     def __repr__(self) -> str:
         return f"<LocalTask: {self.k} units, {self.m} facts, goal {self.problem.goal}>"
+
+    @property
+    def fixed(self) -> list[int]:
+        """The global units every plan uses that have left the task (``base`` and ``tail``)."""
+        return self.base + self.tail
+
+    def plan(self, local) -> list[int]:
+        """A plan of the original goal from local units that make the task's goal, in order."""
+        return self.base + self.global_units(local) + self.tail
 
     def local_costs(self, unit_cost) -> list[float]:
         """The costs of the task's units from a cost per global unit."""
@@ -241,7 +257,6 @@ def reduce(task: LocalTask, forced: list[int]) -> LocalTask:
     >>> r.base, r.units.tolist(), r.pre, r.done
     ([0], [1, 2], [[1], [1]], False)
     """
-    m, pre, eff = task.m, task.pre, task.eff
     is_forced = bytearray(task.k)
     for u in forced:
         is_forced[u] = 1
@@ -249,13 +264,65 @@ def reduce(task: LocalTask, forced: list[int]) -> LocalTask:
     if not fired:
         return task
     base = list(task.base) + task.global_units(fired)
-    goal = task.goal
     gone = bytearray(task.k)
     for a in fired:
         gone[a] = 1
+    return _rebuild(task, have, task.goal, gone, base, task.tail, bool(have[task.goal]))
+
+
+def shorten_goal(task: LocalTask) -> LocalTask:
+    """The task left once the units every plan uses at the goal's end have left it.
+
+    While the goal has one achiever ``a`` that needs at most one fact not at hand ``q``,
+    every plan ends with ``a``, so the goal becomes ``q`` and ``a`` joins :attr:`LocalTask.tail`
+    (landmark substitution from the goal's side; :func:`reduce` works from ``init``). No unit
+    that needs ``q`` can help to make ``q`` in a delete-free task, so ``a`` leaves the task.
+    On a chain whose middle has two ways, this takes the half after the fork out of LM-cut,
+    which would otherwise need one round per unit there.
+
+    Examples
+    --------
+    >>> # 0 -> 1 by unit 0 or unit 1; then 1 -> 2 -> 3 (goal) by units 2 and 3 alone
+    >>> t = local_task(PlanningProblem.from_lists(4, [[0], [0], [1], [2]], [[1], [1], [2], [3]], [0], 3))
+    >>> r = shorten_goal(t)
+    >>> r.tail, r.units.tolist(), int(r.facts[r.goal]), r.done
+    ([2, 3], [0, 1], 1, False)
+    """
+    m, pre, ach = task.m, task.pre, task.achievers
+    goal, tail = task.goal, []
+    gone = bytearray(task.k)
+    while True:
+        makers = [a for a in ach[goal] if not gone[a]]
+        if len(makers) != 1:
+            break
+        a = makers[0]
+        open_ = [q for q in pre[a] if q < m]
+        if len(open_) > 1:
+            break
+        gone[a] = 1
+        tail.append(a)
+        if not open_:                 # ``a`` runs from ``init``: nothing is left to plan
+            goal = m
+            break
+        goal = open_[0]
+    if not tail:
+        return task
+    tail = task.global_units(reversed(tail)) + list(task.tail)
+    have = bytearray(m + 1)
+    have[m] = 1
+    if goal == m:
+        return _rebuild(task, have, task.goal, bytearray([1]) * task.k, list(task.base), tail, True)
+    return _rebuild(task, have, goal, gone, list(task.base), tail, False)
+
+
+def _rebuild(task: LocalTask, have: bytearray, goal: int, gone: bytearray, base: list, tail: list,
+             done: bool) -> LocalTask:
+    """``task`` without the units of ``gone`` and the facts of ``have``, pruned to what ``goal``
+    needs (backward relevance), on new local ids."""
+    m, pre, eff = task.m, task.pre, task.eff
     keep_unit = bytearray(task.k)
     needed = bytearray(m + 1)
-    todo = [] if have[goal] else [goal]
+    todo = [] if done else [goal]
     for f in todo:
         needed[f] = 1
     while todo:
@@ -283,4 +350,4 @@ def reduce(task: LocalTask, forced: list[int]) -> LocalTask:
             achievers[e].append(j)
     return LocalTask(task.problem, task.units[np.array(units, dtype=np.int64)],
                      task.facts[np.array(facts, dtype=np.int64)], where[goal], new_pre, new_eff, consumers,
-                     achievers, base, bool(have[goal]))
+                     achievers, base, done, tail)
