@@ -5,7 +5,7 @@ scans lists of objects.
 """
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from functools import cached_property
 from itertools import count
@@ -16,8 +16,8 @@ from .model import FunctionalUnit, ObjectNode
 _MOTION = attrgetter("motion")
 
 
-def _unit_key(u: FunctionalUnit, i: tuple[int, ...], out: tuple[int, ...]) -> tuple:
-    return (u.motion, i if len(i) < 2 else frozenset(i), out if len(out) < 2 else frozenset(out))
+def _unit_key(motion: str, i: tuple[int, ...], out: tuple[int, ...]) -> tuple:
+    return (motion, i if len(i) < 2 else frozenset(i), out if len(out) < 2 else frozenset(out))
 
 
 def _incidence(sides: list[tuple[int, ...]], n: int) -> list[tuple[int, ...]]:
@@ -34,6 +34,41 @@ def _incidence(sides: list[tuple[int, ...]], n: int) -> list[tuple[int, ...]]:
             else:
                 p.append(uid)
     return [() if p is None else (p,) if p.__class__ is int else tuple(p) for p in at]
+
+
+def _duplicates(motions: list[str], ins: list[tuple[int, ...]], outs: list[tuple[int, ...]],
+                producers: list[tuple[int, ...]]) -> set[int]:
+    """The positions of the units whose motion and sets of input and output ids are an earlier
+    unit's (the unit identity rule, on ids). Two such units give the same outputs, so each
+    one's first output has another producer (or both have none): only those units are
+    compared, by the hash of their keys (``first``: hash -> position, ``more``: the rare
+    others of an equal hash)."""
+    first: dict[int, int] = {}
+    more: dict[int, list[int]] = {}
+    dropped: set[int] = set()
+    for p, (m, i, out) in enumerate(zip(motions, ins, outs)):
+        if out and len(producers[out[0]]) == 1:
+            continue                         # the only unit giving this object: no twin
+        key = _unit_key(m, i, out)
+        h = hash(key)
+        k = first.get(h)
+        if k is not None:
+            if any(_unit_key(motions[j], ins[j], outs[j]) == key for j in (k, *more.get(h, ()))):
+                dropped.add(p)
+                continue
+            more.setdefault(h, []).append(p)
+        else:
+            first[h] = p
+    return dropped
+
+
+def _marked(goals: Iterable[ObjectNode], goal_files: dict[ObjectNode, str] | None, identity: str) -> dict:
+    """Each goal-marked object under ``identity`` (first mark first) -> the file that marks it."""
+    marked: dict[ObjectNode, str] = {}
+    for g in goals:
+        g = g.with_identity(identity)
+        marked.setdefault(g, (goal_files or {}).get(g, ""))
+    return marked
 
 
 #: The states of the official code's default kitchen (FOON_API ``_isBaseState``).
@@ -95,34 +130,14 @@ class Foon:
 
     @classmethod
     def _kept(cls, units, object_id, ins, outs, sources, identity, dialects, goals, goal_files) -> "Foon":
-        """The FOON of ``units`` (with their input and output ids) without the duplicates: a
-        unit whose motion and sets of ids are an earlier unit's (the unit identity rule, on
-        ids). Two such units give the same outputs, so each one's first output has another
-        producer (or both have none): only those units are compared, by the hash of their
-        keys (``first``: hash -> position, ``more``: the rare others of an equal hash). When
-        nothing is dropped, the lists are the FOON's as they are."""
-        n = len(object_id)
-        producers = _incidence(outs, n)
-        first: dict[int, int] = {}
-        more: dict[int, list[int]] = {}
-        dropped: set[int] = set()
-        for p, (u, i, out) in enumerate(zip(units, ins, outs)):
-            if out and len(producers[out[0]]) == 1:
-                continue                         # the only unit giving this object: no twin
-            key = _unit_key(u, i, out)
-            h = hash(key)
-            k = first.get(h)
-            if k is not None:
-                if any(_unit_key(units[j], ins[j], outs[j]) == key for j in (k, *more.get(h, ()))):
-                    dropped.add(p)
-                    continue
-                more.setdefault(h, []).append(p)
-            else:
-                first[h] = p
+        """The FOON of ``units`` (with their input and output ids) without the duplicates
+        (:func:`_duplicates`). When nothing is dropped, the lists are the FOON's as they are."""
+        producers = _incidence(outs, len(object_id))
+        dropped = _duplicates(list(map(_MOTION, units)), ins, outs, producers)
         if dropped:
             kept = [p for p in range(len(units)) if p not in dropped]
             units, ins, outs = [units[p] for p in kept], [ins[p] for p in kept], [outs[p] for p in kept]
-            producers = _incidence(outs, n)
+            producers = _incidence(outs, len(object_id))
         return cls._assemble(units, object_id, ins, outs, producers, len(dropped), sources, identity, dialects,
                              goals, goal_files)
 
@@ -167,12 +182,40 @@ class Foon:
         return cls._kept(all_units, object_id, ins, outs, sources, identity, dialects, goals, goal_files)
 
     @classmethod
+    def from_ids(cls, motions: list[str], ins: list[tuple[int, ...]], outs: list[tuple[int, ...]], n_objects: int,
+                 build: Callable[[list[int] | None], dict], sources: Iterable[str] = (), *, identity: str,
+                 dialects: Iterable[str] = (), goals: Iterable[ObjectNode] = (),
+                 goal_files: dict[ObjectNode, str] | None = None) -> "Foon":
+        """The FOON of units known by their motions and their input and output ids (``n_objects``
+        objects, numbered in order of first use), whose objects and units are built on first
+        use: ``build(kept)`` gives ``units`` (those at the positions ``kept``, or all for
+        None), ``objects`` and ``object_id``. The same FOON as :meth:`from_numbered` of those
+        units, with the same duplicates dropped; the ids are ready at once.
+
+        >>> from foon_opt.model import ObjectNode as O, FunctionalUnit as U
+        >>> cup, tea = O.make("cup", ["empty"]), O.make("cup", ingredients=["tea"])
+        >>> u = U((cup,), "pour", (tea,))
+        >>> f = Foon.from_ids(["pour", "pour"], [(0,), (0,)], [(1,), (1,)], 2, lambda kept: {
+        ...     "units": [u], "objects": [cup, tea], "object_id": {cup: 0, tea: 1}}, identity="course")
+        >>> f.duplicates_dropped, f.producers, f.units == [u]
+        (1, [(), (0,)], True)
+        """
+        producers = _incidence(outs, n_objects)
+        dropped = _duplicates(motions, ins, outs, producers)
+        kept = None
+        if dropped:
+            kept = [p for p in range(len(motions)) if p not in dropped]
+            ins, outs = [ins[p] for p in kept], [outs[p] for p in kept]
+            producers = _incidence(outs, n_objects)
+        marked = _marked(goals, goal_files, identity)
+        return DeferredFoon.made(lambda: build(kept), identity, ins, outs, producers, _incidence(ins, n_objects),
+                                 len(dropped), list(sources), tuple(sorted(set(dialects))),
+                                 goals=list(marked), goal_files=marked)
+
+    @classmethod
     def _assemble(cls, kept, object_id, ins, outs, producers, dropped, sources, identity, dialects, goals,
                   goal_files):
-        marked: dict[ObjectNode, str] = {}
-        for g in goals:
-            g = g.with_identity(identity)
-            marked.setdefault(g, (goal_files or {}).get(g, ""))
+        marked = _marked(goals, goal_files, identity)
         n = len(object_id)
         return cls(kept, list(object_id), object_id, ins, outs, producers, _incidence(ins, n), dropped,
                    list(sources), identity, tuple(sorted(set(dialects))), list(marked), marked)
@@ -267,3 +310,43 @@ class Foon:
         if value is None:
             value = self._cache[key] = build()
         return value
+
+
+class DeferredFoon(Foon):
+    """A :class:`Foon` whose ids are there at once and whose objects, units (and goal marks)
+    are built on first use: by ``build()``, which gives them as a dict of attributes (the
+    text reader's and the cache's FOONs; the same values an eager build gives)."""
+
+    @classmethod
+    def made(cls, build: Callable[[], dict], identity, ins, outs, prod, cons, dropped, sources, dialects,
+             **ready) -> "DeferredFoon":
+        """The FOON of these ids, its other attributes from ``build`` on first use (or ``ready``)."""
+        self = object.__new__(cls)          # not Foon.__init__: the objects and units come later
+        self.unit_inputs, self.unit_outputs, self.producers, self.consumers = ins, outs, prod, cons
+        self.duplicates_dropped, self.sources, self.identity, self.dialects = dropped, sources, identity, dialects
+        self._cache, self._build = {}, build
+        for key, value in ready.items():
+            setattr(self, key, value)
+        return self
+
+    def _built(self, name: str):
+        build = self._build
+        if build is not None:
+            built = build()                 # may refuse (a hand-changed cache entry): then nothing changes
+            self._build = None
+            # set on the instance, so that every later access is a plain attribute
+            for key, value in built.items():
+                setattr(self, key, value)
+        return self.__dict__[name]
+
+    # non-data descriptors: once built, the instance's own attributes answer
+    units = cached_property(lambda self: self._built("units"))
+    objects = cached_property(lambda self: self._built("objects"))
+    object_id = cached_property(lambda self: self._built("object_id"))
+    goals = cached_property(lambda self: self._built("goals"))
+    goal_files = cached_property(lambda self: self._built("goal_files"))
+
+    def __reduce__(self):
+        return (Foon, (self.units, self.objects, self.object_id, self.unit_inputs, self.unit_outputs,
+                       self.producers, self.consumers, self.duplicates_dropped, self.sources, self.identity,
+                       self.dialects, self.goals, self.goal_files))

@@ -10,9 +10,8 @@ from __future__ import annotations
 import hashlib
 import json
 from collections.abc import Sequence
-from functools import cached_property
 
-from ..foon import Foon
+from ..foon import DeferredFoon, Foon
 from ..model import FunctionalUnit, ObjectNode, StateLine
 
 __all__ = ["CACHE_VERSION", "dump_foon", "load_foon"]
@@ -220,44 +219,10 @@ def _decode(data: bytes) -> tuple[Foon, list[str]]:
             prod[x].append(uid)
         for x in ins[uid]:
             cons[x].append(uid)
-    foon = _CachedFoon.made(ident, ins, outs, [tuple(x) for x in prod], [tuple(x) for x in cons], dropped,
-                            list(sources), tuple(dialects), (strings, {k: v.tolist() for k, v in arr.items()}))
+    tables = {k: v.tolist() for k, v in arr.items()}
+    foon = DeferredFoon.made(lambda: _materialise(ident, strings, tables), ident, ins, outs,
+                             [tuple(x) for x in prod], [tuple(x) for x in cons], dropped, list(sources), tuple(dialects))
     return foon, list(warnings)
-
-
-class _CachedFoon(Foon):
-    """A :class:`~foon_opt.foon.Foon` read from the cache: its ids are there at once; its
-    objects, units and goal marks are built on first use (the same values a parse gives)."""
-
-    @classmethod
-    def made(cls, identity, ins, outs, prod, cons, dropped, sources, dialects, tables) -> "_CachedFoon":
-        self = object.__new__(cls)          # not Foon.__init__: the objects and units come later
-        self.unit_inputs, self.unit_outputs, self.producers, self.consumers = ins, outs, prod, cons
-        self.duplicates_dropped, self.sources, self.identity, self.dialects = dropped, sources, identity, dialects
-        self._cache, self._tables = {}, tables
-        return self
-
-    def _built(self, name: str):
-        tables = self._tables
-        if tables is not None:
-            built = _materialise(self.identity, *tables)     # may refuse the entry: then nothing changes
-            self._tables = None
-            # set on the instance, so that every later access is a plain attribute
-            for key, value in built.items():
-                setattr(self, key, value)
-        return getattr(self, name)
-
-    # non-data descriptors: once built, the instance's own attributes answer
-    units = cached_property(lambda self: self._built("units"))
-    objects = cached_property(lambda self: self._built("objects"))
-    object_id = cached_property(lambda self: self._built("object_id"))
-    goals = cached_property(lambda self: self._built("goals"))
-    goal_files = cached_property(lambda self: self._built("goal_files"))
-
-    def __reduce__(self):
-        return (Foon, (self.units, self.objects, self.object_id, self.unit_inputs, self.unit_outputs,
-                       self.producers, self.consumers, self.duplicates_dropped, self.sources, self.identity,
-                       self.dialects, self.goals, self.goal_files))
 
 
 def _materialise(ident: str, strings: list[str], a: dict[str, list[int]]) -> dict:

@@ -12,7 +12,7 @@ from .files import STDIN, read_text, reader_warning, source_name, write_atomic
 from .jsonfmt import WHAT as JSON_WHAT
 from .jsonfmt import format_foon_api_json, parse_foon_json
 from .text import WHAT as TEXT_WHAT
-from .text import ParsedFoon, format_course, format_official, parse_lines
+from .text import ParsedFoon, ReadFoon, format_course, format_official, parse_lines
 from .textlines import no_gc
 
 FORMATS = ("auto", "course", "official", "fig3", "json")
@@ -134,6 +134,10 @@ def _merge(files: list[Path], parsed: list[ParsedFoon], identity: str | None, wa
     rule = identity or rules[0]
     common = dict(identity=rule, dialects=[pf.dialect for pf in parsed], goals=[g for pf in parsed for g in pf.goals],
                   goal_files=goal_files)
+    if len(parsed) == 1 and isinstance(parsed[0], ReadFoon) and parsed[0].identity == rule:
+        t = parsed[0].tables            # one text file: its objects and units made on first use
+        return Foon.from_ids([m[0] for m in t.motions], t.unit_inputs, t.unit_outputs, len(t.obj_node), t.build,
+                             [str(f) for f in files], **common)
     if all(pf.numbered is not None and pf.identity == rule for pf in parsed):
         return Foon.from_numbered([(pf.units, *pf.numbered) for pf in parsed], [str(f) for f in files], **common)
     return Foon.from_units((u for pf in parsed for u in pf.units), [str(f) for f in files], **common)

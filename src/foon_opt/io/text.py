@@ -25,16 +25,18 @@ Line numbers are counted only where a unit is read line by line.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 
 from ..errors import InputError, ParseError
 from ..model import FunctionalUnit, ObjectNode
 from .files import read_text, source_name
 from .textlines import Block, dialect_of, no_gc, split_record, state_line
+from .texttables import ReadTables
 from .textunits import UnitReader
 from .textwrite import DEFAULT_IDENTITY, IDENTITY_LINE, IdTable, format_course, format_official
 
-__all__ = ["DEFAULT_IDENTITY", "DIALECTS", "IdTable", "ParsedFoon", "format_course", "format_official",
+__all__ = ["DEFAULT_IDENTITY", "DIALECTS", "IdTable", "ParsedFoon", "ReadFoon", "format_course", "format_official",
            "parse_lines", "read_foon_text", "read_objects_text"]
 
 DIALECTS = ("course", "official", "fig3")
@@ -57,6 +59,20 @@ class ParsedFoon:
     #: object -> its id, in id order), and the ids of each unit's inputs and outputs; set by the
     #: text reader, so that :meth:`~foon_opt.foon.Foon.from_numbered` need not compare objects again.
     numbered: tuple[dict[ObjectNode, int], list[tuple[int, ...]], list[tuple[int, ...]]] | None = None
+
+
+class ReadFoon(ParsedFoon):
+    """What the text reader read: ``units`` and ``numbered`` are made on first use from the
+    reading's :class:`~.texttables.ReadTables` (``tables``), which
+    :meth:`~foon_opt.foon.Foon.from_ids` takes as they are."""
+
+    def __init__(self, path: str, dialect: str, tables: ReadTables, goals: list[ObjectNode], header: list[str],
+                 warnings: list[str], identity: str):
+        self.path, self.dialect, self.tables, self.goals, self.objects = path, dialect, tables, goals, []
+        self.header, self.warnings, self.identity = header, warnings, identity
+
+    units = cached_property(lambda self: self.tables.units())
+    numbered = cached_property(lambda self: self.tables.numbered())
 
 
 class _Reader(UnitReader):
@@ -229,8 +245,7 @@ class _Reader(UnitReader):
         if motion is not None:
             if not outputs:
                 self.warnings.append(f"{path}:{start}: unit '{motion[0]}' has no output objects")
-            fields = self.block_fields
-            self.unit([fields(b) for b in inputs], [fields(b) for b in outputs], motion)
+            self.line_unit(inputs, outputs, motion)
         elif inputs:
             self.no_motion.append(start or no)
             self.warnings.append(f"{path}:{start or no}: a unit without an M line (motion); "
@@ -255,16 +270,18 @@ class _Reader(UnitReader):
             self.flush_unit(last + 1)
             if self.quirks and (self.inputs or self.motion is not None):
                 self.warnings.append(f"{path}: official loader quirk: the last block was never closed and is dropped")
-            if not self.units and self.no_motion:
+            if not self.t.motions and self.no_motion:
                 raise ParseError(path, self.no_motion[0], "no functional units found: the block starting here has "
                                                           "no M line (motion); expected O/S lines, an M line and // "
                                                           "for each unit")
-            if not self.units:
+            if not self.t.motions:
                 raise ParseError(path, None, "no functional units found; expected O/S lines, an M line and // "
                                              "for each unit")
-        return ParsedFoon(path, self.dialect, self.units, self.goals, [o.node(self.ident) for o in self.loose],
-                          self.header, self.warnings, self.ident,
-                          (self.ids, self.unit_inputs, self.unit_outputs))
+        if self.objects_only:
+            return ParsedFoon(path, self.dialect, [], self.goals, [o.node(self.ident) for o in self.loose],
+                              self.header, self.warnings, self.ident)
+        self.t.ident = self.ident
+        return ReadFoon(path, self.dialect, self.t, self.goals, self.header, self.warnings, self.ident)
 
 
 def parse_lines(text: str, path: str, dialect: str = "auto", objects_only: bool = False,

@@ -19,8 +19,9 @@ the very object a unit took before (the same lines, label and id), found by the 
 from __future__ import annotations
 
 from ..errors import ParseError
-from ..model import FunctionalUnit, ObjectNode, identity_tail
+from ..model import ObjectNode, identity_tail
 from .textlines import Block, check_field, split_record, state_line
+from .texttables import ReadTables
 
 __all__ = ["CACHE_LIMIT", "UnitReader"]
 
@@ -36,27 +37,26 @@ class UnitReader:
 
     def __init__(self, path: str, name: str):
         self.path, self.name = path, name
-        self.units: list[FunctionalUnit] = []
         self.goals: list[ObjectNode] = []
         self.warnings: list[str] = []
         self.dialect = "auto"
         self.forced = self.first_id = self.mixed = False
         self.ident: str | None = None
-        # the distinct objects numbered in order of first use; keys in id order
-        self.ids: dict[ObjectNode, int] = {}
-        self.distinct: list[ObjectNode] = []
-        self.unit_inputs: list[tuple[int, ...]] = []
-        self.unit_outputs: list[tuple[int, ...]] = []
-        # a unit's flag and mark tuples, (in_moving, out_moving, in_marks, out_marks): one copy
-        self.same: dict[tuple, tuple] = {}
+        # what was read, as the tables of :class:`~.texttables.ReadTables` (see there); objects
+        # are numbered by their identity keys (without the rule: one rule per reading)
+        self.t = ReadTables(name)
+        self.keys: dict[tuple, int] = {}
+        # blocks made by the unit being read at once, numbered when it is read (block, text)
+        self.pending: list[tuple[int, str | None]] = []
+        self.marked: set[int] = set()          # blocks with a goal mark
         # a line -> its value, for lines that read without a warning (their value never
         # changes: the dialect, the id convention and the identity rule are fixed by the first
         # record, and the mixed-ids warning is given once); an O block's text (without its
-        # first "O" and its last line end) -> what a unit keeps of it (see block_fields)
+        # first "O" and its last line end) -> its block number
         self.seen: dict[str, tuple] = {}
         self.seen_old: dict[str, tuple] = {}
-        self.blocks: dict[str, tuple] = {}
-        self.blocks_old: dict[str, tuple] = {}
+        self.blocks: dict[str, int] = {}
+        self.blocks_old: dict[str, int] = {}
         # a block's S lines (their text) -> (the state lines, their identity tail)
         self.parts: dict[str, tuple] = {}
         self.parts_old: dict[str, tuple] = {}
@@ -136,33 +136,29 @@ class UnitReader:
         return self.clean(line)
 
     # -- one unit at once -----------------------------------------------------------------------
-    def new_block(self, piece: str) -> tuple | None:
-        """What a unit keeps of the O block whose text is ``piece`` (without its first ``O`` and
-        its last line end), not in the newer cache; None when one of its lines is not clean."""
-        fields = self.blocks_old.get(piece) or self.blocks.get(piece)     # (newer: if it turned over)
-        if fields is None:
+    def new_block(self, piece: str) -> int | None:
+        """The number of the O block whose text is ``piece`` (without its first ``O`` and its
+        last line end), made when not in the newer cache; None when one of its lines is not
+        clean. A new block is numbered (its object found) when its unit is read."""
+        b = self.blocks_old.get(piece) or self.blocks.get(piece)     # (newer: if it turned over)
+        if b is None:
             head, _, part = piece.partition("\n")
             head = "O" + head
             v = self.seen.get(head) or self.value(head)
             lines = self.parts.get(part) or self.new_part(part)
             if v is None or lines is None:
                 return None
-            node = ObjectNode(v[0], lines[0], self.ident, v[1], lines[1])
-            if self.blocks_old:
-                # once the cache has dropped blocks, a block met again may be one a unit took:
-                # give back that very object (not a copy: a million objects on a huge file)
-                n = self.ids.get(node)
-                if n is not None:
-                    first = self.distinct[n]
-                    if first.lines == node.lines and first.label == node.label and first.oid == node.oid:
-                        node = first
-            fields = (node, v[2], v[3])
+            t = self.t
+            b = len(t.blk)
+            t.blk.append((v, lines))
+            t.blk_obj.append(-1)
+            self.pending.append((b, piece))
         blocks = self.blocks
         if len(blocks) >= CACHE_LIMIT:
             self.blocks_old, blocks = blocks, {}
             self.blocks = blocks
-        blocks[piece] = fields
-        return fields
+        blocks[piece] = b
+        return b
 
     def new_part(self, part: str) -> tuple | None:
         """The state lines of a block's S lines (``part``: their text) and their identity tail;
@@ -188,7 +184,7 @@ class UnitReader:
 
     def fast_unit(self, c: str) -> bool:
         """Read the unit text ``c`` (its lines each ending in a line end, no ``//`` line) at
-        once; False, with nothing changed but the caches, when it must be read line by line."""
+        once; False, with nothing changed but the line caches, when it must be read line by line."""
         k = c.find("\nM")
         if k < 0 or c[0] != "O":
             return False
@@ -200,63 +196,103 @@ class UnitReader:
         if motion is None:
             return False
         get = self.blocks.get
-        new = self.new_block
         pieces = c[1:k].split("\nO")
-        ins = list(map(get, pieces))             # inputs: mostly met before
+        ins = list(map(get, pieces))             # inputs: mostly met before (block numbers are > 0)
         if None in ins:
-            ins = [f or new(p) for f, p in zip(ins, pieces)]
+            new = self.new_block
+            ins = [b or new(p) for b, p in zip(ins, pieces)]
             if None in ins:
-                return False
-        outs = [get(p) or new(p) for p in c[e + 2:-1].split("\nO")]   # outputs: mostly new
+                return self.drop_pending()
+        pieces = c[e + 2:-1].split("\nO")
+        outs = list(map(get, pieces))            # outputs: mostly new
         if None in outs:
-            return False
-        if self.unit(ins, outs, motion):
-            self.goals += [node for node, _, mark in (*ins, *outs) if mark]
+            new = self.new_block
+            outs = [b or new(p) for b, p in zip(outs, pieces)]
+            if None in outs:
+                return self.drop_pending()
+        if self.pending:
+            self.number_pending(True)
+        t = self.t
+        obj = t.blk_obj.__getitem__
+        i = tuple(map(obj, ins))
+        o = tuple(map(obj, outs))
+        t.unit_inputs.append(tuple(dict.fromkeys(i)) if len(i) > 1 else i)
+        t.unit_outputs.append(tuple(dict.fromkeys(o)) if len(o) > 1 else o)
+        t.motions.append(motion)
+        t.u_in.append(ins)
+        t.u_out.append(outs)
+        if self.marked:
+            marked = self.marked
+            self.goals += [t.node(t.blk[b][0]) for b in (*ins, *outs) if b in marked]
         return True
 
-    def unit(self, ins: list[tuple], outs: list[tuple], motion: tuple) -> bool:
-        """One unit of these objects (each with its motion flag and goal mark) and this M line's
-        value; whether one of them has a goal mark. Objects are numbered here, in order of
-        first use by a unit (the identity rule is fixed by then)."""
-        in_nodes, in_moving, in_marks = zip(*ins) if ins else ((), (), ())
-        out_nodes, out_moving, out_marks = zip(*outs) if outs else ((), (), ())
-        ids = self.ids
-        in_ids = tuple(map(ids.get, in_nodes))
-        if None in in_ids:
-            in_ids = self.number(in_nodes)
-        elif len(in_ids) > 1:
-            in_ids = tuple(dict.fromkeys(in_ids))
-        if len(out_nodes) == 1:                   # outputs: mostly one new object
-            node = out_nodes[0]
-            n = ids.setdefault(node, len(ids))
-            if n == len(self.distinct):
-                self.distinct.append(node)
-            out_ids = (n,)
-        else:
-            out_ids = self.number(out_nodes)
-        self.unit_inputs.append(in_ids)
-        self.unit_outputs.append(out_ids)
-        # the flag and mark tuples repeat (all False, all ""): one shared copy of each four
-        flags = (in_moving, out_moving, in_marks, out_marks)
-        flags = self.same.setdefault(flags, flags)
-        label, times, mid = motion
-        self.units.append(FunctionalUnit(in_nodes, label, out_nodes, flags[0], flags[1], times, self.name, mid,
-                                         flags[2], flags[3]))
-        return any(in_marks) or any(out_marks)
+    def drop_pending(self) -> bool:
+        """Forget the blocks the unit being read at once made (it is read line by line): False."""
+        pending = self.pending
+        if pending:
+            for _, piece in pending:
+                self.blocks.pop(piece, None)
+                self.blocks_old.pop(piece, None)
+            t = self.t
+            del t.blk[pending[0][0]:], t.blk_obj[pending[0][0]:]
+            pending.clear()
+        return False
 
-    def number(self, nodes: tuple[ObjectNode, ...]) -> tuple[int, ...]:
-        """The ids of ``nodes``, each once, the new ones numbered in order."""
-        ids, distinct = self.ids, self.distinct
-        out = []
-        for node in nodes:
-            n = ids.setdefault(node, len(ids))
-            if n == len(distinct):
-                distinct.append(node)
-            out.append(n)
-        return tuple(dict.fromkeys(out)) if len(out) > 1 else tuple(out)
+    def number_pending(self, marks: bool) -> None:
+        """Find the objects of the blocks made for the unit just read, in order: inputs before
+        outputs, so objects are numbered in order of first use by a unit. A block whose object
+        has the same lines, label and id as the object's first block takes that very node (no
+        second instance of an object); ``marks``: the blocks' goal marks are for the unit to say."""
+        t = self.t
+        t.ident = self.ident                    # fixed by the first record
+        keys, blk, obj, nodes, first = self.keys, t.blk, t.blk_obj, t.nodes, t.obj_node
+        for b, _ in self.pending:
+            v, (lines, tail) = blk[b]
+            label, oid = v[0], v[1]
+            n = len(keys)
+            x = keys.setdefault((label,) + tail, n)
+            if x == n:
+                node = len(nodes)
+                nodes.append((label, lines, oid, tail))
+                first.append(node)
+            else:
+                node = first[x]
+                f = nodes[node]
+                if f[2] != oid or (f[1] is not lines and f[1] != lines):
+                    node = len(nodes)
+                    nodes.append((label, lines, oid, tail))
+            blk[b] = (node, v[2], v[3])
+            obj[b] = x
+            if marks and v[3]:
+                self.marked.add(b)
+        self.pending.clear()
 
-    def block_fields(self, b: Block) -> tuple[ObjectNode, bool, str]:
-        """What a unit keeps of a Block read line by line: its object, motion flag, goal mark."""
-        if b.fields is None:
-            b.fields = (b.node(self.ident), b.moving, b.mark)
-        return b.fields
+    def line_unit(self, inputs: list[Block], outputs: list[Block], motion: tuple) -> None:
+        """A unit read line by line: its objects as blocks (each numbered), the unit's tables."""
+        t = self.t
+        ident = self.ident
+        sides = []
+        for side in (inputs, outputs):
+            bs = []
+            for blk in side:
+                lines = tuple(blk.states)
+                b = len(t.blk)
+                t.blk.append(((blk.label, blk.oid, blk.moving, blk.mark), (lines, identity_tail(ident, lines))))
+                t.blk_obj.append(-1)
+                self.pending.append((b, None))
+                bs.append(b)
+            sides.append(bs)
+        at = len(t.nodes)
+        self.number_pending(False)
+        for blk, b in zip((*inputs, *outputs), (*sides[0], *sides[1])):
+            node = t.blk[b][0]
+            if blk.built is not None and node >= at:      # the goal mark's object is the unit's
+                t.built[node] = blk.built
+        ins, outs = sides
+        i = tuple(map(t.blk_obj.__getitem__, ins))
+        o = tuple(map(t.blk_obj.__getitem__, outs))
+        t.unit_inputs.append(tuple(dict.fromkeys(i)) if len(i) > 1 else i)
+        t.unit_outputs.append(tuple(dict.fromkeys(o)) if len(o) > 1 else o)
+        t.motions.append(motion)
+        t.u_in.append(ins)
+        t.u_out.append(outs)

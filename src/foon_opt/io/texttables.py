@@ -1,0 +1,100 @@
+"""What the FOON text reader read, as numbers: its objects and units are built on first use.
+
+The reader (:mod:`.textunits`) checks every line as it reads, and keeps each distinct object
+block once, as a number: :class:`ReadTables` holds the blocks (object node, motion flag,
+goal mark), the distinct object instances (label, state lines, id, identity tail), each
+object id's first instance, and each unit as its M line's value and its blocks; with the
+units' input and output ids, a :class:`~foon_opt.foon.Foon` is ready at once, and the
+:class:`~foon_opt.model.ObjectNode` and :class:`~foon_opt.model.FunctionalUnit` values are
+made only when asked for (the same values, and the same sharing of one instance among the
+units that hold an object, as building them while reading).
+"""
+from __future__ import annotations
+
+from ..model import FunctionalUnit, ObjectNode
+
+__all__ = ["ReadTables"]
+
+
+class ReadTables:
+    """The numbers of one reading (filled in by :class:`~.textunits.UnitReader`).
+
+    ``blk``: each block's (node, motion flag, goal mark), from number 1 (0 is unused, so that
+    every block number is true); ``blk_obj``: each block's object id. ``nodes``: each distinct
+    object instance as (label, state lines, file id, identity tail); ``obj_node``: each object
+    id's first node (the FOON's object). ``motions``: each unit's M line value (label, the
+    fields after it, motion id); ``u_in``/``u_out``: its blocks; ``unit_inputs``/``unit_outputs``:
+    its object ids, each once. ``built``: nodes made before the end (goal marks).
+    """
+
+    def __init__(self, name: str):
+        self.name = name
+        self.ident = "course"
+        self.blk: list = [None]
+        self.blk_obj: list[int] = [-1]
+        self.nodes: list[tuple] = []
+        self.obj_node: list[int] = []
+        self.built: dict[int, ObjectNode] = {}
+        self.motions: list[tuple] = []
+        self.u_in: list[list[int]] = []
+        self.u_out: list[list[int]] = []
+        self.unit_inputs: list[tuple[int, ...]] = []
+        self.unit_outputs: list[tuple[int, ...]] = []
+        self.made: list[ObjectNode] | None = None
+
+    def node(self, n: int) -> ObjectNode:
+        """The object instance of node ``n`` (made once)."""
+        if self.made is not None:
+            return self.made[n]
+        o = self.built.get(n)
+        if o is None:
+            label, lines, oid, tail = self.nodes[n]
+            o = self.built[n] = ObjectNode(label, lines, self.ident, oid, tail)
+        return o
+
+    def all_nodes(self) -> list[ObjectNode]:
+        """Every object instance, by node number."""
+        made = self.made
+        if made is None:
+            built, ident = self.built.get, self.ident
+            made = self.made = [built(n) or ObjectNode(label, lines, ident, oid, tail)
+                                for n, (label, lines, oid, tail) in enumerate(self.nodes)]
+            self.built = {}
+        return made
+
+    def objects(self) -> list[ObjectNode]:
+        """The distinct objects in id order (each one's first instance)."""
+        nodes = self.all_nodes()
+        return [nodes[n] for n in self.obj_node]
+
+    def units(self, kept: list[int] | None = None) -> list[FunctionalUnit]:
+        """The units (those at the positions ``kept``, or all); a unit's four flag and mark
+        tuples repeat (all False, all ""): one shared copy of each four."""
+        nodes = self.all_nodes()
+        fields = [None] + [(nodes[n], moving, mark) for n, moving, mark in self.blk[1:]]
+        field = fields.__getitem__
+        same: dict[tuple, tuple] = {}
+        name, motions, u_in, u_out = self.name, self.motions, self.u_in, self.u_out
+        empty = ((), (), ())
+        units = []
+        for p in range(len(motions)) if kept is None else kept:
+            ins, outs = u_in[p], u_out[p]
+            in_nodes, in_moving, in_marks = zip(*map(field, ins)) if ins else empty
+            out_nodes, out_moving, out_marks = zip(*map(field, outs)) if outs else empty
+            flags = (in_moving, out_moving, in_marks, out_marks)
+            flags = same.setdefault(flags, flags)
+            label, times, mid = motions[p]
+            units.append(FunctionalUnit(in_nodes, label, out_nodes, flags[0], flags[1], times, name, mid,
+                                        flags[2], flags[3]))
+        return units
+
+    def numbered(self) -> tuple[dict[ObjectNode, int], list[tuple[int, ...]], list[tuple[int, ...]]]:
+        """The distinct objects (object -> id, in id order) and each unit's input and output ids."""
+        objects = self.objects()
+        return dict(zip(objects, range(len(objects)))), self.unit_inputs, self.unit_outputs
+
+    def build(self, kept: list[int] | None) -> dict:
+        """The units at ``kept`` (all for None), the objects and their ids, as a
+        :meth:`~foon_opt.foon.Foon.from_ids` builder gives them."""
+        object_id, _, _ = self.numbered()
+        return {"units": self.units(kept), "objects": list(object_id), "object_id": object_id}
