@@ -18,8 +18,10 @@ the very object a unit took before (the same lines, label and id), found by the 
 """
 from __future__ import annotations
 
+import re
+
 from ..errors import ParseError
-from ..model import ObjectNode, identity_tail
+from ..model import INGREDIENTS, PLAIN, RELATION, ObjectNode, StateLine, identity_tail
 from .textlines import Block, check_field, split_record, state_line
 from .texttables import ReadTables
 
@@ -30,6 +32,10 @@ __all__ = ["CACHE_LIMIT", "UnitReader"]
 #: the 1e6-unit FOON-shaped file has 1.24 million distinct blocks).
 CACHE_LIMIT = 1 << 16
 _FLAGS = ("0", "1", "00", "01")
+_SIMPLE_TAGS = ("O", "S", "M")
+_BRACKET = re.compile(r"[{}\[\]]").search
+# a state line made as the tuple it is (a NamedTuple's own __new__ costs twice as much)
+_line = tuple.__new__
 
 
 class UnitReader:
@@ -46,9 +52,11 @@ class UnitReader:
         # are numbered by their identity keys (without the rule: one rule per reading)
         self.t = ReadTables(name)
         self.keys: dict[tuple, int] = {}
-        # blocks made by the unit being read at once, numbered when it is read (block, text)
-        self.pending: list[tuple[int, str | None]] = []
-        self.marked: set[int] = set()          # blocks with a goal mark
+        # the blocks made by the unit being read at once (their texts), and the sizes of the
+        # tables before it: what is forgotten when that unit is read line by line after all
+        self.made: list[str] = []
+        self.sizes: tuple[int, int, int] = (0, 0, 0)
+        self.marked: set[int] = set()          # blocks with a goal mark (read at once)
         # a line -> its value, for lines that read without a warning (their value never
         # changes: the dialect, the id convention and the identity rule are fixed by the first
         # record, and the mixed-ids warning is given once); an O block's text (without its
@@ -100,9 +108,39 @@ class UnitReader:
         check_field(fields[0], "motion", "{}[]", self.path, no)
         return fields[0].lower(), tuple(f for f in fields[1:] if f), int(tag_id) if tag_id else None
 
+    def simple(self, line: str) -> tuple | None:
+        """The value of the commonest lines, read without the general code: ``O``, ``S`` or
+        ``M`` without an id, one word without blanks around it nor any bracket, and for an S
+        line a ``[x]`` or ``{a,b}`` field; None for any other line. Such a line passes every
+        check :meth:`clean` makes (none of them can fail on it) and gets the same value."""
+        f = line.split("\t")
+        tag = f[0]
+        n = len(f)
+        if n > 3 or tag not in _SIMPLE_TAGS:
+            return None
+        w = f[1]
+        if not w or w.strip() != w or _BRACKET(w) is not None or self.id_issue(tag, "") is not None:
+            return None
+        if n == 2:
+            if tag == "S":
+                return _line(StateLine, (w.lower(), PLAIN, "", None))
+            return (w.lower(), None, False, "") if tag == "O" else (w.lower(), (), None)
+        rel = f[2]
+        if tag != "S" or len(rel) < 2 or rel.strip() != rel:
+            return None
+        if rel[0] == "[" and rel[-1] == "]":
+            return _line(StateLine, (w.lower(), RELATION, rel[1:-1].strip().lower(), None))
+        if rel[0] == "{" and rel[-1] == "}":
+            return _line(StateLine, (w.lower(), INGREDIENTS, tuple([x.lower() for x in rel[1:-1].split(",")]), None))
+        return None
+
     def clean(self, line: str) -> tuple | None:
         """The value of an O, S or M line read with every check, remembered; None when the
         line warns or fails (then :mod:`.text` reads its unit line by line and says so)."""
+        value = self.simple(line)
+        if value is not None:
+            self.remember(line, value)
+            return value
         try:
             tag, tag_id, fields = split_record(line.rstrip(), self.path, 0)
             if self.id_issue(tag, tag_id) is not None:
@@ -139,7 +177,8 @@ class UnitReader:
     def new_block(self, piece: str) -> int | None:
         """The number of the O block whose text is ``piece`` (without its first ``O`` and its
         last line end), made when not in the newer cache; None when one of its lines is not
-        clean. A new block is numbered (its object found) when its unit is read."""
+        clean. Its object is numbered at once (a unit's new blocks are made in order, inputs
+        before outputs); :meth:`forget` undoes that when the unit is read line by line."""
         b = self.blocks_old.get(piece) or self.blocks.get(piece)     # (newer: if it turned over)
         if b is None:
             head, _, part = piece.partition("\n")
@@ -148,17 +187,64 @@ class UnitReader:
             lines = self.parts.get(part) or self.new_part(part)
             if v is None or lines is None:
                 return None
-            t = self.t
-            b = len(t.blk)
-            t.blk.append((v, lines))
-            t.blk_obj.append(-1)
-            self.pending.append((b, piece))
+            made = self.made
+            if not made:
+                t = self.t
+                self.sizes = (len(self.keys), len(t.nodes), len(t.blk))
+            made.append(piece)
+            b = self.block(v, lines, True)
         blocks = self.blocks
         if len(blocks) >= CACHE_LIMIT:
             self.blocks_old, blocks = blocks, {}
             self.blocks = blocks
         blocks[piece] = b
         return b
+
+    def block(self, v: tuple, lines: tuple, marks: bool) -> int:
+        """A new block of the O line value ``v`` and the state lines ``lines`` (with their
+        identity tail), its object numbered (a new id for a new identity key). A block whose
+        object has the same lines, label and id as the object's first block takes that very
+        node (no second instance of an object). ``marks``: the unit says the goal marks."""
+        t = self.t
+        lines, tail = lines
+        label, oid = v[0], v[1]
+        keys, nodes = self.keys, t.nodes
+        n = len(keys)
+        x = keys.setdefault((label,) + tail, n)
+        if x == n:
+            node = len(nodes)
+            nodes.append((label, lines, oid, tail))
+            t.obj_node.append(node)
+        else:
+            node = t.obj_node[x]
+            f = nodes[node]
+            if f[2] != oid or (f[1] is not lines and f[1] != lines):
+                node = len(nodes)
+                nodes.append((label, lines, oid, tail))
+        b = len(t.blk)
+        t.blk.append((node, v[2], v[3]))
+        t.blk_obj.append(x)
+        if marks and v[3]:
+            self.marked.add(b)
+        return b
+
+    def forget(self) -> bool:
+        """Forget the blocks (and the objects) the unit being read at once made: it is read
+        line by line after all. False."""
+        made = self.made
+        if made:
+            for piece in made:
+                self.blocks.pop(piece, None)
+                self.blocks_old.pop(piece, None)
+            made.clear()
+            keys, t = self.keys, self.t
+            n_keys, n_nodes, n_blk = self.sizes
+            while len(keys) > n_keys:
+                keys.popitem()                   # the newest keys: this unit's
+            if self.marked:
+                self.marked.difference_update(range(n_blk, len(t.blk)))
+            del t.obj_node[n_keys:], t.nodes[n_nodes:], t.blk[n_blk:], t.blk_obj[n_blk:]
+        return False
 
     def new_part(self, part: str) -> tuple | None:
         """The state lines of a block's S lines (``part``: their text) and their identity tail;
@@ -202,16 +288,16 @@ class UnitReader:
             new = self.new_block
             ins = [b or new(p) for b, p in zip(ins, pieces)]
             if None in ins:
-                return self.drop_pending()
+                return self.forget()
         pieces = c[e + 2:-1].split("\nO")
         outs = list(map(get, pieces))            # outputs: mostly new
         if None in outs:
             new = self.new_block
             outs = [b or new(p) for b, p in zip(outs, pieces)]
             if None in outs:
-                return self.drop_pending()
-        if self.pending:
-            self.number_pending(True)
+                return self.forget()
+        if self.made:
+            self.made.clear()
         t = self.t
         obj = t.blk_obj.__getitem__
         i = tuple(map(obj, ins))
@@ -223,71 +309,27 @@ class UnitReader:
         t.u_out.append(outs)
         if self.marked:
             marked = self.marked
+            t.ident = self.ident
             self.goals += [t.node(t.blk[b][0]) for b in (*ins, *outs) if b in marked]
         return True
 
-    def drop_pending(self) -> bool:
-        """Forget the blocks the unit being read at once made (it is read line by line): False."""
-        pending = self.pending
-        if pending:
-            for _, piece in pending:
-                self.blocks.pop(piece, None)
-                self.blocks_old.pop(piece, None)
-            t = self.t
-            del t.blk[pending[0][0]:], t.blk_obj[pending[0][0]:]
-            pending.clear()
-        return False
-
-    def number_pending(self, marks: bool) -> None:
-        """Find the objects of the blocks made for the unit just read, in order: inputs before
-        outputs, so objects are numbered in order of first use by a unit. A block whose object
-        has the same lines, label and id as the object's first block takes that very node (no
-        second instance of an object); ``marks``: the blocks' goal marks are for the unit to say."""
-        t = self.t
-        t.ident = self.ident                    # fixed by the first record
-        keys, blk, obj, nodes, first = self.keys, t.blk, t.blk_obj, t.nodes, t.obj_node
-        for b, _ in self.pending:
-            v, (lines, tail) = blk[b]
-            label, oid = v[0], v[1]
-            n = len(keys)
-            x = keys.setdefault((label,) + tail, n)
-            if x == n:
-                node = len(nodes)
-                nodes.append((label, lines, oid, tail))
-                first.append(node)
-            else:
-                node = first[x]
-                f = nodes[node]
-                if f[2] != oid or (f[1] is not lines and f[1] != lines):
-                    node = len(nodes)
-                    nodes.append((label, lines, oid, tail))
-            blk[b] = (node, v[2], v[3])
-            obj[b] = x
-            if marks and v[3]:
-                self.marked.add(b)
-        self.pending.clear()
-
     def line_unit(self, inputs: list[Block], outputs: list[Block], motion: tuple) -> None:
-        """A unit read line by line: its objects as blocks (each numbered), the unit's tables."""
+        """A unit read line by line: its objects as new blocks (each numbered, inputs first)."""
         t = self.t
-        ident = self.ident
+        t.ident = ident = self.ident
+        block = self.block
         sides = []
         for side in (inputs, outputs):
             bs = []
             for blk in side:
                 lines = tuple(blk.states)
-                b = len(t.blk)
-                t.blk.append(((blk.label, blk.oid, blk.moving, blk.mark), (lines, identity_tail(ident, lines))))
-                t.blk_obj.append(-1)
-                self.pending.append((b, None))
+                at = len(t.nodes)
+                b = block((blk.label, blk.oid, blk.moving, blk.mark), (lines, identity_tail(ident, lines)), False)
+                node = t.blk[b][0]
+                if blk.built is not None and node >= at:      # the goal mark's object is the unit's
+                    t.built[node] = blk.built
                 bs.append(b)
             sides.append(bs)
-        at = len(t.nodes)
-        self.number_pending(False)
-        for blk, b in zip((*inputs, *outputs), (*sides[0], *sides[1])):
-            node = t.blk[b][0]
-            if blk.built is not None and node >= at:      # the goal mark's object is the unit's
-                t.built[node] = blk.built
         ins, outs = sides
         i = tuple(map(t.blk_obj.__getitem__, ins))
         o = tuple(map(t.blk_obj.__getitem__, outs))
