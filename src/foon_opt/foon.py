@@ -185,7 +185,7 @@ class Foon:
     def from_ids(cls, motions: list[str], ins: list[tuple[int, ...]], outs: list[tuple[int, ...]], n_objects: int,
                  build: Callable[[list[int] | None], dict], sources: Iterable[str] = (), *, identity: str,
                  dialects: Iterable[str] = (), goals: Iterable[ObjectNode] = (),
-                 goal_files: dict[ObjectNode, str] | None = None) -> "Foon":
+                 goal_files: dict[ObjectNode, str] | None = None) -> Foon:
         """The FOON of units known by their motions and their input and output ids (``n_objects``
         objects, numbered in order of first use), whose objects and units are built on first
         use: ``build(kept)`` gives ``units`` (those at the positions ``kept``, or all for
@@ -319,7 +319,7 @@ class DeferredFoon(Foon):
 
     @classmethod
     def made(cls, build: Callable[[], dict], identity, ins, outs, prod, cons, dropped, sources, dialects,
-             **ready) -> "DeferredFoon":
+             **ready) -> DeferredFoon:
         """The FOON of these ids, its other attributes from ``build`` on first use (or ``ready``)."""
         self = object.__new__(cls)          # not Foon.__init__: the objects and units come later
         self.unit_inputs, self.unit_outputs, self.producers, self.consumers = ins, outs, prod, cons
@@ -337,7 +337,7 @@ class DeferredFoon(Foon):
             # set on the instance, so that every later access is a plain attribute
             for key, value in built.items():
                 setattr(self, key, value)
-        return self.__dict__[name]
+        return getattr(self, name)
 
     # non-data descriptors: once built, the instance's own attributes answer
     units = cached_property(lambda self: self._built("units"))

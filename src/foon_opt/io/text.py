@@ -16,7 +16,10 @@ for 4,361 distinct block texts and 2,126 distinct lines). Every line is read wit
 the first time it is met; a unit with anything unusual (a warning, an error, a comment, a blank
 line, no outputs) is read line by line, so every check and warning is the one a line-by-line
 reading gives (``by_line=True`` forces that reading; the tests hold both to the same result).
-Line numbers are counted only where a unit is read line by line.
+Line numbers are counted only where a unit is read line by line. What was read is kept as
+numbers (:mod:`.texttables`): the FOON's ids are ready at once, its
+:class:`~foon_opt.model.ObjectNode` and :class:`~foon_opt.model.FunctionalUnit` values are
+made on first use (:class:`ReadFoon`, :meth:`~foon_opt.foon.Foon.from_ids`).
 
 ``quirks=True`` reads an official file as the official FOON code's loader does
 (FOON_API ``_loadFOON_txt``): a block without a motion or without outputs is not closed at its
@@ -94,9 +97,9 @@ class _Reader(UnitReader):
 
     # -- the text ---------------------------------------------------------------------------------
     def feed(self, text: str) -> None:
-        """Read ``text``: cut at its ``//`` lines, each unit read at once when it can be
-        (:meth:`~foon_opt.io.textunits.UnitReader.fast_unit`), else line by line. Line numbers
-        are counted only where a unit is read line by line."""
+        """Read ``text``: cut at its ``//`` lines, the units read at once while they can be
+        (:meth:`~foon_opt.io.textunits.UnitReader.run`), each other one line by line. Line
+        numbers are counted only where a unit is read line by line."""
         if not text.endswith("\n"):
             text += "\n"
         fast = not (self.objects_only or self.by_line)
@@ -104,29 +107,27 @@ class _Reader(UnitReader):
         n = len(text)
         pos, at, at_no = 0, 0, 1            # at: a position whose line number (at_no) is known
         find = text.find
-        fast_unit = self.fast_unit
         while pos < n:
+            # (with quirks, a block left open at its // takes in the next: read that one by line)
+            if fast and self.seen_record and \
+                    (not quirks or not self.inputs and self.motion is None and self.cur is None):
+                pos = self.run(text, pos)
+                if pos >= n:
+                    break
             if text.startswith("//", pos):
                 sep = pos
             else:
                 sep = find("\n//", pos) + 1 or n
-            done = False                    # the unit before the // line was read at once
             if sep > pos:
-                chunk = text[pos:sep]
-                # (with quirks, a block left open at its // takes in the next: read that one by line)
-                done = fast and sep < n and self.seen_record and \
-                    (not quirks or not self.inputs and self.motion is None and self.cur is None) and fast_unit(chunk)
-                if not done:
-                    at_no += text.count("\n", at, pos)
-                    at = pos
-                    self.lines(chunk, at_no)
+                at_no += text.count("\n", at, pos)
+                at = pos
+                self.lines(text[pos:sep], at_no)
             if sep == n:
                 break
             pos = find("\n", sep) + 1
-            if not done:
-                at_no += text.count("\n", at, sep)
-                at = sep
-                self.separator(at_no)
+            at_no += text.count("\n", at, sep)
+            at = sep
+            self.separator(at_no)
 
     def lines(self, chunk: str, no: int) -> None:
         """Read ``chunk`` line by line; a line read cleanly before gives its value again."""

@@ -1,20 +1,22 @@
-"""The unit side of the FOON text reader: line values, units, and the fast path for whole units.
+"""The unit side of the FOON text reader: line values, and the units read at once.
 
-:class:`UnitReader` holds what one reading found (units, goal marks, the numbering of the
-distinct objects) and reads a unit's text at once when every line of it reads cleanly:
-:meth:`UnitReader.fast_unit` cuts the text between two ``//`` lines at its one ``M`` line,
+:class:`UnitReader` holds what one reading found, as the numbers of
+:class:`~.texttables.ReadTables` (blocks, object instances, units; objects and units are
+built on first use), and reads units at once while each one reads cleanly:
+:meth:`UnitReader.run` cuts a unit's text between two ``//`` lines at its one ``M`` line,
 cuts each side at its ``O`` lines (a few ``str.find``/``str.split`` calls, no per-line
 regular expression), and looks each object block up by its raw text. A block met before
-gives back what a unit keeps of it (its object, motion flag and goal mark); a new block's
-O line and its S lines (as one text) are looked up, each line read with every check the
-first time it is met, and objects are numbered when a unit takes them. Anything unusual (a line that warns or fails, a comment, a blank line, a
-unit without outputs, a second ``M``) makes ``fast_unit`` give up before it changed anything,
-and :mod:`.text` reads that unit line by line, with the very warnings and errors a
-line-by-line reading gives.
+gives back its number; a new block's O line and its S lines (as one text) are looked up,
+each line read with every check the first time it is met (the commonest lines by
+:meth:`UnitReader.simple`, which no check can fail), and its object is numbered at once,
+in order of first use. Anything unusual (a line that warns or fails, a comment, a blank
+line, a unit without outputs, a second ``M``) stops the run before that unit changed
+anything (the blocks and objects it made are forgotten), and :mod:`.text` reads that unit
+line by line, with the very warnings and errors a line-by-line reading gives.
 
 The caches are bounded (:data:`CACHE_LIMIT` entries, two generations): a huge file whose
-blocks are all distinct keeps a bounded cache, and an evicted block read again gives back
-the very object a unit took before (the same lines, label and id), found by the object ids.
+blocks are all distinct keeps a bounded cache, and an evicted block read again takes the
+very object instance a unit took before (the same lines, label and id), found by its key.
 """
 from __future__ import annotations
 
@@ -268,50 +270,74 @@ class UnitReader:
         parts[part] = found
         return found
 
-    def fast_unit(self, c: str) -> bool:
-        """Read the unit text ``c`` (its lines each ending in a line end, no ``//`` line) at
-        once; False, with nothing changed but the line caches, when it must be read line by line."""
-        k = c.find("\nM")
-        if k < 0 or c[0] != "O":
-            return False
-        e = c.find("\n", k + 1)
-        if e + 1 == len(c) or c[e + 1] != "O" or c.find("\nM", e) >= 0:
-            return False
-        line = c[k + 1:e]
-        motion = self.seen.get(line) or self.value(line)
-        if motion is None:
-            return False
-        get = self.blocks.get
-        pieces = c[1:k].split("\nO")
-        ins = list(map(get, pieces))             # inputs: mostly met before (block numbers are > 0)
-        if None in ins:
-            new = self.new_block
-            ins = [b or new(p) for b, p in zip(ins, pieces)]
-            if None in ins:
-                return self.forget()
-        pieces = c[e + 2:-1].split("\nO")
-        outs = list(map(get, pieces))            # outputs: mostly new
-        if None in outs:
-            new = self.new_block
-            outs = [b or new(p) for b, p in zip(outs, pieces)]
-            if None in outs:
-                return self.forget()
-        if self.made:
-            self.made.clear()
+    def run(self, text: str, pos: int) -> int:
+        """Read the units of ``text`` from ``pos`` (the start of a unit: after a ``//`` line)
+        at once, as long as each one reads cleanly (``//`` lines of empty units are passed);
+        the position of the first unit that must be read line by line, or the text's end.
+
+        A unit reads at once when its text starts with an O line, has one M line, and an O
+        line right after it, and every block of it is clean (:meth:`new_block`); anything else
+        (a line that warns or fails, a comment, a blank line, no outputs, the text's last unit
+        without its ``//``) stops the run before that unit changed anything but the caches.
+        The locals are taken again after every miss: a full cache turns over to a new dict."""
+        find, startswith = text.find, text.startswith
+        n = len(text)
         t = self.t
         obj = t.blk_obj.__getitem__
-        i = tuple(map(obj, ins))
-        o = tuple(map(obj, outs))
-        t.unit_inputs.append(tuple(dict.fromkeys(i)) if len(i) > 1 else i)
-        t.unit_outputs.append(tuple(dict.fromkeys(o)) if len(o) > 1 else o)
-        t.motions.append(motion)
-        t.u_in.append(ins)
-        t.u_out.append(outs)
-        if self.marked:
-            marked = self.marked
-            t.ident = self.ident
-            self.goals += [t.node(t.blk[b][0]) for b in (*ins, *outs) if b in marked]
-        return True
+        add_in, add_out, add_motion = t.unit_inputs.append, t.unit_outputs.append, t.motions.append
+        add_u_in, add_u_out = t.u_in.append, t.u_out.append
+        made, marked = self.made, self.marked
+        seen, get = self.seen.get, self.blocks.get
+        while pos < n:
+            if startswith("//", pos):                 # an empty unit
+                pos = find("\n", pos) + 1
+                continue
+            end = find("\n//", pos) + 1                # the unit's text: pos..end (its last line end)
+            k = find("\nM", pos, end)
+            if not end or k < 0 or text[pos] != "O":
+                return pos
+            e = find("\n", k + 1)
+            if e + 1 == end or text[e + 1] != "O" or find("\nM", e, end) >= 0:
+                return pos
+            motion = seen(text[k + 1:e])
+            if motion is None:
+                motion = self.value(text[k + 1:e])
+                seen, get = self.seen.get, self.blocks.get
+                if motion is None:
+                    return pos
+            pieces = text[pos + 1:k].split("\nO")
+            ins = list(map(get, pieces))               # inputs: mostly met before (block numbers are > 0)
+            if None in ins:
+                new = self.new_block
+                ins = [b or new(p) for b, p in zip(ins, pieces)]
+                seen, get = self.seen.get, self.blocks.get
+                if None in ins:
+                    self.forget()
+                    return pos
+            pieces = text[e + 2:end - 1].split("\nO")
+            outs = list(map(get, pieces))              # outputs: mostly new
+            if None in outs:
+                new = self.new_block
+                outs = [b or new(p) for b, p in zip(outs, pieces)]
+                seen, get = self.seen.get, self.blocks.get
+                if None in outs:
+                    self.forget()
+                    return pos
+            if made:
+                made.clear()
+            i = tuple(map(obj, ins))
+            o = tuple(map(obj, outs))
+            # each object once (a set is the cheaper test: a side rarely holds one twice)
+            add_in(i if len(i) < 2 or len(set(i)) == len(i) else tuple(dict.fromkeys(i)))
+            add_out(o if len(o) < 2 or len(set(o)) == len(o) else tuple(dict.fromkeys(o)))
+            add_motion(motion)
+            add_u_in(ins)
+            add_u_out(outs)
+            if marked:
+                t.ident = self.ident
+                self.goals += [t.node(t.blk[b][0]) for b in (*ins, *outs) if b in marked]
+            pos = find("\n", end) + 1
+        return pos
 
     def line_unit(self, inputs: list[Block], outputs: list[Block], motion: tuple) -> None:
         """A unit read line by line: its objects as new blocks (each numbered, inputs first)."""
