@@ -308,20 +308,16 @@ class UnitReader:
             pieces = text[pos + 1:k].split("\nO")
             ins = list(map(get, pieces))               # inputs: mostly met before (block numbers are > 0)
             if None in ins:
-                new = self.new_block
-                ins = [b or new(p) for b, p in zip(ins, pieces)]
+                ins = self.with_new(ins, pieces)
                 seen, get = self.seen.get, self.blocks.get
-                if None in ins:
-                    self.forget()
+                if ins is None:
                     return pos
             pieces = text[e + 2:end - 1].split("\nO")
             outs = list(map(get, pieces))              # outputs: mostly new
             if None in outs:
-                new = self.new_block
-                outs = [b or new(p) for b, p in zip(outs, pieces)]
+                outs = self.with_new(outs, pieces)
                 seen, get = self.seen.get, self.blocks.get
-                if None in outs:
-                    self.forget()
+                if outs is None:
                     return pos
             if made:
                 made.clear()
@@ -338,6 +334,17 @@ class UnitReader:
                 self.goals += [t.node(t.blk[b][0]) for b in (*ins, *outs) if b in marked]
             pos = find("\n", end) + 1
         return pos
+
+    def with_new(self, found: list, pieces: list[str]) -> list[int] | None:
+        """``found`` (the cache's block numbers for the texts ``pieces``, None where it had
+        none) with the missing blocks made; None, with what this unit made forgotten, when
+        one of them is not clean."""
+        new = self.new_block
+        found = [b or new(p) for b, p in zip(found, pieces)]
+        if None in found:
+            self.forget()
+            return None
+        return found
 
     def line_unit(self, inputs: list[Block], outputs: list[Block], motion: tuple) -> None:
         """A unit read line by line: its objects as new blocks (each numbered, inputs first)."""
