@@ -16,7 +16,10 @@ for 4,361 distinct block texts and 2,126 distinct lines). Every line is read wit
 the first time it is met; a unit with anything unusual (a warning, an error, a comment, a blank
 line, no outputs) is read line by line, so every check and warning is the one a line-by-line
 reading gives (``by_line=True`` forces that reading; the tests hold both to the same result).
-Line numbers are counted only where a unit is read line by line.
+Line numbers are counted only where a unit is read line by line. What was read is kept as
+numbers (:mod:`.texttables`): the FOON's ids are ready at once, its
+:class:`~foon_opt.model.ObjectNode` and :class:`~foon_opt.model.FunctionalUnit` values are
+made on first use (:class:`ReadFoon`, :meth:`~foon_opt.foon.Foon.from_ids`).
 
 ``quirks=True`` reads an official file as the official FOON code's loader does
 (FOON_API ``_loadFOON_txt``): a block without a motion or without outputs is not closed at its
@@ -25,16 +28,18 @@ Line numbers are counted only where a unit is read line by line.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 
 from ..errors import InputError, ParseError
 from ..model import FunctionalUnit, ObjectNode
 from .files import read_text, source_name
 from .textlines import Block, dialect_of, no_gc, split_record, state_line
+from .texttables import ReadTables
 from .textunits import UnitReader
 from .textwrite import DEFAULT_IDENTITY, IDENTITY_LINE, IdTable, format_course, format_official
 
-__all__ = ["DEFAULT_IDENTITY", "DIALECTS", "IdTable", "ParsedFoon", "format_course", "format_official",
+__all__ = ["DEFAULT_IDENTITY", "DIALECTS", "IdTable", "ParsedFoon", "ReadFoon", "format_course", "format_official",
            "parse_lines", "read_foon_text", "read_objects_text"]
 
 DIALECTS = ("course", "official", "fig3")
@@ -59,6 +64,20 @@ class ParsedFoon:
     numbered: tuple[dict[ObjectNode, int], list[tuple[int, ...]], list[tuple[int, ...]]] | None = None
 
 
+class ReadFoon(ParsedFoon):
+    """What the text reader read: ``units`` and ``numbered`` are made on first use from the
+    reading's :class:`~.texttables.ReadTables` (``tables``), which
+    :meth:`~foon_opt.foon.Foon.from_ids` takes as they are."""
+
+    def __init__(self, path: str, dialect: str, tables: ReadTables, goals: list[ObjectNode], header: list[str],
+                 warnings: list[str], identity: str):
+        self.path, self.dialect, self.tables, self.goals, self.objects = path, dialect, tables, goals, []
+        self.header, self.warnings, self.identity = header, warnings, identity
+
+    units = cached_property(lambda self: self.tables.units())
+    numbered = cached_property(lambda self: self.tables.numbered())
+
+
 class _Reader(UnitReader):
     """The state of one reading: the unit being read line by line, what was found so far."""
 
@@ -78,9 +97,9 @@ class _Reader(UnitReader):
 
     # -- the text ---------------------------------------------------------------------------------
     def feed(self, text: str) -> None:
-        """Read ``text``: cut at its ``//`` lines, each unit read at once when it can be
-        (:meth:`~foon_opt.io.textunits.UnitReader.fast_unit`), else line by line. Line numbers
-        are counted only where a unit is read line by line."""
+        """Read ``text``: cut at its ``//`` lines, the units read at once while they can be
+        (:meth:`~foon_opt.io.textunits.UnitReader.run`), each other one line by line. Line
+        numbers are counted only where a unit is read line by line."""
         if not text.endswith("\n"):
             text += "\n"
         fast = not (self.objects_only or self.by_line)
@@ -88,29 +107,27 @@ class _Reader(UnitReader):
         n = len(text)
         pos, at, at_no = 0, 0, 1            # at: a position whose line number (at_no) is known
         find = text.find
-        fast_unit = self.fast_unit
         while pos < n:
+            # (with quirks, a block left open at its // takes in the next: read that one by line)
+            if fast and self.seen_record and \
+                    (not quirks or not self.inputs and self.motion is None and self.cur is None):
+                pos = self.run(text, pos)
+                if pos >= n:
+                    break
             if text.startswith("//", pos):
                 sep = pos
             else:
                 sep = find("\n//", pos) + 1 or n
-            done = False                    # the unit before the // line was read at once
             if sep > pos:
-                chunk = text[pos:sep]
-                # (with quirks, a block left open at its // takes in the next: read that one by line)
-                done = fast and sep < n and self.seen_record and \
-                    (not quirks or not self.inputs and self.motion is None and self.cur is None) and fast_unit(chunk)
-                if not done:
-                    at_no += text.count("\n", at, pos)
-                    at = pos
-                    self.lines(chunk, at_no)
+                at_no += text.count("\n", at, pos)
+                at = pos
+                self.lines(text[pos:sep], at_no)
             if sep == n:
                 break
             pos = find("\n", sep) + 1
-            if not done:
-                at_no += text.count("\n", at, sep)
-                at = sep
-                self.separator(at_no)
+            at_no += text.count("\n", at, sep)
+            at = sep
+            self.separator(at_no)
 
     def lines(self, chunk: str, no: int) -> None:
         """Read ``chunk`` line by line; a line read cleanly before gives its value again."""
@@ -229,8 +246,7 @@ class _Reader(UnitReader):
         if motion is not None:
             if not outputs:
                 self.warnings.append(f"{path}:{start}: unit '{motion[0]}' has no output objects")
-            fields = self.block_fields
-            self.unit([fields(b) for b in inputs], [fields(b) for b in outputs], motion)
+            self.line_unit(inputs, outputs, motion)
         elif inputs:
             self.no_motion.append(start or no)
             self.warnings.append(f"{path}:{start or no}: a unit without an M line (motion); "
@@ -255,16 +271,18 @@ class _Reader(UnitReader):
             self.flush_unit(last + 1)
             if self.quirks and (self.inputs or self.motion is not None):
                 self.warnings.append(f"{path}: official loader quirk: the last block was never closed and is dropped")
-            if not self.units and self.no_motion:
+            if not self.t.motions and self.no_motion:
                 raise ParseError(path, self.no_motion[0], "no functional units found: the block starting here has "
                                                           "no M line (motion); expected O/S lines, an M line and // "
                                                           "for each unit")
-            if not self.units:
+            if not self.t.motions:
                 raise ParseError(path, None, "no functional units found; expected O/S lines, an M line and // "
                                              "for each unit")
-        return ParsedFoon(path, self.dialect, self.units, self.goals, [o.node(self.ident) for o in self.loose],
-                          self.header, self.warnings, self.ident,
-                          (self.ids, self.unit_inputs, self.unit_outputs))
+        if self.objects_only:
+            return ParsedFoon(path, self.dialect, [], self.goals, [o.node(self.ident) for o in self.loose],
+                              self.header, self.warnings, self.ident)
+        self.t.ident = self.ident
+        return ReadFoon(path, self.dialect, self.t, self.goals, self.header, self.warnings, self.ident)
 
 
 def parse_lines(text: str, path: str, dialect: str = "auto", objects_only: bool = False,
