@@ -1,0 +1,123 @@
+"""The value of one clean line of the FOON text formats, read with every check, alone or many at once.
+
+A line is *clean* when it reads without a warning or an error; its value (an ``O`` line's
+label, id, motion flag and goal mark; an ``S`` line's :class:`~foon_opt.model.StateLine`; an
+``M`` line's motion, fields and id) is what a line-by-line reading takes from it. The
+commonest lines (``O``, ``S`` or ``M`` without an id, one word without blanks around it nor
+any bracket, an S line's ``[x]`` or ``{a,b}`` field) are recognised by one regular expression,
+which no check can fail on, and get the same value; every other line is read by the general
+code (:func:`~.textlines.split_record` and the checks of :mod:`.textlines`).
+"""
+from __future__ import annotations
+
+import re
+
+from ..errors import ParseError
+from ..model import INGREDIENTS, PLAIN, RELATION, StateLine
+from .textlines import check_field, split_record, state_line
+
+__all__ = ["LineValues"]
+
+_FLAGS = ("0", "1", "00", "01")
+# one word: not empty, no blank at either end (``\s`` is the whitespace ``str.strip`` strips:
+# both test Py_UNICODE_ISSPACE), no TAB and no bracket inside
+_WORD = r"[^\s{}\[\]](?:[^\t{}\[\]]*[^\s{}\[\]])?"
+_SIMPLE = re.compile(rf"([OM])\t({_WORD})|S\t({_WORD})(?:\t(?:\[([^\t]*)\]|\{{([^\t]*)\}}))?").fullmatch
+# a state line made as the tuple it is (a NamedTuple's own __new__ costs twice as much)
+_line = tuple.__new__
+
+
+def _no_match(line: str) -> None:
+    return None
+
+
+class LineValues:
+    """The checks and values of single lines, under one reading's dialect and id convention."""
+
+    path: str
+    dialect: str
+    forced: bool
+    first_id: bool
+    mixed: bool
+
+    def id_issue(self, tag: str, tag_id: str) -> str | None:
+        """An error message when the line's id breaks the forced dialect, ``""`` when a
+        line-by-line reading warns that ids are mixed, None when the id is fine."""
+        if self.forced:
+            if self.dialect == "official" and not tag_id:
+                return f"expected an id after {tag} (official format, e.g. {tag}12)"
+            if self.dialect != "official" and tag_id:
+                return f"unexpected id {tag}{tag_id} in the {self.dialect} format"
+        elif not self.mixed and bool(tag_id) != self.first_id:
+            return ""
+        return None
+
+    def object_value(self, fields: list[str], tag_id: str, no: int) -> tuple[tuple, str | None]:
+        """An O line's (label, id, motion flag, goal mark), and its warning or None."""
+        path = self.path
+        if not fields or not fields[0]:
+            raise ParseError(path, no, "expected O<TAB>label")
+        check_field(fields[0], "label", "{}[]", path, no)
+        moving, mark, warning = False, "", None
+        if len(fields) > 1:
+            flag = fields[1]
+            if flag in _FLAGS:
+                moving = flag.endswith("1")
+            elif flag == "!":
+                mark = "!"
+            elif flag:
+                warning = f"{path}:{no}: motion flag {flag!r} is not 0 or 1; read as 0"
+            if len(fields) > 2 and fields[2]:
+                mark = fields[2]
+        return (fields[0].lower(), int(tag_id) if tag_id else None, moving, mark), warning
+
+    def motion_value(self, fields: list[str], tag_id: str, no: int) -> tuple:
+        """An M line's (motion, the fields after it, motion id)."""
+        if not fields or not fields[0]:
+            raise ParseError(self.path, no, "expected M<TAB>motion")
+        check_field(fields[0], "motion", "{}[]", self.path, no)
+        return fields[0].lower(), tuple(f for f in fields[1:] if f), int(tag_id) if tag_id else None
+
+    def check(self, line: str) -> tuple | None:
+        """The value of an O, S or M line read with every check by the general code; None
+        when the line warns or fails (its unit is then read line by line, which says so)."""
+        try:
+            tag, tag_id, fields = split_record(line.rstrip(), self.path, 0)
+            if self.id_issue(tag, tag_id) is not None:
+                return None
+            if tag == "O":
+                value, warning = self.object_value(fields, tag_id, 0)
+                return None if warning is not None else value
+            if tag == "S":
+                return state_line(fields, tag_id, self.path, 0)
+            return self.motion_value(fields, tag_id, 0)
+        except ParseError:
+            return None
+
+    def line_values(self, lines: list[str]) -> list[tuple | None]:
+        """The values of ``lines`` (each :meth:`check`'s value, None for a line that is not
+        clean); the commonest lines by one regular expression (a line without an id is clean
+        only where the id convention allows one)."""
+        simple = _SIMPLE if self.id_issue("O", "") is None else _no_match
+        check = self.check
+        out: list[tuple | None] = []
+        add = out.append
+        for line in lines:
+            m = simple(line)
+            if m is None:
+                add(check(line))
+                continue
+            tag, w, s, rel, items = m.groups()
+            if tag is None:
+                if rel is not None:
+                    add(_line(StateLine, (s.lower(), RELATION, rel.strip().lower(), None)))
+                elif items is not None:
+                    add(_line(StateLine, (s.lower(), INGREDIENTS, tuple([x.lower() for x in items.split(",")]),
+                                          None)))
+                else:
+                    add(_line(StateLine, (s.lower(), PLAIN, "", None)))
+            elif tag == "O":
+                add((w.lower(), None, False, ""))
+            else:
+                add((w.lower(), (), None))
+        return out
