@@ -197,7 +197,9 @@ def read_text(path: str | Path, what: str) -> str:
     except UnicodeDecodeError as e:
         line = data[: e.start].count(b"\n") + 1
         raise ParseError(name, line, f"not UTF-8 text (byte {e.start}); expected {what}") from None
-    suspect = data.translate(None, _NOT_C0) or b"\xc2" in data or b"\xe2\x80\xa8" in data or b"\xe2\x80\xa9" in data
+    # (an ASCII file holds no C1 character nor a Unicode line separator: one fast test, not three scans)
+    suspect = data.translate(None, _NOT_C0) or not data.isascii() and (
+        b"\xc2" in data or b"\xe2\x80\xa8" in data or b"\xe2\x80\xa9" in data)
     bad = _RAW_CONTROL.search(text) if suspect else None        # the byte scan first: it is ten times faster
     if bad is not None:
         line = text.count("\n", 0, bad.start()) + 1
@@ -205,7 +207,7 @@ def read_text(path: str | Path, what: str) -> str:
         raise ParseError(name, line, f"control character U+{ord(bad.group()):04X} at column {column}; expected "
                                      f"{what} as text (no FOON file holds one; a label that needs one can only "
                                      "be written in JSON, as an escape)")
-    if not text.strip():
+    if not text or text.isspace():            # (not text.strip(): no copy of the whole text)
         raise ParseError(name, None, f"empty file; expected {what}")
     del data                                  # a 1e6-unit file is 127 MB: not three copies at once
     return text.replace("\r\n", "\n").replace("\r", "\n") if "\r" in text else text

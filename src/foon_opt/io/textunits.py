@@ -24,7 +24,8 @@ its key.
 from __future__ import annotations
 
 from bisect import bisect_right
-from itertools import accumulate, chain
+from itertools import accumulate, chain, repeat
+from operator import itemgetter, methodcaller
 
 from ..model import ObjectNode, identity_tail
 from .textlines import Block
@@ -39,6 +40,8 @@ __all__ = ["CACHE_LIMIT", "UnitReader"]
 CACHE_LIMIT = 1 << 16
 #: The first and the largest window of text read at once (characters).
 WINDOW, MAX_WINDOW = 1 << 13, 1 << 20
+_FIRST, _SECOND, _THIRD, _AFTER_O = itemgetter(0), itemgetter(1), itemgetter(2), itemgetter(slice(1, None))
+_SPLIT_O = methodcaller("split", "\nO")
 
 
 def _misses(keys, cur: dict, old: dict) -> list:
@@ -56,9 +59,11 @@ def _misses(keys, cur: dict, old: dict) -> list:
     return miss
 
 
-def _once(t: tuple) -> tuple:
-    """A side's object ids, each once (a set is the cheaper test: a side rarely holds one twice)."""
-    return t if len(t) < 2 or len(set(t)) == len(t) else tuple(dict.fromkeys(t))
+def _each_once(sides: list[tuple]) -> list[tuple]:
+    """Each side's object ids, each once (a side rarely holds one twice: one test for all)."""
+    if sum(map(len, map(set, sides))) == sum(map(len, sides)):
+        return sides
+    return [tuple(dict.fromkeys(t)) if len(set(t)) < len(t) else t for t in sides]
 
 
 class UnitReader(LineValues):
@@ -164,20 +169,22 @@ class UnitReader(LineValues):
         after it, its M line is clean, and every block of it is clean (its O line and its S
         lines: :meth:`learn_blocks`). The new blocks of the units read are numbered in order of
         first use (inputs before outputs, unit by unit), as a line-by-line reading numbers them."""
-        cut = [u.partition("\nM") for u in units]
-        rest = [c[2].partition("\n") for c in cut]
+        cut = list(map(str.partition, units, repeat("\nM")))
+        rest = list(map(str.partition, map(_THIRD, cut), repeat("\n")))
+        outs = list(map(_THIRD, rest))
         done = len(units)
-        bad = [not c[1] or u[0] != "O" or r[2][:1] != "O" or "\nM" in r[2] for u, c, r in zip(units, cut, rest)]
-        if True in bad:
-            done = bad.index(True)
-        motion_lines = ["M" + r[0] for r in rest[:done]]
+        # (each test one pass in C; the unit at fault is looked for only when one fails)
+        if not (all(map(_SECOND, cut)) and all(map(str.startswith, units, repeat("O")))
+                and all(map(str.startswith, outs, repeat("O"))) and sum(map(str.count, units, repeat("\nM"))) == done):
+            done = [not c[1] or u[0] != "O" or o[:1] != "O" or "\nM" in o for u, c, o in zip(units, cut, outs)].index(True)
+        motion_lines = list(map("M".__add__, map(_FIRST, rest[:done])))
         self.learn_lines(dict.fromkeys(motion_lines))
         motions = list(map(self.seen.get, motion_lines))
         if None in motions:
             done = motions.index(None)
             del motions[done:]
-        ins = [c[0][1:].split("\nO") for c in cut[:done]]
-        outs = [r[2][1:].split("\nO") for r in rest[:done]]
+        ins = list(map(_SPLIT_O, map(_AFTER_O, map(_FIRST, cut[:done]))))
+        outs = list(map(_SPLIT_O, map(_AFTER_O, outs[:done])))
         sides: list = [None] * (2 * done)
         sides[::2], sides[1::2] = ins, outs
         new = _misses(dict.fromkeys(chain.from_iterable(sides)), self.blocks, self.blocks_old)
@@ -187,11 +194,11 @@ class UnitReader(LineValues):
                 done = made
                 del ins[done:], outs[done:], motions[done:], sides[2 * done:]
         t, get = self.t, self.blocks.get
-        ins = [list(map(get, s)) for s in ins]
-        outs = [list(map(get, s)) for s in outs]
-        obj = t.blk_obj.__getitem__
-        t.unit_inputs += [_once(tuple(map(obj, b))) for b in ins]
-        t.unit_outputs += [_once(tuple(map(obj, b))) for b in outs]
+        ins = list(map(list, map(map, repeat(get), ins)))
+        outs = list(map(list, map(map, repeat(get), outs)))
+        obj = repeat(t.blk_obj.__getitem__)
+        t.unit_inputs += _each_once(list(map(tuple, map(map, obj, ins))))
+        t.unit_outputs += _each_once(list(map(tuple, map(map, obj, outs))))
         t.motions += motions
         t.u_in += ins
         t.u_out += outs
