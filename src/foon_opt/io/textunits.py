@@ -126,12 +126,17 @@ class UnitReader(LineValues):
         text) in the line and S-lines caches; a group with a line that is not clean (or not an
         S line) is left out."""
         miss = _misses(dict.fromkeys(parts), self.parts, self.parts_old)
-        # S lines only: the group's first line, and every line after a line end
-        groups = [q for q in miss if q and q[0] == "S" and q.count("\nS") == q.count("\n")]
-        self.learn_lines(dict.fromkeys(chain(heads, "\n".join(groups).split("\n") if groups else ())))
-        ident, get, store = self.ident, self.seen.get, self.parts
+        ident, store = self.ident, self.parts
         if "" in miss:
             store[""] = ((), identity_tail(ident, ()))
+        groups = [q for q in miss if q]
+        joined = "\n".join(groups)
+        # S lines only: every line starts with "S" (one test of all the groups, then of each one)
+        if joined and (joined[0] != "S" or joined.count("\nS") != joined.count("\n")):
+            groups = [q for q in groups if q[0] == "S" and q.count("\nS") == q.count("\n")]
+            joined = "\n".join(groups)
+        self.learn_lines(dict.fromkeys(chain(heads, joined.split("\n") if joined else ())))
+        get = self.seen.get
         for q in groups:
             lines = tuple(map(get, q.split("\n")))
             if None not in lines:
