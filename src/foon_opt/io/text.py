@@ -254,8 +254,8 @@ class _Reader(UnitReader):
         self.inputs, self.outputs, self.motion = [], [], None
         self.block_start = None
 
-    def result(self, last: int) -> ParsedFoon:
-        """What was read, once every line is in (``last``: the number of lines)."""
+    def result(self, text: str) -> ParsedFoon:
+        """What was read, once every line of ``text`` is in."""
         path = self.path
         if self.dialect == "auto":
             self.dialect = "course"
@@ -268,7 +268,9 @@ class _Reader(UnitReader):
             if self.open_block and (self.inputs or self.cur is not None or self.motion is not None):
                 self.warnings.append(f"{path}:{self.block_start}: the file ends inside a unit (no closing //); "
                                      "the unit was read as it stands")
-            self.flush_unit(last + 1)
+            # (the line after the last one, counted only for a unit still open: its warnings)
+            pending = self.inputs or self.cur is not None or self.motion is not None
+            self.flush_unit(text.count("\n") + 2 if pending else 0)
             if self.quirks and (self.inputs or self.motion is not None):
                 self.warnings.append(f"{path}: official loader quirk: the last block was never closed and is dropped")
             if not self.t.motions and self.no_motion:
@@ -304,7 +306,7 @@ def parse_lines(text: str, path: str, dialect: str = "auto", objects_only: bool 
     reader.by_line = by_line
     with no_gc():
         reader.feed(text)
-        return reader.result(text.count("\n") + 1)
+        return reader.result(text)
 
 
 def read_foon_text(path: str | Path, dialect: str = "auto", identity: str | None = None,

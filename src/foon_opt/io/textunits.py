@@ -39,7 +39,7 @@ __all__ = ["CACHE_LIMIT", "UnitReader"]
 #: of millions of units: the 1e6-unit FOON-shaped file has 1.24 million distinct blocks).
 CACHE_LIMIT = 1 << 16
 #: The first and the largest window of text read at once (characters).
-WINDOW, MAX_WINDOW = 1 << 13, 1 << 20
+WINDOW, MAX_WINDOW = 1 << 13, 1 << 16
 _FIRST, _SECOND, _THIRD, _AFTER_O = itemgetter(0), itemgetter(1), itemgetter(2), itemgetter(slice(1, None))
 _SPLIT_O = methodcaller("split", "\nO")
 
@@ -170,18 +170,20 @@ class UnitReader(LineValues):
         """Read ``units`` (texts between ``//`` lines) at once, in order, up to the first that
         must be read line by line; how many were read.
 
-        A unit reads at once when it starts with an O line, has one M line and an O line right
+        A unit reads at once when it starts with an O line, has an M line and an O line right
         after it, its M line is clean, and every block of it is clean (its O line and its S
-        lines: :meth:`learn_blocks`). The new blocks of the units read are numbered in order of
+        lines only: :meth:`learn_blocks`; a block with a second M line, a comment or a blank
+        line is not). The new blocks of the units read are numbered in order of
         first use (inputs before outputs, unit by unit), as a line-by-line reading numbers them."""
         cut = list(map(str.partition, units, repeat("\nM")))
         rest = list(map(str.partition, map(_THIRD, cut), repeat("\n")))
         outs = list(map(_THIRD, rest))
         done = len(units)
-        # (each test one pass in C; the unit at fault is looked for only when one fails)
+        # (each test one pass in C; the unit at fault is looked for only when one fails; a
+        # second M line is inside an output block, which then is not clean)
         if not (all(map(_SECOND, cut)) and all(map(str.startswith, units, repeat("O")))
-                and all(map(str.startswith, outs, repeat("O"))) and sum(map(str.count, units, repeat("\nM"))) == done):
-            done = [not c[1] or u[0] != "O" or o[:1] != "O" or "\nM" in o for u, c, o in zip(units, cut, outs)].index(True)
+                and all(map(str.startswith, outs, repeat("O")))):
+            done = [not c[1] or u[0] != "O" or o[:1] != "O" for u, c, o in zip(units, cut, outs)].index(True)
         motion_lines = list(map("M".__add__, map(_FIRST, rest[:done])))
         self.learn_lines(dict.fromkeys(motion_lines))
         motions = list(map(self.seen.get, motion_lines))
