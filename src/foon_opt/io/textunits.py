@@ -24,8 +24,8 @@ its key.
 from __future__ import annotations
 
 from bisect import bisect_right
-from itertools import accumulate, chain, repeat
-from operator import itemgetter, methodcaller
+from itertools import accumulate, chain, compress, repeat
+from operator import gt, itemgetter, methodcaller
 
 from ..model import ObjectNode, identity_tail
 from .textlines import Block
@@ -61,7 +61,8 @@ def _misses(keys, cur: dict, old: dict) -> list:
 
 def _each_once(sides: list[tuple]) -> list[tuple]:
     """Each side's object ids, each once (a side rarely holds one twice: one test for all)."""
-    if sum(map(len, map(set, sides))) == sum(map(len, sides)):
+    many = list(compress(sides, map(gt, map(len, sides), repeat(1))))     # (a single one is once)
+    if sum(map(len, map(set, many))) == sum(map(len, many)):
         return sides
     return [tuple(dict.fromkeys(t)) if len(set(t)) < len(t) else t for t in sides]
 
@@ -79,7 +80,7 @@ class UnitReader(LineValues):
         # what was read, as the tables of :class:`~.texttables.ReadTables` (see there); objects
         # are numbered by their identity keys (without the rule: one rule per reading)
         self.t = ReadTables(name)
-        self.keys: dict[tuple, int] = {}
+        self.keys: dict[tuple[str, tuple], int] = {}     # (label, identity tail) -> object id
         self.marked: set[int] = set()          # blocks with a goal mark (read at once)
         self.window = WINDOW
         # a line -> its value, for lines that read without a warning (their value never
@@ -136,11 +137,11 @@ class UnitReader(LineValues):
             groups = [q for q in groups if q[0] == "S" and q.count("\nS") == q.count("\n")]
             joined = "\n".join(groups)
         self.learn_lines(dict.fromkeys(chain(heads, joined.split("\n") if joined else ())))
-        get = self.seen.get
-        for q in groups:
-            lines = tuple(map(get, q.split("\n")))
-            if None not in lines:
-                store[q] = (lines, identity_tail(ident, lines))
+        values = list(map(tuple, map(map, repeat(self.seen.get), map(str.split, groups, repeat("\n")))))
+        if any(map(tuple.__contains__, values, repeat(None))):     # (a group with a line not clean)
+            kept = [(q, v) for q, v in zip(groups, values) if None not in v]
+            groups, values = [q for q, _ in kept], [v for _, v in kept]
+        store.update(zip(groups, zip(values, map(identity_tail, repeat(ident), values))))
 
     # -- units at once ----------------------------------------------------------------------------
     def run(self, text: str, pos: int) -> int:
@@ -243,36 +244,35 @@ class UnitReader(LineValues):
         self.blocks.update(zip(new, self.number(values, lines)))
         return units
 
-    def number(self, values: list[tuple], lines: list[tuple]) -> list[int]:
+    def number(self, values: list[tuple], lines: list[tuple]) -> range:
         """New blocks of these O line values and state lines (with their identity tail), their
         objects numbered (a new id for a new identity key); their numbers. A block whose object
         has the same lines, label and id as the object's first block takes that very node (no
         second instance of an object)."""
         t = self.t
-        keys, nodes, obj_node, blk, blk_obj = self.keys, t.nodes, t.obj_node, t.blk, t.blk_obj
-        marked = self.marked
-        made = []
+        nodes, obj_node, blk, blk_obj, marked = t.nodes, t.obj_node, t.blk, t.blk_obj, self.marked
+        number = self.keys.setdefault
+        first = len(blk)
+        n = len(self.keys)
         for v, (states, tail) in zip(values, lines):
-            label, oid = v[0], v[1]
-            n = len(keys)
-            x = keys.setdefault((label,) + tail, n)
+            label = v[0]
+            x = number((label, tail), n)
             if x == n:
+                n += 1
                 node = len(nodes)
-                nodes.append((label, states, oid, tail))
                 obj_node.append(node)
+                nodes.append((label, states, v[1], tail))
             else:
                 node = obj_node[x]
                 f = nodes[node]
-                if f[2] != oid or (f[1] is not states and f[1] != states):
+                if f[2] != v[1] or (f[1] is not states and f[1] != states):
                     node = len(nodes)
-                    nodes.append((label, states, oid, tail))
-            b = len(blk)
+                    nodes.append((label, states, v[1], tail))
             blk.append((node, v[2], v[3]))
             blk_obj.append(x)
             if v[3]:
-                marked.add(b)
-            made.append(b)
-        return made
+                marked.add(len(blk) - 1)
+        return range(first, len(blk))
 
     def line_unit(self, inputs: list[Block], outputs: list[Block], motion: tuple) -> None:
         """A unit read line by line: its objects as new blocks (each numbered, inputs first)."""
