@@ -19,8 +19,9 @@ __all__ = ["ReadTables"]
 class ReadTables:
     """The numbers of one reading (filled in by :class:`~.textunits.UnitReader`).
 
-    ``blk``: each block's (node, motion flag, goal mark), from number 1 (0 is unused, so that
-    every block number is true); ``blk_obj``: each block's object id. ``nodes``: each distinct
+    ``blk_node``, ``blk_moving``, ``blk_mark``: each block's node, motion flag and goal mark,
+    from number 1 (0 is unused, so that every block number is true); ``blk_obj``: each block's
+    object id. ``nodes``: each distinct
     object instance as (label, state lines, file id, identity tail); ``obj_node``: each object
     id's first node (the FOON's object). ``motions``: each unit's M line value (label, the
     fields after it, motion id); ``u_in``/``u_out``: its blocks; ``unit_inputs``/``unit_outputs``:
@@ -30,7 +31,9 @@ class ReadTables:
     def __init__(self, name: str):
         self.name = name
         self.ident = "course"
-        self.blk: list = [None]
+        self.blk_node: list[int] = [-1]
+        self.blk_moving: list[bool] = [False]
+        self.blk_mark: list[str] = [""]
         self.blk_obj: list[int] = [-1]
         self.nodes: list[tuple] = []
         self.obj_node: list[int] = []
@@ -71,7 +74,7 @@ class ReadTables:
         """The units (those at the positions ``kept``, or all); a unit's four flag and mark
         tuples repeat (all False, all ""): one shared copy of each four."""
         nodes = self.all_nodes()
-        fields = [None] + [(nodes[n], moving, mark) for n, moving, mark in self.blk[1:]]
+        fields = [None, *zip(map(nodes.__getitem__, self.blk_node[1:]), self.blk_moving[1:], self.blk_mark[1:])]
         field = fields.__getitem__
         same: dict[tuple, tuple] = {}
         name, motions, u_in, u_out = self.name, self.motions, self.u_in, self.u_out

@@ -213,7 +213,7 @@ class UnitReader(LineValues):
         marked = self.marked
         if marked:
             t.ident = self.ident
-            self.goals += [t.node(t.blk[b][0]) for side in chain.from_iterable(zip(ins, outs)) for b in side
+            self.goals += [t.node(t.blk_node[b]) for side in chain.from_iterable(zip(ins, outs)) for b in side
                            if b in marked]
         return done
 
@@ -250,9 +250,10 @@ class UnitReader(LineValues):
         has the same lines, label and id as the object's first block takes that very node (no
         second instance of an object)."""
         t = self.t
-        nodes, obj_node, blk, blk_obj, marked = t.nodes, t.obj_node, t.blk, t.blk_obj, self.marked
+        nodes, obj_node, blk_obj, marked = t.nodes, t.obj_node, t.blk_obj, self.marked
+        add_node, add_moving, add_mark = t.blk_node.append, t.blk_moving.append, t.blk_mark.append
         number = self.keys.setdefault
-        first = len(blk)
+        first = len(blk_obj)
         n = len(self.keys)
         for v, (states, tail) in zip(values, lines):
             label = v[0]
@@ -268,11 +269,13 @@ class UnitReader(LineValues):
                 if f[2] != v[1] or (f[1] is not states and f[1] != states):
                     node = len(nodes)
                     nodes.append((label, states, v[1], tail))
-            blk.append((node, v[2], v[3]))
+            add_node(node)
+            add_moving(v[2])
+            add_mark(v[3])
             blk_obj.append(x)
             if v[3]:
-                marked.add(len(blk) - 1)
-        return range(first, len(blk))
+                marked.add(len(blk_obj) - 1)
+        return range(first, len(blk_obj))
 
     def line_unit(self, inputs: list[Block], outputs: list[Block], motion: tuple) -> None:
         """A unit read line by line: its objects as new blocks (each numbered, inputs first)."""
@@ -286,7 +289,7 @@ class UnitReader(LineValues):
                 lines = tuple(blk.states)
                 at = len(t.nodes)
                 b, = number([(blk.label, blk.oid, blk.moving, blk.mark)], [(lines, identity_tail(ident, lines))])
-                node = t.blk[b][0]
+                node = t.blk_node[b]
                 if blk.built is not None and node >= at:      # the goal mark's object is the unit's
                     t.built[node] = blk.built
                 bs.append(b)
