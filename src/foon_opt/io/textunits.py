@@ -25,7 +25,7 @@ from __future__ import annotations
 
 from bisect import bisect_right
 from itertools import accumulate, chain, compress, repeat
-from operator import gt, itemgetter, methodcaller
+from operator import gt, itemgetter
 
 from ..model import ObjectNode, identity_tail
 from .textlines import Block
@@ -40,8 +40,7 @@ __all__ = ["CACHE_LIMIT", "UnitReader"]
 CACHE_LIMIT = 1 << 16
 #: The first and the largest window of text read at once (characters).
 WINDOW, MAX_WINDOW = 1 << 13, 1 << 16
-_FIRST, _SECOND, _THIRD, _AFTER_O = itemgetter(0), itemgetter(1), itemgetter(2), itemgetter(slice(1, None))
-_SPLIT_O = methodcaller("split", "\nO")
+_FIRST, _SECOND, _THIRD = itemgetter(0), itemgetter(1), itemgetter(2)
 
 
 def _misses(keys, cur: dict, old: dict) -> list:
@@ -147,10 +146,12 @@ class UnitReader(LineValues):
     def run(self, text: str, pos: int) -> int:
         """Read the units of ``text`` from ``pos`` (the start of a unit: after a ``//`` line) at
         once, window by window, as long as each one reads cleanly; the position of the first
-        unit that must be read line by line (an empty unit, the text's last unit without its
-        ``//`` line, anything :meth:`units` refuses), or the text's end."""
+        unit that must be read line by line (one that does not start with an O line, the text's
+        last unit without its ``//`` line, anything :meth:`units` refuses), or the text's end."""
         n = len(text)
         while pos < n:
+            if text[pos] != "O":
+                return pos
             end = text.rfind("\n//\n", pos, pos + self.window)
             if end < 0:
                 if pos + self.window >= n:
@@ -158,41 +159,45 @@ class UnitReader(LineValues):
                 self.window *= 2                  # a unit longer than the window
                 continue
             self.turn_over()
-            units = text[pos:end].split("\n//\n")
-            done = self.units(units)
+            # each unit without its first "O"; a "//" line followed by anything but an O line
+            # stays inside a unit, which then is read line by line
+            units = text[pos + 1:end].split("\n//\nO")
+            done = self.units(units, text.count("\n//", pos, end) == len(units) - 1)
             if done < len(units):
                 self.window = WINDOW
-                return pos + sum(map(len, units[:done])) + 4 * done
+                return pos + sum(map(len, units[:done])) + 5 * done
             self.window = min(self.window * 2, MAX_WINDOW)
             pos = end + 4
         return pos
 
-    def units(self, units: list[str]) -> int:
-        """Read ``units`` (texts between ``//`` lines) at once, in order, up to the first that
-        must be read line by line; how many were read.
+    def units(self, units: list[str], cut_clean: bool) -> int:
+        """Read ``units`` (texts between ``//`` lines, each without its first "O") at once, in
+        order, up to the first that must be read line by line; how many were read
+        (``cut_clean``: no unit holds a ``//`` line).
 
-        A unit reads at once when it starts with an O line, has an M line and an O line right
+        A unit reads at once when it has no ``//`` line, has an M line and an O line right
         after it, its M line is clean, and every block of it is clean (its O line and its S
         lines only: :meth:`learn_blocks`; a block with a second M line, a comment or a blank
         line is not). The new blocks of the units read are numbered in order of
         first use (inputs before outputs, unit by unit), as a line-by-line reading numbers them."""
         cut = list(map(str.partition, units, repeat("\nM")))
-        rest = list(map(str.partition, map(_THIRD, cut), repeat("\n")))
-        outs = list(map(_THIRD, rest))
+        rest = list(map(str.partition, map(_THIRD, cut), repeat("\nO")))     # the M line's end, an O line
+        tails = list(map(_FIRST, rest))
         done = len(units)
         # (each test one pass in C; the unit at fault is looked for only when one fails; a
         # second M line is inside an output block, which then is not clean)
-        if not (all(map(_SECOND, cut)) and all(map(str.startswith, units, repeat("O")))
-                and all(map(str.startswith, outs, repeat("O")))):
-            done = [not c[1] or u[0] != "O" or o[:1] != "O" for u, c, o in zip(units, cut, outs)].index(True)
-        motion_lines = list(map("M".__add__, map(_FIRST, rest[:done])))
+        if not (cut_clean and all(map(_SECOND, cut)) and all(map(_SECOND, rest))
+                and not any(map(str.__contains__, tails, repeat("\n")))):
+            done = [not c[1] or not r[1] or "\n" in r[0] or "\n//" in u
+                    for u, c, r in zip(units, cut, rest)].index(True)
+        motion_lines = list(map("M".__add__, tails[:done]))
         self.learn_lines(dict.fromkeys(motion_lines))
         motions = list(map(self.seen.get, motion_lines))
         if None in motions:
             done = motions.index(None)
             del motions[done:]
-        ins = list(map(_SPLIT_O, map(_AFTER_O, map(_FIRST, cut[:done]))))
-        outs = list(map(_SPLIT_O, map(_AFTER_O, outs[:done])))
+        ins = list(map(str.split, map(_FIRST, cut[:done]), repeat("\nO")))
+        outs = list(map(str.split, map(_THIRD, rest[:done]), repeat("\nO")))
         sides: list = [None] * (2 * done)
         sides[::2], sides[1::2] = ins, outs
         new = _misses(dict.fromkeys(chain.from_iterable(sides)), self.blocks, self.blocks_old)
