@@ -25,7 +25,7 @@ from __future__ import annotations
 
 from bisect import bisect_right
 from itertools import accumulate, chain, compress, repeat
-from operator import gt, itemgetter
+from operator import gt, is_, itemgetter
 
 from ..model import ObjectNode, identity_tail
 from .textlines import Block
@@ -90,6 +90,9 @@ class UnitReader(LineValues):
         self.seen_old: dict[str, tuple] = {}
         self.blocks: dict[str, int] = {}
         self.blocks_old: dict[str, int] = {}
+        # an M line's text after its "M" -> the line's value
+        self.acts: dict[str, tuple] = {}
+        self.acts_old: dict[str, tuple] = {}
         # a block's S lines (their text) -> (the state lines, their identity tail)
         self.parts: dict[str, tuple] = {}
         self.parts_old: dict[str, tuple] = {}
@@ -111,6 +114,8 @@ class UnitReader(LineValues):
             self.blocks_old, self.blocks = self.blocks, {}
         if len(self.parts) >= CACHE_LIMIT:
             self.parts_old, self.parts = self.parts, {}
+        if len(self.acts) >= CACHE_LIMIT:
+            self.acts_old, self.acts = self.acts, {}
 
     def learn_lines(self, lines) -> None:
         """The values of the distinct ``lines`` in the newer line cache (the clean ones)."""
@@ -190,12 +195,12 @@ class UnitReader(LineValues):
                 and not any(map(str.__contains__, tails, repeat("\n")))):
             done = [not c[1] or not r[1] or "\n" in r[0] or "\n//" in u
                     for u, c, r in zip(units, cut, rest)].index(True)
-        motion_lines = list(map("M".__add__, tails[:done]))
-        self.learn_lines(dict.fromkeys(motion_lines))
-        motions = list(map(self.seen.get, motion_lines))
+        motions = list(map(self.acts.get, tails[:done]))
         if None in motions:
-            done = motions.index(None)
-            del motions[done:]
+            motions = self.new_motions(tails[:done], motions)
+            if None in motions:
+                done = motions.index(None)
+                del motions[done:]
         ins = list(map(str.split, map(_FIRST, cut[:done]), repeat("\nO")))
         outs = list(map(str.split, map(_THIRD, rest[:done]), repeat("\nO")))
         sides: list = [None] * (2 * done)
@@ -221,6 +226,19 @@ class UnitReader(LineValues):
             self.goals += [t.node(t.blk_node[b]) for side in chain.from_iterable(zip(ins, outs)) for b in side
                            if b in marked]
         return done
+
+    def new_motions(self, tails: list[str], motions: list) -> list:
+        """The values of the M lines whose texts after the "M" are ``tails`` (``motions``: those
+        found in the M-line cache, None elsewhere); None for a line that is not clean."""
+        acts, seen = self.acts, self.seen
+        miss = _misses(dict.fromkeys(compress(tails, map(is_, motions, repeat(None)))), acts, self.acts_old)
+        lines = ["M" + a for a in miss]
+        self.learn_lines(dict.fromkeys(lines))
+        for a, line in zip(miss, lines):
+            v = seen.get(line)
+            if v is not None:
+                acts[a] = v
+        return list(map(acts.get, tails))
 
     def new_blocks(self, new: list[str], sides: list[list[str]]) -> int:
         """Number the blocks ``new`` (texts, in order of first use in ``sides``: each unit's
