@@ -112,6 +112,49 @@ def test_whole_units_read_as_line_by_line_on_damaged_files(seed):
         assert _reading(text, **options) == _reading(text, by_line=True, **options), (seed, options, text[:300])
 
 
+@pytest.mark.parametrize("seed", range(3))
+def test_tiny_windows_and_caches_read_as_line_by_line(monkeypatch, seed):
+    """Windows of a few hundred characters (units longer than a window, many windows, a new one
+    after every unit read line by line) and caches of 4 entries: the same reading."""
+    monkeypatch.setattr(textunits, "WINDOW", 64)
+    monkeypatch.setattr(textunits, "MAX_WINDOW", 512)
+    monkeypatch.setattr(textunits, "CACHE_LIMIT", 4)
+    rng = random.Random(100 + seed)
+    sources = _sources()
+    for _ in range(40):
+        text = _damaged(rng.choice(sources), rng)
+        options = rng.choice(OPTIONS)
+        assert _reading(text, **options) == _reading(text, by_line=True, **options), (seed, options, text[:300])
+
+
+def _line_variants(line: str, rng: random.Random) -> list[str]:
+    """A line and damaged copies of it: ids, flags, brackets, blanks, case, odd characters."""
+    out = [line, line + " ", " " + line, line.upper(), line.replace("\t", " ", 1), line + "\t", line + "\t[x]",
+           line + "\t{a, B}", line[:1] + "7" + line[1:], line.replace("[", "{"), line + "]", line + "\u00a0",
+           line + "\x1c", line.replace("\t", "\t\t"), line[:1] + "\t" + "\u0130" + line[2:]]
+    for _ in range(3):
+        i = rng.randrange(len(line) + 1)
+        out.append(line[:i] + rng.choice(["{", "}", "[", "]", " ", "\t", ",", "\u2003", "\u03a3"]) + line[i:])
+    return out
+
+
+def test_line_values_at_once_are_the_general_readings():
+    """The commonest lines are read by one regular expression and the others by the general
+    code: on every distinct line of the real files and damaged copies of them, the values
+    read at once are those of the general code (None where it warns or fails), under each
+    dialect and id convention."""
+    rng = random.Random(7)
+    lines = dict.fromkeys(line for text in _sources() for line in text.split("\n"))
+    lines = [v for line in lines for v in _line_variants(line, rng) if line[:1] in ("O", "S", "M")]
+    for dialect, first_id, mixed in (("course", False, False), ("official", True, False), ("course", True, True)):
+        for forced in (False, True):
+            reader = textunits.UnitReader("f.txt", "f.txt")
+            reader.dialect, reader.forced, reader.first_id, reader.mixed = dialect, forced, first_id, mixed
+            got = reader.line_values(lines)
+            assert got == [reader.check(line) for line in lines]
+            assert sum(v is not None for v in got) > len(lines) // 10
+
+
 def test_whole_units_read_as_line_by_line_on_real_files():
     for text in _sources():
         for options in OPTIONS:
