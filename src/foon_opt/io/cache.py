@@ -41,8 +41,8 @@ MAX_ENTRY_BYTES = 256 << 20
 #: on course-2021-10 (2,376 units) the entry is 6.7x faster than parsing.
 MAX_CACHED_UNITS = 50_000
 _OFF = ("0", "off", "no", "false")
-_CODE = ("text.py", "textlines.py", "textunits.py", "texttables.py", "textwrite.py", "jsonfmt.py", "foonfile.py",
-         "cache.py", "cacheformat.py")
+_CODE = ("text.py", "textlines.py", "textunits.py", "textvalues.py", "texttables.py", "textwrite.py", "jsonfmt.py",
+         "foonfile.py", "cache.py", "cacheformat.py")
 _warned: list[str] = []
 
 

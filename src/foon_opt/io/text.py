@@ -9,9 +9,10 @@ quirks of the real files (a block without an M line, a unit without outputs, an 
 flag) become warnings that carry ``file:line``; structural errors raise
 :class:`~foon_opt.errors.ParseError`.
 
-Speed: the text is cut at its ``//`` lines, and a unit whose every line reads cleanly is read
-at once (:mod:`.textunits`: a few ``str.find``/``str.split`` calls per unit, each object block
-looked up by its raw text; FOON files repeat most blocks: course-2021-10 has 11,625 blocks
+Speed: the text is cut at its ``//`` lines, and runs of units whose every line reads cleanly
+are read at once (:mod:`.textunits`: a window of units cut by ``str.split`` and
+``str.partition``, each step one pass in C over the window, each object block looked up by its
+raw text; FOON files repeat most blocks: course-2021-10 has 11,625 blocks
 for 4,361 distinct block texts and 2,126 distinct lines). Every line is read with every check
 the first time it is met; a unit with anything unusual (a warning, an error, a comment, a blank
 line, no outputs) is read line by line, so every check and warning is the one a line-by-line

@@ -3,16 +3,18 @@
 :class:`UnitReader` holds what one reading found, as the numbers of
 :class:`~.texttables.ReadTables` (blocks, object instances, units; objects and units are
 built on first use), and reads runs of units at once while they read cleanly:
-:meth:`UnitReader.run` takes a window of the text, cuts it at its ``//`` lines into units
-(one ``str.split``), each unit at its one ``M`` line and each side at its ``O`` lines, and
-looks every object block up by its raw text, each step one pass over all the window's units
-(no Python code per line, little per unit). The blocks met for the first time are read
-together: their distinct lines are checked at once (:meth:`~.textvalues.LineValues.line_values`),
-then their distinct S-line groups, then each new block is numbered, in order of first use.
-The first unit with anything unusual (a line that warns or fails, a comment, a blank line,
-a unit without outputs, a second ``M``) ends the run before it changed anything but the
-caches (a clean line's value never changes within a reading), and :mod:`.text` reads that
-unit line by line, with the very warnings and errors a line-by-line reading gives.
+:meth:`UnitReader.run` takes a window of the text (at most 64 KB: what a window makes stays in
+the processor's caches while it is read), cuts it into units at each ``//`` line followed by
+an O line (one ``str.split``), each unit at its ``M`` line and the O line after it and each
+side at its ``O`` lines, and looks every object block up by its raw text, each step one pass
+in C over all the window's units (no Python loop over its lines or units). The blocks met for
+the first time are read together: their distinct lines are checked at once
+(:meth:`~.textvalues.LineValues.line_values`), then their distinct S-line groups, then each
+new block is numbered, in order of first use. The first unit with anything unusual (a line
+that warns or fails, a comment, a blank line, a ``//`` line inside it, a unit without outputs,
+a second ``M``) ends the run before it changed anything but the caches (a clean line's value
+never changes within a reading), and :mod:`.text` reads that unit line by line, with the very
+warnings and errors a line-by-line reading gives.
 
 The window grows while the units read cleanly and starts small again after a unit read line
 by line, so that a file with many such units is not cut again and again. The caches are
@@ -34,7 +36,7 @@ from .textvalues import LineValues
 
 __all__ = ["CACHE_LIMIT", "UnitReader"]
 
-#: Entries of one generation of the line, block and S-lines caches; the older generation is
+#: Entries of one generation of the line, block, M-line and S-lines caches; the older generation is
 #: dropped when the newer one is full at the start of a window (memory stays bounded on files
 #: of millions of units: the 1e6-unit FOON-shaped file has 1.24 million distinct blocks).
 CACHE_LIMIT = 1 << 16
