@@ -9,9 +9,10 @@ quirks of the real files (a block without an M line, a unit without outputs, an 
 flag) become warnings that carry ``file:line``; structural errors raise
 :class:`~foon_opt.errors.ParseError`.
 
-Speed: the text is cut at its ``//`` lines, and a unit whose every line reads cleanly is read
-at once (:mod:`.textunits`: a few ``str.find``/``str.split`` calls per unit, each object block
-looked up by its raw text; FOON files repeat most blocks: course-2021-10 has 11,625 blocks
+Speed: the text is cut at its ``//`` lines, and runs of units whose every line reads cleanly
+are read at once (:mod:`.textunits`: a window of units cut by ``str.split`` and
+``str.partition``, each step one pass in C over the window, each object block looked up by its
+raw text; FOON files repeat most blocks: course-2021-10 has 11,625 blocks
 for 4,361 distinct block texts and 2,126 distinct lines). Every line is read with every check
 the first time it is met; a unit with anything unusual (a warning, an error, a comment, a blank
 line, no outputs) is read line by line, so every check and warning is the one a line-by-line
@@ -254,8 +255,8 @@ class _Reader(UnitReader):
         self.inputs, self.outputs, self.motion = [], [], None
         self.block_start = None
 
-    def result(self, last: int) -> ParsedFoon:
-        """What was read, once every line is in (``last``: the number of lines)."""
+    def result(self, text: str) -> ParsedFoon:
+        """What was read, once every line of ``text`` is in."""
         path = self.path
         if self.dialect == "auto":
             self.dialect = "course"
@@ -268,7 +269,9 @@ class _Reader(UnitReader):
             if self.open_block and (self.inputs or self.cur is not None or self.motion is not None):
                 self.warnings.append(f"{path}:{self.block_start}: the file ends inside a unit (no closing //); "
                                      "the unit was read as it stands")
-            self.flush_unit(last + 1)
+            # (the line after the last one, counted only for a unit still open: its warnings)
+            pending = self.inputs or self.cur is not None or self.motion is not None
+            self.flush_unit(text.count("\n") + 2 if pending else 0)
             if self.quirks and (self.inputs or self.motion is not None):
                 self.warnings.append(f"{path}: official loader quirk: the last block was never closed and is dropped")
             if not self.t.motions and self.no_motion:
@@ -304,7 +307,7 @@ def parse_lines(text: str, path: str, dialect: str = "auto", objects_only: bool 
     reader.by_line = by_line
     with no_gc():
         reader.feed(text)
-        return reader.result(text.count("\n") + 1)
+        return reader.result(text)
 
 
 def read_foon_text(path: str | Path, dialect: str = "auto", identity: str | None = None,
