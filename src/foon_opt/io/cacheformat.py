@@ -13,6 +13,7 @@ from collections.abc import Sequence
 
 from ..foon import DeferredFoon, Foon
 from ..model import FunctionalUnit, ObjectNode, StateLine
+from .textlines import no_gc
 
 __all__ = ["CACHE_VERSION", "dump_foon", "load_foon"]
 
@@ -205,24 +206,39 @@ def _decode(data: bytes) -> tuple[Foon, list[str]]:
     _check(bool(np.array_equal(arr["node_obj"][objects], np.arange(no))), "objects")
     dropped, sources, dialects, warnings = head["dropped"], head["sources"], head["dialects"], head["warnings"]
     _check(type(dropped) is int and all(type(x) is str for x in (*sources, *dialects, *warnings)), "annotations")
-    # the FOON's integer structure, from the units' own objects (node -> object id)
-    node_obj = arr["node_obj"].tolist()
-    ins, outs = [], []
-    for side, store_ in (("in", ins), ("out", outs)):
-        ids = [node_obj[i] for i in arr[f"{side}_node"].tolist()]
-        p = arr[f"{side}_ptr"].tolist()
-        store_.extend(tuple(dict.fromkeys(ids[p[u]:p[u + 1]])) for u in range(nu))
-    prod: list[list[int]] = [[] for _ in range(no)]
-    cons: list[list[int]] = [[] for _ in range(no)]
-    for uid in range(nu):
-        for x in outs[uid]:
-            prod[x].append(uid)
-        for x in ins[uid]:
-            cons[x].append(uid)
-    tables = {k: v.tolist() for k, v in arr.items()}
-    foon = DeferredFoon.made(lambda: _materialise(ident, strings, tables), ident, ins, outs,
-                             [tuple(x) for x in prod], [tuple(x) for x in cons], dropped, list(sources), tuple(dialects))
+    # the FOON's integer structure, from the units' own objects (node -> object id), in numpy:
+    # per side each unit's object ids once, in order, and each object's units in id order
+    ins, in_ids, in_units = _side_ids(np, arr["node_obj"][arr["in_node"]], arr["in_ptr"], nu, no)
+    outs, out_ids, out_units = _side_ids(np, arr["node_obj"][arr["out_node"]], arr["out_ptr"], nu, no)
+
+    def build() -> dict:
+        with no_gc():                       # many new objects, no cycles (see no_gc)
+            return _materialise(ident, strings, {k: v.tolist() for k, v in arr.items()})
+
+    prod, cons = _by_object(np, out_ids, out_units, no), _by_object(np, in_ids, in_units, no)
+    foon = DeferredFoon.made(build, ident, ins, outs, prod, cons, dropped, list(sources), tuple(dialects))
     return foon, list(warnings)
+
+
+def _side_ids(np, ids, ptr, nu: int, no: int):
+    """Each unit's object ids on one side, each once in order of first place (as tuples), and
+    the kept ids with their units (flat arrays)."""
+    unit = np.repeat(np.arange(nu, dtype=np.int64), np.diff(ptr))
+    _, first = np.unique(unit * no + ids, return_index=True)
+    if first.size != ids.size:             # a unit holds an object twice on this side
+        keep = np.zeros(ids.size, dtype=bool)
+        keep[first] = True
+        ids, unit = ids[keep], unit[keep]
+        ptr = np.concatenate(([0], np.cumsum(np.bincount(unit, minlength=nu))))
+    flat, p = ids.tolist(), ptr.tolist()
+    return [tuple(flat[a:b]) for a, b in zip(p, p[1:])], ids, unit
+
+
+def _by_object(np, ids, unit, no: int) -> list[tuple[int, ...]]:
+    """For each object id, the units (in increasing order) that hold it on the side given."""
+    order = np.argsort(ids, kind="stable")  # stable: the units of one object stay in order
+    flat, p = unit[order].tolist(), np.searchsorted(ids[order], np.arange(no + 1)).tolist()
+    return [tuple(flat[a:b]) for a, b in zip(p, p[1:])]
 
 
 def _materialise(ident: str, strings: list[str], a: dict[str, list[int]]) -> dict:

@@ -12,6 +12,7 @@ units that hold an object, as building them while reading).
 from __future__ import annotations
 
 from ..model import FunctionalUnit, ObjectNode
+from .textlines import no_gc
 
 __all__ = ["ReadTables"]
 
@@ -39,11 +40,12 @@ class ReadTables:
         self.obj_node: list[int] = []
         self.built: dict[int, ObjectNode] = {}
         self.motions: list[tuple] = []
-        self.u_in: list[list[int]] = []
-        self.u_out: list[list[int]] = []
+        self.u_in: list[tuple[int, ...]] = []
+        self.u_out: list[tuple[int, ...]] = []
         self.unit_inputs: list[tuple[int, ...]] = []
         self.unit_outputs: list[tuple[int, ...]] = []
         self.made: list[ObjectNode] | None = None
+        self.released = False
 
     def node(self, n: int) -> ObjectNode:
         """The object instance of node ``n`` (made once)."""
@@ -70,11 +72,19 @@ class ReadTables:
         nodes = self.all_nodes()
         return [nodes[n] for n in self.obj_node]
 
-    def units(self, kept: list[int] | None = None) -> list[FunctionalUnit]:
+    def units(self, kept: list[int] | None = None, release: bool = False) -> list[FunctionalUnit]:
         """The units (those at the positions ``kept``, or all); a unit's four flag and mark
-        tuples repeat (all False, all ""): one shared copy of each four."""
+        tuples repeat (all False, all ""): one shared copy of each four. ``release`` lets go of
+        what the units are made from as they are made, so that the new objects take its memory
+        (on the 1e6-unit FOON-shaped file the tables are as large as the FOON's objects and
+        units; holding both was 0.5 GB more at the peak); the tables then serve no other build."""
+        if self.released:
+            raise RuntimeError("internal error: the read tables were let go by an earlier build")
         nodes = self.all_nodes()
         fields = [None, *zip(map(nodes.__getitem__, self.blk_node[1:]), self.blk_moving[1:], self.blk_mark[1:])]
+        if release:
+            self.released = True
+            self.nodes = self.blk_node = self.blk_moving = self.blk_mark = self.blk_obj = None
         field = fields.__getitem__
         same: dict[tuple, tuple] = {}
         name, motions, u_in, u_out = self.name, self.motions, self.u_in, self.u_out
@@ -89,6 +99,8 @@ class ReadTables:
             label, times, mid = motions[p]
             units.append(FunctionalUnit(in_nodes, label, out_nodes, flags[0], flags[1], times, name, mid,
                                         flags[2], flags[3]))
+            if release:
+                u_in[p] = u_out[p] = motions[p] = None
         return units
 
     def numbered(self) -> tuple[dict[ObjectNode, int], list[tuple[int, ...]], list[tuple[int, ...]]]:
@@ -99,5 +111,7 @@ class ReadTables:
     def build(self, kept: list[int] | None) -> dict:
         """The units at ``kept`` (all for None), the objects and their ids, as a
         :meth:`~foon_opt.foon.Foon.from_ids` builder gives them."""
-        object_id, _, _ = self.numbered()
-        return {"units": self.units(kept), "objects": list(object_id), "object_id": object_id}
+        # many new objects and no cycles (see no_gc): on the 1e6-unit file 11.5 s -> 4.3 s
+        with no_gc():
+            object_id, _, _ = self.numbered()
+            return {"units": self.units(kept, release=True), "objects": list(object_id), "object_id": object_id}

@@ -214,8 +214,8 @@ class UnitReader(LineValues):
                 done = made
                 del ins[done:], outs[done:], motions[done:], sides[2 * done:]
         t, get = self.t, self.blocks.get
-        ins = list(map(list, map(map, repeat(get), ins)))
-        outs = list(map(list, map(map, repeat(get), outs)))
+        ins = list(map(tuple, map(map, repeat(get), ins)))     # tuples: smaller than lists
+        outs = list(map(tuple, map(map, repeat(get), outs)))
         obj = repeat(t.blk_obj.__getitem__)
         t.unit_inputs += _each_once(list(map(tuple, map(map, obj, ins))))
         t.unit_outputs += _each_once(list(map(tuple, map(map, obj, outs))))
