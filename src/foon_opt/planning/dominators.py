@@ -87,7 +87,10 @@ def goal_dominators(task: LocalTask, max_passes: int = MAX_PASSES) -> tuple[list
     if v == -1:                            # the goal is not reachable: nothing to say
         return [], []
     while v != root:
-        (units.append(v - m - 1) if v > m else facts.append(v))
+        if v > m:
+            units.append(v - m - 1)
+        else:
+            facts.append(v)
         v = idom[v]
     return sorted(units), sorted(facts)
 
