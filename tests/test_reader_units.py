@@ -239,3 +239,24 @@ def test_foon_ids_duplicates_and_incidence_against_brute_force(units):
         again = Foon.from_numbered([(read.units, *read.numbered)], identity="course")
         assert again.objects == foon.objects and again.unit_inputs == foon.unit_inputs
         assert again.unit_outputs == foon.unit_outputs and again.duplicates_dropped == foon.duplicates_dropped
+
+
+@pytest.mark.parametrize("parts", [("foon", "course-2021-10", "FOON.txt"), ("foon", "foon-111")])
+def test_a_summary_builds_only_the_units_it_looks_at(parts):
+    # `info` on a huge file: the objects alone, and only the units whose ids could be a
+    # self-loop; the summary must be what the fully built FOON gives
+    from foon_opt.analysis.summary import foon_summary
+    from foon_opt.io.foonfile import read_foon
+
+    path = need_shared(*parts)
+    lazy = read_foon(path, warn=lambda m: None, cache=False)
+    summary = foon_summary(lazy)
+    built = "units" in lazy.__dict__
+    eager = read_foon(path, warn=lambda m: None, cache=False)
+    units = eager.units                                # every unit built first
+    assert foon_summary(eager) == summary
+    if type(lazy).__name__ == "DeferredFoon":          # one text file: read as numbers
+        assert not built
+    few = lazy.self_loops
+    assert [u.key for u in lazy.units_at(few)] == [units[u].key for u in few]
+    assert lazy.objects == eager.objects and lazy.units == units

@@ -185,12 +185,15 @@ class Foon:
     def from_ids(cls, motions: list[str], ins: list[tuple[int, ...]], outs: list[tuple[int, ...]], n_objects: int,
                  build: Callable[[list[int] | None], dict], sources: Iterable[str] = (), *, identity: str,
                  dialects: Iterable[str] = (), goals: Iterable[ObjectNode] = (),
-                 goal_files: dict[ObjectNode, str] | None = None) -> Foon:
+                 goal_files: dict[ObjectNode, str] | None = None,
+                 build_objects: Callable[[], dict] | None = None,
+                 build_units: Callable[[list[int]], list[FunctionalUnit]] | None = None) -> Foon:
         """The FOON of units known by their motions and their input and output ids (``n_objects``
         objects, numbered in order of first use), whose objects and units are built on first
         use: ``build(kept)`` gives ``units`` (those at the positions ``kept``, or all for
-        None), ``objects`` and ``object_id``. The same FOON as :meth:`from_numbered` of those
-        units, with the same duplicates dropped; the ids are ready at once.
+        None), ``objects`` and ``object_id``; ``build_objects()``, when given, the objects alone
+        (for a use that needs no units), and ``build_units(positions)`` a few units alone. The same FOON as :meth:`from_numbered` of those
+        units, with the same duplicates dropped; the ids and the motion labels are ready at once.
 
         >>> from foon_opt.model import ObjectNode as O, FunctionalUnit as U
         >>> cup, tea = O.make("cup", ["empty"]), O.make("cup", ingredients=["tea"])
@@ -209,8 +212,10 @@ class Foon:
             producers = _incidence(outs, n_objects)
         marked = _marked(goals, goal_files, identity)
         return DeferredFoon.made(lambda: build(kept), identity, ins, outs, producers, _incidence(ins, n_objects),
-                                 len(dropped), list(sources), tuple(sorted(set(dialects))),
-                                 goals=list(marked), goal_files=marked)
+                                 len(dropped), list(sources), tuple(sorted(set(dialects))), build_objects,
+                                 None if build_units is None else
+                                 lambda at: build_units(at if kept is None else [kept[p] for p in at]),
+                                 goals=list(marked), goal_files=marked, motion_labels=list(dict.fromkeys(motions)))
 
     @classmethod
     def _assemble(cls, kept, object_id, ins, outs, producers, dropped, sources, identity, dialects, goals,
@@ -242,17 +247,21 @@ class Foon:
     # -- sizes and lookups --------------------------------------------------------------------
     @property
     def n_units(self) -> int:
-        return len(self.units)
+        return len(self.unit_inputs)
 
     @property
     def n_objects(self) -> int:
-        return len(self.objects)
+        return len(self.producers)
+
+    @cached_property
+    def motion_labels(self) -> list[str]:
+        """Distinct motion labels as written (``*`` kept), in first-use order."""
+        return list(dict.fromkeys(map(_MOTION, self.units)))       # a few distinct labels, in order
 
     @cached_property
     def motions(self) -> list[str]:
         """Distinct motion names (``*`` stripped), in first-use order."""
-        labels = dict.fromkeys(map(_MOTION, self.units))          # a few distinct labels, in order
-        return list(dict.fromkeys(m.rstrip("*").strip() for m in labels))
+        return list(dict.fromkeys(m.rstrip("*").strip() for m in self.motion_labels))
 
     @cached_property
     def by_label(self) -> dict[str, list[int]]:
@@ -277,11 +286,16 @@ class Foon:
     @cached_property
     def self_loops(self) -> list[int]:
         """Units that take an object (not a bare tool) and give it back unchanged."""
-        units = self.units
-        # only a unit whose input and output ids meet can give an object back
+        # only a unit whose input and output ids meet can give an object back (only those units
+        # are looked at: a FOON whose units are built on first use builds just them)
         meet = [u for u, i, o in zip(count(), self.unit_inputs, self.unit_outputs)
                 if o and (o[0] in i or len(o) > 1 and not set(i).isdisjoint(o))]
-        return [u for u in meet if units[u].loop_objects]
+        return [u for u, unit in zip(meet, self.units_at(meet)) if unit.loop_objects]
+
+    def units_at(self, positions: list[int]) -> list[FunctionalUnit]:
+        """The units at these positions (a FOON built on first use builds only them)."""
+        units = self.units
+        return [units[p] for p in positions]
 
     def official_kitchen(self) -> frozenset[ObjectNode]:
         """The default kitchen of the official FOON code (FOON_API ``_findNodes_InputOnly``).
@@ -319,25 +333,43 @@ class DeferredFoon(Foon):
 
     @classmethod
     def made(cls, build: Callable[[], dict], identity, ins, outs, prod, cons, dropped, sources, dialects,
-             **ready) -> DeferredFoon:
-        """The FOON of these ids, its other attributes from ``build`` on first use (or ``ready``)."""
+             objects_first: Callable[[], dict] | None = None,
+             units_at: Callable[[list[int]], list[FunctionalUnit]] | None = None, **ready) -> DeferredFoon:
+        """The FOON of these ids, its other attributes from ``build`` on first use (or ``ready``);
+        ``objects_first`` gives ``objects`` and ``object_id`` alone, when they are asked for
+        before the units (``build`` then keeps them); ``units_at(positions)`` a few units alone."""
         self = object.__new__(cls)          # not Foon.__init__: the objects and units come later
         self.unit_inputs, self.unit_outputs, self.producers, self.consumers = ins, outs, prod, cons
         self.duplicates_dropped, self.sources, self.identity, self.dialects = dropped, sources, identity, dialects
-        self._cache, self._build = {}, build
+        self._cache, self._build, self._first, self._units_at = {}, build, objects_first, units_at
         for key, value in ready.items():
             setattr(self, key, value)
         return self
 
     def _built(self, name: str):
+        first = self._first
+        if first is not None and name in ("objects", "object_id"):
+            # the objects without the units: a summary of a huge file needs no units
+            self._first = None
+            for key, value in first().items():
+                setattr(self, key, value)
+            return getattr(self, name)
         build = self._build
         if build is not None:
             built = build()                 # may refuse (a hand-changed cache entry): then nothing changes
-            self._build = None
-            # set on the instance, so that every later access is a plain attribute
+            self._build = self._first = None
+            # set on the instance, so that every later access is a plain attribute (what the
+            # objects-first build set stays: the units hold those very objects)
+            have = self.__dict__
             for key, value in built.items():
-                setattr(self, key, value)
+                if key not in have:
+                    setattr(self, key, value)
         return getattr(self, name)
+
+    def units_at(self, positions: list[int]) -> list[FunctionalUnit]:
+        if "units" in self.__dict__ or self._units_at is None or self._build is None:
+            return super().units_at(positions)
+        return self._units_at(positions)
 
     # non-data descriptors: once built, the instance's own attributes answer
     units = cached_property(lambda self: self._built("units"))

@@ -34,7 +34,7 @@ def foon_summary(foon: Foon) -> dict:
     cyc = cycle_summary(foon)
     return {"files": len(foon.sources), "dialects": list(foon.dialects), "identity": foon.identity,
             "units": foon.n_units, "duplicates_dropped": foon.duplicates_dropped, "objects": foon.n_objects,
-            "motions": len(foon.motions), "motion_labels": len({u.motion for u in foon.units}),
+            "motions": len(foon.motions), "motion_labels": len(foon.motion_labels),
             "leaves": len(foon.leaves), "self_loop_units": len(foon.self_loops),
             "cycle_components": cyc["components"], "largest_cycle_component": cyc["largest"],
             "goal_marked_objects": len(foon.goals), "official_kitchen": len(foon.official_kitchen())}

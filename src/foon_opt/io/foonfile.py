@@ -137,7 +137,8 @@ def _merge(files: list[Path], parsed: list[ParsedFoon], identity: str | None, wa
     if len(parsed) == 1 and isinstance(parsed[0], ReadFoon) and parsed[0].identity == rule:
         t = parsed[0].tables            # one text file: its objects and units made on first use
         return Foon.from_ids([m[0] for m in t.motions], t.unit_inputs, t.unit_outputs, len(t.obj_node), t.build,
-                             [str(f) for f in files], **common)
+                             [str(f) for f in files], build_objects=t.build_objects,
+                             build_units=t.some_units, **common)
     if all(pf.numbered is not None and pf.identity == rule for pf in parsed):
         return Foon.from_numbered([(pf.units, *pf.numbered) for pf in parsed], [str(f) for f in files], **common)
     return Foon.from_units((u for pf in parsed for u in pf.units), [str(f) for f in files], **common)

@@ -81,11 +81,17 @@ class ReadTables:
         if self.released:
             raise RuntimeError("internal error: the read tables were let go by an earlier build")
         nodes = self.all_nodes()
-        fields = [None, *zip(map(nodes.__getitem__, self.blk_node[1:]), self.blk_moving[1:], self.blk_mark[1:])]
+        if kept is not None and 8 * len(kept) < len(self.motions):     # a few units: their blocks only
+            blk_node, blk_moving, blk_mark = self.blk_node, self.blk_moving, self.blk_mark
+
+            def field(b: int) -> tuple:
+                return nodes[blk_node[b]], blk_moving[b], blk_mark[b]
+        else:
+            fields = [None, *zip(map(nodes.__getitem__, self.blk_node[1:]), self.blk_moving[1:], self.blk_mark[1:])]
+            field = fields.__getitem__
         if release:
             self.released = True
             self.nodes = self.blk_node = self.blk_moving = self.blk_mark = self.blk_obj = None
-        field = fields.__getitem__
         same: dict[tuple, tuple] = {}
         name, motions, u_in, u_out = self.name, self.motions, self.u_in, self.u_out
         empty = ((), (), ())
@@ -107,6 +113,17 @@ class ReadTables:
         """The distinct objects (object -> id, in id order) and each unit's input and output ids."""
         objects = self.objects()
         return dict(zip(objects, range(len(objects)))), self.unit_inputs, self.unit_outputs
+
+    def some_units(self, positions: list[int]) -> list[FunctionalUnit]:
+        """The units at ``positions`` alone (the tables stay for the full build)."""
+        with no_gc():
+            return self.units(positions)
+
+    def build_objects(self) -> dict:
+        """The objects and their ids alone (the units later, by :meth:`build`, hold these)."""
+        with no_gc():
+            object_id, _, _ = self.numbered()
+            return {"objects": list(object_id), "object_id": object_id}
 
     def build(self, kept: list[int] | None) -> dict:
         """The units at ``kept`` (all for None), the objects and their ids, as a
