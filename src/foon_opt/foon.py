@@ -192,8 +192,9 @@ class Foon:
         objects, numbered in order of first use), whose objects and units are built on first
         use: ``build(kept)`` gives ``units`` (those at the positions ``kept``, or all for
         None), ``objects`` and ``object_id``; ``build_objects()``, when given, the objects alone
-        (for a use that needs no units), and ``build_units(positions)`` a few units alone. The same FOON as :meth:`from_numbered` of those
-        units, with the same duplicates dropped; the ids and the motion labels are ready at once.
+        (for a use that needs no units), and ``build_units(positions)`` a few units alone. The
+        same FOON as :meth:`from_numbered` of those units, with the same duplicates dropped; the
+        ids and the motion labels are ready at once.
 
         >>> from foon_opt.model import ObjectNode as O, FunctionalUnit as U
         >>> cup, tea = O.make("cup", ["empty"]), O.make("cup", ingredients=["tea"])
@@ -367,6 +368,7 @@ class DeferredFoon(Foon):
         return getattr(self, name)
 
     def units_at(self, positions: list[int]) -> list[FunctionalUnit]:
+        """The units at these positions; before the full build, only they are built."""
         if "units" in self.__dict__ or self._units_at is None or self._build is None:
             return super().units_at(positions)
         return self._units_at(positions)

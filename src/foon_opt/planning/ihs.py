@@ -95,9 +95,9 @@ class _Search:
         self.integral = is_integral(self.local)
         self.landmarks, self.backend = landmarks, backend
         self.rows = rows                                   # caps over global unit costs
-        base = np.asarray(task.fixed, dtype=np.int64)
-        self.offset = float(costs[base].sum())            # what the units every plan uses cost
-        self.local_rows = [(w[task.units], r - float(w[base].sum())) for w, r in rows]
+        fixed = np.asarray(task.fixed, dtype=np.int64)
+        self.offset = float(costs[fixed].sum())           # what the units every plan uses cost
+        self.local_rows = [(w[task.units], r - float(w[fixed].sum())) for w, r in rows]
         self.best: list[int] | None = None
         self.upper = math.inf
         self.out = _Run()
@@ -326,10 +326,11 @@ def solve_ihs(problem: PlanningProblem, costs, secondary=None, limits: Limits | 
 
     Notes
     -----
-    Before the loop, the units every plan uses (sole achievers of Zhu-Givan landmark facts)
-    run as far as they can on their own and leave the task (:func:`~.task.reduce`); their
-    cost is added to every bound. The achiever sets of the landmark facts join LM-cut's cuts
-    as the first landmarks.
+    Before the loop, the units every plan uses leave the task: first by the linear passes of
+    :func:`~.dominators.substitute_forced` (sole makers and the goal's dominators run from
+    the kitchen, the goal's end runs after the plan), then the sole achievers of Zhu-Givan
+    landmark facts (:func:`~.task.reduce`); their cost is added to every bound. The achiever
+    sets of the landmark facts join LM-cut's cuts as the first landmarks.
 
     Examples
     --------
