@@ -385,3 +385,15 @@ def test_foon_111_both_backends_agree():
         a = retrieve(ctx, gid, "ilp", ilp_backend="milp")
         b = retrieve(ctx, gid, "ilp", ilp_backend="ihs")
         assert a.status is b.status and a.n_units == b.n_units and (b.valid or not b.status.has_tree), g.label
+
+
+def test_a_tie_in_float_reliability_is_broken_by_the_secondary():
+    # three makers of object 1 tie on reliability (rate 0.5 each); float sums of the tied plans
+    # differ in their last bit, and the fewest-units secondary must still pick the free maker
+    p = P(6, [[3], [], [1], [], [], [], [2]], [[5], [1], [3], [1], [4], [1], [5]], [0], 5)
+    c1 = -np.log(np.array([0.5, 0.5, 0.9, 0.5, 0.5, 0.5, 0.5]))
+    c2 = np.array([0, 0, 0, 1, 0, 1, 0], dtype=float)
+    assert brute_force(p, c1, c2)[0][1] == 0.0
+    for backend in ("milp", "ihs"):
+        s = solve_with(backend, p, c1, c2)
+        assert s.status is Status.OPTIMAL and s.secondary_objective == 0.0 and sorted(s.units) == [0, 1, 2]

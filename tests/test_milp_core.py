@@ -66,7 +66,9 @@ def brute_force(problem, c1, c2=None):
     for r in range(problem.n_units + 1):
         for subset in itertools.combinations(range(problem.n_units), r):
             if _fires_all(problem, subset):
-                key = (sum(c1[u] for u in subset),
+                # the primary rounded: float sums of tied costs in another order differ in the
+                # last bit, and the secondary must decide between them (as the solvers' caps do)
+                key = (round(sum(c1[u] for u in subset), 9),
                        sum(c2[u] for u in subset) if c2 is not None else 0.0)
                 if best is None or key < best[0]:
                     best = (key, subset)
