@@ -179,6 +179,18 @@ def test_retrieve_bare_kitchen_names_the_blocker(capsys, tmp_path):
     assert "Traceback" not in err
 
 
+def test_a_kitchen_of_labels_the_foon_lacks_is_named_with_close_matches(capsys, tmp_path):
+    kitchen = tmp_path / "kitchen.json"
+    kitchen.write_text('["tea bag", "kettel", "faucet"]')
+    rc, out, err = run(capsys, "retrieve", "--data", "models", "--kitchen", kitchen, "--goal", "tea cup")
+    assert rc == 1 and "status    unreachable" in out
+    note = next(line for line in err.splitlines() if line.startswith("note: kitchen:"))
+    assert note.startswith("note: kitchen: 1 of 3 items name no object of this FOON and cannot be used: "
+                           "'kettel' (closest: 'kettle'"), note
+    rc, _, err = run(capsys, "retrieve", "--data", "models", "--goal", "tea cup")
+    assert rc == 0 and "note: kitchen:" not in err       # the embedded kitchen names FOON objects only
+
+
 def test_retrieve_bare_kitchen_json(capsys, tmp_path):
     rc, out, _ = run(capsys, "retrieve", "--data", "models", "--kitchen", "kitchen-bare.json", "--goal", "macaroni",
                      "--json")
@@ -260,13 +272,15 @@ def _bad_inputs(tmp: Path) -> list[tuple[str, list[str], str]]:
         ("wrong-format", ["info", M["foon"], "--format", "official"], "expected an id after O"),
         ("empty-folder", ["info", tmp / "empty"], "folder holds no FOON files"),
         ("output-is-a-folder", ["retrieve", "--goal", "tea cup", "-o", tmp], "is a folder"),
+        ("file-as-data", ["retrieve", "--data", M["foon"], "--goal", "tea cup"],
+         f"a file, not a folder; read one FOON file with --foon {M['foon']}"),
     ]
 
 
 BAD_IDS = [
     "missing-foon", "missing-info", "missing-tree", "missing-kitchen", "unknown-goal", "unknown-goal-no-goal-file",
     "ambiguous-goal", "malformed-foon-info", "malformed-foon-retrieve", "malformed-tree", "malformed-kitchen",
-    "comment-only-kitchen", "bad-profile", "wrong-format", "empty-folder", "output-is-a-folder"]
+    "comment-only-kitchen", "bad-profile", "wrong-format", "empty-folder", "output-is-a-folder", "file-as-data"]
 
 
 @pytest.mark.parametrize("case", BAD_IDS)

@@ -14,6 +14,7 @@ data), and :attr:`Workspace.notes` says what was assumed.
 """
 from __future__ import annotations
 
+import difflib
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -312,6 +313,33 @@ def load(data: str | Path | None = None, *, foon=None, kitchen=None, goals=None,
                       quirks=quirks, warn=warn, cache=cache)
 
 
+def unmatched_kitchen_notes(foon: Foon, kitchen: Iterable[ObjectNode], shown: int = 5) -> list[str]:
+    """A note naming the kitchen items whose label no object of ``foon`` has (with the closest
+    labels): such an item can never be used, and a typo in a kitchen of one's own otherwise
+    shows only as an unreachable goal.
+
+    >>> f = Foon.from_units([FunctionalUnit((ObjectNode.make("bread", ["whole"]),), "slice",
+    ...                                     (ObjectNode.make("bread", ["sliced"]),))])
+    >>> unmatched_kitchen_notes(f, [ObjectNode.make("bread whole"), ObjectNode.make("bread", ["whole"])])
+    ["kitchen: 1 of 2 items name no object of this FOON and cannot be used: 'bread whole' (closest: 'bread')"]
+    """
+    items = sorted(kitchen, key=lambda o: o.describe())
+    if not foon.n_units or not items:
+        return []
+    labels = foon.by_label
+    missing = [o for o in items if o.label not in labels]
+    if not missing:
+        return []
+    known = sorted(labels)
+    named = []
+    for o in missing[:shown]:
+        close = difflib.get_close_matches(o.label, known, n=2, cutoff=0.6)
+        named.append(repr(o.describe()) + (f" (closest: {', '.join(map(repr, close))})" if close else ""))
+    more = f", and {len(missing) - shown} more" if len(missing) > shown else ""
+    return [f"kitchen: {len(missing)} of {len(items)} items name no object of this FOON and cannot be used: "
+            + ", ".join(named) + more]
+
+
 def load_files(files: DataFiles, *, semantics: Semantics | str = Semantics.COURSE, identity: str | None = None,
                quirks: bool = False, warn: Callable[[str], None] | None = None, need_kitchen: bool = True,
                need_foon: bool = True, fmt: str = "auto", cache: bool = False) -> Workspace:
@@ -333,6 +361,7 @@ def load_files(files: DataFiles, *, semantics: Semantics | str = Semantics.COURS
         notes.append(f"kitchen: the official default rule ({len(kitchen)} objects no unit makes or in raw states)")
     elif files.kitchen is not None:
         kitchen = frozenset(read_kitchen(files.kitchen))
+        notes += unmatched_kitchen_notes(foon, kitchen)
     elif foon.identity == "official" and foon.n_units and need_kitchen:
         kitchen = foon.official_kitchen()
         notes.append(f"no kitchen given: the official default rule on this official FOON ({len(kitchen)} objects)")

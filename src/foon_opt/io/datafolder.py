@@ -50,6 +50,10 @@ class DataFiles:
         folder = Path(folder)
         if str(folder) == "models" and not (folder / "foon.txt").is_file():
             folder = models_dir()
+        if folder.is_file():
+            # a user with one FOON file reaches for --data first; say which option reads it
+            raise InputError(f"--data {folder}: a file, not a folder; read one FOON file with --foon {folder} "
+                             "(and --kitchen FILE for its kitchen)")
         if not folder.is_dir():
             raise InputError(f"--data {folder}: not a folder; give a folder holding FOON.txt (and kitchen.json, "
                              "goal_nodes.json, motion.txt, utensils.txt) or a folder of subgraph files")
