@@ -2,10 +2,10 @@
 file parsed again, a corrupt, hostile or unreachable cache ignored with one warning."""
 from __future__ import annotations
 
-import hashlib
 import json
 import os
 import stat
+import zlib
 
 import pytest
 
@@ -112,10 +112,10 @@ def rewrite(entry, change):
     head = json.loads(data[m + 16:m + 16 + n])
     import numpy as np
     start = m + 16 + n + (-(m + 16 + n) % 8)
-    flat = np.frombuffer(data[start:], dtype="<i8").copy()
+    flat = np.frombuffer(data[start:], dtype=head["dtype"]).copy()
     change(head, flat)
-    blob = flat.tobytes()
-    head["blob_sha256"] = hashlib.sha256(blob).hexdigest()
+    blob = flat.astype(head["dtype"]).tobytes()
+    head["blob_crc32"] = zlib.crc32(blob)
     h = json.dumps(head, separators=(",", ":")).encode()
     pad = -(m + 16 + len(h)) % 8
     entry.write_bytes(data[:m] + f"{len(h):016d}".encode() + h + b" " * pad + blob)

@@ -327,10 +327,23 @@ class Foon:
         return value
 
 
+@dataclass(frozen=True)
+class Later:
+    """One of a :class:`DeferredFoon`'s lists of ids (``unit_inputs``, ``unit_outputs``,
+    ``producers``, ``consumers``) made on first use by ``make()``; its length is known at once."""
+
+    size: int
+    make: Callable[[], list[tuple[int, ...]]]
+
+
+_ID_LISTS = ("unit_inputs", "unit_outputs", "producers", "consumers")
+
+
 class DeferredFoon(Foon):
-    """A :class:`Foon` whose ids are there at once and whose objects, units (and goal marks)
-    are built on first use: by ``build()``, which gives them as a dict of attributes (the
-    text reader's and the cache's FOONs; the same values an eager build gives)."""
+    """A :class:`Foon` whose ids are there at once (or made on first use, each list given as a
+    :class:`Later`) and whose objects, units (and goal marks) are built on first use: by
+    ``build()``, which gives them as a dict of attributes (the text reader's and the cache's
+    FOONs; the same values an eager build gives)."""
 
     @classmethod
     def made(cls, build: Callable[[], dict], identity, ins, outs, prod, cons, dropped, sources, dialects,
@@ -338,9 +351,15 @@ class DeferredFoon(Foon):
              units_at: Callable[[list[int]], list[FunctionalUnit]] | None = None, **ready) -> DeferredFoon:
         """The FOON of these ids, its other attributes from ``build`` on first use (or ``ready``);
         ``objects_first`` gives ``objects`` and ``object_id`` alone, when they are asked for
-        before the units (``build`` then keeps them); ``units_at(positions)`` a few units alone."""
+        before the units (``build`` then keeps them); ``units_at(positions)`` a few units alone.
+        Each of ``ins``, ``outs``, ``prod`` and ``cons`` is a list, or a :class:`Later`."""
         self = object.__new__(cls)          # not Foon.__init__: the objects and units come later
-        self.unit_inputs, self.unit_outputs, self.producers, self.consumers = ins, outs, prod, cons
+        self._later = {}
+        for key, value in zip(_ID_LISTS, (ins, outs, prod, cons)):
+            if isinstance(value, Later):
+                self._later[key] = value
+            else:
+                setattr(self, key, value)
         self.duplicates_dropped, self.sources, self.identity, self.dialects = dropped, sources, identity, dialects
         self._cache, self._build, self._first, self._units_at = {}, build, objects_first, units_at
         for key, value in ready.items():
@@ -373,7 +392,26 @@ class DeferredFoon(Foon):
             return super().units_at(positions)
         return self._units_at(positions)
 
+    def _made_later(self, name: str) -> list[tuple[int, ...]]:
+        value = self._later[name].make()
+        del self._later[name]
+        return value
+
+    @property
+    def n_units(self) -> int:
+        later = self._later.get("unit_inputs")
+        return len(self.unit_inputs) if later is None else later.size
+
+    @property
+    def n_objects(self) -> int:
+        later = self._later.get("producers")
+        return len(self.producers) if later is None else later.size
+
     # non-data descriptors: once built, the instance's own attributes answer
+    unit_inputs = cached_property(lambda self: self._made_later("unit_inputs"))
+    unit_outputs = cached_property(lambda self: self._made_later("unit_outputs"))
+    producers = cached_property(lambda self: self._made_later("producers"))
+    consumers = cached_property(lambda self: self._made_later("consumers"))
     units = cached_property(lambda self: self._built("units"))
     objects = cached_property(lambda self: self._built("objects"))
     object_id = cached_property(lambda self: self._built("object_id"))

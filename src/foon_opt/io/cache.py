@@ -1,8 +1,9 @@
 """A cache of read FOONs, keyed by the files' content: a repeated load skips the parsing.
 
-:func:`cached_read` reads the FOON files' text (every check of
-:func:`~foon_opt.io.files.read_text` still applies), hashes it with the options that change
-the reading (format, identity, quirks) and the reader's own code, and looks for the FOON in
+:func:`~foon_opt.io.foonfile.read_foon` reads the FOON files' bytes (the checks of
+:func:`~foon_opt.io.files.read_text` on the file itself still apply; those on the text, when
+the files are parsed), hashes them with the options that change the reading (format,
+identity, quirks) and the reader's own code, and looks for the FOON in
 the cache folder under that key. A hit rebuilds the same :class:`~foon_opt.foon.Foon` (the
 same units, objects, state lines, ids and goal marks) and gives the same warnings the
 parse gave; a miss parses and stores the result. A changed file changes the key, so a
@@ -92,15 +93,17 @@ def _code() -> str:
     return _code_hash[0]
 
 
-def cache_key(texts: Sequence[tuple[str, str]], fmt: str, identity: str | None, quirks: bool) -> str:
-    """The key of a reading: each file's name and text, the options, the reader's version.
+def cache_key(files: Sequence[tuple[str, bytes]], fmt: str, identity: str | None, quirks: bool) -> str:
+    """The key of a reading: each file's name and bytes, the options, the reader's version.
 
-    >>> cache_key([("f.txt", "O\\ta\\n")], "auto", None, False) == cache_key([("f.txt", "O\\ta\\n")], "auto", None, True)
+    The bytes as read, not the decoded text: a hit then needs no decoding (the checks of
+    :func:`~foon_opt.io.files.read_text` passed when the entry was made, on these very bytes).
+
+    >>> cache_key([("f.txt", b"O\\ta\\n")], "auto", None, False) == cache_key([("f.txt", b"O\\ta\\n")], "auto", None, True)
     False
     """
-    h = hashlib.sha256(f"{CACHE_VERSION}\0{_code()}\0{fmt}\0{identity}\0{quirks}\0{len(texts)}".encode())
-    for name, text in texts:
-        data = text.encode("utf-8", "surrogatepass")
+    h = hashlib.sha256(f"{CACHE_VERSION}\0{_code()}\0{fmt}\0{identity}\0{quirks}\0{len(files)}".encode())
+    for name, data in files:
         h.update(f"\0{name}\0{len(data)}\0".encode("utf-8", "surrogatepass"))
         h.update(data)
     return h.hexdigest()

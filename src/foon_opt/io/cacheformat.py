@@ -7,18 +7,18 @@ catches a damaged file, and anything that does not check out is a ``ValueError``
 """
 from __future__ import annotations
 
-import hashlib
 import json
+import zlib
 from collections.abc import Sequence
 
-from ..foon import DeferredFoon, Foon
+from ..foon import DeferredFoon, Foon, Later
 from ..model import FunctionalUnit, ObjectNode, StateLine
 from .textlines import no_gc
 
 __all__ = ["CACHE_VERSION", "dump_foon", "load_foon"]
 
 #: Bumped whenever the layout of an entry changes (entries of another version are not read).
-CACHE_VERSION = 1
+CACHE_VERSION = 2
 
 
 # -- the entry: a Foon as numpy arrays and JSON -------------------------------------------------
@@ -115,11 +115,15 @@ def dump_foon(foon: Foon, warnings: Sequence[str]) -> bytes | None:
     for k in _ARRAYS:
         spans[k] = [at, len(a[k])]
         at += len(a[k])
-    blob = np.array([x for k in _ARRAYS for x in a[k]], dtype="<i8").tobytes()
+    flat = np.array([x for k in _ARRAYS for x in a[k]], dtype="<i8")
+    # int32 when every number fits (ids from the file may not): half the bytes to read and hash
+    dtype = "<i4" if flat.size == 0 or (int(flat.min()) >= -(1 << 31) and int(flat.max()) < 1 << 31) else "<i8"
+    blob = flat.astype(dtype).tobytes()
     head = json.dumps({"version": CACHE_VERSION, "identity": ident, "strings": list(strings), "spans": spans,
+                       "dtype": dtype,
                        "dropped": foon.duplicates_dropped, "sources": list(foon.sources),
                        "dialects": list(foon.dialects), "warnings": list(warnings),
-                       "blob_sha256": hashlib.sha256(blob).hexdigest()}, separators=(",", ":")).encode()
+                       "blob_crc32": zlib.crc32(blob)}, separators=(",", ":")).encode()
     pad = -(len(_MAGIC) + 16 + len(head)) % 8
     return _MAGIC + f"{len(head):016d}".encode() + head + b" " * pad + blob
 
@@ -154,13 +158,16 @@ def _decode(data: bytes) -> tuple[Foon, list[str]]:
     head = json.loads(data[m + 16:m + 16 + n].decode("ascii"))
     _check(type(head) is dict and head.get("version") == CACHE_VERSION, "wrong version")
     start = m + 16 + n + (-(m + 16 + n) % 8)
-    blob = data[start:]
-    _check(hashlib.sha256(blob).hexdigest() == head["blob_sha256"], "damaged")
+    blob = memoryview(data)[start:]        # no copy
+    _check(zlib.crc32(blob) == head["blob_crc32"], "damaged")
     ident, strings, spans = head["identity"], head["strings"], head["spans"]
-    _check(ident in ("course", "official") and type(strings) is list and all(type(x) is str for x in strings),
+    _check(ident in ("course", "official") and type(strings) is list and set(map(type, strings)) <= {str},
            "bad header")
     _check(type(spans) is dict and set(spans) == set(_ARRAYS), "bad spans")
-    flat = np.frombuffer(blob, dtype="<i8")
+    _check(head["dtype"] in ("<i4", "<i8"), "bad dtype")
+    # a view, not a copy (int32 entries stay int32: the one product that could overflow,
+    # unit * n_objects in _side_ids, is taken in int64)
+    flat = np.frombuffer(blob, dtype=head["dtype"])
     arr = {}
     for k in _ARRAYS:
         at, size = spans[k]
@@ -206,23 +213,39 @@ def _decode(data: bytes) -> tuple[Foon, list[str]]:
     _check(bool(np.array_equal(arr["node_obj"][objects], np.arange(no))), "objects")
     dropped, sources, dialects, warnings = head["dropped"], head["sources"], head["dialects"], head["warnings"]
     _check(type(dropped) is int and all(type(x) is str for x in (*sources, *dialects, *warnings)), "annotations")
-    # the FOON's integer structure, from the units' own objects (node -> object id), in numpy:
-    # per side each unit's object ids once, in order, and each object's units in id order
-    ins, in_ids, in_units = _side_ids(np, arr["node_obj"][arr["in_node"]], arr["in_ptr"], nu, no)
-    outs, out_ids, out_units = _side_ids(np, arr["node_obj"][arr["out_node"]], arr["out_ptr"], nu, no)
+    # the FOON's integer structure, from the units' own objects (node -> object id), in numpy;
+    # its lists of tuples are made on first use (most uses need two of the four, or none)
+    sides = {}
+
+    def side(name: str):
+        got = sides.get(name)
+        if got is None:
+            got = sides[name] = _side_ids(np, arr["node_obj"][arr[f"{name}_node"]], arr[f"{name}_ptr"], nu, no)
+        return got
+
+    def rows(name: str) -> list[tuple[int, ...]]:
+        with no_gc():                       # many new objects, no cycles (see no_gc)
+            ids, unit, at = side(name)
+            return _rows(np, ids, at)
+
+    def by_object(name: str) -> list[tuple[int, ...]]:
+        with no_gc():
+            ids, unit, at = side(name)
+            return _by_object(np, ids, unit, no)
 
     def build() -> dict:
-        with no_gc():                       # many new objects, no cycles (see no_gc)
+        with no_gc():
             return _materialise(ident, strings, {k: v.tolist() for k, v in arr.items()})
 
-    prod, cons = _by_object(np, out_ids, out_units, no), _by_object(np, in_ids, in_units, no)
-    foon = DeferredFoon.made(build, ident, ins, outs, prod, cons, dropped, list(sources), tuple(dialects))
+    foon = DeferredFoon.made(build, ident, Later(nu, lambda: rows("in")), Later(nu, lambda: rows("out")),
+                             Later(no, lambda: by_object("out")), Later(no, lambda: by_object("in")),
+                             dropped, list(sources), tuple(dialects))
     return foon, list(warnings)
 
 
 def _side_ids(np, ids, ptr, nu: int, no: int):
-    """Each unit's object ids on one side, each once in order of first place (as tuples), and
-    the kept ids with their units (flat arrays)."""
+    """The object ids of each unit on one side, each once in order of first place: the kept
+    ids, their units and each unit's offset into them (flat arrays)."""
     unit = np.repeat(np.arange(nu, dtype=np.int64), np.diff(ptr))
     _, first = np.unique(unit * no + ids, return_index=True)
     if first.size != ids.size:             # a unit holds an object twice on this side
@@ -230,15 +253,36 @@ def _side_ids(np, ids, ptr, nu: int, no: int):
         keep[first] = True
         ids, unit = ids[keep], unit[keep]
         ptr = np.concatenate(([0], np.cumsum(np.bincount(unit, minlength=nu))))
-    flat, p = ids.tolist(), ptr.tolist()
-    return [tuple(flat[a:b]) for a, b in zip(p, p[1:])], ids, unit
+    return ids, unit, ptr
 
 
 def _by_object(np, ids, unit, no: int) -> list[tuple[int, ...]]:
     """For each object id, the units (in increasing order) that hold it on the side given."""
     order = np.argsort(ids, kind="stable")  # stable: the units of one object stay in order
-    flat, p = unit[order].tolist(), np.searchsorted(ids[order], np.arange(no + 1)).tolist()
-    return [tuple(flat[a:b]) for a, b in zip(p, p[1:])]
+    return _rows(np, unit[order], np.searchsorted(ids[order], np.arange(no + 1)))
+
+
+def _rows(np, flat, ptr) -> list[tuple[int, ...]]:
+    """The rows ``flat[ptr[i]:ptr[i + 1]]`` as tuples of ints, made by C loops, not one
+    Python step per row (a third of the time): the rows grouped by length (a FOON's rows have
+    a few lengths), each group's tuples zipped from its columns, then put back in order."""
+    lengths = np.diff(ptr)
+    n = lengths.size
+    if n == 0:
+        return []
+    order = np.argsort(lengths.astype(np.uint16) if int(lengths.max()) < 1 << 16 else lengths, kind="stable")
+    by_length, starts = lengths[order], ptr[:-1][order]
+    cuts = [0, *(np.flatnonzero(by_length[1:] != by_length[:-1]) + 1).tolist(), n]
+    grouped: list[tuple[int, ...]] = []
+    for a, b in zip(cuts, cuts[1:]):
+        width = int(by_length[a])
+        if width == 0:
+            grouped += [()] * (b - a)
+        else:                                # column j of the group: the j-th item of each row
+            grouped += zip(*flat[starts[a:b] + np.arange(width)[:, None]].tolist())
+    at = np.empty(n, dtype=np.intp)
+    at[order] = np.arange(n)
+    return list(map(grouped.__getitem__, at.tolist()))
 
 
 def _materialise(ident: str, strings: list[str], a: dict[str, list[int]]) -> dict:

@@ -184,8 +184,26 @@ def read_text(path: str | Path, what: str) -> str:
     ...
     foon_opt.errors.ParseError: /dev/zero: is a character device, not a regular file; expected a FOON file (save it to a file, or pass - to read standard input)
     """
-    name = source_name(path)
     data = _read_bytes(path, what)
+    text = _checked_text(data, source_name(path), what)
+    del data                                  # a 1e6-unit file is 127 MB: not three copies at once
+    return text.replace("\r\n", "\n").replace("\r", "\n") if "\r" in text else text
+
+
+def decode_text(data: bytes, name: str, what: str) -> str:
+    """The text of a file's bytes ``data`` (read by :func:`read_binary`), with every check of
+    :func:`read_text` on the content, whose errors name the file ``name``: a caller that
+    needs the bytes (the FOON cache hashes them) reads the file once.
+
+    >>> decode_text(b"O\\tcup\\r\\n", "f.txt", "a FOON file")
+    'O\\tcup\\n'
+    """
+    text = _checked_text(data, name, what)
+    return text.replace("\r\n", "\n").replace("\r", "\n") if "\r" in text else text
+
+
+def _checked_text(data: bytes, name: str, what: str) -> str:
+    """``data`` decoded (line ends as they are), or the :class:`ParseError` of :func:`read_text`."""
     nul = data.find(b"\x00")
     if nul >= 0:
         line = data.count(b"\n", 0, nul) + 1
@@ -209,8 +227,7 @@ def read_text(path: str | Path, what: str) -> str:
                                      "be written in JSON, as an escape)")
     if not text or text.isspace():            # (not text.strip(): no copy of the whole text)
         raise ParseError(name, None, f"empty file; expected {what}")
-    del data                                  # a 1e6-unit file is 127 MB: not three copies at once
-    return text.replace("\r\n", "\n").replace("\r", "\n") if "\r" in text else text
+    return text
 
 
 # -- JSON ----------------------------------------------------------------------------------------

@@ -8,7 +8,7 @@ from ..errors import InputError, ParseError
 from ..foon import Foon
 from ..model import IDENTITIES, FunctionalUnit
 from .cache import cache_enabled, cache_key, lookup, store
-from .files import STDIN, read_text, reader_warning, source_name, write_atomic
+from .files import STDIN, decode_text, read_binary, read_text, reader_warning, source_name, write_atomic
 from .jsonfmt import WHAT as JSON_WHAT
 from .jsonfmt import format_foon_api_json, parse_foon_json
 from .text import WHAT as TEXT_WHAT
@@ -97,8 +97,16 @@ def read_foon(paths: str | Path | Iterable[str | Path], fmt: str = "auto",
 def _read_cached(files: list[Path], fmt: str, identity: str | None, quirks: bool,
                  warn: Callable[[str], None]) -> Foon:
     _check_options(fmt, identity)
-    texts = [read_text(f, JSON_WHAT if _is_json(f, fmt) else TEXT_WHAT) for f in files]
-    key = cache_key([(str(f), t) for f, t in zip(files, texts)], fmt, identity, quirks)
+    what = [JSON_WHAT if _is_json(f, fmt) else TEXT_WHAT for f in files]
+    data: list = []
+    for f, w in zip(files, what):
+        try:
+            data.append(read_binary(f, w))
+        except ParseError:
+            for d, g, v in zip(data, files, what):      # an earlier file's own error first, as before
+                decode_text(d, source_name(g), v)
+            raise
+    key = cache_key([(str(f), d) for f, d in zip(files, data)], fmt, identity, quirks)
     with no_gc():
         hit = lookup(key, warn)
         if hit is not None:
@@ -106,6 +114,10 @@ def _read_cached(files: list[Path], fmt: str, identity: str | None, quirks: bool
             for w in warnings:
                 warn(w)
             return foon
+        texts = []
+        for i, (f, w) in enumerate(zip(files, what)):     # the checks of read_text, each file's bytes let go
+            texts.append(decode_text(data[i], source_name(f), w))
+            data[i] = None
         said: list[str] = []
 
         def keep(message: str) -> None:
