@@ -129,6 +129,7 @@ class Context:
                 self.new_outputs = self.new_outputs.every_row()
         self.available_list, self.input_counts, self.rates  # noqa: B018
         self.missing_needs, self.new_outputs, self.foon.no_ops  # noqa: B018
+        self.foon.producers  # noqa: B018  (a cached FOON makes its id lists on first use; the searches read this one)
         return self
 
     def under(self, semantics: Semantics | str) -> "Context":
