@@ -9,8 +9,9 @@ measuring code; one child per code, one after the other, within this run):
 * ``load``: course-2021-10's FOON.txt read by ``read_foon`` (every check and warning) against a
   plain line-splitting parser run interleaved in the same process, written as the peer programs
   write theirs (one object per O line, one unit per block, no checks, no de-duplication, no ids);
-  and a repeated load from the cache of read FOONs (keyed by the files' content), alone (the
-  FOON's ids ready, objects built on first use) and with the first use of every object and unit.
+  and a repeated load from the cache of read FOONs (keyed by the files' content), alone (its sizes
+  ready; its objects, and its lists of ids too since the cache2 branch, made on first use), with its
+  four lists of ids made (``cached+ids``), and with the first use of every object and unit.
   CPU time of the process (``time.process_time``), medians of ``--repeat`` interleaved rounds.
 * ``validate``: ``retrieve()`` (search, validation on the FOON's ids, the result) against the bare
   search function, greek salad and ice, h2/h1/iddfs, medians of wall time; and the course
@@ -117,6 +118,11 @@ def _medians(fns: dict, rounds: int, clock) -> dict:
     return {k: statistics.median(v) * 1e3 for k, v in times.items()}
 
 
+def _ids(foon) -> tuple:
+    """The FOON's four lists of ids (a cached FOON may make them on first use)."""
+    return foon.unit_inputs, foon.unit_outputs, foon.producers, foon.consumers
+
+
 def child(repeat: int, shared: Path) -> dict:
     """Every in-process measurement, on whichever foon_opt ``PYTHONPATH`` gives."""
     import inspect
@@ -141,6 +147,7 @@ def child(repeat: int, shared: Path) -> dict:
     if has_cache:
         read_foon(foon_txt, warn=quiet, cache=True)            # the entry the repeated loads read
         fns["cached"] = lambda: read_foon(foon_txt, warn=quiet, cache=True)
+        fns["cached+ids"] = lambda: _ids(read_foon(foon_txt, warn=quiet, cache=True))
         fns["cached+use"] = lambda: read_foon(foon_txt, warn=quiet, cache=True).units
     out["load"] = _medians(fns, repeat, time.process_time)
     load = {"warn": quiet, "semantics": "course"}
@@ -289,12 +296,14 @@ def main(argv=None) -> int:
         rows.append({"section": "load", "case": "read_foon course-2021-10 (parse)", "code": name,
                      "median_ms": ld["parse"], "baseline": "plain line parser", "baseline_ms": ld["plain"],
                      "ratio": ld["parse"] / ld["plain"], "runs": args.repeat, "note": "CPU ms"})
-        for k in ("cached", "cached+use"):
+        for k in ("cached", "cached+ids", "cached+use"):
             if k in ld:
                 rows.append({"section": "load", "case": f"read_foon course-2021-10 ({k})", "code": name,
                              "median_ms": ld[k], "baseline": "parse (same run)", "baseline_ms": ld["parse"],
                              "ratio": ld[k] / ld["parse"], "runs": args.repeat,
-                             "note": "ids ready, objects on first use" if k == "cached" else "every object and unit built"})
+                             "note": {"cached": "the load alone (what a use needs is made on first use)",
+                                      "cached+ids": "and the four lists of ids made",
+                                      "cached+use": "every object and unit built"}[k]})
         for k, v in r["workspace"].items():
             rows.append({"section": "load", "case": f"foon_opt.load course-2021-10 ({k})", "code": name,
                          "median_ms": v, "runs": max(args.repeat // 3, 1), "note": "CPU ms; kitchen, goals, profile too"})
@@ -346,7 +355,7 @@ def main(argv=None) -> int:
         summary.append({"code": name, "parse_ms": r3(ld["parse"]), "plain_ms": r3(ld["plain"]),
                         "parse_vs_plain": r3(ld["parse"] / ld["plain"]),
                         "cached_ms": r3(ld.get("cached")), "parse_vs_cached": r3(ld["parse"] / ld["cached"]) if "cached" in ld else None,
-                        "cached_use_ms": r3(ld.get("cached+use")),
+                        "cached_ids_ms": r3(ld.get("cached+ids")), "cached_use_ms": r3(ld.get("cached+use")),
                         "gs_h2_retrieve_us": r3(gs["retrieve"] * 1e3), "gs_h2_bare_us": r3(gs["bare"] * 1e3),
                         "gs_h2_ratio": r3(gs["retrieve"] / gs["bare"]),
                         "ice_retrieve_us": r3(min(v["retrieve"] for v in ice) * 1e3),
@@ -355,8 +364,8 @@ def main(argv=None) -> int:
                         "h2_process_cpu_ms": r3(st["retrieve h2"]["cpu_ms"])})
     cols = list(summary[0])
     md += ["## Before and after (what this work bought)", ""] + markdown_table(summary, cols) + [""]
-    md += ["Targets: parse_vs_plain <= 1.0; parse_vs_cached >= 5 (the cached load alone; `cached_use_ms` adds "
-           "building every object and unit); gs_h2_ratio <= 3; ice's retrieve() faster than the fastest peer's "
+    md += ["Targets: parse_vs_plain <= 1.0; parse_vs_cached >= 5 (the cached load alone; `cached_ids_ms` adds "
+           "making the four lists of ids, `cached_use_ms` building every object and unit); gs_h2_ratio <= 3; ice's retrieve() faster than the fastest peer's "
            "search (the peers are not here: `ice_course_style_us` is the course programs' style of the same "
            "search, the closest stand-in); `--help` imports no heavy module.", ""]
     md += ["## Every measurement", ""] + markdown_table(rows, COLUMNS) + [""]

@@ -215,3 +215,81 @@ def test_a_large_foon_is_parsed_each_time_not_kept(folder, monkeypatch):
     assert first.n_units > 10 and entries(folder) == []
     same(read_foon(path, cache=True), read_foon(path))
     assert entries(folder) == []
+
+
+def test_an_edit_that_keeps_size_and_mtime_is_parsed_again(folder):
+    """The key is the files' bytes, not their size or times: a one-byte edit that keeps the
+    size and the modification time (as a restore or a fast editor may) is still seen."""
+    f = folder / "f.txt"
+    f.write_text(UNIT)
+    before = f.stat()
+    assert read_foon(f, cache=True).units[0].motion == "crack"
+    f.write_text(UNIT.replace("crack", "brack"))
+    os.utime(f, ns=(before.st_atime_ns, before.st_mtime_ns))
+    after = f.stat()
+    assert (after.st_size, after.st_mtime_ns) == (before.st_size, before.st_mtime_ns)
+    assert read_foon(f, cache=True).units[0].motion == "brack"
+    assert len(entries(folder)) == 2
+
+
+def test_the_id_lists_are_made_on_first_use_and_equal_the_parse(folder):
+    """A hit knows its sizes at once and makes each list of ids when it is first read; each is
+    the parse's (units holding an object twice on a side included)."""
+    twice = "O\tbowl\nS\tempty\nO\tbowl\nS\tempty\nO\tegg\nS\twhole\nM\tcrack\nO\tbowl\nS\tcontains\t{egg}\n" \
+            "O\tbowl\nS\tcontains\t{egg}\n//\n"
+    f = folder / "f.txt"
+    f.write_text(UNIT + twice + UNIT.replace("crack", "beat") + NO_OUTPUT)
+    parsed = read_foon(f, warn=lambda m: None)
+    read_foon(f, warn=lambda m: None, cache=True)
+    hit = read_foon(f, warn=lambda m: None, cache=True)
+    assert (hit.n_units, hit.n_objects) == (parsed.n_units, parsed.n_objects)
+    assert not {"unit_inputs", "unit_outputs", "producers", "consumers"} & set(vars(hit))
+    assert hit.consumers == parsed.consumers and "producers" not in vars(hit)
+    same(parsed, hit)
+    assert (hit.n_units, hit.n_objects) == (parsed.n_units, parsed.n_objects)
+
+
+def test_ids_beyond_int32_round_trip(folder):
+    """Object, state and motion ids of an official file that need 64 bits: the entry keeps
+    them as int64 (otherwise int32)."""
+    big = 1 << 40
+    f = folder / "o.txt"
+    f.write_text(f"O{big}\tbowl\t0\nS{big + 1}\tempty\nO3\tegg\t1\nM{big + 2}\tcrack\t0:01\t0:02\nO{big}\tbowl\t0\n"
+                 "S5\tcontains\t{egg}\n//\n")
+    parsed = read_foon(f, warn=lambda m: None)
+    read_foon(f, warn=lambda m: None, cache=True)
+    (entry,) = entries(folder)
+    data = entry.read_bytes()
+    m = len(b"FOONOPT-CACHE\n")
+    assert json.loads(data[m + 16:m + 16 + int(data[m:m + 16])])["dtype"] == "<i8"
+    hit = read_foon(f, warn=lambda m: None, cache=True)
+    same(parsed, hit)
+    assert max(o.oid for o in hit.objects) == big
+
+
+def test_an_earlier_files_own_error_comes_first(folder):
+    """Two broken files: the first one's error is said, as when the text was read first."""
+    bad = folder / "a.txt"
+    bad.write_bytes(b"O\tbowl\xff\n")
+    with pytest.raises(Exception) as cached:
+        read_foon([bad, folder / "missing.txt"], cache=True)
+    with pytest.raises(Exception) as parsed:
+        read_foon([bad, folder / "missing.txt"])
+    assert "not UTF-8" in str(cached.value) and str(cached.value) == str(parsed.value)
+    assert entries(folder) == []
+
+
+def test_rows_are_the_plain_slices():
+    """cacheformat's rows of a flat table (grouped by length, zipped, put back): the plain
+    slices, for empty tables, empty rows and rows of many lengths."""
+    import numpy as np
+
+    from foon_opt.io.cacheformat import rows_of
+
+    rng = np.random.default_rng(7)
+    for n in (0, 1, 2, 50, 500):
+        lengths = rng.choice([0, 1, 1, 2, 3, 9, 40], size=n)
+        ptr = np.concatenate(([0], np.cumsum(lengths))).astype(np.int64)
+        flat = rng.integers(0, 1000, size=int(ptr[-1])).astype(np.int32)
+        f, p = flat.tolist(), ptr.tolist()
+        assert rows_of(flat, ptr) == [tuple(f[a:b]) for a, b in zip(p, p[1:])]

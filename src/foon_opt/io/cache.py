@@ -9,8 +9,8 @@ same units, objects, state lines, ids and goal marks) and gives the same warning
 parse gave; a miss parses and stores the result. A changed file changes the key, so a
 stale entry is never read (old entries are simply not used again).
 
-An entry is a JSON header and one block of int64 arrays read by numpy (no pickle: nothing in
-it is ever executed; a hash of the block catches a damaged file). An entry is used only
+An entry is a JSON header and one block of integer arrays read by numpy (no pickle: nothing
+in it is ever executed; a CRC-32 of the block catches a damaged file). An entry is used only
 when it is a regular file owned by this user, not writable by others, not larger than
 :data:`MAX_ENTRY_BYTES`, and it passes every check of its shape and its ids; anything else
 (a corrupt or hostile file, a folder that cannot be written) means the files are parsed, and

@@ -1,9 +1,12 @@
-"""The format of a cache entry (:mod:`.cache`): a JSON header and one block of int64 arrays.
+"""The format of a cache entry (:mod:`.cache`): a JSON header and one block of integer arrays
+(int32 when every number fits, else int64).
 
 No pickle: nothing in an entry is ever executed. :func:`dump_foon` writes a FOON as an entry,
 :func:`load_foon` checks every shape, offset and id of an entry and rebuilds the same
-:class:`~foon_opt.foon.Foon` (objects and units built on first use); a hash of the block
-catches a damaged file, and anything that does not check out is a ``ValueError``.
+:class:`~foon_opt.foon.Foon` (its lists of ids, objects and units made on first use); a CRC-32
+of the block catches a damaged file (a checksum, not a guard against a hand-made entry: only
+this user can write one, and its every id is checked anyway), and anything that does not check
+out is a ``ValueError``.
 """
 from __future__ import annotations
 
@@ -15,7 +18,7 @@ from ..foon import DeferredFoon, Foon, Later
 from ..model import FunctionalUnit, ObjectNode, StateLine
 from .textlines import no_gc
 
-__all__ = ["CACHE_VERSION", "dump_foon", "load_foon"]
+__all__ = ["CACHE_VERSION", "dump_foon", "load_foon", "rows_of"]
 
 #: Bumped whenever the layout of an entry changes (entries of another version are not read).
 CACHE_VERSION = 2
@@ -34,7 +37,7 @@ _KINDS = ("", "[", "{")
 
 def dump_foon(foon: Foon, warnings: Sequence[str]) -> bytes | None:
     """The FOON as one entry: a JSON header (the strings, the annotations, the warnings) and
-    its integer tables as one little-endian int64 array (None when it cannot be stored exactly).
+    its integer tables as one little-endian int32 (or int64) array (None when it cannot be stored exactly).
 
     Every distinct object instance (the objects a unit holds keep their own lines and ids,
     which may differ from the FOON's first-seen object of the same identity) and every
@@ -139,7 +142,7 @@ def _check(ok, what: str) -> None:
 
 def load_foon(data: bytes) -> tuple[Foon, list[str]]:
     """The FOON and the warnings of an entry :func:`dump_foon` wrote; :class:`ValueError` for
-    anything else. Every table is checked (sizes, id ranges, offsets, the block's hash)
+    anything else. Every table is checked (sizes, id ranges, offsets, the block's CRC-32)
     before it is used; the FOON's ids are ready, its objects and units are built on first use."""
     try:
         return _decode(data)
@@ -225,12 +228,12 @@ def _decode(data: bytes) -> tuple[Foon, list[str]]:
 
     def rows(name: str) -> list[tuple[int, ...]]:
         with no_gc():                       # many new objects, no cycles (see no_gc)
-            ids, unit, at = side(name)
-            return _rows(np, ids, at)
+            ids, _, at = side(name)
+            return rows_of(ids, at)
 
     def by_object(name: str) -> list[tuple[int, ...]]:
         with no_gc():
-            ids, unit, at = side(name)
+            ids, unit, _ = side(name)
             return _by_object(np, ids, unit, no)
 
     def build() -> dict:
@@ -259,13 +262,21 @@ def _side_ids(np, ids, ptr, nu: int, no: int):
 def _by_object(np, ids, unit, no: int) -> list[tuple[int, ...]]:
     """For each object id, the units (in increasing order) that hold it on the side given."""
     order = np.argsort(ids, kind="stable")  # stable: the units of one object stay in order
-    return _rows(np, unit[order], np.searchsorted(ids[order], np.arange(no + 1)))
+    return rows_of(unit[order], np.searchsorted(ids[order], np.arange(no + 1)))
 
 
-def _rows(np, flat, ptr) -> list[tuple[int, ...]]:
+def rows_of(flat, ptr) -> list[tuple[int, ...]]:
     """The rows ``flat[ptr[i]:ptr[i + 1]]`` as tuples of ints, made by C loops, not one
-    Python step per row (a third of the time): the rows grouped by length (a FOON's rows have
-    a few lengths), each group's tuples zipped from its columns, then put back in order."""
+    Python step per row (10 to 25% faster on course-2021-10's lists; making the tuples is
+    most of the cost either way): the rows grouped by length (a FOON's rows have a few
+    lengths), each group's tuples zipped from its columns, then put back in order.
+
+    >>> import numpy as np
+    >>> rows_of(np.array([5, 6, 7]), np.array([0, 2, 2, 3]))
+    [(5, 6), (), (7,)]
+    """
+    import numpy as np
+
     lengths = np.diff(ptr)
     n = lengths.size
     if n == 0:
