@@ -39,7 +39,8 @@ MAX_ENTRY_BYTES = 256 << 20
 #: Larger FOONs are parsed each time, not kept: there the entry saves nothing. Measured on the
 #: FOON-shaped file of 1e5 units (experiments/bench_pathological.py): parsing 1.65 s, storing
 #: the entry 1.4 s more (and twice the memory), building every object and unit from it 2.8 s;
-#: on course-2021-10 (2,376 units) the entry is 6.7x faster than parsing.
+#: on course-2021-10 (2,376 units) a hit is about 19x faster than parsing (2.2 against 40 ms
+#: of CPU), 7x with the FOON's four lists of ids made.
 MAX_CACHED_UNITS = 50_000
 _OFF = ("0", "off", "no", "false")
 _CODE = ("text.py", "textlines.py", "textunits.py", "textvalues.py", "texttables.py", "textwrite.py", "jsonfmt.py",
