@@ -43,8 +43,10 @@ MAX_ENTRY_BYTES = 256 << 20
 #: of CPU), 7x with the FOON's four lists of ids made.
 MAX_CACHED_UNITS = 50_000
 _OFF = ("0", "off", "no", "false")
+#: The reader's sources in the key; files.py too, since a hit skips its checks of the text (they
+#: passed on these very bytes when the entry was made, unless they have changed since).
 _CODE = ("text.py", "textlines.py", "textunits.py", "textvalues.py", "texttables.py", "textwrite.py", "jsonfmt.py",
-         "foonfile.py", "cache.py", "cacheformat.py")
+         "foonfile.py", "cache.py", "cacheformat.py", "files.py")
 _warned: list[str] = []
 
 
