@@ -1,15 +1,16 @@
 """A cache of read FOONs, keyed by the files' content: a repeated load skips the parsing.
 
-:func:`cached_read` reads the FOON files' text (every check of
-:func:`~foon_opt.io.files.read_text` still applies), hashes it with the options that change
-the reading (format, identity, quirks) and the reader's own code, and looks for the FOON in
+:func:`~foon_opt.io.foonfile.read_foon` reads the FOON files' bytes (the checks of
+:func:`~foon_opt.io.files.read_text` on the file itself still apply; those on the text, when
+the files are parsed), hashes them with the options that change the reading (format,
+identity, quirks) and the reader's own code, and looks for the FOON in
 the cache folder under that key. A hit rebuilds the same :class:`~foon_opt.foon.Foon` (the
 same units, objects, state lines, ids and goal marks) and gives the same warnings the
 parse gave; a miss parses and stores the result. A changed file changes the key, so a
 stale entry is never read (old entries are simply not used again).
 
-An entry is a JSON header and one block of int64 arrays read by numpy (no pickle: nothing in
-it is ever executed; a hash of the block catches a damaged file). An entry is used only
+An entry is a JSON header and one block of integer arrays read by numpy (no pickle: nothing
+in it is ever executed; a CRC-32 of the block catches a damaged file). An entry is used only
 when it is a regular file owned by this user, not writable by others, not larger than
 :data:`MAX_ENTRY_BYTES`, and it passes every check of its shape and its ids; anything else
 (a corrupt or hostile file, a folder that cannot be written) means the files are parsed, and
@@ -38,11 +39,14 @@ MAX_ENTRY_BYTES = 256 << 20
 #: Larger FOONs are parsed each time, not kept: there the entry saves nothing. Measured on the
 #: FOON-shaped file of 1e5 units (experiments/bench_pathological.py): parsing 1.65 s, storing
 #: the entry 1.4 s more (and twice the memory), building every object and unit from it 2.8 s;
-#: on course-2021-10 (2,376 units) the entry is 6.7x faster than parsing.
+#: on course-2021-10 (2,376 units) a hit is about 19x faster than parsing (2.2 against 40 ms
+#: of CPU), 7x with the FOON's four lists of ids made.
 MAX_CACHED_UNITS = 50_000
 _OFF = ("0", "off", "no", "false")
+#: The reader's sources in the key; files.py too, since a hit skips its checks of the text (they
+#: passed on these very bytes when the entry was made, unless they have changed since).
 _CODE = ("text.py", "textlines.py", "textunits.py", "textvalues.py", "texttables.py", "textwrite.py", "jsonfmt.py",
-         "foonfile.py", "cache.py", "cacheformat.py")
+         "foonfile.py", "cache.py", "cacheformat.py", "files.py")
 _warned: list[str] = []
 
 
@@ -92,15 +96,17 @@ def _code() -> str:
     return _code_hash[0]
 
 
-def cache_key(texts: Sequence[tuple[str, str]], fmt: str, identity: str | None, quirks: bool) -> str:
-    """The key of a reading: each file's name and text, the options, the reader's version.
+def cache_key(files: Sequence[tuple[str, bytes]], fmt: str, identity: str | None, quirks: bool) -> str:
+    """The key of a reading: each file's name and bytes, the options, the reader's version.
 
-    >>> cache_key([("f.txt", "O\\ta\\n")], "auto", None, False) == cache_key([("f.txt", "O\\ta\\n")], "auto", None, True)
+    The bytes as read, not the decoded text: a hit then needs no decoding (the checks of
+    :func:`~foon_opt.io.files.read_text` passed when the entry was made, on these very bytes).
+
+    >>> cache_key([("f.txt", b"O\\ta\\n")], "auto", None, False) == cache_key([("f.txt", b"O\\ta\\n")], "auto", None, True)
     False
     """
-    h = hashlib.sha256(f"{CACHE_VERSION}\0{_code()}\0{fmt}\0{identity}\0{quirks}\0{len(texts)}".encode())
-    for name, text in texts:
-        data = text.encode("utf-8", "surrogatepass")
+    h = hashlib.sha256(f"{CACHE_VERSION}\0{_code()}\0{fmt}\0{identity}\0{quirks}\0{len(files)}".encode())
+    for name, data in files:
         h.update(f"\0{name}\0{len(data)}\0".encode("utf-8", "surrogatepass"))
         h.update(data)
     return h.hexdigest()
