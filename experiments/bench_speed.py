@@ -10,8 +10,9 @@ measuring code; one child per code, one after the other, within this run):
   plain line-splitting parser run interleaved in the same process, written as the peer programs
   write theirs (one object per O line, one unit per block, no checks, no de-duplication, no ids);
   and a repeated load from the cache of read FOONs (keyed by the files' content), alone (its sizes
-  ready; its objects, and its lists of ids too since the cache2 branch, made on first use), with its
-  four lists of ids made (``cached+ids``), and with the first use of every object and unit.
+  ready; its objects and its lists of ids made on first use), with its four lists of ids made
+  (``cached+ids``: what a parse returns ready, so the fair one against parsing), and with the
+  first use of every object and unit.
   CPU time of the process (``time.process_time``), medians of ``--repeat`` interleaved rounds.
 * ``validate``: ``retrieve()`` (search, validation on the FOON's ids, the result) against the bare
   search function, greek salad and ice, h2/h1/iddfs, medians of wall time; and the course
@@ -355,7 +356,9 @@ def main(argv=None) -> int:
         summary.append({"code": name, "parse_ms": r3(ld["parse"]), "plain_ms": r3(ld["plain"]),
                         "parse_vs_plain": r3(ld["parse"] / ld["plain"]),
                         "cached_ms": r3(ld.get("cached")), "parse_vs_cached": r3(ld["parse"] / ld["cached"]) if "cached" in ld else None,
-                        "cached_ids_ms": r3(ld.get("cached+ids")), "cached_use_ms": r3(ld.get("cached+use")),
+                        "cached_ids_ms": r3(ld.get("cached+ids")),
+                        "parse_vs_cached_ids": r3(ld["parse"] / ld["cached+ids"]) if "cached+ids" in ld else None,
+                        "cached_use_ms": r3(ld.get("cached+use")),
                         "gs_h2_retrieve_us": r3(gs["retrieve"] * 1e3), "gs_h2_bare_us": r3(gs["bare"] * 1e3),
                         "gs_h2_ratio": r3(gs["retrieve"] / gs["bare"]),
                         "ice_retrieve_us": r3(min(v["retrieve"] for v in ice) * 1e3),
@@ -364,8 +367,9 @@ def main(argv=None) -> int:
                         "h2_process_cpu_ms": r3(st["retrieve h2"]["cpu_ms"])})
     cols = list(summary[0])
     md += ["## Before and after (what this work bought)", ""] + markdown_table(summary, cols) + [""]
-    md += ["Targets: parse_vs_plain <= 1.0; parse_vs_cached >= 5 (the cached load alone; `cached_ids_ms` adds "
-           "making the four lists of ids, `cached_use_ms` building every object and unit); gs_h2_ratio <= 3; ice's retrieve() faster than the fastest peer's "
+    md += ["Targets: parse_vs_plain <= 1.0; parse_vs_cached_ids >= 5 (the cached load with its four lists of ids "
+           "made, the state a parse returns; `cached_ms` is the load alone, `cached_use_ms` adds building every "
+           "object and unit); gs_h2_ratio <= 3; ice's retrieve() faster than the fastest peer's "
            "search (the peers are not here: `ice_course_style_us` is the course programs' style of the same "
            "search, the closest stand-in); `--help` imports no heavy module.", ""]
     md += ["## Every measurement", ""] + markdown_table(rows, COLUMNS) + [""]
