@@ -323,11 +323,12 @@ def unmatched_kitchen_notes(foon: Foon, kitchen: Iterable[ObjectNode], shown: in
     >>> unmatched_kitchen_notes(f, [ObjectNode.make("bread whole"), ObjectNode.make("bread", ["whole"])])
     ["kitchen: 1 of 2 items name no object of this FOON and cannot be used: 'bread whole' (closest: 'bread')"]
     """
-    items = sorted(kitchen, key=lambda o: o.describe())
+    items = list(kitchen)
     if not foon.n_units or not items:
         return []
-    labels = foon.by_label
-    missing = [o for o in items if o.label not in labels]
+    labels = {o.label for o in foon.objects}
+    # only the missing items are sorted and matched: both cost milliseconds on a 1,174-item kitchen
+    missing = sorted((o for o in items if o.label not in labels), key=lambda o: o.describe())
     if not missing:
         return []
     known = sorted(labels)
