@@ -72,21 +72,10 @@ def identity_tail(identity: str, lines: tuple[StateLine, ...]) -> tuple:
     >>> identity_tail("course", (StateLine("empty"), StateLine("in", "[", "bowl")))
     (('empty',), (), 'bowl')
     """
-    ingredients: tuple[str, ...] = ()
     if identity == "course":
-        states, container = [], ""
-        for word, kind, value, _ in lines:
-            if kind == PLAIN:
-                states.append(word)
-            elif kind == RELATION:
-                container = value
-            else:
-                ingredients = value
-        ingredients = tuple(sorted([s.strip() for s in ingredients])) if ingredients else ()
-        if len(states) > 1:
-            states.sort()
-        return (tuple(states), ingredients, container)
+        return _course_tail(lines, None)
     if identity == "official":
+        ingredients: tuple[str, ...] = ()
         pairs = set()
         for line in lines:
             pairs.add((line.word, line.value if line.kind == RELATION else ""))
@@ -94,6 +83,43 @@ def identity_tail(identity: str, lines: tuple[StateLine, ...]) -> tuple:
                 ingredients = _items(line)
         return (tuple(sorted(pairs)), ingredients)
     raise InputError(f"unknown identity {identity!r}; use 'course' or 'official'")
+
+
+def _course_tail(lines: tuple[StateLine, ...], sorted_items: dict | None) -> tuple:
+    """The course rule's tail (see :func:`identity_tail`); ``sorted_items``: the sorted items of
+    each ingredient tuple met so far (a reader's groups share their ``{..}`` lines), or None."""
+    states, ingredients, container = [], (), ""
+    for word, kind, value, _ in lines:
+        if kind == PLAIN:
+            states.append(word)
+        elif kind == RELATION:
+            container = value
+        else:
+            ingredients = value
+    if ingredients:
+        items = None if sorted_items is None else sorted_items.get(ingredients)
+        if items is None:
+            items = tuple(sorted([s.strip() for s in ingredients]))
+            if sorted_items is not None:
+                sorted_items[ingredients] = items
+        ingredients = items
+    if len(states) > 1:
+        states.sort()
+    return (tuple(states), ingredients, container)
+
+
+def identity_tails(identity: str, many: Iterable[tuple[StateLine, ...]]) -> list[tuple]:
+    """:func:`identity_tail` of each of ``many`` (a reader's distinct groups of state lines), at
+    once: under the course rule each distinct ingredient list is sorted once.
+
+    >>> lines = (StateLine("contains", "{", ("b", "a")),)
+    >>> identity_tails("course", [lines, lines + (StateLine("in", "[", "bowl"),)])
+    [((), ('a', 'b'), ''), ((), ('a', 'b'), 'bowl')]
+    """
+    if identity != "course":
+        return [identity_tail(identity, lines) for lines in many]
+    sorted_items: dict = {}
+    return [_course_tail(lines, sorted_items) for lines in many]
 
 
 class _NodeSlots:

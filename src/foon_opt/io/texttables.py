@@ -11,6 +11,8 @@ units that hold an object, as building them while reading).
 """
 from __future__ import annotations
 
+from itertools import accumulate
+
 from ..model import FunctionalUnit, ObjectNode
 from .textlines import no_gc
 
@@ -25,7 +27,9 @@ class ReadTables:
     object id. ``nodes``: each distinct
     object instance as (label, state lines, file id, identity tail); ``obj_node``: each object
     id's first node (the FOON's object). ``motions``: each unit's M line value (label, the
-    fields after it, motion id); ``u_in``/``u_out``: its blocks; ``unit_inputs``/``unit_outputs``:
+    fields after it, motion id); ``u_blocks``: the blocks of every unit in a row (its inputs,
+    then its outputs, unit by unit), ``u_sizes``: how many blocks each side holds (two numbers a
+    unit: one list of numbers, not two tuples a unit); ``unit_inputs``/``unit_outputs``:
     its object ids, each once. ``built``: nodes made before the end (goal marks).
     """
 
@@ -40,8 +44,8 @@ class ReadTables:
         self.obj_node: list[int] = []
         self.built: dict[int, ObjectNode] = {}
         self.motions: list[tuple] = []
-        self.u_in: list[tuple[int, ...]] = []
-        self.u_out: list[tuple[int, ...]] = []
+        self.u_blocks: list[int] = []
+        self.u_sizes: list[int] = []
         self.unit_inputs: list[tuple[int, ...]] = []
         self.unit_outputs: list[tuple[int, ...]] = []
         self.made: list[ObjectNode] | None = None
@@ -93,20 +97,23 @@ class ReadTables:
             self.released = True
             self.nodes = self.blk_node = self.blk_moving = self.blk_mark = self.blk_obj = None
         same: dict[tuple, tuple] = {}
-        name, motions, u_in, u_out = self.name, self.motions, self.u_in, self.u_out
+        name, motions, blocks = self.name, self.motions, self.u_blocks
+        at = [0, *accumulate(self.u_sizes)]     # where each side's blocks start in u_blocks
+        if release:
+            self.u_blocks = self.u_sizes = None
         empty = ((), (), ())
         units = []
         for p in range(len(motions)) if kept is None else kept:
-            ins, outs = u_in[p], u_out[p]
-            in_nodes, in_moving, in_marks = zip(*map(field, ins)) if ins else empty
-            out_nodes, out_moving, out_marks = zip(*map(field, outs)) if outs else empty
+            a, b, c = at[2 * p], at[2 * p + 1], at[2 * p + 2]
+            in_nodes, in_moving, in_marks = zip(*map(field, blocks[a:b])) if b > a else empty
+            out_nodes, out_moving, out_marks = zip(*map(field, blocks[b:c])) if c > b else empty
             flags = (in_moving, out_moving, in_marks, out_marks)
             flags = same.setdefault(flags, flags)
             label, times, mid = motions[p]
             units.append(FunctionalUnit(in_nodes, label, out_nodes, flags[0], flags[1], times, name, mid,
                                         flags[2], flags[3]))
             if release:
-                u_in[p] = u_out[p] = motions[p] = None
+                motions[p] = None
         return units
 
     def numbered(self) -> tuple[dict[ObjectNode, int], list[tuple[int, ...]], list[tuple[int, ...]]]:

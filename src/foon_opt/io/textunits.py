@@ -26,10 +26,10 @@ its key.
 from __future__ import annotations
 
 from bisect import bisect_right
-from itertools import accumulate, chain, compress, repeat
-from operator import gt, is_, itemgetter
+from itertools import accumulate, chain, compress, count, repeat
+from operator import is_, itemgetter
 
-from ..model import ObjectNode, identity_tail
+from ..model import ObjectNode, identity_tail, identity_tails
 from .textlines import Block
 from .texttables import ReadTables
 from .textvalues import LineValues
@@ -42,7 +42,7 @@ __all__ = ["CACHE_LIMIT", "UnitReader"]
 CACHE_LIMIT = 1 << 16
 #: The first and the largest window of text read at once (characters).
 WINDOW, MAX_WINDOW = 1 << 13, 1 << 16
-_FIRST, _SECOND, _THIRD = itemgetter(0), itemgetter(1), itemgetter(2)
+_FIRST, _SECOND, _THIRD, _FOURTH = itemgetter(0), itemgetter(1), itemgetter(2), itemgetter(3)
 
 
 def _misses(keys, cur: dict, old: dict) -> list:
@@ -60,10 +60,12 @@ def _misses(keys, cur: dict, old: dict) -> list:
     return miss
 
 
-def _each_once(sides: list[tuple]) -> list[tuple]:
-    """Each side's object ids, each once (a side rarely holds one twice: one test for all)."""
-    many = list(compress(sides, map(gt, map(len, sides), repeat(1))))     # (a single one is once)
-    if sum(map(len, map(set, many))) == sum(map(len, many)):
+def _each_once(objects: tuple[int, ...], sizes: list[int]) -> list[tuple]:
+    """Each side's object ids (``objects``: all of them in a row, ``sizes``: how many each side
+    holds), each once (a side rarely holds one twice: one test for all)."""
+    at = [0, *accumulate(sizes)]
+    sides = list(map(objects.__getitem__, map(slice, at[:-1], at[1:])))     # tuples: smaller than lists
+    if sum(map(len, map(set, sides))) == len(objects):
         return sides
     return [tuple(dict.fromkeys(t)) if len(set(t)) < len(t) else t for t in sides]
 
@@ -147,7 +149,7 @@ class UnitReader(LineValues):
         if any(map(tuple.__contains__, values, repeat(None))):     # (a group with a line not clean)
             kept = [(q, v) for q, v in zip(groups, values) if None not in v]
             groups, values = [q for q, _ in kept], [v for _, v in kept]
-        store.update(zip(groups, zip(values, map(identity_tail, repeat(ident), values))))
+        store.update(zip(groups, zip(values, identity_tails(ident, values))))
 
     # -- units at once ----------------------------------------------------------------------------
     def run(self, text: str, pos: int) -> int:
@@ -203,30 +205,34 @@ class UnitReader(LineValues):
             if None in motions:
                 done = motions.index(None)
                 del motions[done:]
-        ins = list(map(str.split, map(_FIRST, cut[:done]), repeat("\nO")))
-        outs = list(map(str.split, map(_THIRD, rest[:done]), repeat("\nO")))
-        sides: list = [None] * (2 * done)
-        sides[::2], sides[1::2] = ins, outs
-        new = _misses(dict.fromkeys(chain.from_iterable(sides)), self.blocks, self.blocks_old)
-        if new:
-            made = self.new_blocks(new, sides)
-            if made < done:
-                done = made
-                del ins[done:], outs[done:], motions[done:], sides[2 * done:]
-        t, get = self.t, self.blocks.get
-        ins = list(map(tuple, map(map, repeat(get), ins)))     # tuples: smaller than lists
-        outs = list(map(tuple, map(map, repeat(get), outs)))
-        obj = repeat(t.blk_obj.__getitem__)
-        t.unit_inputs += _each_once(list(map(tuple, map(map, obj, ins))))
-        t.unit_outputs += _each_once(list(map(tuple, map(map, obj, outs))))
+        sides: list = [None] * (2 * done)       # each unit's inputs, then its outputs
+        sides[::2] = map(str.split, map(_FIRST, cut[:done]), repeat("\nO"))
+        sides[1::2] = map(str.split, map(_THIRD, rest[:done]), repeat("\nO"))
+        flat = list(chain.from_iterable(sides))  # every block of the window, in order
+        get = self.blocks.get
+        blocks = list(map(get, flat))
+        if None in blocks:
+            new = _misses(dict.fromkeys(compress(flat, map(is_, blocks, repeat(None)))), self.blocks,
+                          self.blocks_old)
+            if new:
+                made = self.new_blocks(new, sides)
+                if made < done:
+                    done = made
+                    del motions[done:], sides[2 * done:]
+                    del flat[sum(map(len, sides)):]
+            blocks = list(map(get, flat))
+        t = self.t
+        sizes = list(map(len, sides))
+        each = _each_once(tuple(map(t.blk_obj.__getitem__, blocks)), sizes)
+        t.unit_inputs += each[::2]
+        t.unit_outputs += each[1::2]
         t.motions += motions
-        t.u_in += ins
-        t.u_out += outs
+        t.u_blocks += blocks
+        t.u_sizes += sizes
         marked = self.marked
         if marked:
             t.ident = self.ident
-            self.goals += [t.node(t.blk_node[b]) for side in chain.from_iterable(zip(ins, outs)) for b in side
-                           if b in marked]
+            self.goals += [t.node(t.blk_node[b]) for b in blocks if b in marked]
         return done
 
     def new_motions(self, tails: list[str], motions: list) -> list:
@@ -275,31 +281,34 @@ class UnitReader(LineValues):
         has the same lines, label and id as the object's first block takes that very node (no
         second instance of an object)."""
         t = self.t
-        nodes, obj_node, blk_obj, marked = t.nodes, t.obj_node, t.blk_obj, self.marked
-        add_node, add_moving, add_mark = t.blk_node.append, t.blk_moving.append, t.blk_mark.append
-        number = self.keys.setdefault
+        nodes, obj_node, blk_obj = t.nodes, t.obj_node, t.blk_obj
         first = len(blk_obj)
+        number = self.keys.setdefault
         n = len(self.keys)
+        ids: list[int] = []
+        add_id, add_node, add_first, add = ids.append, t.blk_node.append, obj_node.append, nodes.append
         for v, (states, tail) in zip(values, lines):
             label = v[0]
-            x = number((label, tail), n)
-            if x == n:
+            x = number((label, tail), n)    # (a key's tuple hash is not kept: one look-up)
+            if x == n:                      # a new object: its first block
                 n += 1
                 node = len(nodes)
-                obj_node.append(node)
-                nodes.append((label, states, v[1], tail))
+                add_first(node)
+                add((label, states, v[1], tail))
             else:
                 node = obj_node[x]
                 f = nodes[node]
                 if f[2] != v[1] or (f[1] is not states and f[1] != states):
                     node = len(nodes)
-                    nodes.append((label, states, v[1], tail))
+                    add((label, states, v[1], tail))
             add_node(node)
-            add_moving(v[2])
-            add_mark(v[3])
-            blk_obj.append(x)
-            if v[3]:
-                marked.add(len(blk_obj) - 1)
+            add_id(x)
+        blk_obj += ids
+        t.blk_moving += map(_THIRD, values)
+        marks = list(map(_FOURTH, values))
+        t.blk_mark += marks
+        if any(marks):
+            self.marked.update(compress(count(first), marks))
         return range(first, len(blk_obj))
 
     def line_unit(self, inputs: list[Block], outputs: list[Block], motion: tuple) -> None:
@@ -325,5 +334,6 @@ class UnitReader(LineValues):
         t.unit_inputs.append(tuple(dict.fromkeys(i)) if len(i) > 1 else i)
         t.unit_outputs.append(tuple(dict.fromkeys(o)) if len(o) > 1 else o)
         t.motions.append(motion)
-        t.u_in.append(ins)
-        t.u_out.append(outs)
+        t.u_blocks += ins
+        t.u_blocks += outs
+        t.u_sizes += (len(ins), len(outs))

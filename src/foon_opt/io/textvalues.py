@@ -112,8 +112,9 @@ class LineValues:
                 if rel is not None:
                     add(_line(StateLine, (s.lower(), RELATION, rel.strip().lower(), None)))
                 elif items is not None:
-                    add(_line(StateLine, (s.lower(), INGREDIENTS, tuple([x.lower() for x in items.split(",")]),
-                                          None)))
+                    # (lowered whole: "," is neither cased nor case-ignorable, so no item's final
+                    # sigma depends on its neighbour; each item as lowered alone)
+                    add(_line(StateLine, (s.lower(), INGREDIENTS, tuple(items.lower().split(",")), None)))
                 else:
                     add(_line(StateLine, (s.lower(), PLAIN, "", None)))
             elif tag == "O":
