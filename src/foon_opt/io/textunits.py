@@ -94,9 +94,12 @@ class UnitReader(LineValues):
         self.seen_old: dict[str, tuple] = {}
         self.blocks: dict[str, int] = {}
         self.blocks_old: dict[str, int] = {}
-        # an M line's text after its "M" -> the line's value
+        # an M line's text after its "M" -> the line's value; an O line's text after its "O" ->
+        # the line's value (a block's first line: looked up without making the line again)
         self.acts: dict[str, tuple] = {}
         self.acts_old: dict[str, tuple] = {}
+        self.heads: dict[str, tuple] = {}
+        self.heads_old: dict[str, tuple] = {}
         # a block's S lines (their text) -> (the state lines, their identity tail)
         self.parts: dict[str, tuple] = {}
         self.parts_old: dict[str, tuple] = {}
@@ -120,6 +123,8 @@ class UnitReader(LineValues):
             self.parts_old, self.parts = self.parts, {}
         if len(self.acts) >= CACHE_LIMIT:
             self.acts_old, self.acts = self.acts, {}
+        if len(self.heads) >= CACHE_LIMIT:
+            self.heads_old, self.heads = self.heads, {}
 
     def learn_lines(self, lines) -> None:
         """The values of the distinct ``lines`` in the newer line cache (the clean ones)."""
@@ -130,9 +135,18 @@ class UnitReader(LineValues):
                 if v is not None:
                     seen[line] = v
 
+    def keep_tagged(self, texts: list[str], lines: list[str], cache: dict) -> None:
+        """Keep the values of the clean ``lines`` (learnt; each a tag and one of ``texts``) in
+        ``cache``, by their ``texts``."""
+        seen = self.seen
+        for a, line in zip(texts, lines):
+            v = seen.get(line)
+            if v is not None:
+                cache[a] = v
+
     def learn_blocks(self, heads: list[str], parts: list[str]) -> None:
-        """The values of new blocks' O lines (``heads``) and S-line groups (``parts``, each their
-        text) in the line and S-lines caches; a group with a line that is not clean (or not an
+        """The values of new blocks' O lines (``heads``, each without its "O") and S-line groups
+        (``parts``, each their text) in the O-line and S-lines caches; a group with a line that is not clean (or not an
         S line) is left out."""
         miss = _misses(dict.fromkeys(parts), self.parts, self.parts_old)
         ident, store = self.ident, self.parts
@@ -144,7 +158,10 @@ class UnitReader(LineValues):
         if joined and (joined[0] != "S" or joined.count("\nS") != joined.count("\n")):
             groups = [q for q in groups if q[0] == "S" and q.count("\nS") == q.count("\n")]
             joined = "\n".join(groups)
-        self.learn_lines(dict.fromkeys(chain(heads, joined.split("\n") if joined else ())))
+        heads = _misses(dict.fromkeys(heads), self.heads, self.heads_old)
+        lines = ["O" + h for h in heads]
+        self.learn_lines(dict.fromkeys(chain(lines, joined.split("\n") if joined else ())))
+        self.keep_tagged(heads, lines, self.heads)
         values = list(map(tuple, map(map, repeat(self.seen.get), map(str.split, groups, repeat("\n")))))
         if any(map(tuple.__contains__, values, repeat(None))):     # (a group with a line not clean)
             kept = [(q, v) for q, v in zip(groups, values) if None not in v]
@@ -238,14 +255,11 @@ class UnitReader(LineValues):
     def new_motions(self, tails: list[str], motions: list) -> list:
         """The values of the M lines whose texts after the "M" are ``tails`` (``motions``: those
         found in the M-line cache, None elsewhere); None for a line that is not clean."""
-        acts, seen = self.acts, self.seen
+        acts = self.acts
         miss = _misses(dict.fromkeys(compress(tails, map(is_, motions, repeat(None)))), acts, self.acts_old)
         lines = ["M" + a for a in miss]
         self.learn_lines(dict.fromkeys(lines))
-        for a, line in zip(miss, lines):
-            v = seen.get(line)
-            if v is not None:
-                acts[a] = v
+        self.keep_tagged(miss, lines, acts)
         return list(map(acts.get, tails))
 
     def new_blocks(self, new: list[str], sides: list[list[str]]) -> int:
@@ -253,11 +267,10 @@ class UnitReader(LineValues):
         inputs, then its outputs) and keep them in the block cache; how many units of ``sides``
         may be read at once: all of them, or those before the first unit with a block that is
         not clean (whose new blocks, and the later ones, are left unmade)."""
-        heads = [p.partition("\n") for p in new]
-        parts = [h[2] for h in heads]
-        heads = ["O" + h[0] for h in heads]
+        cut = list(map(str.partition, new, repeat("\n")))
+        heads, parts = list(map(_FIRST, cut)), list(map(_THIRD, cut))
         self.learn_blocks(heads, parts)
-        values = list(map(self.seen.get, heads))
+        values = list(map(self.heads.get, heads))
         lines = list(map(self.parts.get, parts))
         units = len(sides) // 2
         if None in values or None in lines:
