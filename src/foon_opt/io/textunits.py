@@ -126,14 +126,20 @@ class UnitReader(LineValues):
         if len(self.heads) >= CACHE_LIMIT:
             self.heads_old, self.heads = self.heads, {}
 
-    def learn_lines(self, lines) -> None:
-        """The values of the distinct ``lines`` in the newer line cache (the clean ones)."""
+    def learn_lines(self, lines) -> bool:
+        """The values of the distinct ``lines`` in the newer line cache (the clean ones); whether
+        every one of them is clean."""
         miss = _misses(lines, self.seen, self.seen_old)
-        if miss:
-            seen = self.seen
-            for line, v in zip(miss, self.line_values(miss)):
-                if v is not None:
-                    seen[line] = v
+        if not miss:
+            return True
+        seen, values = self.seen, self.line_values(miss)
+        if None not in values:
+            seen.update(zip(miss, values))
+            return True
+        for line, v in zip(miss, values):
+            if v is not None:
+                seen[line] = v
+        return False
 
     def keep_tagged(self, texts: list[str], lines: list[str], cache: dict) -> None:
         """Keep the values of the clean ``lines`` (learnt; each a tag and one of ``texts``) in
@@ -160,10 +166,10 @@ class UnitReader(LineValues):
             joined = "\n".join(groups)
         heads = _misses(dict.fromkeys(heads), self.heads, self.heads_old)
         lines = ["O" + h for h in heads]
-        self.learn_lines(dict.fromkeys(chain(lines, joined.split("\n") if joined else ())))
+        clean = self.learn_lines(dict.fromkeys(chain(lines, joined.split("\n") if joined else ())))
         self.keep_tagged(heads, lines, self.heads)
         values = list(map(tuple, map(map, repeat(self.seen.get), map(str.split, groups, repeat("\n")))))
-        if any(map(tuple.__contains__, values, repeat(None))):     # (a group with a line not clean)
+        if not clean and any(map(tuple.__contains__, values, repeat(None))):     # (a line not clean)
             kept = [(q, v) for q, v in zip(groups, values) if None not in v]
             groups, values = [q for q, _ in kept], [v for _, v in kept]
         store.update(zip(groups, zip(values, identity_tails(ident, values))))
