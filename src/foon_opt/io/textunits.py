@@ -26,8 +26,8 @@ its key.
 from __future__ import annotations
 
 from bisect import bisect_right
-from itertools import accumulate, chain, compress, count, repeat
-from operator import is_, itemgetter
+from itertools import accumulate, chain, compress, count, filterfalse, repeat
+from operator import is_, itemgetter, lt
 
 from ..model import ObjectNode, identity_tail, identity_tails
 from .textlines import Block
@@ -47,7 +47,7 @@ _FIRST, _SECOND, _THIRD, _FOURTH = itemgetter(0), itemgetter(1), itemgetter(2), 
 
 def _misses(keys, cur: dict, old: dict) -> list:
     """The ``keys`` in neither cache generation; those in the older one are copied to the newer."""
-    miss = [k for k in keys if k not in cur]
+    miss = list(filterfalse(cur.__contains__, keys))
     if miss and old:
         get, still = old.get, []
         for k in miss:
@@ -65,9 +65,11 @@ def _each_once(objects: tuple[int, ...], sizes: list[int]) -> list[tuple]:
     holds), each once (a side rarely holds one twice: one test for all)."""
     at = [0, *accumulate(sizes)]
     sides = list(map(objects.__getitem__, map(slice, at[:-1], at[1:])))     # tuples: smaller than lists
-    if sum(map(len, map(set, sides))) == len(objects):
-        return sides
-    return [tuple(dict.fromkeys(t)) if len(set(t)) < len(t) else t for t in sides]
+    once = list(map(len, map(set, sides)))
+    if sum(once) < len(objects):            # (the few sides at fault alone)
+        for i in compress(count(), map(lt, once, sizes)):
+            sides[i] = tuple(dict.fromkeys(sides[i]))
+    return sides
 
 
 class UnitReader(LineValues):
