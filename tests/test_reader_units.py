@@ -260,3 +260,78 @@ def test_a_summary_builds_only_the_units_it_looks_at(parts):
     few = lazy.self_loops
     assert [u.key for u in lazy.units_at(few)] == [units[u].key for u in few]
     assert lazy.objects == eager.objects and lazy.units == units
+
+
+# -- the pieces read at once: identity tails, shared nodes, sides that hold an object twice ------
+
+from foon_opt.model import INGREDIENTS, PLAIN, RELATION, StateLine, identity_tail, identity_tails  # noqa: E402
+
+_LINE = st.builds(StateLine, st.sampled_from(["empty", "in", "on", "contains", "hot", "Cut"]),
+                  st.sampled_from([PLAIN, RELATION, INGREDIENTS]), st.just(""))
+_ITEMS = st.lists(st.sampled_from(["egg", " egg", "milk ", "", "salt"]), min_size=1, max_size=4).map(tuple)
+
+
+def _state(line, items, word):
+    """A state line of its kind: a related object's label, or ingredient items."""
+    if line.kind == RELATION:
+        return line._replace(value=word)
+    if line.kind == INGREDIENTS:
+        return line._replace(value=items)
+    return line
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.lists(st.tuples(_LINE, _ITEMS, st.sampled_from(["bowl", "pan"])), max_size=4), max_size=8))
+def test_identity_tails_at_once_are_each_ones_tail(groups):
+    many = [tuple(_state(*x) for x in g) for g in groups]
+    kept: dict = {}
+    for identity in ("course", "official"):
+        expected = [identity_tail(identity, lines) for lines in many]
+        assert identity_tails(identity, many) == expected
+        assert identity_tails(identity, many, kept) == expected      # sorted items kept from a call before
+        assert identity_tails(identity, many, kept) == expected
+
+
+def test_identity_tails_on_the_real_files():
+    groups = {tuple(n[1]) for text in _sources() for n in parse_lines(text, "f.txt").tables.nodes}
+    for identity in ("course", "official"):
+        assert identity_tails(identity, list(groups)) == [identity_tail(identity, g) for g in groups]
+
+
+_SAME = """O\tbowl
+S\tin\t[table]
+O\tbowl\t1
+S\tin\t[table]
+O\tbowl
+S\ton\t[table]
+O\tegg
+M\tput
+O\tbowl
+S\tcontains\t{egg}
+//
+O\tbowl\t0
+S\tin\t[table]
+O\tegg
+S\twhole
+O\tegg\t1
+S\twhole
+M\tcrack
+O\tegg
+S\tcracked
+//
+"""
+
+
+@pytest.mark.parametrize("window", [64, 1 << 13])
+def test_sides_holding_an_object_twice_and_blocks_sharing_a_node(monkeypatch, window):
+    """Blocks of other texts of one object (a motion flag, another relation word under the
+    course rule) are that object once in a side; a block with the same lines, label and id
+    as the object's first block takes that very node, one with other lines its own."""
+    monkeypatch.setattr(textunits, "WINDOW", window)
+    assert _reading(_SAME) == _reading(_SAME, by_line=True)
+    pf = parse_lines(_SAME, "f.txt")
+    assert pf.numbered[1] == [(0, 1), (0, 3)] and pf.numbered[2] == [(2,), (4,)]
+    first, second = pf.units
+    assert first.inputs[0] is first.inputs[1] is second.inputs[0]       # one node for the same lines
+    assert first.inputs[2] is not first.inputs[0] and first.inputs[2] == first.inputs[0]
+    assert second.inputs[1] is second.inputs[2] and second.input_moving == (False, False, True)

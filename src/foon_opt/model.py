@@ -108,9 +108,11 @@ def _course_tail(lines: tuple[StateLine, ...], sorted_items: dict | None) -> tup
     return (tuple(states), ingredients, container)
 
 
-def identity_tails(identity: str, many: Iterable[tuple[StateLine, ...]]) -> list[tuple]:
+def identity_tails(identity: str, many: Iterable[tuple[StateLine, ...]],
+                   sorted_items: dict | None = None) -> list[tuple]:
     """:func:`identity_tail` of each of ``many`` (a reader's distinct groups of state lines), at
-    once: under the course rule each distinct ingredient list is sorted once.
+    once: under the course rule each distinct ingredient list is sorted once (``sorted_items``:
+    the sorted items of the lists met before, kept by the caller from one call to the next).
 
     >>> lines = (StateLine("contains", "{", ("b", "a")),)
     >>> identity_tails("course", [lines, lines + (StateLine("in", "[", "bowl"),)])
@@ -118,7 +120,8 @@ def identity_tails(identity: str, many: Iterable[tuple[StateLine, ...]]) -> list
     """
     if identity != "course":
         return [identity_tail(identity, lines) for lines in many]
-    sorted_items: dict = {}
+    if sorted_items is None:
+        sorted_items = {}
     return [_course_tail(lines, sorted_items) for lines in many]
 
 

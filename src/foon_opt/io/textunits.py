@@ -105,6 +105,7 @@ class UnitReader(LineValues):
         # a block's S lines (their text) -> (the state lines, their identity tail)
         self.parts: dict[str, tuple] = {}
         self.parts_old: dict[str, tuple] = {}
+        self.sorted_items: dict[tuple, tuple] = {}      # (identity_tails': dropped with a generation of parts)
 
     # -- the caches -----------------------------------------------------------------------------
     def remember(self, line: str, value: tuple) -> None:
@@ -122,7 +123,7 @@ class UnitReader(LineValues):
         if len(self.blocks) >= CACHE_LIMIT:
             self.blocks_old, self.blocks = self.blocks, {}
         if len(self.parts) >= CACHE_LIMIT:
-            self.parts_old, self.parts = self.parts, {}
+            self.parts_old, self.parts, self.sorted_items = self.parts, {}, {}
         if len(self.acts) >= CACHE_LIMIT:
             self.acts_old, self.acts = self.acts, {}
         if len(self.heads) >= CACHE_LIMIT:
@@ -174,7 +175,7 @@ class UnitReader(LineValues):
         if not clean and any(map(tuple.__contains__, values, repeat(None))):     # (a line not clean)
             kept = [(q, v) for q, v in zip(groups, values) if None not in v]
             groups, values = [q for q, _ in kept], [v for _, v in kept]
-        store.update(zip(groups, zip(values, identity_tails(ident, values))))
+        store.update(zip(groups, zip(values, identity_tails(ident, values, self.sorted_items))))
 
     # -- units at once ----------------------------------------------------------------------------
     def run(self, text: str, pos: int) -> int:
@@ -307,23 +308,26 @@ class UnitReader(LineValues):
         number = self.keys.setdefault
         n = len(self.keys)
         ids: list[int] = []
-        add_id, add_node, add_first, add = ids.append, t.blk_node.append, obj_node.append, nodes.append
+        own: list[tuple[int, int]] = []     # (block, node): a block whose object's first node is not its own
+        add_id, add_first, add = ids.append, obj_node.append, nodes.append
         for v, (states, tail) in zip(values, lines):
             label = v[0]
             x = number((label, tail), n)    # (a key's tuple hash is not kept: one look-up)
             if x == n:                      # a new object: its first block
                 n += 1
-                node = len(nodes)
-                add_first(node)
+                add_first(len(nodes))
                 add((label, states, v[1], tail))
             else:
-                node = obj_node[x]
-                f = nodes[node]
+                f = nodes[obj_node[x]]
                 if f[2] != v[1] or (f[1] is not states and f[1] != states):
-                    node = len(nodes)
+                    own.append((len(ids), len(nodes)))     # (this block's place in ids)
                     add((label, states, v[1], tail))
-            add_node(node)
             add_id(x)
+        # each block's node: its object's first node, but for the blocks of their own node
+        made = list(map(obj_node.__getitem__, ids))
+        for i, node in own:
+            made[i] = node
+        t.blk_node += made
         blk_obj += ids
         t.blk_moving += map(_THIRD, values)
         marks = list(map(_FOURTH, values))
