@@ -155,8 +155,8 @@ class UnitReader(LineValues):
 
     def learn_blocks(self, heads: list[str], parts: list[str]) -> None:
         """The values of new blocks' O lines (``heads``, each without its "O") and S-line groups
-        (``parts``, each their text) in the O-line and S-lines caches; a group with a line that is not clean (or not an
-        S line) is left out."""
+        (``parts``, each their text) in the O-line and S-lines caches; a group with a line that
+        is not clean (or not an S line) is left out."""
         miss = _misses(dict.fromkeys(parts), self.parts, self.parts_old)
         ident, store = self.ident, self.parts
         if "" in miss:
@@ -169,9 +169,10 @@ class UnitReader(LineValues):
             joined = "\n".join(groups)
         heads = _misses(dict.fromkeys(heads), self.heads, self.heads_old)
         lines = ["O" + h for h in heads]
-        clean = self.learn_lines(dict.fromkeys(chain(lines, joined.split("\n") if joined else ())))
+        split = list(map(str.split, groups, repeat("\n")))         # each group's lines (cut once)
+        clean = self.learn_lines(dict.fromkeys(chain(lines, chain.from_iterable(split))))
         self.keep_tagged(heads, lines, self.heads)
-        values = list(map(tuple, map(map, repeat(self.seen.get), map(str.split, groups, repeat("\n")))))
+        values = list(map(tuple, map(map, repeat(self.seen.get), split)))
         if not clean and any(map(tuple.__contains__, values, repeat(None))):     # (a line not clean)
             kept = [(q, v) for q, v in zip(groups, values) if None not in v]
             groups, values = [q for q, _ in kept], [v for _, v in kept]
