@@ -6,11 +6,14 @@ built on first use), and reads runs of units at once while they read cleanly:
 :meth:`UnitReader.run` takes a window of the text (at most 64 KB: what a window makes stays in
 the processor's caches while it is read), cuts it into units at each ``//`` line followed by
 an O line (one ``str.split``), each unit at its ``M`` line and the O line after it and each
-side at its ``O`` lines, and looks every object block up by its raw text, each step one pass
-in C over all the window's units (no Python loop over its lines or units). The blocks met for
-the first time are read together: their distinct lines are checked at once
-(:meth:`~.textvalues.LineValues.line_values`), then their distinct S-line groups, then each
-new block is numbered, in order of first use. The first unit with anything unusual (a line
+side at its ``O`` lines, and looks every object block of the window up by its raw text, each
+step one pass in C over all the window's units or blocks (no Python loop over its lines or
+units); what a window's units hold is kept as one list of block numbers and the size of each
+side (not two tuples a unit). The blocks met for the first time are read together: their
+first lines are looked up by the text after the ``O`` (most are known), their distinct new
+lines are checked at once (:meth:`~.textvalues.LineValues.line_values`), then their distinct
+S-line groups (their identity tails at once: :func:`~foon_opt.model.identity_tails`), then
+each new block is numbered, in order of first use. The first unit with anything unusual (a line
 that warns or fails, a comment, a blank line, a ``//`` line inside it, a unit without outputs,
 a second ``M``) ends the run before it changed anything but the caches (a clean line's value
 never changes within a reading), and :mod:`.text` reads that unit line by line, with the very
