@@ -239,18 +239,14 @@ class UnitReader(LineValues):
         sides[::2] = map(str.split, map(_FIRST, cut[:done]), repeat("\nO"))
         sides[1::2] = map(str.split, map(_THIRD, rest[:done]), repeat("\nO"))
         flat = list(chain.from_iterable(sides))  # every block of the window, in order
-        get = self.blocks.get
-        blocks = list(map(get, flat))
-        if None in blocks:
-            new = _misses(dict.fromkeys(compress(flat, map(is_, blocks, repeat(None)))), self.blocks,
-                          self.blocks_old)
-            if new:
-                made = self.new_blocks(new, sides)
-                if made < done:
-                    done = made
-                    del motions[done:], sides[2 * done:]
-                    del flat[sum(map(len, sides)):]
-            blocks = list(map(get, flat))
+        new = _misses(dict.fromkeys(flat), self.blocks, self.blocks_old)
+        if new:
+            made = self.new_blocks(new, sides)
+            if made < done:
+                done = made
+                del motions[done:], sides[2 * done:]
+                del flat[sum(map(len, sides)):]
+        blocks = list(map(self.blocks.__getitem__, flat))
         t = self.t
         sizes = list(map(len, sides))
         each = _each_once(tuple(map(t.blk_obj.__getitem__, blocks)), sizes)
