@@ -310,18 +310,17 @@ class UnitReader(LineValues):
         ids: list[int] = []
         own: list[tuple[int, int]] = []     # (block, node): a block whose object's first node is not its own
         add_id, add_first, add = ids.append, obj_node.append, nodes.append
-        for v, (states, tail) in zip(values, lines):
-            label = v[0]
+        for (label, oid, _, _), (states, tail) in zip(values, lines):
             x = number((label, tail), n)    # (a key's tuple hash is not kept: one look-up)
             if x == n:                      # a new object: its first block
                 n += 1
                 add_first(len(nodes))
-                add((label, states, v[1], tail))
+                add((label, states, oid, tail))
             else:
                 f = nodes[obj_node[x]]
-                if f[2] != v[1] or (f[1] is not states and f[1] != states):
+                if f[2] != oid or (f[1] is not states and f[1] != states):
                     own.append((len(ids), len(nodes)))     # (this block's place in ids)
-                    add((label, states, v[1], tail))
+                    add((label, states, oid, tail))
             add_id(x)
         # each block's node: its object's first node, but for the blocks of their own node
         made = list(map(obj_node.__getitem__, ids))
