@@ -165,13 +165,14 @@ class UnitReader(LineValues):
         if "" in miss:
             store[""] = ((), identity_tail(ident, ()))
         groups = [q for q in miss if q]
-        split = list(map(str.split, groups, repeat("\n")))         # each group's lines (cut once)
+        joined = "\n".join(groups)
         # S lines only: every line starts with "S" (one test of all the groups, then of each one)
-        if not all(map(str.startswith, chain.from_iterable(split), repeat("S"))):
-            kept = [(q, ls) for q, ls in zip(groups, split) if all(map(str.startswith, ls, repeat("S")))]
-            groups, split = [q for q, _ in kept], [ls for _, ls in kept]
+        if joined and (joined[0] != "S" or joined.count("\nS") != joined.count("\n")):
+            groups = [q for q in groups if q[0] == "S" and q.count("\nS") == q.count("\n")]
+            joined = "\n".join(groups)
         heads = _misses(dict.fromkeys(heads), self.heads, self.heads_old)
         lines = ["O" + h for h in heads]
+        split = list(map(str.split, groups, repeat("\n")))         # each group's lines (cut once)
         clean = self.learn_lines(dict.fromkeys(chain(lines, chain.from_iterable(split))))
         self.keep_tagged(heads, lines, self.heads)
         values = list(map(tuple, map(map, repeat(self.seen.get), split)))
