@@ -6,11 +6,14 @@ built on first use), and reads runs of units at once while they read cleanly:
 :meth:`UnitReader.run` takes a window of the text (at most 64 KB: what a window makes stays in
 the processor's caches while it is read), cuts it into units at each ``//`` line followed by
 an O line (one ``str.split``), each unit at its ``M`` line and the O line after it and each
-side at its ``O`` lines, and looks every object block up by its raw text, each step one pass
-in C over all the window's units (no Python loop over its lines or units). The blocks met for
-the first time are read together: their distinct lines are checked at once
-(:meth:`~.textvalues.LineValues.line_values`), then their distinct S-line groups, then each
-new block is numbered, in order of first use. The first unit with anything unusual (a line
+side at its ``O`` lines, and looks every object block of the window up by its raw text, each
+step one pass in C over all the window's units or blocks (no Python loop over its lines or
+units); what a window's units hold is kept as one list of block numbers and the size of each
+side (not two tuples a unit). The blocks met for the first time are read together: their
+first lines are looked up by the text after the ``O`` (most are known), their distinct new
+lines are checked at once (:meth:`~.textvalues.LineValues.line_values`), then their distinct
+S-line groups (their identity tails at once: :func:`~foon_opt.model.identity_tails`), then
+each new block is numbered, in order of first use. The first unit with anything unusual (a line
 that warns or fails, a comment, a blank line, a ``//`` line inside it, a unit without outputs,
 a second ``M``) ends the run before it changed anything but the caches (a clean line's value
 never changes within a reading), and :mod:`.text` reads that unit line by line, with the very
@@ -26,10 +29,10 @@ its key.
 from __future__ import annotations
 
 from bisect import bisect_right
-from itertools import accumulate, chain, compress, repeat
-from operator import gt, is_, itemgetter
+from itertools import accumulate, chain, compress, count, filterfalse, repeat
+from operator import is_, itemgetter, lt
 
-from ..model import ObjectNode, identity_tail
+from ..model import ObjectNode, identity_tail, identity_tails
 from .textlines import Block
 from .texttables import ReadTables
 from .textvalues import LineValues
@@ -42,12 +45,12 @@ __all__ = ["CACHE_LIMIT", "UnitReader"]
 CACHE_LIMIT = 1 << 16
 #: The first and the largest window of text read at once (characters).
 WINDOW, MAX_WINDOW = 1 << 13, 1 << 16
-_FIRST, _SECOND, _THIRD = itemgetter(0), itemgetter(1), itemgetter(2)
+_FIRST, _SECOND, _THIRD, _FOURTH = itemgetter(0), itemgetter(1), itemgetter(2), itemgetter(3)
 
 
 def _misses(keys, cur: dict, old: dict) -> list:
     """The ``keys`` in neither cache generation; those in the older one are copied to the newer."""
-    miss = [k for k in keys if k not in cur]
+    miss = list(filterfalse(cur.__contains__, keys))
     if miss and old:
         get, still = old.get, []
         for k in miss:
@@ -60,12 +63,16 @@ def _misses(keys, cur: dict, old: dict) -> list:
     return miss
 
 
-def _each_once(sides: list[tuple]) -> list[tuple]:
-    """Each side's object ids, each once (a side rarely holds one twice: one test for all)."""
-    many = list(compress(sides, map(gt, map(len, sides), repeat(1))))     # (a single one is once)
-    if sum(map(len, map(set, many))) == sum(map(len, many)):
-        return sides
-    return [tuple(dict.fromkeys(t)) if len(set(t)) < len(t) else t for t in sides]
+def _each_once(objects: tuple[int, ...], sizes: list[int]) -> list[tuple]:
+    """Each side's object ids (``objects``: all of them in a row, ``sizes``: how many each side
+    holds), each once (a side rarely holds one twice: one test for all)."""
+    at = [0, *accumulate(sizes)]
+    sides = list(map(objects.__getitem__, map(slice, at[:-1], at[1:])))     # tuples: smaller than lists
+    once = list(map(len, map(set, sides)))
+    if sum(once) < len(objects):            # (the few sides at fault alone)
+        for i in compress(count(), map(lt, once, sizes)):
+            sides[i] = tuple(dict.fromkeys(sides[i]))
+    return sides
 
 
 class UnitReader(LineValues):
@@ -92,12 +99,16 @@ class UnitReader(LineValues):
         self.seen_old: dict[str, tuple] = {}
         self.blocks: dict[str, int] = {}
         self.blocks_old: dict[str, int] = {}
-        # an M line's text after its "M" -> the line's value
+        # an M line's text after its "M" -> the line's value; an O line's text after its "O" ->
+        # the line's value (a block's first line: looked up without making the line again)
         self.acts: dict[str, tuple] = {}
         self.acts_old: dict[str, tuple] = {}
+        self.heads: dict[str, tuple] = {}
+        self.heads_old: dict[str, tuple] = {}
         # a block's S lines (their text) -> (the state lines, their identity tail)
         self.parts: dict[str, tuple] = {}
         self.parts_old: dict[str, tuple] = {}
+        self.sorted_items: dict[tuple, tuple] = {}      # (identity_tails': dropped with a generation of parts)
 
     # -- the caches -----------------------------------------------------------------------------
     def remember(self, line: str, value: tuple) -> None:
@@ -115,23 +126,40 @@ class UnitReader(LineValues):
         if len(self.blocks) >= CACHE_LIMIT:
             self.blocks_old, self.blocks = self.blocks, {}
         if len(self.parts) >= CACHE_LIMIT:
-            self.parts_old, self.parts = self.parts, {}
+            self.parts_old, self.parts, self.sorted_items = self.parts, {}, {}
         if len(self.acts) >= CACHE_LIMIT:
             self.acts_old, self.acts = self.acts, {}
+        if len(self.heads) >= CACHE_LIMIT:
+            self.heads_old, self.heads = self.heads, {}
 
-    def learn_lines(self, lines) -> None:
-        """The values of the distinct ``lines`` in the newer line cache (the clean ones)."""
+    def learn_lines(self, lines) -> bool:
+        """The values of the distinct ``lines`` in the newer line cache (the clean ones); whether
+        every one of them is clean."""
         miss = _misses(lines, self.seen, self.seen_old)
-        if miss:
-            seen = self.seen
-            for line, v in zip(miss, self.line_values(miss)):
-                if v is not None:
-                    seen[line] = v
+        if not miss:
+            return True
+        seen, values = self.seen, self.line_values(miss)
+        if None not in values:
+            seen.update(zip(miss, values))
+            return True
+        for line, v in zip(miss, values):
+            if v is not None:
+                seen[line] = v
+        return False
+
+    def keep_tagged(self, texts: list[str], lines: list[str], cache: dict) -> None:
+        """Keep the values of the clean ``lines`` (learnt; each a tag and one of ``texts``) in
+        ``cache``, by their ``texts``."""
+        seen = self.seen
+        for a, line in zip(texts, lines):
+            v = seen.get(line)
+            if v is not None:
+                cache[a] = v
 
     def learn_blocks(self, heads: list[str], parts: list[str]) -> None:
-        """The values of new blocks' O lines (``heads``) and S-line groups (``parts``, each their
-        text) in the line and S-lines caches; a group with a line that is not clean (or not an
-        S line) is left out."""
+        """The values of new blocks' O lines (``heads``, each without its "O") and S-line groups
+        (``parts``, each their text) in the O-line and S-lines caches; a group with a line that
+        is not clean (or not an S line) is left out."""
         miss = _misses(dict.fromkeys(parts), self.parts, self.parts_old)
         ident, store = self.ident, self.parts
         if "" in miss:
@@ -142,12 +170,16 @@ class UnitReader(LineValues):
         if joined and (joined[0] != "S" or joined.count("\nS") != joined.count("\n")):
             groups = [q for q in groups if q[0] == "S" and q.count("\nS") == q.count("\n")]
             joined = "\n".join(groups)
-        self.learn_lines(dict.fromkeys(chain(heads, joined.split("\n") if joined else ())))
-        values = list(map(tuple, map(map, repeat(self.seen.get), map(str.split, groups, repeat("\n")))))
-        if any(map(tuple.__contains__, values, repeat(None))):     # (a group with a line not clean)
+        heads = _misses(dict.fromkeys(heads), self.heads, self.heads_old)
+        lines = ["O" + h for h in heads]
+        split = list(map(str.split, groups, repeat("\n")))         # each group's lines (cut once)
+        clean = self.learn_lines(dict.fromkeys(chain(lines, chain.from_iterable(split))))
+        self.keep_tagged(heads, lines, self.heads)
+        values = list(map(tuple, map(map, repeat(self.seen.get), split)))
+        if not clean and any(map(tuple.__contains__, values, repeat(None))):     # (a line not clean)
             kept = [(q, v) for q, v in zip(groups, values) if None not in v]
             groups, values = [q for q, _ in kept], [v for _, v in kept]
-        store.update(zip(groups, zip(values, map(identity_tail, repeat(ident), values))))
+        store.update(zip(groups, zip(values, identity_tails(ident, values, self.sorted_items))))
 
     # -- units at once ----------------------------------------------------------------------------
     def run(self, text: str, pos: int) -> int:
@@ -203,43 +235,40 @@ class UnitReader(LineValues):
             if None in motions:
                 done = motions.index(None)
                 del motions[done:]
-        ins = list(map(str.split, map(_FIRST, cut[:done]), repeat("\nO")))
-        outs = list(map(str.split, map(_THIRD, rest[:done]), repeat("\nO")))
-        sides: list = [None] * (2 * done)
-        sides[::2], sides[1::2] = ins, outs
-        new = _misses(dict.fromkeys(chain.from_iterable(sides)), self.blocks, self.blocks_old)
+        sides: list = [None] * (2 * done)       # each unit's inputs, then its outputs
+        sides[::2] = map(str.split, map(_FIRST, cut[:done]), repeat("\nO"))
+        sides[1::2] = map(str.split, map(_THIRD, rest[:done]), repeat("\nO"))
+        flat = list(chain.from_iterable(sides))  # every block of the window, in order
+        new = _misses(dict.fromkeys(flat), self.blocks, self.blocks_old)
         if new:
             made = self.new_blocks(new, sides)
             if made < done:
                 done = made
-                del ins[done:], outs[done:], motions[done:], sides[2 * done:]
-        t, get = self.t, self.blocks.get
-        ins = list(map(tuple, map(map, repeat(get), ins)))     # tuples: smaller than lists
-        outs = list(map(tuple, map(map, repeat(get), outs)))
-        obj = repeat(t.blk_obj.__getitem__)
-        t.unit_inputs += _each_once(list(map(tuple, map(map, obj, ins))))
-        t.unit_outputs += _each_once(list(map(tuple, map(map, obj, outs))))
+                del motions[done:], sides[2 * done:]
+                del flat[sum(map(len, sides)):]
+        blocks = list(map(self.blocks.__getitem__, flat))
+        t = self.t
+        sizes = list(map(len, sides))
+        each = _each_once(tuple(map(t.blk_obj.__getitem__, blocks)), sizes)
+        t.unit_inputs += each[::2]
+        t.unit_outputs += each[1::2]
         t.motions += motions
-        t.u_in += ins
-        t.u_out += outs
+        t.u_blocks += blocks
+        t.u_sizes += sizes
         marked = self.marked
         if marked:
             t.ident = self.ident
-            self.goals += [t.node(t.blk_node[b]) for side in chain.from_iterable(zip(ins, outs)) for b in side
-                           if b in marked]
+            self.goals += [t.node(t.blk_node[b]) for b in blocks if b in marked]
         return done
 
     def new_motions(self, tails: list[str], motions: list) -> list:
         """The values of the M lines whose texts after the "M" are ``tails`` (``motions``: those
         found in the M-line cache, None elsewhere); None for a line that is not clean."""
-        acts, seen = self.acts, self.seen
+        acts = self.acts
         miss = _misses(dict.fromkeys(compress(tails, map(is_, motions, repeat(None)))), acts, self.acts_old)
         lines = ["M" + a for a in miss]
         self.learn_lines(dict.fromkeys(lines))
-        for a, line in zip(miss, lines):
-            v = seen.get(line)
-            if v is not None:
-                acts[a] = v
+        self.keep_tagged(miss, lines, acts)
         return list(map(acts.get, tails))
 
     def new_blocks(self, new: list[str], sides: list[list[str]]) -> int:
@@ -247,11 +276,10 @@ class UnitReader(LineValues):
         inputs, then its outputs) and keep them in the block cache; how many units of ``sides``
         may be read at once: all of them, or those before the first unit with a block that is
         not clean (whose new blocks, and the later ones, are left unmade)."""
-        heads = [p.partition("\n") for p in new]
-        parts = [h[2] for h in heads]
-        heads = ["O" + h[0] for h in heads]
+        cut = list(map(str.partition, new, repeat("\n")))
+        heads, parts = list(map(_FIRST, cut)), list(map(_THIRD, cut))
         self.learn_blocks(heads, parts)
-        values = list(map(self.seen.get, heads))
+        values = list(map(self.heads.get, heads))
         lines = list(map(self.parts.get, parts))
         units = len(sides) // 2
         if None in values or None in lines:
@@ -275,31 +303,36 @@ class UnitReader(LineValues):
         has the same lines, label and id as the object's first block takes that very node (no
         second instance of an object)."""
         t = self.t
-        nodes, obj_node, blk_obj, marked = t.nodes, t.obj_node, t.blk_obj, self.marked
-        add_node, add_moving, add_mark = t.blk_node.append, t.blk_moving.append, t.blk_mark.append
-        number = self.keys.setdefault
+        nodes, obj_node, blk_obj = t.nodes, t.obj_node, t.blk_obj
         first = len(blk_obj)
+        number = self.keys.setdefault
         n = len(self.keys)
-        for v, (states, tail) in zip(values, lines):
-            label = v[0]
-            x = number((label, tail), n)
-            if x == n:
+        ids: list[int] = []
+        own: list[tuple[int, int]] = []     # (block, node): a block whose object's first node is not its own
+        add_id, add_first, add = ids.append, obj_node.append, nodes.append
+        for (label, oid, _, _), (states, tail) in zip(values, lines):
+            x = number((label, tail), n)    # (a key's tuple hash is not kept: one look-up)
+            if x == n:                      # a new object: its first block
                 n += 1
-                node = len(nodes)
-                obj_node.append(node)
-                nodes.append((label, states, v[1], tail))
+                add_first(len(nodes))
+                add((label, states, oid, tail))
             else:
-                node = obj_node[x]
-                f = nodes[node]
-                if f[2] != v[1] or (f[1] is not states and f[1] != states):
-                    node = len(nodes)
-                    nodes.append((label, states, v[1], tail))
-            add_node(node)
-            add_moving(v[2])
-            add_mark(v[3])
-            blk_obj.append(x)
-            if v[3]:
-                marked.add(len(blk_obj) - 1)
+                f = nodes[obj_node[x]]
+                if f[2] != oid or (f[1] is not states and f[1] != states):
+                    own.append((len(ids), len(nodes)))     # (this block's place in ids)
+                    add((label, states, oid, tail))
+            add_id(x)
+        # each block's node: its object's first node, but for the blocks of their own node
+        made = list(map(obj_node.__getitem__, ids))
+        for i, node in own:
+            made[i] = node
+        t.blk_node += made
+        blk_obj += ids
+        t.blk_moving += map(_THIRD, values)
+        marks = list(map(_FOURTH, values))
+        t.blk_mark += marks
+        if any(marks):
+            self.marked.update(compress(count(first), marks))
         return range(first, len(blk_obj))
 
     def line_unit(self, inputs: list[Block], outputs: list[Block], motion: tuple) -> None:
@@ -325,5 +358,6 @@ class UnitReader(LineValues):
         t.unit_inputs.append(tuple(dict.fromkeys(i)) if len(i) > 1 else i)
         t.unit_outputs.append(tuple(dict.fromkeys(o)) if len(o) > 1 else o)
         t.motions.append(motion)
-        t.u_in.append(ins)
-        t.u_out.append(outs)
+        t.u_blocks += ins
+        t.u_blocks += outs
+        t.u_sizes += (len(ins), len(outs))
