@@ -80,7 +80,7 @@ def test_every_backend_matches_brute_force_on_reliability_and_lexicographic_pair
     reliability = -np.log(np.array(rates[:k]))          # rate 1: a unit that costs nothing
     for c1, c2 in ((reliability, None), (units, reliability), (reliability, units)):
         bf = brute_force(problem, c1, c2)
-        for backend in ("milp", "ihs"):
+        for backend in ("milp", "ihs", "reach"):
             s = solve_with(backend, problem, c1, c2)
             if bf is None:
                 assert s.status is Status.UNREACHABLE, (backend, s)
@@ -90,6 +90,53 @@ def test_every_backend_matches_brute_force_on_reliability_and_lexicographic_pair
             assert s.objective == pytest.approx(bf[0][0], abs=1e-9)
             if c2 is not None:
                 assert s.secondary_objective == pytest.approx(bf[0][1], abs=1e-9)
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(small_problems(), st.lists(st.integers(0, 4), min_size=8, max_size=8),
+       st.sampled_from([None, "units"]))
+def test_the_reach_loop_matches_brute_force_without_lmcut(problem, ints, second):
+    # LM-cut switched off (bound 0, no landmarks): every proof comes from the reachability IP,
+    # and its cyclic answers from the landmark cuts and the completed plans
+    import foon_opt.planning.reach_ip as reach_ip
+    from foon_opt.planning.lmcut import LmCut
+
+    c = np.array(ints[: problem.n_units], dtype=float)
+    c2 = None if second is None else np.ones(problem.n_units)
+    bf = brute_force(problem, c, c2)
+    real = reach_ip.lmcut
+    reach_ip.lmcut = lambda *a, **k: LmCut(0.0)
+    try:
+        s = reach_ip.solve_reach_ip(problem, c, c2)
+    finally:
+        reach_ip.lmcut = real
+    if bf is None:
+        assert s.status is Status.UNREACHABLE and s.units == []
+        return
+    event(s.proof)
+    assert s.status is Status.OPTIMAL and s.proof and s.backend == "reach", s
+    assert s.objective == pytest.approx(bf[0][0]) and is_valid_plan(problem, s.units)
+    if c2 is not None:
+        assert s.secondary_objective == pytest.approx(bf[0][1])
+    assert s.best_bound <= s.objective + 1e-9 and s.gap == 0.0
+
+
+def test_a_cyclic_answer_of_the_reach_ip_is_cut_and_the_plan_proved():
+    # kitchen {0}; unit 0: 1 -> 2 and unit 1: 2 -> 1 (a cycle, cost 1 each), unit 2: 2 -> 3 (the
+    # goal), units 3: 0 -> 1 and 4: 0 -> 2 (cost 10 each). The IP without ordering rows first buys
+    # the cycle (3 in all); the landmark {3, 4} (the ways into it) then leads to the plan 4, 2 (11)
+    import foon_opt.planning.reach_ip as reach_ip
+    from foon_opt.planning.lmcut import LmCut
+
+    p = P(4, [[1], [2], [2], [0], [0]], [[2], [1], [3], [1], [2]], [0], 3)
+    real = reach_ip.lmcut
+    reach_ip.lmcut = lambda *a, **k: LmCut(0.0)
+    try:
+        s = reach_ip.solve_reach_ip(p, [1.0, 1.0, 1.0, 10.0, 10.0])
+    finally:
+        reach_ip.lmcut = real
+    assert s.status is Status.OPTIMAL and s.units == [4, 2] and s.objective == 11.0, s
+    assert s.proof == "proved by the reachability IP" and s.n_constraints == 1, s   # one cut
 
 
 @settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -290,7 +337,7 @@ def test_hand_made_optima_by_every_backend(case):
             assert res.status is Status.UNREACHABLE and res.n_units == 0
         else:
             assert res.status is Status.OPTIMAL and res.valid and res.n_units == case.fewest_units
-            assert res.stats["ilp_backend"] in ("milp", "ihs")
+            assert res.stats["ilp_backend"] in (("milp", "ihs") if b in ("auto", "milp", "ihs") else (b,))
 
 
 # ---------------------------------------------------------------- status discipline

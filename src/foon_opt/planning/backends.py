@@ -4,6 +4,9 @@
     the staged first-achiever MIP of :mod:`.driver` (bounds, Clarabel LP, HiGHS);
 ``ihs``
     implicit hitting sets over LM-cut landmarks (:mod:`.ihs`);
+``reach``
+    the reachability IP, its cycles cut by landmarks (:mod:`.reach_ip`): the fastest proofs
+    measured on the hard uniform 1e4 goals, but none under a minute, so ``auto`` leaves it;
 ``auto``
     ``ihs``, except for pruned tasks of more than :data:`AUTO_IHS_MAX_UNITS` and at most
     :data:`AUTO_MILP_MAX_UNITS` units, which go to ``milp`` with the LM-cut bound computed first
@@ -30,6 +33,7 @@ from .dominators import substitute_forced
 from .driver import Query, Solution
 from .forced import solve_forced
 from .ihs import solve_ihs
+from .reach_ip import solve_reach_ip
 from .limits import Deadline, Limits
 from .lmcut import lmcut
 from .plans import is_valid_plan, plan_cost
@@ -41,7 +45,7 @@ from .task import local_task
 __all__ = ["ILP_BACKENDS", "AUTO_IHS_MAX_UNITS", "AUTO_MILP_MAX_UNITS", "AUTO_LMCUT_SHARE", "choose_backend",
            "solve_with"]
 
-ILP_BACKENDS = ("auto", "milp", "ihs")
+ILP_BACKENDS = ("auto", "milp", "ihs", "reach")
 #: Pruned tasks up to this many units go to the hitting-set loop under ``auto`` (measured:
 #: uniform 1e3, 959 units, IHS 5-60x faster than the MIP; uniform 1e4, 9,424 units, the MIP
 #: ahead on the three hard goals).
@@ -108,13 +112,13 @@ def _milp_with_lmcut(problem: PlanningProblem, c, c2, deadline: Deadline) -> Sol
 
 def solve_with(backend: str, problem: PlanningProblem, costs, secondary=None,
                limits: Limits | Deadline | None = None) -> Solution:
-    """Solve one query with the named algorithm (``auto``, ``milp`` or ``ihs``).
+    """Solve one query with the named algorithm (``auto``, ``milp``, ``ihs`` or ``reach``).
 
     Examples
     --------
     >>> p = PlanningProblem.from_lists(4, [[0], [0], [2]], [[3], [2], [3]], [0], 3)
     >>> [solve_with(b, p, [5, 1, 1]).units for b in ILP_BACKENDS]
-    [[1, 2], [1, 2], [1, 2]]
+    [[1, 2], [1, 2], [1, 2], [1, 2]]
     """
     if backend not in ILP_BACKENDS:
         raise ValueError(f"unknown ILP backend {backend!r}; choose from {', '.join(ILP_BACKENDS)}")
@@ -122,6 +126,8 @@ def solve_with(backend: str, problem: PlanningProblem, costs, secondary=None,
     if backend != "milp":                # the units every plan uses may make the goal alone
         sol = solve_forced(problem, costs, secondary)
         if sol is not None:
+            if backend == "reach":      # the same shortcut opens the reach backend (no solver ran)
+                sol.backend = "reach"
             return sol
     if backend == "auto":
         backend = choose_backend(problem)
@@ -129,4 +135,6 @@ def solve_with(backend: str, problem: PlanningProblem, costs, secondary=None,
             return _milp_with_lmcut(problem, costs, secondary, deadline)
     if backend == "ihs":
         return solve_ihs(problem, costs, secondary, deadline)
+    if backend == "reach":
+        return solve_reach_ip(problem, costs, secondary, deadline)
     return Query(problem, deadline).solve(costs, secondary)

@@ -32,7 +32,7 @@ from .highs_worker import build
 from .limits import Deadline
 from .task import LocalTask
 
-__all__ = ["reachability_lp", "lp_guided_costs", "dual_bound", "LP_MAX_UNITS"]
+__all__ = ["reachability_lp", "reachability_model", "lp_guided_costs", "dual_bound", "LP_MAX_UNITS"]
 
 #: Above this many units the LP is not tried (uniform 1e4: 9,424 units, 0.7-2 s; uniform 1e5:
 #: 94,275 units, no LP solver finished in 60 s).
@@ -104,6 +104,27 @@ def reachability_lp(task: LocalTask, cost: list[float], deadline: Deadline | Non
     >>> round(reachability_lp(t, [2.0, 3.0, 1.0, 1.0], landmarks=[[0, 1], [2]])[0], 6)
     4.0
     """
+    A, b, c, lb, ub = reachability_model(task, cost, landmarks)
+    got = _solve(A, b, c, lb, ub, deadline or Deadline())
+    if got is None:
+        return None, None
+    x, y = got
+    return max(0.0, dual_bound(A, b, c, lb, ub, y)), np.clip(x[:task.k], 0.0, 1.0)
+
+
+def reachability_model(task: LocalTask, cost, landmarks=()) -> tuple[sp.csr_matrix, np.ndarray, np.ndarray,
+                                                                       np.ndarray, np.ndarray]:
+    """``(A, b, c, lb, ub)`` of the reachability LP over ``z = [x (k), r (m)]`` (``A z <= b``),
+    with a row ``sum x_u >= 1`` for each of ``landmarks`` (lists of local units). The LP of
+    :func:`reachability_lp`, and with ``z`` integral the IP of :mod:`.reach_ip`.
+
+    >>> from foon_opt.planning.problem import PlanningProblem as P
+    >>> from foon_opt.planning import task
+    >>> t = task.local_task(P.from_lists(3, [[0], [1]], [[1], [2]], [0], 2))
+    >>> A, b, c, lb, ub = reachability_model(t, [1.0, 1.0], [[0]])
+    >>> A.shape, c.tolist(), lb.tolist()
+    ((4, 4), [1.0, 1.0, 0.0, 0.0], [0.0, 0.0, 0.0, 1.0])
+    """
     k, m = task.k, task.m
     A = _matrix(task)
     c = np.concatenate([np.asarray(cost, dtype=float), np.zeros(m)])
@@ -116,11 +137,7 @@ def reachability_lp(task: LocalTask, cost: list[float], deadline: Deadline | Non
         cols = np.fromiter((u for L in landmarks for u in L), dtype=np.int64, count=rows.size)
         cuts = sp.csr_matrix((-np.ones(rows.size), (rows, cols)), shape=(len(landmarks), k + m))
         A, b = sp.vstack([A, cuts]).tocsr(), np.concatenate([b, -np.ones(len(landmarks))])
-    got = _solve(A, b, c, lb, ub, deadline or Deadline())
-    if got is None:
-        return None, None
-    x, y = got
-    return max(0.0, dual_bound(A, b, c, lb, ub, y)), np.clip(x[:k], 0.0, 1.0)
+    return A, b, c, lb, ub
 
 
 def dual_bound(A: sp.csr_matrix, b: np.ndarray, c: np.ndarray, lb: np.ndarray, ub: np.ndarray,

@@ -95,7 +95,8 @@ def retrieve_ilp(ctx: Context, goal: int, objective: str = "units", costs: dict[
     motion), or a lexicographic pair ``units-reliability`` / ``reliability-units``.
     ``limits`` (or ``time_limit`` and ``mip_gap``) bound the whole query. ``ilp_backend``:
     ``milp`` (the staged first-achiever MIP), ``ihs`` (implicit hitting sets over LM-cut
-    landmarks) or ``auto`` (:func:`~foon_opt.planning.backends.choose_backend`); ``backend``
+    landmarks), ``reach`` (the reachability IP, its cycles cut by landmarks) or ``auto``
+    (:func:`~foon_opt.planning.backends.choose_backend`); ``backend``
     names the MIP engine ``milp`` tries first (``scipy``: no bound shortcut, for cross-checks).
 
     >>> from foon_opt.retrieval.examples import tiny_context
