@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import time
 
 import numpy as np
 import pytest
@@ -370,10 +371,37 @@ def test_a_failing_mip_is_a_solver_error_not_a_proof(monkeypatch):
 
 def test_deadline_already_spent_never_claims_optimal():
     p = _hard_uniform()
-    d = Deadline(1e-9)
-    s = solve_with("ihs", p, np.ones(p.n_units), limits=d)
-    assert s.status in (Status.TIME_LIMIT, Status.TIME_LIMIT_NO_TREE)
-    assert math.isfinite(s.best_bound) and s.proof == ""
+    for b in ("ihs", "reach"):
+        s = solve_with(b, p, np.ones(p.n_units), limits=Deadline(1e-9))
+        assert s.status in (Status.TIME_LIMIT, Status.TIME_LIMIT_NO_TREE), b
+        assert math.isfinite(s.best_bound) and s.proof == "", b
+
+
+def test_the_reach_ip_keeps_its_limit_with_a_tree_a_bound_and_a_gap():
+    from foon_opt.lab.synthetic import uniform_arrays
+
+    a = uniform_arrays(10000, seed=0)
+    p = P(a.n_objects, a.inputs, a.outputs, a.kitchen, int(a.goals[0]))     # item 1983: 96, minutes to prove
+    t0 = time.perf_counter()
+    s = solve_with("reach", p, np.ones(p.n_units), limits=Limits(2.0))
+    assert time.perf_counter() - t0 < 20          # ended by the deadline: without one it takes minutes
+    assert s.status is Status.TIME_LIMIT and s.backend == "reach" and s.proof == ""
+    assert s.units and is_valid_plan(p, s.units) and 0.0 < s.best_bound <= s.objective
+    assert s.gap == pytest.approx((s.objective - s.best_bound) / s.objective)
+
+
+def test_a_failing_mip_in_the_reach_ip_is_a_solver_error(monkeypatch):
+    import foon_opt.planning.reach_ip as reach_ip
+    from foon_opt.planning.lmcut import LmCut
+
+    def fail(*args, **kwargs):
+        return Answer(Outcome.ERROR, solver="test", message="made to fail by the test")
+    for name in list(solvers.BACKENDS):
+        monkeypatch.setitem(solvers.BACKENDS, name, fail)
+    monkeypatch.setattr(reach_ip, "lmcut", lambda *a, **k: LmCut(0.0))       # so that the IP must run
+    p = _hard_uniform()
+    s = solve_with("reach", p, np.ones(p.n_units))
+    assert s.status is Status.SOLVER_ERROR and s.units == [] and s.proof == "" and "failed" in s.message
 
 
 def test_auto_picks_the_hitting_sets_for_small_tasks_and_the_mip_for_large_ones():
@@ -400,6 +428,8 @@ def test_course_goals_same_optimum_by_both_backends(course10, course10_ctx):
         assert a.status is b.status and a.n_units == b.n_units, g.label
         if b.status is Status.OPTIMAL:
             assert b.valid and b.stats["ilp_backend"] == "ihs"
+        c = retrieve(course10_ctx, gid, "ilp", ilp_backend="reach")
+        assert c.status is b.status and c.n_units == b.n_units and (c.valid or not c.n_units), g.label
         r = retrieve(course10_ctx, gid, "ilp", objective="reliability-units", ilp_backend="ihs")
         m = retrieve(course10_ctx, gid, "ilp", objective="reliability-units", ilp_backend="milp")
         assert r.status is m.status and r.reliability == pytest.approx(m.reliability), g.label
@@ -415,7 +445,7 @@ def test_beef_stroganoff_needs_the_hitting_set_mip(course10, course10_ctx):
 
 
 def test_cli_takes_the_backend(capsys):
-    for b in ("milp", "ihs"):
+    for b in ("milp", "ihs", "reach"):
         rc, out, err = run_cli(capsys, "retrieve", "--goal", "tea cup", "--method", "ilp", "--ilp-backend", b)
         assert rc == 0 and "optimal" in out, err
     rc, out, err = run_cli(capsys, "retrieve", "--goal", "tea cup", "--method", "ilp", "--ilp-backend", "x")

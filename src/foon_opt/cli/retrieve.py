@@ -131,9 +131,9 @@ def cmd_variants(args, console: Console) -> int:
     queries = chosen_variants(args, ws)
     if args.output and len(queries) > 1:
         raise InputError(f"-o writes one tree, but the patterns file has {len(queries)} patterns; pick one with --goal")
-    if args.method == "ilp" and args.ilp_backend == "ihs":
-        console.note("note: --ilp-backend ihs does not apply to a pattern or an avoidance: the model over "
-                     "every match is an extended problem, which the first-achiever MIP (milp) solves")
+    if args.method == "ilp" and args.ilp_backend in ("ihs", "reach"):
+        console.note(f"note: --ilp-backend {args.ilp_backend} does not apply to a pattern or an avoidance: the "
+                     "model over every match is an extended problem, which the first-achiever MIP (milp) solves")
     ctx, options = ws.context(), variant_options(args)
     results = [retrieve_variants(ctx, what, args.method, avoid=avoid, **options) for what, avoid in queries]
     recipes = [None] * len(results)
