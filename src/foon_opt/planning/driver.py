@@ -37,11 +37,11 @@ from .limits import Deadline, Limits
 from .model import MilpModel, build_model
 from .plans import is_valid_plan, plan_cost
 from .problem import PlanningProblem
-from .proof import PROOF_TOL, closes, gap, is_integral
+from .proof import PROOF_TOL, closes, gap, is_integral, primary_cap
 from .solvers import Outcome, solve_lp, solve_mip
 from .status import Status
 
-__all__ = ["Solution", "Query", "solve", "solve_scipy", "lexicographic", "LP_MAX_VARS"]
+__all__ = ["Solution", "Query", "solve", "solve_scipy", "lexicographic", "settled_without_search", "LP_MAX_VARS"]
 
 #: Larger models skip the Clarabel LP: measured 0.7 s at 15k variables, 10 s at 22k and
 #: about 10 s per interior-point iteration at 147k (the MIP's own root LP is far cheaper).
@@ -329,7 +329,7 @@ class Query:
         plan, status = st.plan, st.status
         if c2 is not None and plan is not None and status in (Status.OPTIMAL, Status.TIME_LIMIT, Status.FEASIBLE):
             value = plan_cost(c, plan)
-            cap = (m.cost_row(c), value + (0.5 if is_integral(c[m.units]) else PROOF_TOL * max(1.0, abs(value))))
+            cap = (m.cost_row(c), primary_cap(value, c[m.units]))
             st2 = self._stage(c2, rows + [cap], [plan, self.knuth(c2)], use_bounds,
                               "never" if lp == "never" else "auto", backend)
             stages.append(st2)
@@ -357,6 +357,30 @@ class Query:
         sol.solver, sol.solver_version = last.solver, last.version
         sol.message = "; ".join(s.message for s in stages if s.message)
         return sol
+
+
+def settled_without_search(problem: PlanningProblem, secondary: bool, started: float, backend: str
+                           ) -> tuple[Solution | None, np.ndarray | None]:
+    """The answer of a query that needs no search (the goal at hand, or proved unreachable by
+    the forward fixpoint), else ``(None, usable)``: the units reachability leaves. ``started``:
+    the query's ``time.perf_counter()`` at its start (for ``build_seconds``). The opening of the
+    landmark backends (:mod:`.ihs`, :mod:`.reach_ip`).
+
+    >>> p = PlanningProblem.from_lists(3, [[1]], [[2]], [0], 2)      # unit 0 needs 1, which nothing makes
+    >>> settled_without_search(p, False, time.perf_counter(), "ihs")[0].status.value
+    'unreachable'
+    """
+    goal = problem.goal
+    if problem.initial[goal]:
+        return Solution(Status.OPTIMAL, [], 0.0, 0.0, 0.0, None, 0.0 if secondary else None,
+                        "goal initially available", "", 0.0, build_seconds=time.perf_counter() - started,
+                        message="goal is in the kitchen", backend=backend), None
+    reached, usable = forward_reachable(problem)
+    if not reached[goal]:
+        return Solution(Status.UNREACHABLE, build_seconds=time.perf_counter() - started, backend=backend,
+                        message=f"goal {goal} is not reachable from the kitchen (relaxed forward fixpoint); "
+                                "no solver called"), None
+    return None, usable
 
 
 def lexicographic(first: Status, first_proof: str, second: Status, second_proof: str) -> tuple[Status, str]:

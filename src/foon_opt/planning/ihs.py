@@ -32,10 +32,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .bounds import backward_relevant, forward_reachable
+from .bounds import backward_relevant
 from .knuth import cheapest_tree, check_costs
 from .dominators import substitute_forced
-from .driver import Solution, lexicographic
+from .driver import Solution, lexicographic, settled_without_search
 from .improve import improve_plan
 from .hitting_set import (Landmarks, exact_hitting_set, extend_hitting_set, greedy_hitting_set, minimal_landmark,
                           reach)
@@ -45,7 +45,7 @@ from .lmcut import LMCUT_MAX_WORK, lmcut
 from .plans import is_valid_plan, plan_cost, trim_plan
 from .problem import PlanningProblem
 from .relaxation import LP_MAX_UNITS, lp_guided_costs, reachability_lp
-from .proof import PROOF_TOL, closes, gap, is_integral
+from .proof import PROOF_TOL, closes, gap, is_integral, primary_cap
 from .solvers import Outcome
 from .status import Status
 from .task import LocalTask, landmark_facts, local_task, reduce
@@ -345,15 +345,9 @@ def solve_ihs(problem: PlanningProblem, costs, secondary=None, limits: Limits | 
     c = check_costs(problem, costs)
     c2 = None if secondary is None else check_costs(problem, secondary)
     goal = problem.goal
-    if problem.initial[goal]:
-        return Solution(Status.OPTIMAL, [], 0.0, 0.0, 0.0, None, 0.0 if c2 is not None else None,
-                        "goal initially available", "", 0.0, build_seconds=time.perf_counter() - t0,
-                        message="goal is in the kitchen")
-    reached, usable = forward_reachable(problem)
-    if not reached[goal]:
-        return Solution(Status.UNREACHABLE, build_seconds=time.perf_counter() - t0,
-                        message=f"goal {goal} is not reachable from the kitchen (relaxed forward fixpoint); "
-                                "no solver called")
+    done, usable = settled_without_search(problem, c2 is not None, t0, "ihs")
+    if done is not None:
+        return done
     units = np.flatnonzero(backward_relevant(problem, usable))
     task, landmark_seeds = _prepare(problem, units, deadline)
     first = cheapest_tree(problem, c, allowed=units)
@@ -375,7 +369,7 @@ def solve_ihs(problem: PlanningProblem, costs, secondary=None, limits: Limits | 
     plan, status, proof = run.plan, run.status, run.proof
     if c2 is not None and plan is not None and status in (Status.OPTIMAL, Status.TIME_LIMIT, Status.FEASIBLE):
         value = plan_cost(c, plan)
-        cap = value + (0.5 if is_integral(c[units]) else PROOF_TOL * max(1.0, abs(value)))
+        cap = primary_cap(value, c[units])
         second = cheapest_tree(problem, c2, allowed=units)
         if task.done:
             run2 = _Run(Status.OPTIMAL, plan, plan_cost(c2, task.fixed), run.proof, "landmarks")

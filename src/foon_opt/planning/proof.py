@@ -42,3 +42,14 @@ def gap(value: float | None, bound: float | None) -> float | None:
         return None
     g = max(0.0, (value - bound) / max(abs(value), 1e-9))
     return 0.0 if g < PROOF_TOL * 10 else g
+
+
+def primary_cap(value: float, costs) -> float:
+    """The cap on the primary cost in a lexicographic second stage: every tree as cheap as the
+    optimum ``value`` meets it and no dearer one does (``+ 0.5`` for whole ``costs``, else
+    the proof tolerance).
+
+    >>> primary_cap(3.0, [1.0, 2.0]), primary_cap(3.0, [0.5]) > 3.0
+    (3.5, True)
+    """
+    return value + (0.5 if is_integral(costs) else PROOF_TOL * max(1.0, abs(value)))

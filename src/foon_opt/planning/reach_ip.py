@@ -43,9 +43,9 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sp
 
-from .bounds import backward_relevant, forward_reachable
+from .bounds import backward_relevant
 from .dominators import substitute_forced
-from .driver import Solution, lexicographic
+from .driver import Solution, lexicographic, settled_without_search
 from .hitting_set import minimal_landmark
 from .improve import improve_plan
 from .knuth import cheapest_tree, check_costs
@@ -53,7 +53,7 @@ from .limits import Deadline, Limits
 from .lmcut import LMCUT_MAX_WORK, lmcut
 from .plans import is_valid_plan, plan_cost, trim_plan
 from .problem import PlanningProblem
-from .proof import PROOF_TOL, closes, gap, is_integral
+from .proof import PROOF_TOL, closes, gap, is_integral, primary_cap
 from .relaxation import reachability_model
 from .solvers import Outcome, solve_mip
 from .status import Status
@@ -222,15 +222,9 @@ def solve_reach_ip(problem: PlanningProblem, costs, secondary=None, limits: Limi
     c = check_costs(problem, costs)
     c2 = None if secondary is None else check_costs(problem, secondary)
     goal = problem.goal
-    if problem.initial[goal]:
-        return Solution(Status.OPTIMAL, [], 0.0, 0.0, 0.0, None, 0.0 if c2 is not None else None,
-                        "goal initially available", "", 0.0, build_seconds=time.perf_counter() - t0,
-                        message="goal is in the kitchen", backend="reach")
-    reached, usable = forward_reachable(problem)
-    if not reached[goal]:
-        return Solution(Status.UNREACHABLE, build_seconds=time.perf_counter() - t0, backend="reach",
-                        message=f"goal {goal} is not reachable from the kitchen (relaxed forward fixpoint); "
-                                "no solver called")
+    done, usable = settled_without_search(problem, c2 is not None, t0, "reach")
+    if done is not None:
+        return done
     units = np.flatnonzero(backward_relevant(problem, usable))
     task = substitute_forced(local_task(problem, units))
     first = cheapest_tree(problem, c, allowed=units)
@@ -249,7 +243,7 @@ def solve_reach_ip(problem: PlanningProblem, costs, secondary=None, limits: Limi
     plan, status, proof = one.best, one.status, one.proof
     if c2 is not None and plan is not None and status in (Status.OPTIMAL, Status.TIME_LIMIT, Status.FEASIBLE):
         value = plan_cost(c, plan)
-        cap = value + (0.5 if is_integral(c[units]) else PROOF_TOL * max(1.0, abs(value)))
+        cap = primary_cap(value, c[units])
         second = cheapest_tree(problem, c2, allowed=units)
         two = _Loop(task, c2, [(c, cap)], deadline).run([plan, second[1] if second is not None else None])
         loops.append(two)
