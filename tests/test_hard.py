@@ -390,18 +390,21 @@ def test_the_reach_ip_keeps_its_limit_with_a_tree_a_bound_and_a_gap():
     assert s.gap == pytest.approx((s.objective - s.best_bound) / s.objective)
 
 
-def test_a_failing_mip_in_the_reach_ip_is_a_solver_error(monkeypatch):
+@pytest.mark.parametrize("outcome", [Outcome.ERROR, Outcome.INFEASIBLE])
+def test_a_failing_mip_in_the_reach_ip_is_a_solver_error(monkeypatch, outcome):
+    # a failure, or an infeasibility claim that a known plan refutes: never a proof, never unreachable
     import foon_opt.planning.reach_ip as reach_ip
     from foon_opt.planning.lmcut import LmCut
 
     def fail(*args, **kwargs):
-        return Answer(Outcome.ERROR, solver="test", message="made to fail by the test")
+        return Answer(outcome, solver="test", message="made to fail by the test")
     for name in list(solvers.BACKENDS):
         monkeypatch.setitem(solvers.BACKENDS, name, fail)
     monkeypatch.setattr(reach_ip, "lmcut", lambda *a, **k: LmCut(0.0))       # so that the IP must run
     p = _hard_uniform()
     s = solve_with("reach", p, np.ones(p.n_units))
-    assert s.status is Status.SOLVER_ERROR and s.units == [] and s.proof == "" and "failed" in s.message
+    assert s.status is Status.SOLVER_ERROR and s.units == [] and s.proof == "", s
+    assert ("failed" if outcome is Outcome.ERROR else "reported infeasible") in s.message
 
 
 def test_auto_picks_the_hitting_sets_for_small_tasks_and_the_mip_for_large_ones():

@@ -154,8 +154,11 @@ class _Loop:
             self.solver, self.version = ans.solver, ans.version
             if ans.message:
                 self.notes.append(ans.message)
-            if ans.outcome is Outcome.ERROR or ans.outcome is Outcome.INFEASIBLE:
-                # infeasible cannot happen: the best plan meets every row
+            if ans.outcome is Outcome.INFEASIBLE:
+                # a known plan meets every row, so this is the solver's error, never a proof
+                self.notes.append("the reachability IP was reported infeasible although a known plan meets its rows")
+                return self.finish(Status.SOLVER_ERROR)
+            if ans.outcome is Outcome.ERROR:
                 return self.finish(Status.SOLVER_ERROR)
             if ans.bound is not None:
                 self.bound = max(self.bound, self.offset + ans.bound)
@@ -207,7 +210,7 @@ def solve_reach_ip(problem: PlanningProblem, costs, secondary=None, limits: Limi
     -------
     Solution
         As :meth:`.driver.Query.solve` gives it; ``n_vars`` is the IP's number of columns,
-        ``n_constraints`` the number of landmark rows it ended with.
+        ``n_constraints`` the number of landmarks its cyclic answers added (LM-cut's not counted).
 
     Examples
     --------
