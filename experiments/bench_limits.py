@@ -41,7 +41,7 @@ from foon_opt.lab.grid import run_grid
 from foon_opt.lab.synthetic import foon_like, random_profile, uniform
 
 VARIANTS = {"uniform": uniform, "foon_like": foon_like}
-BACKENDS = ["auto", "milp", "ihs"]
+BACKENDS = ["auto", "milp", "ihs", "reach"]
 SLACK, GRACE = 1.1, 0.3
 COLUMNS = ["variant", "ilp_backend", "objective", "units", "seed", "goal_index", "goal", "limit_s", "status", "tree_units", "best_bound", "gap",
            "has_bound", "wall_s", "ilp_s", "build_s", "compile_s", "solve_s", "allowed_s", "within", "load_1min"]

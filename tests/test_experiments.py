@@ -82,7 +82,7 @@ def test_bench_limits_checks_every_query(scripts, tmp_path):
     assert header(out / "limits.csv") == limits.COLUMNS
     rows = list(csv.DictReader(open(out / "limits.csv")))
     assert {r["variant"] for r in rows} == {"uniform", "foon_like"} and len(rows) == 2 * len(limits.BACKENDS)
-    assert {r["ilp_backend"] for r in rows} == {"auto", "milp", "ihs"}          # each query by every backend
+    assert {r["ilp_backend"] for r in rows} == set(limits.BACKENDS) == {"auto", "milp", "ihs", "reach"}   # every backend
     assert all(r["allowed_s"] == "1.4" and r["within"] in ("True", "False") for r in rows)
     assert "queries over the allowed time" in (out / "limits.md").read_text()
 
