@@ -42,10 +42,10 @@ from .hitting_set import (Landmarks, exact_hitting_set, extend_hitting_set, gree
 from .landmarks import LANDMARK_MAX_UNITS
 from .limits import Deadline, Limits
 from .lmcut import LMCUT_MAX_WORK, lmcut
-from .plans import is_valid_plan, plan_cost, trim_plan
+from .plans import is_valid_plan, plan_cost, trim_plan, within_caps
 from .problem import PlanningProblem
 from .relaxation import LP_MAX_UNITS, lp_guided_costs, reachability_lp
-from .proof import PROOF_TOL, closes, gap, is_integral, primary_cap
+from .proof import closes, gap, is_integral, primary_cap, whole_cost_cap
 from .solvers import Outcome
 from .status import Status
 from .task import LocalTask, landmark_facts, local_task, reduce
@@ -110,12 +110,9 @@ class _Search:
         return "proved by hitting set"
 
     # -- plans -------------------------------------------------------------------------------------
-    def admissible(self, plan: list[int]) -> bool:
-        return all(plan_cost(w, plan) <= r + PROOF_TOL * max(1.0, abs(r)) for w, r in self.rows)
-
     def offer(self, plan: list[int] | None, source: str) -> None:
-        """Keep ``plan`` (global ids, an execution order) if it is valid, admissible and cheaper."""
-        if plan is None or not self.admissible(plan):
+        """Keep ``plan`` (global ids, an execution order) if it is valid, meets the caps and is cheaper."""
+        if plan is None or not within_caps(plan, self.rows):
             return
         value = plan_cost(self.costs, plan)
         if value < self.upper and is_valid_plan(self.task.problem, plan):
@@ -126,14 +123,7 @@ class _Search:
 
     def complete(self, chosen: bytearray) -> None:
         """Knuth's cheapest tree with the units of ``chosen`` free: a plan near a non-plan."""
-        task = self.task
-        free = self.costs.copy()
-        free[task.units[np.frombuffer(bytes(chosen), dtype=np.uint8).astype(bool)]] = 0.0
-        fixed = np.asarray(task.fixed, dtype=np.int64)
-        free[fixed] = 0.0
-        found = cheapest_tree(task.problem, free, allowed=np.concatenate([task.units, fixed]))
-        if found is not None:
-            self.offer(found[1], "ihs")
+        self.offer(self.task.completion(self.costs, np.frombuffer(bytes(chosen), dtype=np.uint8)), "ihs")
 
     def closed(self) -> bool:
         return self.best is not None and closes(self.upper, self.out.bound, self.integral)
@@ -144,12 +134,9 @@ class _Search:
         t0 = time.perf_counter()
         gap_, rows = self.deadline.mip_gap, self.local_rows
         if self.integral and math.isfinite(self.upper):
-            # Whole costs: the best plan's units hit every landmark, so the optimum is at most
-            # ``left``; under the cap ``left + 0.5`` every incumbent is too, and a relative gap
-            # below 1 / (left + 0.5) leaves less than 1 between it and the bound: a proof.
-            left = max(self.upper - self.offset, 1.0)
-            gap_ = max(gap_, 0.999 / (left + 0.5))
-            rows = rows + [(self.local, left + 0.5)]
+            # whole costs: the best plan's units hit every landmark (see whole_cost_cap)
+            cap, gap_ = whole_cost_cap(self.upper, self.offset, gap_)
+            rows = rows + [(self.local, cap)]
         ans, chosen = exact_hitting_set(self.landmarks, self.local, self.deadline, self.backend, rows,
                                         mip_gap=gap_)
         out = self.out

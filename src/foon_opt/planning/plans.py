@@ -15,6 +15,7 @@ from collections.abc import Iterable, Sequence
 import numpy as np
 
 from .problem import PlanningProblem
+from .proof import PROOF_TOL
 
 __all__ = ["run", "is_valid_plan", "execution_order", "runnable", "trim_plan", "minimal_subtree",
            "plan_cost"]
@@ -263,3 +264,13 @@ def plan_cost(unit_cost, units) -> float:
     """
     ids = sorted({int(u) for u in units})
     return float(np.asarray(unit_cost, dtype=float)[ids].sum()) if ids else 0.0
+
+
+def within_caps(plan: Sequence[int], caps) -> bool:
+    """Does ``plan`` meet every cap ``(costs, rhs)``: ``cost of plan <= rhs`` (proof tolerance)?
+    The caps of a lexicographic second stage.
+
+    >>> within_caps([0, 1], [(np.array([1.0, 2.0]), 3.0)]), within_caps([1], [(np.array([1.0, 2.0]), 1.5)])
+    (True, False)
+    """
+    return all(plan_cost(w, plan) <= r + PROOF_TOL * max(1.0, abs(r)) for w, r in caps)

@@ -53,3 +53,16 @@ def primary_cap(value: float, costs) -> float:
     (3.5, True)
     """
     return value + (0.5 if is_integral(costs) else PROOF_TOL * max(1.0, abs(value)))
+
+
+def whole_cost_cap(upper: float, offset: float, mip_gap: float) -> tuple[float, float]:
+    """For whole costs and a known plan of cost ``upper`` (``offset`` of it outside the MIP):
+    the cap on the MIP's cost and the relative gap that still proves. Every plan at most as
+    dear meets the cap ``left + 0.5``, so every incumbent does too, and a gap below
+    ``1 / (left + 0.5)`` leaves less than 1 between an incumbent and the bound.
+
+    >>> whole_cost_cap(10.0, 2.0, 1e-4)
+    (8.5, 0.11752941176470588)
+    """
+    left = max(upper - offset, 1.0)
+    return left + 0.5, max(mip_gap, 0.999 / (left + 0.5))

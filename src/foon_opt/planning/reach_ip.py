@@ -51,9 +51,9 @@ from .improve import improve_plan
 from .knuth import cheapest_tree, check_costs
 from .limits import Deadline, Limits
 from .lmcut import LMCUT_MAX_WORK, lmcut
-from .plans import is_valid_plan, plan_cost, trim_plan
+from .plans import is_valid_plan, plan_cost, trim_plan, within_caps
 from .problem import PlanningProblem
-from .proof import PROOF_TOL, closes, gap, is_integral, primary_cap
+from .proof import closes, gap, is_integral, primary_cap, whole_cost_cap
 from .relaxation import reachability_model
 from .solvers import Outcome, solve_mip
 from .status import Status
@@ -94,7 +94,7 @@ class _Loop:
 
     def offer(self, plan: list[int] | None, source: str) -> None:
         """Keep ``plan`` (global ids) if it is valid, meets the caps and is cheaper."""
-        if plan is None or any(plan_cost(w, plan) > r + PROOF_TOL * max(1.0, abs(r)) for w, r in self.rows):
+        if plan is None or not within_caps(plan, self.rows):
             return
         value = plan_cost(self.costs, plan)
         if value < self.upper and is_valid_plan(self.task.problem, plan):
@@ -106,13 +106,8 @@ class _Loop:
     def complete(self, chosen: np.ndarray) -> None:
         """Knuth's cheapest tree with the chosen units (and the fixed ones) free, then local search."""
         task = self.task
-        free = self.costs.copy()
-        free[task.units[chosen]] = 0.0
-        free[self.fixed] = 0.0
+        self.offer(task.completion(self.costs, chosen), "reach")
         allowed = np.concatenate([task.units, self.fixed])
-        found = cheapest_tree(task.problem, free, allowed=allowed)
-        if found is not None:
-            self.offer(found[1], "reach")
         left = self.deadline.remaining()
         if self.best is not None and not self.closed() and not self.rows:
             share = None if left is None else Deadline(IMPROVE_SHARE * left, self.deadline.mip_gap)
@@ -125,11 +120,8 @@ class _Loop:
         caps = [(w[task.units], r - float(w[self.fixed].sum())) for w, r in self.rows]
         mip_gap = None
         if self.integral and math.isfinite(self.upper):
-            # whole costs: every plan at most as dear as the best one meets this cap, and a gap
-            # below 1 / (cap) leaves less than 1 between an incumbent and the bound (see ihs)
-            left = max(self.upper - self.offset, 1.0)
-            caps.append((self.local, left + 0.5))
-            mip_gap = max(self.deadline.mip_gap, 0.999 / (left + 0.5))
+            cap, mip_gap = whole_cost_cap(self.upper, self.offset, self.deadline.mip_gap)
+            caps.append((self.local, cap))
         if caps:
             extra = sp.csr_matrix(np.vstack([np.concatenate([w, np.zeros(task.m)]) for w, _ in caps]))
             A, b = sp.vstack([A, extra]).tocsr(), np.concatenate([b, [r for _, r in caps]])

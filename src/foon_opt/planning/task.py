@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .bounds import backward_relevant, forward_reachable
+from .knuth import cheapest_tree
 from .landmarks import zhu_givan
 from .problem import PlanningProblem, gather_rows
 
@@ -94,6 +95,16 @@ class LocalTask:
     def local_costs(self, unit_cost) -> list[float]:
         """The costs of the task's units from a cost per global unit."""
         return np.asarray(unit_cost, dtype=float)[self.units].tolist()
+
+    def completion(self, unit_cost, chosen) -> list[int] | None:
+        """Knuth's cheapest tree (global ids) with the ``chosen`` local units (a mask) and the
+        fixed ones free: a plan near a set of units that is not one (the loops' upper bound)."""
+        free = np.asarray(unit_cost, dtype=float).copy()
+        fixed = np.asarray(self.fixed, dtype=np.int64)
+        free[self.units[np.asarray(chosen, dtype=bool)]] = 0.0
+        free[fixed] = 0.0
+        found = cheapest_tree(self.problem, free, allowed=np.concatenate([self.units, fixed]))
+        return None if found is None else found[1]
 
     def global_units(self, local) -> list[int]:
         """Global ids of local units, in the order given."""
