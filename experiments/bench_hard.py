@@ -1,4 +1,4 @@
-"""Hard instances: the hitting-set backend (ihs), the first-achiever MIP (milp), auto, and Fast Downward.
+"""Hard instances: the hitting-set backend (ihs), the first-achiever MIP (milp), the reachability IP (reach), auto, and Fast Downward.
 
     python experiments/bench_hard.py [--out DIR] [--repeat N] [--time-limit S] [--sections ...] [--quick] [--no-fd]
 
@@ -47,7 +47,7 @@ from foon_opt.export.pddl import format_pddl, relevant_unit_ids
 from foon_opt.lab.synthetic import uniform
 from foon_opt.planning.backends import AUTO_IHS_MAX_UNITS, AUTO_MILP_MAX_UNITS
 
-METHODS = ("milp", "ihs", "auto")
+METHODS = ("milp", "ihs", "reach", "auto")
 SECTIONS = ("beef", "course", "foon111", "uniform1e4", "uniform1e5")
 FD_SEARCH = "astar(lmcut(), pruning=stubborn_sets_simple())"
 FIELDS = ["section", "goal", "label", "method", "status", "units", "objective", "bound", "gap", "proof",
@@ -121,7 +121,7 @@ def row_of(section, goal, label, method, res, times, fd=None) -> dict:
             "units": res.n_units if res.status.has_tree else None, "objective": st.get("objective_value"),
             "bound": st.get("best_bound"), "gap": st.get("gap"), "proof": st.get("proof"),
             "backend": st.get("ilp_backend"), "lmcut": st.get("lmcut_bound"),
-            "landmarks": st.get("n_constraints") if st.get("ilp_backend") == "ihs" else None,
+            "landmarks": st.get("n_constraints") if st.get("ilp_backend") in ("ihs", "reach") else None,
             "relevant_units": st.get("units_in_model"), "median_ms": round(med(times) * 1e3, 3), "runs": len(times),
             "fd_search_ms": None if fd is None or fd["search_s"] is None else round(fd["search_s"] * 1e3, 3),
             "valid": res.valid if res.status.has_tree else "", "check": ""}
@@ -228,12 +228,13 @@ def main(argv=None) -> int:
     w.writerows(rows)
     run.write("hard.csv", buf.getvalue())
     summ = summary(rows, fd_rows)
-    md = ["# Hard instances: ihs, milp, auto and Fast Downward (fewest units)", "",
+    md = ["# Hard instances: ihs, milp, reach, auto and Fast Downward (fewest units)", "",
           provenance(run), "",
           f"Load average {load0[0]:.1f} at the start and "
           f"{load1[0]:.1f} at the end (the machine is shared); time limit {args.time_limit:g} s per query; "
           f"times are the retriever's own seconds, medians; `auto` = ihs up to {AUTO_IHS_MAX_UNITS:,} and above "
-          f"{AUTO_MILP_MAX_UNITS:,} relevant units, milp with the LM-cut bound first in between.", "", fd_note, "",
+          f"{AUTO_MILP_MAX_UNITS:,} relevant units, milp with the LM-cut bound first in between; `landmarks`: the "
+          f"hitting sets' landmarks (ihs), the landmarks that cyclic answers added to the IP (reach).", "", fd_note, "",
           "## Summary per section", "",
           table(summ, ["section", "method", "goals", "optimal", "unreachable", "time_limit", "median_ms",
                        "total_s", "max_gap", "ratio_vs_milp", "search_median_ms"]), ""]

@@ -135,7 +135,7 @@ def test_the_new_records_of_pathological_hard_and_startup(scripts, tmp_path):
     check_record(rec, "bench_hard", {"hard.md", "hard.csv"})
     assert rec["summary"]["checks_failed"] == []
     beef = [r for r in csv.DictReader(open(out / "hard.csv")) if r["section"] == "beef"]
-    assert {r["method"] for r in beef} == {"milp", "ihs", "auto"} and {r["units"] for r in beef} == {"46"}
+    assert {r["method"] for r in beef} == {"milp", "ihs", "reach", "auto"} and {r["units"] for r in beef} == {"46"}
 
     startup = scripts("bench_startup")
     out = tmp_path / "bs"
