@@ -45,7 +45,7 @@ from foon_opt import Context, retrieve
 from foon_opt.defaults import shared_dir
 from foon_opt.export.pddl import format_pddl, relevant_unit_ids
 from foon_opt.lab.synthetic import uniform
-from foon_opt.planning.backends import AUTO_IHS_MAX_UNITS, AUTO_MILP_MAX_UNITS
+from foon_opt.planning.backends import AUTO_IHS_MAX_UNITS, AUTO_REACH_MAX_UNITS
 
 METHODS = ("milp", "ihs", "reach", "auto")
 SECTIONS = ("beef", "course", "foon111", "uniform1e4", "uniform1e5")
@@ -233,7 +233,7 @@ def main(argv=None) -> int:
           f"Load average {load0[0]:.1f} at the start and "
           f"{load1[0]:.1f} at the end (the machine is shared); time limit {args.time_limit:g} s per query; "
           f"times are the retriever's own seconds, medians; `auto` = ihs up to {AUTO_IHS_MAX_UNITS:,} and above "
-          f"{AUTO_MILP_MAX_UNITS:,} relevant units, milp with the LM-cut bound first in between; `landmarks`: the "
+          f"{AUTO_REACH_MAX_UNITS:,} relevant units, reach in between; `landmarks`: the "
           f"hitting sets' landmarks (ihs), the landmarks that cyclic answers added to the IP (reach).", "", fd_note, "",
           "## Summary per section", "",
           table(summ, ["section", "method", "goals", "optimal", "unreachable", "time_limit", "median_ms",

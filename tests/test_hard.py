@@ -1,6 +1,6 @@
 """Hard instances: LM-cut, implicit hitting sets and the backend rule, against brute force.
 
-Both ILP backends (``milp``, ``ihs``) and ``auto`` are checked on random small tasks against a
+The ILP backends (``milp``, ``ihs``, ``reach``) and ``auto`` are checked on random small tasks against a
 brute force over every subset of units (unreachable goals, cyclic support, goals in the
 kitchen, zero costs, whole and fractional costs, lexicographic pairs); LM-cut against the
 optimum (admissible) and its cuts against every plan (landmarks); the units every plan uses
@@ -142,9 +142,9 @@ def test_a_cyclic_answer_of_the_reach_ip_is_cut_and_the_plan_proved():
 
 @settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(small_problems(), st.lists(st.integers(0, 4), min_size=8, max_size=8))
-def test_auto_on_the_mip_side_matches_brute_force(problem, ints):
-    # auto sends mid-sized tasks to the MIP with LM-cut's bound (on the substituted task) first;
-    # here every task is mid-sized
+def test_auto_on_the_reach_side_matches_brute_force(problem, ints):
+    # auto sends mid-sized tasks to the reachability IP (LM-cut's bound on the substituted task
+    # first); here every task is mid-sized
     c = np.array(ints[: problem.n_units], dtype=float)
     bf = brute_force(problem, c)
     with pytest.MonkeyPatch.context() as mp:
@@ -338,7 +338,7 @@ def test_hand_made_optima_by_every_backend(case):
             assert res.status is Status.UNREACHABLE and res.n_units == 0
         else:
             assert res.status is Status.OPTIMAL and res.valid and res.n_units == case.fewest_units
-            assert res.stats["ilp_backend"] in (("milp", "ihs") if b in ("auto", "milp", "ihs") else (b,))
+            assert res.stats["ilp_backend"] in {"auto": ("ihs", "reach"), "milp": ("milp", "ihs")}.get(b, (b,))
 
 
 # ---------------------------------------------------------------- status discipline
@@ -407,18 +407,19 @@ def test_a_failing_mip_in_the_reach_ip_is_a_solver_error(monkeypatch, outcome):
     assert ("failed" if outcome is Outcome.ERROR else "reported infeasible") in s.message
 
 
-def test_auto_picks_the_hitting_sets_for_small_tasks_and_the_mip_for_large_ones():
+def test_auto_picks_the_hitting_sets_for_small_tasks_and_the_reach_ip_for_large_ones():
     from foon_opt.lab.synthetic import uniform_arrays
 
     assert choose_backend(_hard_uniform()) == "ihs"
     a = uniform_arrays(10000, seed=0)
     big = P(a.n_objects, a.inputs, a.outputs, a.kitchen, int(a.goals[0]))
-    assert choose_backend(big) == "milp"
+    assert choose_backend(big) == "reach"
     # an easy goal of the same FOON: LM-cut meets Knuth's tree, so auto needs no MIP at all
     easy = big.with_goal(int(a.goals[4]))
     s = solve_with("auto", easy, np.ones(easy.n_units))
     assert s.status is Status.OPTIMAL and s.proof == "proved by LM-cut bound" and s.solver == "none"
-    assert s.backend == "milp" and s.n_units_in_model > 3000 and is_valid_plan(easy, s.units)
+    assert s.backend == "reach" and s.n_units_in_model > 3000 and is_valid_plan(easy, s.units)
+    assert s.lmcut_bound == s.objective
 
 
 # ---------------------------------------------------------------- real data and the CLI

@@ -243,9 +243,8 @@ def add_method(p: argparse.ArgumentParser, default: str | None = "iddfs") -> Non
     g.add_argument("--costs", metavar="FILE", help="motion<TAB>cost table for --objective cost")
     g.add_argument("--ilp-backend", default="auto", choices=("auto", "milp", "ihs", "reach"),
                    help="how --method ilp solves: milp (first-achiever MIP), ihs (hitting sets over LM-cut "
-                        "landmarks), reach (the reachability IP, cycles cut by landmarks: for hard goals "
-                        "given minutes), auto (ihs up to 3,000 and above 30,000 relevant units, milp in "
-                        "between; default)")
+                        "landmarks), reach (the reachability IP, cycles cut by landmarks), auto (ihs up to "
+                        "3,000 and above 30,000 relevant units, reach in between; default)")
     add_limits(g)
 
 

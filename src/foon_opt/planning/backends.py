@@ -5,61 +5,44 @@
 ``ihs``
     implicit hitting sets over LM-cut landmarks (:mod:`.ihs`);
 ``reach``
-    the reachability IP, its cycles cut by landmarks (:mod:`.reach_ip`): the fastest proofs
-    measured on the hard uniform 1e4 goals, but none under a minute, so ``auto`` leaves it;
+    the reachability IP, its cycles cut by landmarks (:mod:`.reach_ip`);
 ``auto``
     ``ihs``, except for pruned tasks of more than :data:`AUTO_IHS_MAX_UNITS` and at most
-    :data:`AUTO_MILP_MAX_UNITS` units, which go to ``milp`` with the LM-cut bound computed first
-    (at most :data:`AUTO_LMCUT_SHARE` of the time left, on what the linear landmark
-    substitutions of :func:`~.dominators.substitute_forced` leave, plus the cost of the units
-    they took; when it meets Knuth's tree no MIP is solved): on the hard uniform synthetic FOONs at
-    1e4 units (9,424 relevant) HiGHS's branch and bound raises the bound faster than new
-    landmarks do, while the landmark loop wins on every smaller task measured (FOON-shaped data,
-    uniform 1e3: experiments/bench_hard.py, results/hard.md); from 1e5 units HiGHS gives no bound
-    in a minute while LM-cut does.
+    :data:`AUTO_REACH_MAX_UNITS` units, which go to ``reach``: on the hard uniform synthetic
+    FOONs at 1e4 units (9,424 relevant) its IP raises the bound faster than new landmarks do and
+    proves sooner than the first-achiever MIP (results/hard.md: item 2065 in 10 s against 17 s,
+    item 2148 left at a gap of 0.089 against 0.19; without a limit items 1983 and 2148 in 110 s
+    and 84 s against 443 s and 112-262 s), while the landmark loop wins on every smaller task
+    measured (FOON-shaped data, uniform 1e3); from 1e5 units no root LP finishes in a minute,
+    and the hitting sets' local search gives the better trees there.
 
 Every answer is a :class:`~.driver.Solution` under the same status rules.
 """
 from __future__ import annotations
 
-import math
-import time
-
-import numpy as np
-
 from .bounds import backward_relevant, forward_reachable
-from .knuth import cheapest_tree
-from .dominators import substitute_forced
 from .driver import Query, Solution
 from .forced import solve_forced
 from .ihs import solve_ihs
 from .reach_ip import solve_reach_ip
 from .limits import Deadline, Limits
-from .lmcut import lmcut
-from .plans import is_valid_plan, plan_cost
 from .problem import PlanningProblem
-from .proof import closes, gap, is_integral
-from .status import Status
-from .task import local_task
 
-__all__ = ["ILP_BACKENDS", "AUTO_IHS_MAX_UNITS", "AUTO_MILP_MAX_UNITS", "AUTO_LMCUT_SHARE", "choose_backend",
-           "solve_with"]
+__all__ = ["ILP_BACKENDS", "AUTO_IHS_MAX_UNITS", "AUTO_REACH_MAX_UNITS", "choose_backend", "solve_with"]
 
 ILP_BACKENDS = ("auto", "milp", "ihs", "reach")
 #: Pruned tasks up to this many units go to the hitting-set loop under ``auto`` (measured:
-#: uniform 1e3, 959 units, IHS 5-60x faster than the MIP; uniform 1e4, 9,424 units, the MIP
-#: ahead on the three hard goals).
+#: uniform 1e3, 959 units, IHS 5-60x faster than the MIP; uniform 1e4, 9,424 units, the IPs
+#: ahead on the three hard goals; beef stroganoff, 210 units: ihs 15 ms, reach 228 ms).
 AUTO_IHS_MAX_UNITS = 3000
-#: Above this many units HiGHS does not finish its root LP in a minute (uniform 1e5: 94,275 units,
-#: no bound but the landmark bound of 1 after 60 s), so ``auto`` goes back to LM-cut and the
-#: hitting sets, which always carry a bound.
-AUTO_MILP_MAX_UNITS = 30000
-#: The share of the time left that LM-cut may take before the MIP under ``auto``.
-AUTO_LMCUT_SHARE = 0.3
+#: Above this many units no root LP finishes in a minute (uniform 1e5: 94,275 units), so ``auto``
+#: goes back to the hitting sets, whose local search takes most of the time there (items 20853
+#: and 21687: 86 and 70 units, against 102 and 83 from ``reach``).
+AUTO_REACH_MAX_UNITS = 30000
 
 
 def choose_backend(problem: PlanningProblem) -> str:
-    """``"ihs"`` or ``"milp"``: what ``auto`` runs for this goal.
+    """``"ihs"`` or ``"reach"``: what ``auto`` runs for this goal.
 
     Examples
     --------
@@ -71,43 +54,7 @@ def choose_backend(problem: PlanningProblem) -> str:
     if problem.initial[problem.goal] or not reached[problem.goal]:
         return "ihs"
     n = int(backward_relevant(problem, usable).sum())
-    return "milp" if AUTO_IHS_MAX_UNITS < n <= AUTO_MILP_MAX_UNITS else "ihs"
-
-
-def _milp_with_lmcut(problem: PlanningProblem, c, c2, deadline: Deadline) -> Solution:
-    """The MIP, with LM-cut's bound as a floor under the solver's (and a proof of its own)."""
-    reached, usable = forward_reachable(problem)
-    value, integral = None, False
-    t0 = time.perf_counter()
-    if reached[problem.goal] and not problem.initial[problem.goal]:
-        left = deadline.remaining()
-        sub = deadline if left is None else Deadline(AUTO_LMCUT_SHARE * left, deadline.mip_gap)
-        units = np.flatnonzero(backward_relevant(problem, usable))
-        # LM-cut on what the linear substitutions leave (the units every plan uses, at their
-        # cost): on a forked chain of 10,000 units the MIP took 82 s that this bound saves
-        task = substitute_forced(local_task(problem, units))
-        value = plan_cost(c, task.fixed) + (lmcut(task, task.local_costs(c), sub).value if not task.done else 0.0)
-        integral = is_integral(np.asarray(c, dtype=float)[units])
-        knuth = cheapest_tree(problem, c, allowed=units)
-        if c2 is None and knuth is not None and closes(knuth[0], value, integral) \
-                and is_valid_plan(problem, knuth[1]):
-            return Solution(Status.OPTIMAL, knuth[1], knuth[0], value, 0.0, None, None, "proved by LM-cut bound",
-                            "cheapest_tree", knuth[0], n_units_in_model=int(units.size),
-                            compile_seconds=time.perf_counter() - t0, backend="milp", lmcut_bound=value,
-                            message="LM-cut meets Knuth's cheapest tree; no MIP needed")
-    lm_seconds = time.perf_counter() - t0
-    sol = Query(problem, deadline).solve(c, c2)
-    sol.backend, sol.lmcut_bound = "milp", value
-    sol.compile_seconds += lm_seconds
-    if value is None or not math.isfinite(value) or sol.objective is None:
-        return sol
-    if sol.best_bound is None or value > sol.best_bound:
-        sol.best_bound = value
-        if sol.status in (Status.TIME_LIMIT, Status.FEASIBLE) and c2 is None and \
-                closes(sol.objective, value, integral):
-            sol.status, sol.proof = Status.OPTIMAL, "proved by LM-cut bound"
-        sol.gap = 0.0 if sol.status is Status.OPTIMAL else gap(sol.objective, sol.best_bound)
-    return sol
+    return "reach" if AUTO_IHS_MAX_UNITS < n <= AUTO_REACH_MAX_UNITS else "ihs"
 
 
 def solve_with(backend: str, problem: PlanningProblem, costs, secondary=None,
@@ -131,8 +78,6 @@ def solve_with(backend: str, problem: PlanningProblem, costs, secondary=None,
             return sol
     if backend == "auto":
         backend = choose_backend(problem)
-        if backend == "milp":
-            return _milp_with_lmcut(problem, costs, secondary, deadline)
     if backend == "ihs":
         return solve_ihs(problem, costs, secondary, deadline)
     if backend == "reach":

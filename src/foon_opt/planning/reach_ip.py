@@ -21,7 +21,9 @@ reachability structure, not only the landmarks), and it pays for it in HiGHS's t
 on the uniform synthetic FOON at 1e4 units, fewest units, by hand on a loaded 2-core machine:
 item 1983 proved optimal at 96 units in 79-86 s (its first answer is a plan) against 443 s for the
 first-achiever MIP; item 2148 at 90 in about 77 s (a 90-unit cycle first, completed to 92 and
-improved to 90) against 112-262 s. Neither is under a minute, so ``auto`` does not pick it.
+improved to 90) against 112-262 s. Neither is under a minute; in results/hard.md, under 60 s, it
+proves what the MIP proves (item 2065 in 10 s against 17 s) and leaves item 2148 at a gap of
+0.089 (the MIP: 0.19), so ``auto`` gives it the tasks between 3,000 and 30,000 units.
 
 Statuses are proofs, as in :mod:`.driver`: ``OPTIMAL`` only when a proved bound meets a plan the
 simulator accepts; at the deadline the best plan and bound (``TIME_LIMIT``); a MIP that fails
@@ -84,6 +86,7 @@ class _Loop:
     notes: list[str] = field(default_factory=list)
     mip_seconds: float = 0.0
     cuts: int = 0
+    lmcut: float | None = None                               # LM-cut's bound, the fixed units' cost included
 
     def __post_init__(self) -> None:
         task = self.task
@@ -133,7 +136,7 @@ class _Loop:
             self.offer(p, "cheapest_tree")
         # without a time limit a budget keeps a quadratic LM-cut case bounded (as in ihs)
         cut = lmcut(task, self.local.tolist(), dl, max_work=math.inf if dl.end is not None else 25 * LMCUT_MAX_WORK)
-        self.bound = self.offset + cut.value
+        self.bound = self.lmcut = self.offset + cut.value
         if self.closed():
             self.proof = "proved by LM-cut bound"
             return self.finish(Status.OPTIMAL)
@@ -260,4 +263,4 @@ def solve_reach_ip(problem: PlanningProblem, costs, secondary=None, limits: Limi
         n_vars=task.k + task.m, n_constraints=max(lp.cuts for lp in loops), n_units_in_model=task.k + len(task.fixed),
         build_seconds=build, solve_seconds=sum(lp.mip_seconds for lp in loops),
         solver=last.solver, solver_version=last.version,
-        message="; ".join(dict.fromkeys(n for lp in loops for n in lp.notes)), backend="reach")
+        message="; ".join(dict.fromkeys(n for lp in loops for n in lp.notes)), backend="reach", lmcut_bound=one.lmcut)
