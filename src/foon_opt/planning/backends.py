@@ -10,11 +10,12 @@
     ``ihs``, except for pruned tasks of more than :data:`AUTO_IHS_MAX_UNITS` and at most
     :data:`AUTO_REACH_MAX_UNITS` units, which go to ``reach``: on the hard uniform synthetic
     FOONs at 1e4 units (9,424 relevant) its IP raises the bound faster than new landmarks do and
-    proves sooner than the first-achiever MIP (results/hard.md: item 2065 in 10 s against 17 s,
-    item 2148 left at a gap of 0.089 against 0.19; without a limit items 1983 and 2148 in 110 s
-    and 84 s against 443 s and 112-262 s), while the landmark loop wins on every smaller task
-    measured (FOON-shaped data, uniform 1e3); from 1e5 units no root LP finishes in a minute,
-    and the hitting sets' local search gives the better trees there.
+    proves what the first-achiever MIP proves, sooner (results/hard.md, two runs: item 2065 in
+    10-12 s against 15-17 s, item 2313 in 0.1 s against 2.6-2.8 s; the two goals left at 60 s
+    end at gaps that change from run to run for both; without a limit items 1983 and 2148 in
+    110 s and 80-89 s against 443 s and 112-262 s), while the landmark loop wins on every
+    smaller task measured (FOON-shaped data, uniform 1e3); from 1e5 units no root LP finishes in
+    a minute, and the hitting sets' local search gives the better trees there.
 
 Every answer is a :class:`~.driver.Solution` under the same status rules.
 """

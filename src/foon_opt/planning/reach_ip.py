@@ -22,8 +22,8 @@ on the uniform synthetic FOON at 1e4 units, fewest units, by hand on a loaded 2-
 item 1983 proved optimal at 96 units in 79-86 s (its first answer is a plan) against 443 s for the
 first-achiever MIP; item 2148 at 90 in about 77 s (a 90-unit cycle first, completed to 92 and
 improved to 90) against 112-262 s. Neither is under a minute; in results/hard.md, under 60 s, it
-proves what the MIP proves (item 2065 in 10 s against 17 s) and leaves item 2148 at a gap of
-0.089 (the MIP: 0.19), so ``auto`` gives it the tasks between 3,000 and 30,000 units.
+proves what the MIP proves, sooner (item 2065 in 10-12 s against 15-17 s), so ``auto`` gives it
+the tasks between 3,000 and 30,000 units.
 
 Statuses are proofs, as in :mod:`.driver`: ``OPTIMAL`` only when a proved bound meets a plan the
 simulator accepts; at the deadline the best plan and bound (``TIME_LIMIT``); a MIP that fails
