@@ -41,7 +41,8 @@ from .proof import PROOF_TOL, closes, gap, is_integral, primary_cap
 from .solvers import Outcome, solve_lp, solve_mip
 from .status import Status
 
-__all__ = ["Solution", "Query", "solve", "solve_scipy", "lexicographic", "settled_without_search", "LP_MAX_VARS"]
+__all__ = ["Solution", "Query", "solve", "solve_scipy", "lexicographic", "settled_without_search", "staged_solution",
+           "LP_MAX_VARS"]
 
 #: Larger models skip the Clarabel LP: measured 0.7 s at 15k variables, 10 s at 22k and
 #: about 10 s per interior-point iteration at 147k (the MIP's own root LP is far cheaper).
@@ -398,6 +399,39 @@ def lexicographic(first: Status, first_proof: str, second: Status, second_proof:
             Status.TIME_LIMIT if second in (Status.TIME_LIMIT, Status.TIME_LIMIT_NO_TREE) else Status.FEASIBLE)
     proof = first_proof if second_proof in ("", first_proof) else f"{first_proof}; secondary {second_proof}"
     return status, proof
+
+
+def staged_solution(problem: PlanningProblem, stages: list, plan: list[int] | None, status: Status, proof: str,
+                    costs, secondary, first_plan: list[int] | None, **fields) -> Solution:
+    """The :class:`Solution` of a landmark backend (:mod:`.ihs`, :mod:`.reach_ip`) from its stages.
+
+    ``stages`` (the primary loop, then the tie-break's, if any) each carry ``bound``, ``source``,
+    ``solver``, ``version``, ``notes`` and ``mip_seconds``; the primary's bound is the query's.
+    A solver error keeps no tree; a tree that does not run is an internal error, checked here
+    even under ``-O``. ``fields`` are the backend's own (model size, times, LM-cut bound).
+
+    >>> from types import SimpleNamespace as NS
+    >>> p = PlanningProblem.from_lists(3, [[0], [1]], [[1], [2]], [0], 2)
+    >>> one = NS(bound=2.0, source="reach", solver="highs", version="1", notes=["a"], mip_seconds=0.5)
+    >>> s = staged_solution(p, [one], [0, 1], Status.OPTIMAL, "proved", [1, 1], None, None, backend="reach")
+    >>> s.status.value, s.units, s.objective, s.gap, s.solver, s.message
+    ('optimal', [0, 1], 2.0, 0.0, 'highs', 'a')
+    """
+    if status is Status.SOLVER_ERROR:
+        plan = None
+    if plan is not None and not is_valid_plan(problem, plan):
+        raise RuntimeError(f"internal error: the plan for goal {problem.goal} does not run; please report it")
+    one = stages[0]
+    value = plan_cost(costs, plan) if plan is not None else None
+    last = next((st for st in reversed(stages) if st.solver != "none"), one)
+    return Solution(
+        status, list(plan) if plan is not None else [], value, one.bound,
+        0.0 if status is Status.OPTIMAL else gap(value, one.bound), None,
+        plan_cost(secondary, plan) if secondary is not None and plan is not None else None,
+        proof if status is Status.OPTIMAL else "", stages[-1].source or one.source if plan is not None else "",
+        plan_cost(costs, first_plan) if first_plan is not None else None,
+        solve_seconds=sum(st.mip_seconds for st in stages), solver=last.solver, solver_version=last.version,
+        message="; ".join(dict.fromkeys(n for st in stages for n in st.notes)), **fields)
 
 
 def solve(problem: PlanningProblem, costs, secondary_costs=None, limits: Limits | Deadline | None = None, *,

@@ -35,7 +35,7 @@ import numpy as np
 from .bounds import backward_relevant
 from .knuth import cheapest_tree, check_costs
 from .dominators import substitute_forced
-from .driver import Solution, lexicographic, settled_without_search
+from .driver import Solution, lexicographic, settled_without_search, staged_solution
 from .improve import improve_plan
 from .hitting_set import (Landmarks, exact_hitting_set, extend_hitting_set, greedy_hitting_set, minimal_landmark,
                           reach)
@@ -45,7 +45,7 @@ from .lmcut import LMCUT_MAX_WORK, lmcut
 from .plans import is_valid_plan, plan_cost, trim_plan, within_caps
 from .problem import PlanningProblem
 from .relaxation import LP_MAX_UNITS, lp_guided_costs, reachability_lp
-from .proof import closes, gap, is_integral, primary_cap, whole_cost_cap
+from .proof import closes, is_integral, primary_cap, whole_cost_cap
 from .solvers import Outcome
 from .status import Status
 from .task import LocalTask, landmark_facts, local_task, reduce
@@ -331,7 +331,6 @@ def solve_ihs(problem: PlanningProblem, costs, secondary=None, limits: Limits | 
     t0 = time.perf_counter()
     c = check_costs(problem, costs)
     c2 = None if secondary is None else check_costs(problem, secondary)
-    goal = problem.goal
     done, usable = settled_without_search(problem, c2 is not None, t0, "ihs")
     if done is not None:
         return done
@@ -369,19 +368,7 @@ def solve_ihs(problem: PlanningProblem, costs, secondary=None, limits: Limits | 
         if run2.plan is not None:
             plan = run2.plan
         status, proof = lexicographic(status, proof, run2.status, run2.proof)
-    if status is Status.SOLVER_ERROR:
-        plan = None
-    if plan is not None and not is_valid_plan(problem, plan):   # a hard check, kept under -O
-        raise RuntimeError(f"internal error: the plan for goal {goal} does not run; please report it")
-    value = plan_cost(c, plan) if plan is not None else None
-    last = next((r for r in reversed(runs) if r.solver != "none"), run)
-    return Solution(
-        status, list(plan) if plan is not None else [], value, run.bound,
-        0.0 if status is Status.OPTIMAL else gap(value, run.bound), None,
-        plan_cost(c2, plan) if c2 is not None and plan is not None else None,
-        proof if status is Status.OPTIMAL else "", runs[-1].source or run.source if plan is not None else "",
-        plan_cost(c, first_plan) if first_plan is not None else None,
-        n_vars=max(r.columns for r in runs), n_constraints=len(landmarks), n_units_in_model=task.k + len(task.fixed),
-        build_seconds=build, compile_seconds=lm_seconds, solve_seconds=sum(r.mip_seconds for r in runs),
-        solver=last.solver, solver_version=last.version,
-        message="; ".join(dict.fromkeys(n for r in runs for n in r.notes)), backend="ihs", lmcut_bound=lm_value)
+    return staged_solution(problem, runs, plan, status, proof, c, c2, first_plan,
+                           n_vars=max(r.columns for r in runs), n_constraints=len(landmarks),
+                           n_units_in_model=task.k + len(task.fixed), build_seconds=build,
+                           compile_seconds=lm_seconds, backend="ihs", lmcut_bound=lm_value)

@@ -47,7 +47,7 @@ import scipy.sparse as sp
 
 from .bounds import backward_relevant
 from .dominators import substitute_forced
-from .driver import Solution, lexicographic, settled_without_search
+from .driver import Solution, lexicographic, settled_without_search, staged_solution
 from .hitting_set import minimal_landmark
 from .improve import improve_plan
 from .knuth import cheapest_tree, check_costs
@@ -55,7 +55,7 @@ from .limits import Deadline, Limits
 from .lmcut import LMCUT_MAX_WORK, lmcut
 from .plans import is_valid_plan, plan_cost, trim_plan, within_caps
 from .problem import PlanningProblem
-from .proof import closes, gap, is_integral, primary_cap, whole_cost_cap
+from .proof import closes, is_integral, primary_cap, whole_cost_cap
 from .relaxation import reachability_model
 from .solvers import Outcome, solve_mip
 from .status import Status
@@ -219,7 +219,6 @@ def solve_reach_ip(problem: PlanningProblem, costs, secondary=None, limits: Limi
     t0 = time.perf_counter()
     c = check_costs(problem, costs)
     c2 = None if secondary is None else check_costs(problem, secondary)
-    goal = problem.goal
     done, usable = settled_without_search(problem, c2 is not None, t0, "reach")
     if done is not None:
         return done
@@ -248,19 +247,7 @@ def solve_reach_ip(problem: PlanningProblem, costs, secondary=None, limits: Limi
         if two.best is not None:
             plan = two.best
         status, proof = lexicographic(status, proof, two.status, two.proof)
-    if status is Status.SOLVER_ERROR:
-        plan = None
-    if plan is not None and not is_valid_plan(problem, plan):   # a hard check, kept under -O
-        raise RuntimeError(f"internal error: the plan for goal {goal} does not run; please report it")
-    value = plan_cost(c, plan) if plan is not None else None
-    last = next((lp for lp in reversed(loops) if lp.solver != "none"), one)
-    return Solution(
-        status, list(plan) if plan is not None else [], value, one.bound,
-        0.0 if status is Status.OPTIMAL else gap(value, one.bound), None,
-        plan_cost(c2, plan) if c2 is not None and plan is not None else None,
-        proof if status is Status.OPTIMAL else "", loops[-1].source or one.source if plan is not None else "",
-        plan_cost(c, first_plan) if first_plan is not None else None,
-        n_vars=task.k + task.m, n_constraints=max(lp.cuts for lp in loops), n_units_in_model=task.k + len(task.fixed),
-        build_seconds=build, solve_seconds=sum(lp.mip_seconds for lp in loops),
-        solver=last.solver, solver_version=last.version,
-        message="; ".join(dict.fromkeys(n for lp in loops for n in lp.notes)), backend="reach", lmcut_bound=one.lmcut)
+    return staged_solution(problem, loops, plan, status, proof, c, c2, first_plan,
+                           n_vars=task.k + task.m, n_constraints=max(lp.cuts for lp in loops),
+                           n_units_in_model=task.k + len(task.fixed), build_seconds=build, backend="reach",
+                           lmcut_bound=one.lmcut)
