@@ -50,10 +50,11 @@ import time
 import numpy as np
 
 from ..errors import InputError
-from ..planning.driver import Query, Solution
+from ..planning.driver import Query
 from ..planning.limits import Limits
 from ..planning.plans import minimal_subtree, plan_cost
 from ..planning.proof import PROOF_TOL
+from ..planning.solution import Solution
 from ..planning.status import Status
 from ..retrieval.context import Context
 from ..retrieval.ilp import claim, objective_costs, retrieve_ilp, solution_stats

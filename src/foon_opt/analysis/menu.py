@@ -35,10 +35,11 @@ import scipy.sparse as sp
 
 from ..errors import InputError
 from ..model import ObjectNode
-from ..planning.driver import Query, Solution
+from ..planning.driver import Query
 from ..planning.limits import Deadline, Limits
 from ..planning.plans import plan_cost
 from ..planning.proof import closes, gap, is_integral
+from ..planning.solution import Solution
 from ..planning.solvers import Outcome, solve_mip
 from ..planning.status import Status
 from ..retrieval.context import Context

@@ -17,17 +17,18 @@
     smaller task measured (FOON-shaped data, uniform 1e3); from 1e5 units no root LP finishes in
     a minute, and the hitting sets' local search gives the better trees there.
 
-Every answer is a :class:`~.driver.Solution` under the same status rules.
+Every answer is a :class:`~.solution.Solution` under the same status rules.
 """
 from __future__ import annotations
 
 from .bounds import backward_relevant, forward_reachable
-from .driver import Query, Solution
+from .driver import Query
 from .forced import solve_forced
 from .ihs import solve_ihs
 from .reach_ip import solve_reach_ip
 from .limits import Deadline, Limits
 from .problem import PlanningProblem
+from .solution import Solution
 
 __all__ = ["ILP_BACKENDS", "AUTO_IHS_MAX_UNITS", "AUTO_REACH_MAX_UNITS", "choose_backend", "solve_with"]
 

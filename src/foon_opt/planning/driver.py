@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
@@ -38,92 +38,17 @@ from .model import MilpModel, build_model
 from .plans import is_valid_plan, plan_cost
 from .problem import PlanningProblem
 from .proof import PROOF_TOL, closes, gap, is_integral, primary_cap
+from .solution import Solution, lexicographic
 from .solvers import Outcome, solve_lp, solve_mip
 from .status import Status
 
-__all__ = ["Solution", "Query", "solve", "solve_scipy", "lexicographic", "settled_without_search", "staged_solution",
-           "LP_MAX_VARS"]
+__all__ = ["Query", "solve", "solve_scipy", "LP_MAX_VARS"]
 
 #: Larger models skip the Clarabel LP: measured 0.7 s at 15k variables, 10 s at 22k and
 #: about 10 s per interior-point iteration at 147k (the MIP's own root LP is far cheaper).
 LP_MAX_VARS = 15000
 
 Row = tuple[np.ndarray, float]          # a dense row over z and its right-hand side
-
-
-@dataclass
-class Solution:
-    """The outcome of one query.
-
-    Attributes
-    ----------
-    status : Status
-        ``OPTIMAL`` (proved: see ``proof``), ``FEASIBLE``, ``UNREACHABLE``, ``TIME_LIMIT``,
-        ``TIME_LIMIT_NO_TREE`` or ``SOLVER_ERROR``.
-    units : list of int
-        The plan in a valid execution order; empty when the goal is at hand or no plan is known.
-    objective, secondary_objective : float or None
-        Cost of ``units`` (recomputed, not the solver's number) under each cost.
-    best_bound, gap : float or None
-        The best proved lower bound on the primary optimum and the relative gap to it.
-    lp_bound : float or None
-        The LP relaxation's value, when it was solved.
-    proof : str
-        How optimality was shown: ``solver``, ``proved by LP bound``, ``proved by landmark
-        bound``, ``goal initially available``; empty otherwise.
-    source : str
-        Where ``units`` came from: ``milp``, ``cheapest_tree``, or empty.
-    heuristic_objective : float or None
-        Cost of the first Knuth tree.
-    n_vars, n_constraints, n_units_in_model : int
-        Size of the model (0 when none was needed).
-    build_seconds, compile_seconds, solve_seconds : float
-        Pruning, bounds and matrices; handing the model to the solver (arrays to HiGHS, or
-        cvxpy's compile); solver calls.
-    solver, solver_version, message : str
-        Who decided the status, its version, and a note for people.
-    backend : str
-        The algorithm that solved it: ``milp`` (this module) or ``ihs`` (:mod:`.ihs`).
-    lmcut_bound : float or None
-        The LM-cut bound, when it was computed (:mod:`.lmcut`).
-    """
-
-    status: Status
-    units: list[int] = field(default_factory=list)
-    objective: float | None = None
-    best_bound: float | None = None
-    gap: float | None = None
-    lp_bound: float | None = None
-    secondary_objective: float | None = None
-    proof: str = ""
-    source: str = ""
-    heuristic_objective: float | None = None
-    n_vars: int = 0
-    n_constraints: int = 0
-    n_units_in_model: int = 0
-    build_seconds: float = 0.0
-    compile_seconds: float = 0.0
-    solve_seconds: float = 0.0
-    solver: str = "none"
-    solver_version: str = ""
-    message: str = ""
-    backend: str = "milp"
-    lmcut_bound: float | None = None
-
-    @property
-    def total_seconds(self) -> float:
-        return self.build_seconds + self.compile_seconds + self.solve_seconds
-
-    def __repr__(self) -> str:
-        value = "" if self.objective is None else f", objective {self.objective:.6g}"
-        bound = "" if self.best_bound is None else f", bound {self.best_bound:.6g}"
-        return f"<Solution {self.status.value}: {len(self.units)} units{value}{bound}>"
-
-    def to_dict(self) -> dict:
-        d = dict(self.__dict__)
-        d["status"] = self.status.value
-        d["units"] = [int(u) for u in self.units]
-        return d
 
 
 @dataclass
@@ -358,80 +283,6 @@ class Query:
         sol.solver, sol.solver_version = last.solver, last.version
         sol.message = "; ".join(s.message for s in stages if s.message)
         return sol
-
-
-def settled_without_search(problem: PlanningProblem, secondary: bool, started: float, backend: str
-                           ) -> tuple[Solution | None, np.ndarray | None]:
-    """The answer of a query that needs no search (the goal at hand, or proved unreachable by
-    the forward fixpoint), else ``(None, usable)``: the units reachability leaves. ``started``:
-    the query's ``time.perf_counter()`` at its start (for ``build_seconds``). The opening of the
-    landmark backends (:mod:`.ihs`, :mod:`.reach_ip`).
-
-    >>> p = PlanningProblem.from_lists(3, [[1]], [[2]], [0], 2)      # unit 0 needs 1, which nothing makes
-    >>> settled_without_search(p, False, time.perf_counter(), "ihs")[0].status.value
-    'unreachable'
-    """
-    goal = problem.goal
-    if problem.initial[goal]:
-        return Solution(Status.OPTIMAL, [], 0.0, 0.0, 0.0, None, 0.0 if secondary else None,
-                        "goal initially available", "", 0.0, build_seconds=time.perf_counter() - started,
-                        message="goal is in the kitchen", backend=backend), None
-    reached, usable = forward_reachable(problem)
-    if not reached[goal]:
-        return Solution(Status.UNREACHABLE, build_seconds=time.perf_counter() - started, backend=backend,
-                        message=f"goal {goal} is not reachable from the kitchen (relaxed forward fixpoint); "
-                                "no solver called"), None
-    return None, usable
-
-
-def lexicographic(first: Status, first_proof: str, second: Status, second_proof: str) -> tuple[Status, str]:
-    """The status and proof of a lexicographic query from its two stages.
-
-    The primary optimum stands; when the tie-break among its trees is not proved, the query is
-    not optimal either (a solver error, a time limit, or feasible).
-
-    >>> lexicographic(Status.OPTIMAL, "solver", Status.TIME_LIMIT, "")
-    (<Status.TIME_LIMIT: 'time_limit'>, 'solver')
-    """
-    status = first
-    if first is Status.OPTIMAL and second is not Status.OPTIMAL:
-        status = Status.SOLVER_ERROR if second is Status.SOLVER_ERROR else (
-            Status.TIME_LIMIT if second in (Status.TIME_LIMIT, Status.TIME_LIMIT_NO_TREE) else Status.FEASIBLE)
-    proof = first_proof if second_proof in ("", first_proof) else f"{first_proof}; secondary {second_proof}"
-    return status, proof
-
-
-def staged_solution(problem: PlanningProblem, stages: list, plan: list[int] | None, status: Status, proof: str,
-                    costs, secondary, first_plan: list[int] | None, **fields) -> Solution:
-    """The :class:`Solution` of a landmark backend (:mod:`.ihs`, :mod:`.reach_ip`) from its stages.
-
-    ``stages`` (the primary loop, then the tie-break's, if any) each carry ``bound``, ``source``,
-    ``solver``, ``version``, ``notes`` and ``mip_seconds``; the primary's bound is the query's.
-    A solver error keeps no tree; a tree that does not run is an internal error, checked here
-    even under ``-O``. ``fields`` are the backend's own (model size, times, LM-cut bound).
-
-    >>> from types import SimpleNamespace as NS
-    >>> p = PlanningProblem.from_lists(3, [[0], [1]], [[1], [2]], [0], 2)
-    >>> one = NS(bound=2.0, source="reach", solver="highs", version="1", notes=["a"], mip_seconds=0.5)
-    >>> s = staged_solution(p, [one], [0, 1], Status.OPTIMAL, "proved", [1, 1], None, None, backend="reach")
-    >>> s.status.value, s.units, s.objective, s.gap, s.solver, s.message
-    ('optimal', [0, 1], 2.0, 0.0, 'highs', 'a')
-    """
-    if status is Status.SOLVER_ERROR:
-        plan = None
-    if plan is not None and not is_valid_plan(problem, plan):
-        raise RuntimeError(f"internal error: the plan for goal {problem.goal} does not run; please report it")
-    one = stages[0]
-    value = plan_cost(costs, plan) if plan is not None else None
-    last = next((st for st in reversed(stages) if st.solver != "none"), one)
-    return Solution(
-        status, list(plan) if plan is not None else [], value, one.bound,
-        0.0 if status is Status.OPTIMAL else gap(value, one.bound), None,
-        plan_cost(secondary, plan) if secondary is not None and plan is not None else None,
-        proof if status is Status.OPTIMAL else "", stages[-1].source or one.source if plan is not None else "",
-        plan_cost(costs, first_plan) if first_plan is not None else None,
-        solve_seconds=sum(st.mip_seconds for st in stages), solver=last.solver, solver_version=last.version,
-        message="; ".join(dict.fromkeys(n for st in stages for n in st.notes)), **fields)
 
 
 def solve(problem: PlanningProblem, costs, secondary_costs=None, limits: Limits | Deadline | None = None, *,

@@ -28,7 +28,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.csgraph import breadth_first_order
 
-from .driver import Solution
+from .solution import Solution
 from .knuth import check_costs
 from .plans import is_valid_plan
 from .problem import PlanningProblem, gather_rows

@@ -35,7 +35,7 @@ import numpy as np
 from .bounds import backward_relevant
 from .knuth import cheapest_tree, check_costs
 from .dominators import substitute_forced
-from .driver import Solution, lexicographic, settled_without_search, staged_solution
+from .solution import Solution, lexicographic, settled_without_search, staged_solution
 from .improve import improve_plan
 from .hitting_set import (Landmarks, exact_hitting_set, extend_hitting_set, greedy_hitting_set, minimal_landmark,
                           reach)

@@ -47,7 +47,7 @@ import scipy.sparse as sp
 
 from .bounds import backward_relevant
 from .dominators import substitute_forced
-from .driver import Solution, lexicographic, settled_without_search, staged_solution
+from .solution import Solution, lexicographic, settled_without_search, staged_solution
 from .hitting_set import minimal_landmark
 from .improve import improve_plan
 from .knuth import cheapest_tree, check_costs

@@ -45,9 +45,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..planning.bounds import Unreachability, explain_unreachable, forward_reachable
-from ..planning.driver import Query, Solution
+from ..planning.driver import Query
 from ..planning.limits import Deadline, Limits
 from ..planning.problem import PlanningProblem
+from ..planning.solution import Solution
 from .context import Context
 from .ilp import objective_costs
 from .result import Result, finish

@@ -12,8 +12,9 @@ import numpy as np
 
 from ..errors import InputError
 from ..planning.backends import ILP_BACKENDS, solve_with
-from ..planning.driver import Query, Solution
+from ..planning.driver import Query
 from ..planning.limits import Limits
+from ..planning.solution import Solution
 from ..planning.status import Status
 from .context import Context
 from .names import OBJECTIVES
