@@ -19,15 +19,20 @@ def _api_blocks() -> list[str]:
     return re.findall(r"```python\n(.*?)```", section, re.S)
 
 
-def test_readme_api_example_runs(monkeypatch):
+def test_readme_api_example_runs(monkeypatch, capsys):
     need_shared("foon", "course-2021-10")
     blocks = _api_blocks()
     assert blocks, "the README has a Python API section with a python block"
     monkeypatch.chdir(README.parent)            # the README's paths are relative to the checkout
     scope: dict = {}
+    capsys.readouterr()
     for block in blocks:
         exec(compile(block, str(README), "exec"), scope)   # noqa: S102 - the README's own example
     assert scope["r"].n_units == 25 and scope["r"].status is Status.OPTIMAL
+    # what each print() line's comment says it prints is what it prints
+    said = [line.split("#", 1)[1].strip() for b in blocks for line in b.splitlines()
+            if line.startswith("print(") and "#" in line]
+    assert said and capsys.readouterr().out.splitlines() == said
 
 
 def test_help_lists_the_entry_points():

@@ -138,7 +138,7 @@ def test_folder_without_foon_files(tmp_path):
     (tmp_path / "sub" / "unit.txt").write_text(UNIT)       # subfolders are not searched
     with pytest.raises(ParseError) as ei:
         read_foon(tmp_path)
-    _check(ei.value, tmp_path, None, "folder holds no FOON files (*.txt or *.json)")
+    _check(ei.value, tmp_path, None, "folder holds no FOON files (FOON.txt, or subgraphs: *.txt, *.foon, *.json)")
 
 
 def test_one_broken_file_in_a_folder_is_named(tmp_path):
@@ -357,6 +357,12 @@ def test_goal_states_that_match_nothing(embedded):
     assert "No object with that label has those states/container" in str(ei.value)
 
 
+def test_extra_field_on_a_state_line_is_an_error():
+    with pytest.raises(ParseError) as ei:
+        parse_lines("O\tegg\nS\traw\nM\tpick-and-place\nO\tegg\nS\ton\t[plate]\t1\n//\n", "x.txt")
+    _check(ei.value, Path("x.txt"), 5, "unexpected field '1' after '[plate]'")    # it was dropped silently
+
+
 def test_ambiguous_goal_lists_candidates(embedded):
     with pytest.raises(AmbiguousGoalError) as ei:
         resolve_goal(embedded, "tea cup")
@@ -378,7 +384,9 @@ def test_ambiguous_goal_in_a_goal_file(embedded, tmp_path):
     with pytest.raises(AmbiguousGoalError) as ei:
         resolve_goal(embedded, "macaroni", read_goals(path))
     assert ei.value.candidates == ["macaroni (cooked; in [pot])", "macaroni (uncooked; in [box])"]
-    assert "names 2 objects" in str(ei.value)
+    msg = str(ei.value)
+    assert "the goal file holds 2 objects with it" in msg and "--state/--container" in msg
+    assert "--goals FILE" not in msg          # a goal file is what was given already
 
 
 def test_goal_file_object_missing_from_the_foon(embedded, tmp_path):

@@ -152,7 +152,7 @@ def test_retrieve_output_is_accepted_by_validate(capsys, tmp_path):
                        "--utensils", M["utensils"], "--goal", "tea cup")
     assert rc == 0, out + err
     assert f"tree      {tree} ({n} units)" in out
-    assert "*strict   CAN RUN" in out and " course   CAN RUN" in out
+    assert " strict   CAN RUN" in out and "*course   CAN RUN" in out     # the default: course, as retrieve's
     assert len(re.findall(r"^\s+\d+\. unit \d+: ", out, re.M)) == n
 
 
@@ -359,13 +359,34 @@ def test_retrieve_twice_gives_the_same_output(capsys, method):
     argv = ["retrieve", "--goal", "macaroni", "--method", method]
     first, second = run(capsys, *argv), run(capsys, *argv)
     assert first[0] == second[0] == 0
-    # The text printout differs only in the measured search time.
-    assert _TIMING.sub("search T ms", first[1]) == _TIMING.sub("search T ms", second[1])
+    assert first[1] == second[1] and "units" in first[1] and not _TIMING.search(first[1])   # byte for byte
     j1, j2 = run(capsys, *argv, "--json"), run(capsys, *argv, "--json")
+    assert j1[1] == j2[1]
     d1, d2 = json.loads(j1[1]), json.loads(j2[1])
-    assert isinstance(d1["seconds"], float)
-    assert json.dumps(_drop_timing(d1)) == json.dumps(_drop_timing(d2))
-    assert _drop_timing(d1) != {} and d1["unit_ids"] == d2["unit_ids"]
+    assert "seconds" not in d1 and "timings" not in d1 and d1["unit_ids"] == d2["unit_ids"] != []
+    # --times puts the measured times back, and nothing else changes
+    t1 = run(capsys, *argv, "--times")
+    assert _TIMING.search(t1[1]) and _TIMING.sub("", t1[1]).replace("   \n", "\n") == first[1].replace("   \n", "\n")
+    dt = json.loads(run(capsys, *argv, "--json", "--times")[1])
+    assert isinstance(dt["seconds"], float) and _drop_timing(dt) == _drop_timing(d1)
+
+
+def test_batch_compare_and_demo_are_byte_identical_across_runs(capsys, tmp_path):
+    """Without --times every output, stdout and files, is a function of the input alone."""
+    outs = []
+    for run_dir in ("a", "b"):
+        rc, out, _ = run(capsys, "retrieve", "--all-goals", "--method", "ilp", "--out-dir", tmp_path / run_dir)
+        assert rc == 0
+        files = {p.name: p.read_bytes() for p in sorted((tmp_path / run_dir).iterdir())}
+        outs.append((out, files, run(capsys, "compare", "--goal", "macaroni")[1],
+                     run(capsys, "compare", "--goal", "macaroni", "--csv")[1]))
+    assert outs[0] == outs[1]
+    summary = json.loads(outs[0][1]["summary.json"])
+    assert summary and all("seconds" not in r and isinstance(r["valid"], bool) for r in summary)
+    assert outs[0][1]["summary.csv"].decode().splitlines()[0] == "goal,source,status,valid,n_units,reliability,tree"
+    assert " ms" not in outs[0][2] and ",ms," not in outs[0][3]
+    timed = run(capsys, "compare", "--goal", "macaroni", "--csv", "--times")[1]
+    assert timed.splitlines()[0].split(",")[-2] == "ms"
 
 
 def test_retrieve_is_the_same_across_processes_and_hash_seeds(tmp_path):
@@ -399,3 +420,66 @@ def test_closed_stdout_is_not_an_error(tmp_path):
         os.close(w)
     assert "error:" not in proc.stderr and "Traceback" not in proc.stderr
     assert proc.returncode == 0
+
+
+# -- what a new user ran into (a fresh-eyes session, 2026-12-24) ---------------------------------------
+
+def test_info_reads_a_data_folder_as_every_command_does(capsys):
+    by_data = run(capsys, "info", "--data", "models")
+    by_folder = run(capsys, "info", MODELS)
+    by_file = run(capsys, "info", M["foon"])
+    assert by_data[0] == by_folder[0] == by_file[0] == 0
+    assert by_data[1] == by_folder[1] == by_file[1] and "39" in _info_table(by_file[1])["units"]
+    rc, out, err = run(capsys, "info", "--bogus", M["foon"])
+    assert rc == 2 and "usage: foon-opt info" in err and "unrecognized arguments: --bogus" in err
+
+
+def test_a_data_folder_given_to_foon_is_its_foon_txt(capsys):
+    d = need_shared("foon", "course-2021-10")
+    rc, out, err = run(capsys, "info", d, "--json")
+    assert rc == 0 and json.loads(out)["units"] == 2376      # not goal_nodes.json read as subgraphs
+
+
+def test_validate_names_the_goal_as_retrieve_does(capsys, tmp_path):
+    d = need_shared("foon", "foon-111")
+    tree = tmp_path / "wc.txt"
+    rc, out, _ = run(capsys, "retrieve", "--data", d, "--goal", "whipped cream", "--method", "ilp",
+                     "--semantics", "strict", "-o", tree)
+    assert rc == 0 and tree.is_file()
+    rc, out, err = run(capsys, "validate", tree, "--data", d, "--goal", "whipped cream", "--semantics", "strict")
+    assert rc == 0 and "*strict   CAN RUN" in out, out + err
+
+
+@pytest.mark.parametrize("command", [["retrieve", "--all-goals", "--method", "h2", "--out-dir", "{bad}"],
+                                     ["demo", "--picture", "dot", "--out", "{bad}"],
+                                     ["render", "--all-goals", "--method", "h2", "-o", "{bad}/"],
+                                     ["export", "--format", "dot", "--goal", "tea cup", "--method", "h2",
+                                      "-o", "{bad}/"]],
+                         ids=["retrieve", "demo", "render", "export"])
+def test_an_output_folder_that_cannot_be_made_is_one_error_line(capsys, tmp_path, command):
+    (tmp_path / "file.txt").write_text("")
+    bad = tmp_path / "file.txt" / "sub"
+    rc, out, err = run(capsys, *[a.replace("{bad}", str(bad)) for a in command])
+    assert rc == 2 and "Traceback" not in err and "file.txt is a file, not a folder" in err, err
+    # a missing folder, with its missing parents, is made
+    deep = tmp_path / "new" / "deeper"
+    rc, out, err = run(capsys, *[a.replace("{bad}", str(deep)) for a in command])
+    assert rc in (0, 4) and deep.is_dir() and any(deep.iterdir()), err
+
+
+def test_k_best_with_o_writes_every_tree_numbered(capsys, tmp_path):
+    out_file = tmp_path / "wc.txt"
+    rc, out, err = run(capsys, "retrieve", "--goal", "whipped cream", "--method", "ilp", "--k", "9", "-o", out_file)
+    files = sorted(p.name for p in tmp_path.iterdir())
+    n = len(re.findall(r"^#\d+ ", out, re.M))
+    assert rc == 0 and files == [f"wc-{i}.txt" for i in range(1, n + 1)] and not out_file.exists()
+    if n < 9:                                 # fewer than asked: the title says they are all there are
+        assert f"(only {n} exist: no other minimal tree makes the goal)" in out
+    for i in range(1, n + 1):
+        rc, vout, verr = run(capsys, "validate", tmp_path / f"wc-{i}.txt", "--goal", "whipped cream")
+        assert rc == 0, vout + verr
+
+
+def test_a_time_limit_for_a_heuristic_gets_a_note(capsys):
+    rc, out, err = run(capsys, "retrieve", "--goal", "tea cup", "--method", "h2", "--time-limit", "0.01")
+    assert rc == 0 and "--time-limit and --mip-gap apply to --method ilp; h2 runs to its end" in err

@@ -83,16 +83,17 @@ def test_cli_demo_without_dot_says_so_and_writes_dot(capsys, tmp_path, monkeypat
     assert sorted(p.name for p in (tmp_path / "d").iterdir()) == ["sweetened-tea.dot", "whipped-cream.dot"]
 
 
-def test_cli_demo_default_folder_is_temporary(capsys):
+def test_cli_demo_default_folder_is_the_same_temporary_one(capsys, monkeypatch, tmp_path):
+    import getpass
+    import tempfile
+
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))      # the system's temporary folder, for this test
     rc, out, err = run(capsys, "demo", "--picture", "dot", "--json")
-    d = json.loads(out)
-    folder = Path(d["out_dir"])
-    try:
-        assert rc == 0 and folder.name.startswith("foon-opt-demo-") and len(list(folder.iterdir())) == 2
-    finally:
-        for f in folder.iterdir():
-            f.unlink()
-        folder.rmdir()
+    folder = Path(json.loads(out)["out_dir"])
+    assert rc == 0 and folder == tmp_path / f"foon-opt-demo-{getpass.getuser()}"
+    assert sorted(f.suffix for f in folder.iterdir()) == [".dot", ".dot"]
+    # a second run reuses it: the same output, byte for byte, and no second folder
+    assert run(capsys, "demo", "--picture", "dot", "--json")[1] == out and list(tmp_path.iterdir()) == [folder]
 
 
 @pytest.mark.parametrize("argv", [

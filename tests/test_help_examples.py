@@ -1,4 +1,5 @@
-"""Every example in every subcommand's --help runs, from an empty folder, as it is written."""
+"""Every example in every subcommand's --help runs, from an empty folder, as it is written, and
+gives the same output when it runs again."""
 from __future__ import annotations
 
 import argparse
@@ -34,3 +35,5 @@ def test_every_help_example_runs(capsys, tmp_path, monkeypatch):
         rc, out, err = run_cli(capsys, *argv)
         assert "Traceback" not in err and not err.startswith("error:") and "\nerror:" not in err, (argv, err)
         assert rc in (0, 1), (argv, rc, err[-500:])
+        # and again: the same output, byte for byte (measured times are only shown with --times)
+        assert run_cli(capsys, *argv)[:2] == (rc, out), argv

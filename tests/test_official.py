@@ -107,7 +107,7 @@ def test_batch_over_foon_111_every_tree_runs_from_the_official_kitchen(capsys, t
     summary = json.loads((out / "summary.json").read_text())
     assert len(summary) == 111 and {r["status"] for r in summary} == {"optimal", "unreachable"}
     assert sum(r["tree"] is not None for r in summary) == 67
-    assert (out / "summary.csv").read_text().splitlines()[0] == "goal,source,status,n_units,reliability,seconds,tree"
+    assert (out / "summary.csv").read_text().splitlines()[0] == "goal,source,status,valid,n_units,reliability,tree"
     kitchen = foon111.official_kitchen()
     for row in summary:
         assert row["source"] and (row["tree"] is None or row["tree"] == row["source"])

@@ -102,12 +102,14 @@ class AmbiguousGoalError(FoonError):
     ['bowl (empty)', 'bowl (contains egg)']
     """
 
-    def __init__(self, label: str, candidates: list[str]):
+    def __init__(self, label: str, candidates: list[str], in_goal_file: bool = False):
         shown = "\n  ".join(candidates[:20])
         more = f"\n  ... and {len(candidates) - 20} more" if len(candidates) > 20 else ""
         one = "object" if len(candidates) == 1 else "objects"
-        super().__init__(
-            f"goal label {label!r} names {len(candidates)} {one}; pick one with --goals FILE "
-            f"(a goal_nodes.json or goal_nodes.txt) or add --state/--container:\n  {shown}{more}"
-        )
+        if in_goal_file:
+            what = f"goal label {label!r}: the goal file holds {len(candidates)} {one} with it; add --state/--container"
+        else:
+            what = (f"goal label {label!r} names {len(candidates)} {one}; pick one with --goals FILE (a goal_nodes.json "
+                    "or goal_nodes.txt) or add --state/--container")
+        super().__init__(f"{what}:\n  {shown}{more}")
         self.candidates = candidates

@@ -96,7 +96,7 @@ def goal_from_file(goals: list[ObjectNode], label: str, states: list[str] | None
         raise UnknownGoalError(label, [g.describe() for g in named],
                                "No goal with that label has those states/container")
     if len(hits) > 1:
-        raise AmbiguousGoalError(label, [g.describe() for g in hits])
+        raise AmbiguousGoalError(label, [g.describe() for g in hits], in_goal_file=True)
     return hits[0]
 
 

@@ -144,8 +144,8 @@ def k_best(ctx: Context, goal: int, k: int, objective: str = "units", time_limit
     cuts: list[tuple[np.ndarray, float]] = []
     out: list[Result] = []
     while len(out) < int(k):
-        if out and q.deadline.expired():
-            break
+        # no check of the deadline here: a solve after it ends the list with its own status
+        # (time_limit), so that a shorter list always says why it is short
         t_tree = time.perf_counter()
         sol = q.solve(c1, c2, rows=cuts)
         rank = len(out) + 1

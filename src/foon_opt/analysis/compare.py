@@ -14,6 +14,7 @@ from pathlib import Path
 from ..errors import InputError
 from ..io.foonfile import read_parsed
 from ..model import FunctionalUnit, ObjectNode
+from ..timing import visible
 from ..retrieval import retrieve
 from ..retrieval.context import Context
 from ..retrieval.result import Status
@@ -162,8 +163,9 @@ def format_table(rows: list[Row]) -> str:
             return f"{v:.4g}"
         return str(v)
 
-    table = [COLUMNS] + [[cell(getattr(r, c)) for c in COLUMNS] for r in rows]
-    widths = [max(len(row[i]) for row in table[:]) if i < len(COLUMNS) - 1 else 0 for i in range(len(COLUMNS))]
+    columns = visible(COLUMNS)
+    table = [columns] + [[cell(getattr(r, c)) for c in columns] for r in rows]
+    widths = [max(len(row[i]) for row in table[:]) if i < len(columns) - 1 else 0 for i in range(len(columns))]
     lines = []
     for row in table:
         lines.append("  ".join(v.ljust(w) if w else v[:100] for v, w in zip(row, widths)).rstrip())
@@ -177,6 +179,7 @@ def format_csv(rows: list[Row], columns: list[str] = COLUMNS) -> str:
 
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
+    columns = visible(columns)
     w.writerow(columns)
     for r in rows:
         w.writerow(["" if getattr(r, c) is None else getattr(r, c) for c in columns])

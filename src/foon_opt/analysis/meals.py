@@ -12,6 +12,7 @@ from dataclasses import asdict, dataclass
 from ..planning.status import Status
 from ..retrieval.context import Context
 from ..retrieval.meal import retrieve_meal
+from ..timing import visible
 
 __all__ = ["MealRow", "compare_meal", "format_meal"]
 
@@ -74,9 +75,10 @@ def format_meal(rows: Sequence[MealRow]) -> str:
         return "-" if v is None else ("yes" if v else "no") if isinstance(v, bool) else f"{v:g}" \
             if isinstance(v, float) else str(v)
 
-    head = MEAL_COLUMNS[1:]
+    head = visible(MEAL_COLUMNS[1:])
     table = [head] + [[cell(getattr(r, c)) for c in head] for r in rows]
-    widths = [max(len(t[i]) for t in table) for i in range(len(head) - 2)] + [0, 0]
+    free = ("why_not", "ms")              # the last columns, printed unpadded
+    widths = [0 if c in free else max(len(t[i]) for t in table) for i, c in enumerate(head)]
     lines = [f"meal: {rows[0].meal}" if rows else "meal: -",
              "units: the whole meal's tree; separate_total: the same method goal by goal; gap_units: above the proved "
              "meal optimum"]

@@ -10,6 +10,7 @@ import argparse
 import os
 import sys
 
+from .. import timing
 from . import analyse, beyond, demo, draw, inspect, retrieve
 from .common import EXIT_BAD_INPUT, Console
 
@@ -31,11 +32,15 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--version", action="version", version=f"foon-opt {_version()}")
     quiet = argparse.ArgumentParser(add_help=False)
     quiet.add_argument("-q", "--quiet", action="store_true", help="nothing on stderr but errors")
+    quiet.add_argument("--times", action="store_true", help="print measured times (search ms, seconds in JSON "
+                       "and summaries); without it the same input gives the same output, byte for byte")
     sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
     real = sub.add_parser
 
     def add_parser(name, **kw):
-        return real(name, parents=[quiet], **kw)
+        p = real(name, parents=[quiet], **kw)
+        p.set_defaults(parser=p)          # its own usage line for its own errors (see parse)
+        return p
 
     sub.add_parser = add_parser
     for group in GROUPS:
@@ -113,6 +118,15 @@ def _occupy(fd: int, force: bool = False) -> bool:
     return closed
 
 
+def parse(ap: argparse.ArgumentParser, argv: list[str] | None) -> argparse.Namespace:
+    """The options; an option the subcommand does not know is refused with the subcommand's
+    usage line (argparse's own check would print the top-level one)."""
+    args, extra = ap.parse_known_args(argv)
+    if extra:
+        args.parser.error(f"unrecognized arguments: {' '.join(extra)}")
+    return args
+
+
 def main(argv: list[str] | None = None) -> int:
     from ..errors import FoonError
     from ..io.files import Unwritable, reader_warnings
@@ -124,8 +138,9 @@ def main(argv: list[str] | None = None) -> int:
     out = _Stdout(real_stdout, stdout_closed)
     sys.stdout = out
     try:
-        args = build_parser().parse_args(argv)
+        args = parse(build_parser(), argv)
         console = Console(getattr(args, "quiet", False))
+        timing.show(getattr(args, "times", False))
         try:
             with reader_warnings(console.quirk):     # a tree file's warnings too, grouped and quiet-able
                 try:
@@ -146,6 +161,7 @@ def main(argv: list[str] | None = None) -> int:
             return EXIT_BAD_INPUT
         return code
     finally:
+        timing.show(True)                 # the API's default again (tests call main in one process)
         if sys.stderr is not real_stderr:
             sys.stderr.close()
         sys.stdout, sys.stderr = real_stdout, real_stderr

@@ -148,7 +148,7 @@ def cmd_pareto(args, console: Console) -> int:
     (gid,) = chosen_goals(args, ws)
     if args.human_costs:
         return print_human_front(args, ws.context(), gid)
-    return print_alternatives(args, ws.context(), gid)
+    return print_alternatives(args, ws.context(), gid, console)
 
 
 def print_human_front(args, ctx, gid: int) -> int:

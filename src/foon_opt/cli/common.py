@@ -83,8 +83,10 @@ class Console:
 
 
 def dump(obj) -> None:
-    """JSON on stdout."""
-    sys.stdout.write(json.dumps(obj, indent=2, sort_keys=False) + "\n")
+    """JSON on stdout (measured times only with ``--times``: :mod:`foon_opt.timing`)."""
+    from ..timing import without_times
+
+    sys.stdout.write(json.dumps(without_times(obj), indent=2, sort_keys=False) + "\n")
 
 
 # -- argument types ------------------------------------------------------------------------------

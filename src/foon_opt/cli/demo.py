@@ -1,29 +1,35 @@
 """``demo``: a guided run on the embedded models: two dishes, every method, a recipe, a picture."""
 from __future__ import annotations
 
+import getpass
+import os
 import tempfile
 from pathlib import Path
 
+from ..errors import OutputError
 from .common import EXIT_OK, Console, dump
 
-EXAMPLE = ("example: foon-opt demo            (pictures in a new temporary folder)\n"
+EXAMPLE = ("example: foon-opt demo            (pictures in foon-opt-demo-USER in the temporary folder)\n"
            "         foon-opt demo --out demo/ --picture png")
 
 
 def add_parsers(sub, fmt) -> None:
     p = sub.add_parser("demo", help="a guided run on the embedded models: two dishes, every method, pictures",
                        epilog=EXAMPLE, formatter_class=fmt)
-    p.add_argument("--out", metavar="DIR", help="folder for the pictures (default: a new temporary folder)")
+    p.add_argument("--out", metavar="DIR", help="folder for the pictures (default: foon-opt-demo-USER in the "
+                   "system's temporary folder, the same one every run, so that the output is too)")
     p.add_argument("--picture", default="svg", choices=["svg", "png", "pdf", "dot"], help="picture format (svg)")
     p.add_argument("--json", action="store_true", help="machine-readable output on stdout")
     p.set_defaults(run=cmd_demo)
 
 
 def cmd_demo(args, console: Console) -> int:
+    from ..io.files import make_folder
     from ..present.demo import BEST_RULE, run_demo
 
-    out = Path(args.out) if args.out else Path(tempfile.mkdtemp(prefix="foon-opt-demo-"))
-    out.mkdir(parents=True, exist_ok=True)
+    out = make_folder(args.out or default_folder(), "--out")
+    if not args.out and hasattr(os, "getuid") and out.stat().st_uid != os.getuid():
+        raise OutputError(f"{out} belongs to another user; give the pictures a folder: --out DIR")
     report = run_demo(out, args.picture)
     if args.json:
         dump(report.to_dict())
@@ -50,3 +56,13 @@ def cmd_demo(args, console: Console) -> int:
         print(f"  picture: {pic.path}" if pic.complete else f"  picture: {pic.message}")
     print("\nnext: foon-opt retrieve --goal 'whipped cream' --method ilp --objective reliability --steps")
     return EXIT_OK
+
+
+def default_folder() -> Path:
+    """Where the demo's pictures go by default: one folder per user, reused, so that two runs
+    print the same path (a new temporary folder a run left one more behind each time)."""
+    try:
+        user = getpass.getuser()
+    except (KeyError, OSError):          # no name for this uid (a container)
+        user = "user"
+    return Path(tempfile.gettempdir()) / f"foon-opt-demo-{user}"

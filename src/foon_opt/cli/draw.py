@@ -6,6 +6,7 @@ import sys
 from pathlib import Path
 
 from ..errors import InputError
+from ..io.files import make_folder
 from .common import (
     EXIT_NO_GRAPHVIZ,
     EXIT_OK,
@@ -153,10 +154,9 @@ def _render_all(args, console: Console) -> int:
 
     if not args.output or Path(args.output).suffix:
         raise InputError("render --all-goals draws one picture per goal: give -o FOLDER/ (a folder name)")
-    out = Path(args.output)
-    out.mkdir(exist_ok=True)
     ws = load(args, console)
     goals = chosen_goals(args, ws)
+    out = make_folder(args.output, "-o")
     statuses = []
     for gid, name in zip(goals, tree_names(ws.foon, goals, ".svg")):
         res = retrieve(ws.context(), gid, args.method, **method_options(args))
@@ -248,9 +248,8 @@ def cmd_export(args, console: Console) -> int:
     if args.all_goals:
         from .retrieve import tree_names
 
-        out = Path(args.output)
-        out.mkdir(exist_ok=True)
         goals, statuses, written = chosen_goals(args, ws), [], []
+        out = make_folder(args.output, "-o")
         for gid, name in zip(goals, tree_names(foon, goals, "")):
             res = retrieve(ctx, gid, args.method, **method_options(args))
             statuses.append(res.status)

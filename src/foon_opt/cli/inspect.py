@@ -16,27 +16,37 @@ def add_parsers(sub, fmt) -> None:
     from .common import FOON_FORMATS, IDENTITIES
 
     p = sub.add_parser("info", help="what a FOON holds", epilog=EXAMPLES["info"], formatter_class=fmt)
-    p.add_argument("files", nargs="+", metavar="FILE", help="FOON files or folders of subgraphs")
+    p.add_argument("files", nargs="*", metavar="FILE", help="FOON files, data folders (their FOON.txt) or folders "
+                   "of subgraphs")
+    p.add_argument("--data", metavar="DIR", help="a data folder, as every command takes it (its FOON.txt, or its "
+                   "subgraph files); 'models' is the embedded demo data")
     p.add_argument("--format", default="auto", choices=FOON_FORMATS)
     p.add_argument("--identity", choices=IDENTITIES, help="how objects are compared (default: the files' rule)")
     p.add_argument("--official-loader-quirks", action="store_true", dest="quirks",
                    help="read official files as the official FOON loader does")
+    p.add_argument("--no-cache", action="store_true", help="parse the FOON files even when the cache of read "
+                   "FOONs holds them")
     p.add_argument("--json", action="store_true")
     p.set_defaults(run=cmd_info)
 
     p = sub.add_parser("validate", help="can this task tree run?", epilog=EXAMPLES["validate"], formatter_class=fmt)
     p.add_argument("tree", metavar="TREE", help="a task-tree file (course text format, or any FOON format)")
-    add_data(p, semantics="strict")
+    add_data(p)
     p.set_defaults(run=cmd_validate)
 
 
 def cmd_info(args, console: Console) -> int:
     from ..analysis.summary import foon_summary
+    from ..io.datafolder import DataFiles
     from ..io.foonfile import read_foon
     from ..present.report import info_text
 
+    if bool(args.files) == bool(args.data):
+        args.parser.error("give the FOON to describe: FILE (a FOON file or folder) or --data DIR, one of the two")
+    files = list(args.files) or list(DataFiles.in_folder(args.data).foon)
     try:
-        foon = read_foon(args.files, args.format, warn=console.quirk, identity=args.identity, quirks=args.quirks)
+        foon = read_foon(files, args.format, warn=console.quirk, identity=args.identity, quirks=args.quirks,
+                         cache=not args.no_cache)
     finally:
         console.flush()
     info = foon_summary(foon)
@@ -56,9 +66,13 @@ def cmd_validate(args, console: Console) -> int:
     from ..validate import validate
 
     ws = load_world_for_tree(args, console)
-    units = read_parsed(args.tree).units
+    tree = read_parsed(args.tree)
+    units = tree.units
     if ws.goals is not None:
         goal = goal_from_file(ws.goals, args.goal, args.state, args.container)
+    elif ws.foon.n_units:
+        # the goal as retrieve names it (a goal-marked object first), so its tree files check as written
+        goal = ws.goal(args.goal, states=args.state, container=args.container).with_identity(tree.identity)
     else:
         goal = resolve_goal(Foon.from_units(units), args.goal, None, args.state, args.container)
     reports = {s: validate(units, ws.kitchen, goal, s, ws.utensils) for s in Semantics}

@@ -34,7 +34,7 @@ EXAMPLE = ("example: foon-opt retrieve --goal macaroni --method ilp --objective 
            "-o greek.txt\n"
            "         foon-opt retrieve --data ../shared/foon/foon-111 --all-goals --method ilp --semantics strict "
            "--out-dir out --tree-format official")
-SUMMARY_COLUMNS = ("goal", "source", "status", "n_units", "reliability", "seconds", "tree")
+SUMMARY_COLUMNS = ("goal", "source", "status", "valid", "n_units", "reliability", "seconds", "tree")
 BEYOND_EXAMPLE = ("\n         foon-opt retrieve --data ../shared/foon/course-2021-10 --goal 'shrimp mango salad' "
                   "--goal vinaigrette --method ilp"
                   "\n         foon-opt retrieve --data ../shared/foon/course-2021-10 --goal macaroni --method ilp "
@@ -87,10 +87,12 @@ def cmd_retrieve(args, console: Console) -> int:
 
     ws = load(args, console)
     warn_uniform(args, ws, console)
+    if args.method != "ilp" and (args.time_limit or args.mip_gap is not None):
+        console.note(f"note: --time-limit and --mip-gap apply to --method ilp; {args.method} runs to its end")
     (gid,) = chosen_goals(args, ws)
     ctx = ws.context()
     if args.k:
-        return print_alternatives(args, ctx, gid)
+        return print_alternatives(args, ctx, gid, console)
     res = retrieve(ctx, gid, args.method, **method_options(args))
     recipe = None
     if args.steps and res.status.has_tree:
@@ -153,7 +155,7 @@ def cmd_variants(args, console: Console) -> int:
     return worst_exit(r.status for r in results)
 
 
-def print_alternatives(args, ctx, gid: int) -> int:
+def print_alternatives(args, ctx, gid: int, console: Console) -> int:
     """``retrieve --k`` and ``pareto``: a numbered list of proved trees."""
     from ..analysis import k_best, pareto
     from ..present.report import alternatives_text
@@ -169,11 +171,32 @@ def print_alternatives(args, ctx, gid: int) -> int:
         results = k_best(ctx, gid, args.k, args.objective, limits=limits(args),
                          costs=read_costs(args.costs) if args.costs else None)
         title = f"the {args.k} best distinct trees for '{args.objective}'"
+        proved = [r for r in results if r.status.value == "optimal"]
+        if len(results) < args.k and len(proved) == len(results):
+            # k_best stopped on the solver's infeasibility proof: no other minimal tree exists
+            title += f" (only {len(results)} exist: no other minimal tree makes the goal)"
+    if getattr(args, "output", None):
+        write_numbered(args, ctx.foon, results, console)
     if args.json:
         dump({"title": title, "results": [r.to_dict() for r in results]})
     else:
         print(alternatives_text(title, results))
     return exit_code(results[0].status) if results else 1
+
+
+def write_numbered(args, foon, results, console: Console) -> None:
+    """``--k N -o FILE``: each tree to FILE with its rank before the suffix (``mac-1.txt``, ...)."""
+    from ..io.files import write_atomic
+    from ..io.foonfile import format_tree
+
+    out, fmt = Path(args.output), tree_format(args, foon)
+    trees = [r for r in results if r.status.has_tree]
+    for rank, r in enumerate(trees, 1):
+        path = out.with_name(f"{out.stem}-{rank}{out.suffix}")
+        write_atomic(path, format_tree(r.units, fmt))
+        console.note(f"wrote tree {rank} ({len(r.units)} units) to {path}")
+    if not trees:
+        console.note(f"no tree, so {out} was not written")
 
 
 def _slug(text: str) -> str:
@@ -203,25 +226,21 @@ def cmd_batch(args, console: Console) -> int:
     import io
     import json
 
-    from ..io.files import write_atomic
+    from ..io.files import make_folder, write_atomic
     from ..io.foonfile import format_tree
     from ..present.progress import Progress
     from ..present.report import batch_text
     from ..retrieval import retrieve
+    from ..timing import visible, without_times
 
     if not (args.all_goals and args.out_dir):
         raise InputError("a batch needs --all-goals and --out-dir DIR together")
     if args.output or args.k or args.steps:
         raise InputError("-o, --k and --steps are for one goal; a batch writes its trees to --out-dir")
-    out = Path(args.out_dir)
-    if out.exists() and not out.is_dir():
-        raise InputError(f"--out-dir {out}: not a folder")
-    if not out.parent.is_dir():
-        raise InputError(f"--out-dir {out}: folder {out.parent} does not exist; create it first")
-    out.mkdir(exist_ok=True)
     ws = load(args, console)
     warn_uniform(args, ws, console)
     goals = chosen_goals(args, ws)
+    out = make_folder(args.out_dir, "--out-dir")     # only now: a bad goal or file leaves no folder behind
     fmt = tree_format(args, ws.foon)
     names = tree_names(ws.foon, goals, ".json" if fmt == "json" else ".txt")
     ctx, options = ws.context(), method_options(args)
@@ -234,13 +253,14 @@ def cmd_batch(args, console: Console) -> int:
             write_atomic(out / name, format_tree(res.units, fmt))
         goal = ws.foon.objects[gid]
         rows.append({"goal": goal.describe(), "source": ws.foon.goal_files.get(goal) or None,
-                     "status": res.status.value, "n_units": res.n_units if res.status.has_tree else None,
+                     "status": res.status.value, "valid": res.valid if res.status.has_tree else None,
+                     "n_units": res.n_units if res.status.has_tree else None,
                      "reliability": res.reliability if res.status.has_tree else None,
                      "seconds": round(res.seconds, 6), "tree": name if res.status.has_tree else None})
         progress.step(name)
-    write_atomic(out / "summary.json", json.dumps(rows, indent=2) + "\n")
+    write_atomic(out / "summary.json", json.dumps(without_times(rows), indent=2) + "\n")
     buf = io.StringIO()
-    w = csv.DictWriter(buf, fieldnames=SUMMARY_COLUMNS, lineterminator="\n")
+    w = csv.DictWriter(buf, fieldnames=visible(SUMMARY_COLUMNS), lineterminator="\n", extrasaction="ignore")
     w.writeheader()
     w.writerows({k: ("" if v is None else v) for k, v in r.items()} for r in rows)
     write_atomic(out / "summary.csv", buf.getvalue())

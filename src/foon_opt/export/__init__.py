@@ -12,9 +12,9 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
-from ..errors import InputError, OutputError
+from ..errors import InputError
 from ..foon import Foon
-from ..io.files import write_atomic
+from ..io.files import make_folder, write_atomic
 from ..io.jsonfmt import format_foon_api_json
 from ..io.text import format_official
 from ..present.render import tree_graph
@@ -84,10 +84,8 @@ def write_export(texts: dict[str, str], fmt: str, target: str | Path, stem: str 
     raw = str(target)                      # before Path() drops a trailing slash
     target = Path(raw)
     folder = target.is_dir() or raw.endswith(("/", "\\"))
-    if folder and not target.exists():
-        if not target.parent.is_dir():
-            raise OutputError(f"folder {target.parent} does not exist; create it first")
-        target.mkdir()
+    if folder:
+        make_folder(target, "-o")
     written: list[Path] = []
     for part, text in texts.items():
         if folder:

@@ -15,7 +15,7 @@ from pathlib import Path
 from ..defaults import models_dir
 from ..errors import InputError
 
-__all__ = ["DataFiles", "OFFICIAL", "FOON_NAMES", "KITCHEN_NAMES", "GOAL_NAMES", "PROFILE_NAMES", "UTENSIL_NAMES"]
+__all__ = ["DataFiles", "foon_files_in", "OFFICIAL", "FOON_NAMES", "KITCHEN_NAMES", "GOAL_NAMES", "PROFILE_NAMES", "UTENSIL_NAMES"]
 
 #: ``kitchen=OFFICIAL``: the official FOON code's default kitchen rule on the FOON read.
 OFFICIAL = "official"
@@ -25,10 +25,29 @@ GOAL_NAMES = ("goal_nodes.json", "goal_nodes.txt", "goals.json", "goals.txt")
 PROFILE_NAMES = ("motion.txt", "profile.txt")
 UTENSIL_NAMES = ("utensils.txt",)
 _PARTS = KITCHEN_NAMES + GOAL_NAMES + PROFILE_NAMES + UTENSIL_NAMES
+#: The suffixes of subgraph files in a folder of subgraphs.
+SUBGRAPH_SUFFIXES = (".txt", ".foon", ".json")
 
 
 def _first(folder: Path, names: Sequence[str]) -> Path | None:
     return next((folder / n for n in names if (folder / n).is_file()), None)
+
+
+def foon_files_in(folder: str | Path) -> list[Path]:
+    """The FOON files of a folder: its ``FOON.txt`` when it is a data folder, else every
+    subgraph file (``*.txt``, ``*.foon``, ``*.json``, sorted) except a data folder's other
+    parts (``kitchen.json``, ``goal_nodes.json``, ``motion.txt``, ...). Empty when there are none.
+
+    >>> from foon_opt.defaults import models_dir
+    >>> [p.name for p in foon_files_in(models_dir())]
+    ['foon.txt']
+    """
+    folder = Path(folder)
+    foon = _first(folder, FOON_NAMES)
+    if foon is not None:
+        return [foon]
+    return sorted(f for f in folder.iterdir() if f.is_file() and f.name not in _PARTS
+                  and f.suffix.lower() in SUBGRAPH_SUFFIXES)
 
 
 @dataclass(frozen=True)
@@ -58,13 +77,9 @@ class DataFiles:
             raise InputError(f"--data {folder}: not a folder; give a folder holding FOON.txt (and kitchen.json, "
                              "goal_nodes.json, motion.txt, utensils.txt) or a folder of subgraph files")
         foon = _first(folder, FOON_NAMES)
-        if foon is not None:
-            parts: tuple[Path, ...] = (foon,)
-        else:
-            parts = tuple(sorted(f for f in folder.iterdir() if f.is_file() and f.name not in _PARTS
-                                 and f.suffix.lower() in (".txt", ".json")))
-            if not parts:
-                raise InputError(f"--data {folder}: no FOON.txt and no subgraph files (*.txt, *.json) in it")
+        parts = tuple(foon_files_in(folder))
+        if not parts:
+            raise InputError(f"--data {folder}: no FOON.txt and no subgraph files (*.txt, *.foon, *.json) in it")
         kitchen = _first(folder, KITCHEN_NAMES) or (OFFICIAL if foon is None else None)
         return cls(parts, kitchen, _first(folder, GOAL_NAMES), _first(folder, PROFILE_NAMES),
                    _first(folder, UTENSIL_NAMES), str(folder))

@@ -400,3 +400,42 @@ def _write_through(p: Path, target: Path, data: bytes) -> None:
             f.write(data)
     except OSError as e:
         raise OutputError(f"{p}: {e.strerror or e}") from None
+
+
+def make_folder(path: str | Path, option: str = "") -> Path:
+    """An output folder: made when missing (with its missing parents), else checked to be one.
+
+    Every command that writes into a folder (``--out-dir``, ``demo --out``, ``render -o DIR/``,
+    ``export -o DIR/``) goes through here, so the rule is one: a missing output folder is
+    made; a file's own folder (``-o DIR/tree.txt``) must exist (:func:`write_atomic`).
+
+    Raises
+    ------
+    OutputError
+        The path, or one of its parents, is a file, or the folder cannot be made (no
+        permission, a read-only file system); the message names ``option`` and the path.
+
+    >>> import pathlib, tempfile
+    >>> d = pathlib.Path(tempfile.mkdtemp())
+    >>> make_folder(d / "a" / "b").is_dir()
+    True
+    >>> (d / "f.txt").write_text("")
+    0
+    >>> make_folder(d / "f.txt" / "sub", "--out-dir")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    foon_opt.errors.OutputError: --out-dir .../f.txt/sub: .../f.txt is a file, not a folder; give a folder
+    """
+    p = Path(path)
+    where = f"{option} {p}".strip()
+    for q in (p, *p.parents):
+        if q.exists() or q.is_symlink():
+            if not q.is_dir():
+                raise OutputError(f"{where}: {q} is a file, not a folder; give a folder")
+            break
+    try:
+        p.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise OutputError(f"{where}: cannot make this folder ({e.strerror or e}); give a folder you can "
+                          "write to") from None
+    return p

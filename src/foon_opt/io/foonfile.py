@@ -8,6 +8,7 @@ from ..errors import InputError, ParseError
 from ..foon import Foon
 from ..model import IDENTITIES, FunctionalUnit
 from .cache import cache_enabled, cache_key, lookup, store
+from .datafolder import foon_files_in
 from .files import STDIN, decode_text, read_binary, read_text, reader_warning, source_name, write_atomic
 from .jsonfmt import WHAT as JSON_WHAT
 from .jsonfmt import format_foon_api_json, parse_foon_json
@@ -16,7 +17,6 @@ from .text import ParsedFoon, ReadFoon, format_course, format_official, parse_li
 from .textlines import no_gc
 
 FORMATS = ("auto", "course", "official", "fig3", "json")
-_SUFFIXES = (".txt", ".foon", ".json")
 
 
 def read_parsed(path: str | Path, fmt: str = "auto", identity: str | None = None,
@@ -56,9 +56,12 @@ def _parse(path: str | Path, fmt: str, identity: str | None, quirks: bool, text:
 
 
 def subgraph_files(folder: Path) -> list[Path]:
-    files = sorted(f for f in folder.iterdir() if f.is_file() and f.suffix.lower() in _SUFFIXES)
+    """A folder's FOON files (:func:`~foon_opt.io.datafolder.foon_files_in`: a data folder's
+    FOON.txt, else its subgraph files)."""
+    files = foon_files_in(folder)
     if not files:
-        raise ParseError(str(folder), None, "folder holds no FOON files (*.txt or *.json)")
+        raise ParseError(str(folder), None, "folder holds no FOON files (FOON.txt, or subgraphs: *.txt, *.foon, "
+                                            "*.json)")
     return files
 
 

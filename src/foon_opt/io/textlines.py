@@ -55,18 +55,24 @@ def state_line(fields: list[str], sid: str, path: str, no: int) -> StateLine:
     word = fields[0].lower()
     check_field(word, "state", "{}", path, no)      # "under [cooking pan]" occurs in course-2021-10
     sid_ = int(sid) if sid else None
-    rel = next((f for f in fields[1:] if f), None)
-    if rel is None:
+    given = [f for f in fields[1:] if f]
+    if not given:
         return StateLine(word, PLAIN, "", sid_)
+    rel = given[0]
     if rel.startswith("{"):
         if not rel.endswith("}"):
             raise ParseError(path, no, f"unclosed '{{' in {rel!r}; expected {{a,b,...}}")
-        return StateLine(word, INGREDIENTS, tuple(s.lower() for s in rel[1:-1].split(",")), sid_)
-    if rel.startswith("["):
+        line = StateLine(word, INGREDIENTS, tuple(s.lower() for s in rel[1:-1].split(",")), sid_)
+    elif rel.startswith("["):
         if not rel.endswith("]"):
             raise ParseError(path, no, f"unclosed '[' in {rel!r}; expected [label]")
-        return StateLine(word, RELATION, rel[1:-1].strip().lower(), sid_)
-    raise ParseError(path, no, f"expected {{ingredients}} or [related object] after the state, got {rel!r}")
+        line = StateLine(word, RELATION, rel[1:-1].strip().lower(), sid_)
+    else:
+        raise ParseError(path, no, f"expected {{ingredients}} or [related object] after the state, got {rel!r}")
+    if len(given) > 1:
+        raise ParseError(path, no, f"unexpected field {given[1][:40]!r} after {rel[:40]!r}; an S line is "
+                                   "S<TAB>state, then at most one {ingredients} or [related object] field")
+    return line
 
 
 def dialect_of(tag_id: str, fields: list[str]) -> str:

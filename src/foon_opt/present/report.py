@@ -7,6 +7,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from ..retrieval.result import Result, result_text
+from ..timing import shown
 
 __all__ = ["result_text", "validation_text", "info_text", "shopping_line", "alternatives_text", "batch_text"]
 
@@ -49,11 +50,14 @@ def alternatives_text(title: str, results: Sequence[Result]) -> str:
 
 def batch_text(rows: Sequence[dict]) -> str:
     """One line per goal of a batch retrieval: status, units, reliability, seconds, tree file."""
-    head = f"{'goal':<40} {'status':<18} {'units':>5} {'reliability':>11} {'seconds':>8}  tree"
+    times = shown()
+    head = (f"{'goal':<40} {'status':<18} {'runs':<4} {'units':>5} {'reliability':>11}"
+            + (f" {'seconds':>8}" if times else "") + "  tree")
     lines = [head]
     for r in rows:
         units = "-" if r["n_units"] is None else str(r["n_units"])
         rel = "-" if r["reliability"] is None else f"{r['reliability']:.4g}"
-        lines.append(f"{r['goal'][:40]:<40} {r['status']:<18} {units:>5} {rel:>11} {r['seconds']:>8.3f}  "
-                     f"{r['tree'] or '-'}")
+        runs = "-" if r["valid"] is None else ("yes" if r["valid"] else "NO")
+        lines.append(f"{r['goal'][:40]:<40} {r['status']:<18} {runs:<4} {units:>5} {rel:>11}"
+                     + (f" {r['seconds']:>8.3f}" if times else "") + f"  {r['tree'] or '-'}")
     return "\n".join(lines)

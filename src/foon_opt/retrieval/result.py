@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 from ..model import FunctionalUnit, ObjectNode
 from ..planning.status import Status
 from ..semantics import Semantics
+from ..timing import shown
 from ..validate import ValidationReport, judge_tree
 
 __all__ = ["Result", "Status", "Validity", "finish", "result_text"]
@@ -137,7 +138,7 @@ def result_text(res: Result, recipe=None) -> str:
              f"status    {res.status.value}: {res.message}"]
     if res.status.has_tree:
         lines.append(f"units     {res.n_units}   reliability {res.reliability:.6g}   total inputs {res.total_inputs}"
-                     f"   search {res.seconds * 1e3:.3f} ms")
+                     + (f"   search {res.seconds * 1e3:.3f} ms" if shown() else ""))
         for name, rep in res.validity.items():
             lines.append(f"valid     {name:<7} " + ("yes" if rep.valid else f"NO: {rep.reason}"))
         lines.append("")
