@@ -204,9 +204,16 @@ class Run:
         write_atomic(self.out / f"{self.record['script']}.run.json", text)
 
 
-def start(script: str, args: argparse.Namespace, argv: list[str] | None) -> Run:
+def start(script: str, args: argparse.Namespace, argv: list[str] | None, needs_shared: bool = True) -> Run:
     """The run of a script from its parsed options; a grid script without ``--fresh`` resumes its
-    journal in ``--out``, and then keeps the earlier runs' records in ``earlier_runs``."""
+    journal in ``--out``, and then keeps the earlier runs' records in ``earlier_runs``.
+
+    A script that reads the reference data (``needs_shared``) stops first, with one line and
+    exit status 2, when the data is not there: before it writes anything."""
+    if needs_shared and not shared().is_dir():
+        print(f"error: {script}: the reference data is not at {shared()}; set FOON_SHARED to the folder that "
+              "holds foon/ (by default ../shared, beside the checkout)", file=sys.stderr)
+        raise SystemExit(2)
     opts = {k: (str(v) if isinstance(v, Path) else v) for k, v in vars(args).items()}
     return Run(script, args.out, argv, opts, resumes=getattr(args, "fresh", True) is False)
 

@@ -178,7 +178,7 @@ def main(argv=None) -> int:
     add_out_argument(ap)
     args = ap.parse_args(argv)
     limits = sorted(set(args.limits))
-    run = start("bench_limits", args, argv)
+    run = start("bench_limits", args, argv, needs_shared=False)     # synthetic data only
     prep = {}
     for v in args.variants:
         for s in args.seeds:

@@ -225,7 +225,7 @@ def main(argv=None) -> int:
     ap.add_argument("--million", action="store_true", help="also the 1e6-unit FOON-shaped file (minutes)")
     add_out_argument(ap)
     args = ap.parse_args(argv)
-    run = start("bench_pathological", args, argv)
+    run = start("bench_pathological", args, argv, needs_shared=False)     # synthetic data only
     out = run.out
     from foon_opt.retrieval.examples import tiny_context
     retrieve(*tiny_context(), "ilp")           # warm up: the solver's first call compiles and imports

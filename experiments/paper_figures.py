@@ -138,7 +138,8 @@ def fig6(plt, rows, repeat):
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--repeat", type=int, default=100, help="timed runs per goal and method (default 100)")
+    ap.add_argument("--repeat", type=int, default=100, help="timed runs per goal and method (default 100; the "
+                    "ILP, slower, runs repeat/20 times, at least 5)")
     add_out_argument(ap)
     args = ap.parse_args(argv)
     run = start("paper_figures", args, argv)

@@ -144,7 +144,7 @@ def main(argv=None) -> int:
     add_out_argument(ap)
     add_grid_arguments(ap, workers=1)
     args = ap.parse_args(argv)
-    run = start("scaling", args, argv)
+    run = start("scaling", args, argv, needs_shared=False)     # synthetic data only
     tasks = [{"variant": v, "units": int(n), "seed": s, "goals": args.goals, "time_limit_s": args.time_limit,
               "objective": args.objective}
              for v in args.variants for n in args.sizes for s in range(args.seeds)]

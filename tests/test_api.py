@@ -5,9 +5,12 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
+import pytest
+
 import foon_opt
 from conftest import need_shared
 from foon_opt import Status, load
+from foon_opt.errors import FoonError
 
 README = Path(__file__).resolve().parents[1] / "README.md"
 
@@ -63,3 +66,40 @@ def test_workspace_by_label_object_or_id():
     assert a.to_dict()["status"] == "feasible"
     g = ws.graph(a)
     assert g.number_of_nodes() > a.n_units
+
+
+_WS = {}
+
+
+def _models():
+    if "ws" not in _WS:
+        _WS["ws"] = load("models")
+    return _WS["ws"]
+
+
+@pytest.mark.parametrize("call, phrase", [
+    (lambda ws: ws.retrieve("tea cup", method="ilp", time_limit=-1), "positive number of seconds, got -1"),
+    (lambda ws: ws.retrieve("tea cup", method="ilp", time_limit="5"), "got '5'"),
+    (lambda ws: ws.retrieve("tea cup", method="ilp", mip_gap=-1), "MIP gap"),
+    (lambda ws: ws.retrieve("tea cup", method="h1", objective="reliability"),
+     "method 'h1' takes no option 'objective'"),
+    (lambda ws: ws.retrieve("tea cup", method="ilp", k=2), "method 'ilp' takes no option 'k'"),
+    (lambda ws: ws.retrieve("tea cup", method="ilp", backend="gurobi"), "unknown MIP engine 'gurobi'"),
+    (lambda ws: ws.retrieve(None), "a goal is a label"),
+    (lambda ws: ws.retrieve(["tea cup"]), "got list"),
+    (lambda ws: ws.validate(None, "tea cup"), "tree: expected"),
+    (lambda ws: ws.graph("tea cup"), "what: expected a Result or unit ids"),
+    (lambda ws: ws.picture(None), "what: expected a Result or functional units"),
+    (lambda ws: load(5), "load(data=...): expected a path"),
+], ids=["negative-limit", "text-limit", "gap", "h1-objective", "k", "engine", "none-goal", "list-goal",
+        "validate-none", "graph-label", "picture-none", "load-int"])
+def test_api_mistakes_are_foon_errors_that_say_what_to_give(call, phrase):
+    with pytest.raises(FoonError) as ei:
+        call(_models())
+    assert phrase in str(ei.value)
+
+
+def test_compare_takes_one_goal_as_a_string():
+    ws = _models()
+    assert [r.goal for r in ws.compare("tea cup", methods=["h2"])] == [r.goal for r in ws.compare(["tea cup"],
+                                                                                                  methods=["h2"])]

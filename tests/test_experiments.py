@@ -157,3 +157,16 @@ def test_bench_speed_records_its_run_and_checks_the_optima(scripts, tmp_path):
     assert {r["section"] for r in rows} == {"load", "validate", "startup"}
     assert rec["summary"]["summary"][0]["help_heavy"] == "none"
     assert all(float(r["median_ms"]) > 0 for r in rows)
+
+
+@pytest.mark.parametrize("script", ["paper_figures", "gaps", "meal", "bench_retrieval"])
+def test_a_script_without_the_reference_data_stops_with_one_line(tmp_path, script):
+    import os
+    import subprocess
+
+    env = dict(os.environ, FOON_SHARED=str(tmp_path / "nowhere"))
+    proc = subprocess.run([sys.executable, str(EXPERIMENTS / f"{script}.py"), "--out", str(tmp_path / "out")],
+                          capture_output=True, text=True, env=env, timeout=120)
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr, proc.stderr[-2000:]
+    assert "set FOON_SHARED" in proc.stderr and str(tmp_path / "nowhere") in proc.stderr
+    assert not (tmp_path / "out").exists()          # nothing written, not even a run record

@@ -280,3 +280,23 @@ def test_missing_empty_and_binary_files(content, tmp_path):
         f.write_bytes(content)
     with pytest.raises(ParseError, match="odd.json"):
         read_foon_json(f)
+
+
+def test_every_ingredient_list_and_angle_times_survive_foon_json():
+    """foon-111's croquette has `contains {potato,meat mix}` and `floured {flour}`; course-2021-09
+    writes times as `<0:22,0:24>`. Both once came back changed from FOON JSON."""
+    from foon_opt.io.text import parse_lines
+
+    text = ("//\nO1\tcroquette\t0\nS23\tcontains\t{potato,meat mix}\nS47\tfloured\t{flour}\n"
+            "M101\tsprinkle\t<0:22,0:24>\nO1\tcroquette\t0\nS23\tcontains\t{potato,meat mix}\nS12\tfried\n//\n"
+            "O1\tcroquette\t0\nS12\tfried\nM61\tpick-and-place\t<Assumed>\nO1\tcroquette\t0\nS12\tfried\nS2\ton\t[plate]\n//\n")
+    units = parse_lines(text, "x.txt").units
+    doc = json.loads(format_foon_api_json(units))
+    back = parse_foon_json(json.dumps(doc), "x.json").units
+    assert [[o.lines for o in u.inputs + u.outputs] for u in back] == \
+           [[o.lines for o in u.inputs + u.outputs] for u in units]
+    assert [(m["motion_node"]["start_time"], m["motion_node"]["end_time"]) for m in doc["functional_units"]] == \
+           [("0:22", "0:24"), ("Assumed", "Assumed")]
+    first = doc["functional_units"][0]["input_nodes"][0]
+    assert first["ingredients"] == ["flour"]     # the list the identity compares, as the official code reads it
+    assert {"state_id": 23, "state_label": "contains", "relative_object": "{potato,meat mix}"} in first["object_states"]

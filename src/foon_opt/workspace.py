@@ -74,6 +74,9 @@ class Workspace:
             if gid is None:
                 raise InputError(f"{goal.describe()} is not an object of this FOON")
             return gid
+        if not isinstance(goal, str):
+            raise InputError(f"a goal is a label (str), an object (ObjectNode) or an object id (int), got "
+                             f"{type(goal).__name__} {goal!r:.60}")
         return self.foon.object_id[resolve_goal(self.foon, goal, self.goals, list(states or ()) or None, container)]
 
     def goal(self, goal: str | ObjectNode | int, **narrow) -> ObjectNode:
@@ -214,7 +217,7 @@ class Workspace:
             from .io.foonfile import read_parsed
             units = read_parsed(tree).units
         else:
-            units = list(tree)
+            units = _sequence_of(tree, FunctionalUnit, "tree", "a Result, a tree file's path or functional units")
         if goal is None:
             raise InputError("give the goal the tree should make")
         return validate(units, self.kitchen, self.goal(goal), semantics or self.semantics, self.utensils)
@@ -224,6 +227,8 @@ class Workspace:
         """Rows of :func:`foon_opt.analysis.compare.compare` (``pandas.DataFrame(rows)`` takes them)."""
         from .analysis.compare import DEFAULT_METHODS, compare
 
+        if isinstance(goals, (str, ObjectNode, int)):
+            goals = [goals]                  # one goal (a string is not a list of one-letter goals)
         chosen = [self.goal(g) for g in goals] if goals is not None else self.all_goals()
         return compare(self._context, chosen, tuple(methods or DEFAULT_METHODS), trees, time_limit)
 
@@ -261,7 +266,8 @@ class Workspace:
                 notes = [shared.get(u, "robot") for u in what.unit_ids]
                 return result_graph(what, ctx, title or None, rankdir, layout, rates=rates, notes=notes)
             return result_graph(what, ctx, title or None, rankdir, layout)
-        units, goal_obj = list(what), (self.goal(goal) if goal is not None else None)
+        units = _sequence_of(what, FunctionalUnit, "what", "a Result or functional units")
+        goal_obj = self.goal(goal) if goal is not None else None
         report = None
         if goal_obj is not None:
             report = validate(units, ctx.kitchen, goal_obj, ctx.semantics, ctx.utensils)
@@ -276,9 +282,21 @@ class Workspace:
         """The networkx graph of the FOON, or of a tree (a result or unit ids)."""
         from .export.graph import foon_graph
 
-        ids = what.unit_ids if isinstance(what, Result) else (None if what is None else list(what))
+        ids = what.unit_ids if isinstance(what, Result) else (
+            None if what is None else _sequence_of(what, int, "what", "a Result or unit ids (ints)"))
         goal = self.foon.object_id[what.goal] if isinstance(what, Result) else None
         return foon_graph(self.foon, ids, self._context, goal)
+
+
+def _sequence_of(items, kind: type, name: str, expected: str) -> list:
+    """``items`` as a list, each a ``kind``; else an :class:`InputError` saying what was expected."""
+    if isinstance(items, (str, bytes)) or not hasattr(items, "__iter__"):
+        raise InputError(f"{name}: expected {expected}, got {type(items).__name__}")
+    out = list(items)
+    bad = next((x for x in out if not isinstance(x, kind) or isinstance(x, bool)), None)
+    if bad is not None:
+        raise InputError(f"{name}: expected {expected}, got an item of type {type(bad).__name__}")
+    return out
 
 
 def load(data: str | Path | None = None, *, foon=None, kitchen=None, goals=None, profile=None, utensils=None,
@@ -308,6 +326,10 @@ def load(data: str | Path | None = None, *, foon=None, kitchen=None, goals=None,
     -------
     Workspace
     """
+    for name, v in (("data", data), ("kitchen", kitchen), ("goals", goals), ("profile", profile),
+                    ("utensils", utensils)):
+        if v is not None and not isinstance(v, (str, Path)):
+            raise InputError(f"load({name}=...): expected a path (str or Path), got {type(v).__name__}")
     return load_files(DataFiles.choose(data, foon=foon, kitchen=kitchen, goals=goals, profile=profile,
                                        utensils=utensils), semantics=semantics, identity=identity,
                       quirks=quirks, warn=warn, cache=cache)

@@ -344,6 +344,19 @@ def format_foon_list_json(units: Iterable[FunctionalUnit]) -> str:
                     "output_nodes": [o.to_dict() for o in u.outputs]} for u in units])
 
 
+def _split_angle(times: Sequence[str]) -> list[str]:
+    """Times as a start and an end: the angle form of an M line (``<0:22,0:24>``,
+    ``<Assumed>``, course-2021-09) is one field that holds both.
+
+    >>> _split_angle(("<0:22,0:24>",)), _split_angle(("<Assumed>",)), _split_angle(("1:15", "1:31"))
+    (['0:22', '0:24'], ['Assumed', 'Assumed'], ['1:15', '1:31'])
+    """
+    if len(times) == 1 and times[0].startswith("<") and times[0].endswith(">"):
+        parts = [t.strip() for t in times[0][1:-1].split(",")]
+        return parts * 2 if len(parts) == 1 else parts
+    return list(times)
+
+
 def format_foon_api_json(units: Iterable[FunctionalUnit], source: Sequence[str] | str = ()) -> str:
     """The FOON_API layout: every state line as read, with the file's own object, state and
     motion ids where it gave them (others numbered by label from the next free id, as the
@@ -353,7 +366,10 @@ def format_foon_api_json(units: Iterable[FunctionalUnit], source: Sequence[str] 
 
     def node(o: ObjectNode, moving: bool) -> dict:
         states, ingredients = [], []
-        for line in o.lines:
+        # "ingredients" holds the last list (the one the identity compares, as the official code
+        # reads it); every other list is written on its own state, so that none is lost
+        last = max((i for i, line in enumerate(o.lines) if line.kind == INGREDIENTS), default=-1)
+        for i, line in enumerate(o.lines):
             st: dict = {"state_id": sids.get(line.word, line.sid), "state_label": line.word}
             if line.kind == RELATION:
                 # The reader takes "{..}" for ingredients and strips one "[..]": wrap values it
@@ -361,8 +377,9 @@ def format_foon_api_json(units: Iterable[FunctionalUnit], source: Sequence[str] 
                 value = line.value
                 st["relative_object"] = f"[{value}]" if not value or value[0] in "[{" else value
             elif line.kind == INGREDIENTS:
-                ingredients = list(line.value)
-                if line.word not in _INGREDIENT_WORDS:
+                if i == last:
+                    ingredients = list(line.value)
+                if line.word not in _INGREDIENT_WORDS or i != last:
                     if any("," in item for item in line.value):
                         raise Unwritable(f"cannot write object {o.describe()[:80]!r} as FOON JSON: an ingredient "
                                          f"of its state {line.word!r} holds ',', which the '{{a,b}}' form of "
@@ -379,7 +396,7 @@ def format_foon_api_json(units: Iterable[FunctionalUnit], source: Sequence[str] 
     out = []
     for u in units:
         ins = [node(o, flag(u.input_moving, i)) for i, o in enumerate(u.inputs)]
-        times = [t for t in (u.times or ()) if t] + ["Assumed", "Assumed"]
+        times = [t for t in _split_angle(u.times or ()) if t] + ["Assumed", "Assumed"]
         motion = {"motion_id": mids.get(u.motion_name, u.motion_id), "motion_label": u.motion,
                   "start_time": times[0], "end_time": times[1]}
         outs = [node(o, flag(u.output_moving, i)) for i, o in enumerate(u.outputs)]

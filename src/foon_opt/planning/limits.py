@@ -18,6 +18,10 @@ MIN_SECONDS = 1e-3
 SOLVER_SHARE, SOLVER_MARGIN = 0.3, 0.6
 
 
+def _number(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
 @dataclass(frozen=True)
 class Limits:
     """A time limit in seconds (``None``: none) and a relative MIP gap (``None``: the default).
@@ -35,10 +39,10 @@ class Limits:
 
     def __post_init__(self) -> None:
         t, g = self.time_limit, self.mip_gap
-        if t is not None and not (isinstance(t, (int, float)) and math.isfinite(t) and t > 0):
-            raise ValueError(f"the time limit must be a positive number of seconds, got {t}")
-        if g is not None and not (isinstance(g, (int, float)) and math.isfinite(g) and 0 <= g < 1):
-            raise ValueError(f"the MIP gap must be a number in [0, 1), got {g}")
+        if t is not None and not (_number(t) and math.isfinite(t) and t > 0):
+            raise ValueError(f"the time limit must be a positive number of seconds, got {t!r}")
+        if g is not None and not (_number(g) and math.isfinite(g) and 0 <= g < 1):
+            raise ValueError(f"the MIP gap must be a number in [0, 1), got {g!r}")
 
     @property
     def gap(self) -> float:

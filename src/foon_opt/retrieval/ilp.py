@@ -15,6 +15,7 @@ from ..planning.backends import ILP_BACKENDS, solve_with
 from ..planning.driver import Query
 from ..planning.limits import Limits
 from ..planning.solution import Solution
+from ..planning.solvers import BACKENDS as MIP_ENGINES
 from ..planning.status import Status
 from .context import Context
 from .names import OBJECTIVES
@@ -108,6 +109,8 @@ def retrieve_ilp(ctx: Context, goal: int, objective: str = "units", costs: dict[
     """
     if ilp_backend not in ILP_BACKENDS:
         raise InputError(f"unknown ILP backend {ilp_backend!r}; choose from {', '.join(ILP_BACKENDS)}")
+    if backend not in MIP_ENGINES:
+        raise InputError(f"unknown MIP engine {backend!r} (backend=); choose from {', '.join(MIP_ENGINES)}")
     c1, c2 = objective_costs(ctx, objective, costs)
     limits = limits or Limits(time_limit, mip_gap)
     ctx.prepare(heuristics=False)

@@ -5,10 +5,12 @@ here, and its name one entry of :data:`~foon_opt.retrieval.names.METHODS`.
 """
 from __future__ import annotations
 
+import inspect
 import time
 from collections.abc import Callable
 
 from ..errors import InputError
+from ..planning.limits import Limits
 from ..planning.status import Status
 from .context import Context
 from .greedy import heuristic1, heuristic2
@@ -38,7 +40,14 @@ def _search(name: str, fn, claim: str) -> Retriever:
 
     run.__name__ = f"retrieve_{name.replace('-', '_')}"
     run.__doc__ = fn.__doc__
+    run.options = _keywords(fn)
     return run
+
+
+def _keywords(fn) -> tuple[str, ...]:
+    """The options a retriever or search takes (its parameters after ``ctx`` and ``goal``)."""
+    params = list(inspect.signature(fn).parameters.values())[2:]
+    return tuple(p.name for p in params if p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY))
 
 
 RETRIEVERS: dict[str, Retriever] = {
@@ -48,6 +57,9 @@ RETRIEVERS: dict[str, Retriever] = {
     "h2": _search("h2", heuristic2, "Heuristic 2 (fewest inputs per object); no optimality claim"),
     "ilp": retrieve_ilp,
 }
+#: The keyword options of each retriever, checked before a call (a typo would be a TypeError deep inside).
+OPTIONS: dict[str, tuple[str, ...]] = {name: getattr(fn, "options", None) or _keywords(fn)
+                                       for name, fn in RETRIEVERS.items()}
 
 
 def retrieve(ctx: Context, goal: int, method: str = "iddfs", **options) -> Result:
@@ -56,4 +68,16 @@ def retrieve(ctx: Context, goal: int, method: str = "iddfs", **options) -> Resul
         fn = RETRIEVERS[method]
     except KeyError:
         raise InputError(f"unknown method {method!r}; choose from {', '.join(RETRIEVERS)}") from None
+    if options:
+        takes = OPTIONS[method]
+        odd = next((k for k in options if k not in takes), None)
+        if odd is not None:
+            which = f"its options: {', '.join(takes)}" if takes else "it takes no options"
+            hint = "; objective, costs, time_limit and mip_gap are options of method 'ilp'" if method != "ilp" else ""
+            raise InputError(f"method {method!r} takes no option {odd!r} ({which}{hint})")
+        if options.get("time_limit") is not None or options.get("mip_gap") is not None:
+            try:                               # the integer core says ValueError; a caller's mistake here
+                Limits(options.get("time_limit"), options.get("mip_gap"))
+            except ValueError as e:
+                raise InputError(str(e)) from None
     return fn(ctx, goal, **options)
