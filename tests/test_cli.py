@@ -483,3 +483,11 @@ def test_k_best_with_o_writes_every_tree_numbered(capsys, tmp_path):
 def test_a_time_limit_for_a_heuristic_gets_a_note(capsys):
     rc, out, err = run(capsys, "retrieve", "--goal", "tea cup", "--method", "h2", "--time-limit", "0.01")
     assert rc == 0 and "--time-limit and --mip-gap apply to --method ilp; h2 runs to its end" in err
+
+
+def test_no_tree_has_no_size_in_json(capsys):
+    d = need_shared("foon", "course-2021-10")
+    rc, out, _ = run(capsys, "retrieve", "--data", d, "--goal", "whipped cream", "--method", "ilp", "--json")
+    res = json.loads(out)
+    assert rc == 1 and res["status"] == "unreachable" and res["units"] == []
+    assert res["n_units"] is None and res["reliability"] is None and res["total_inputs"] is None

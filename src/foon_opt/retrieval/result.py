@@ -83,10 +83,11 @@ class Result:
         return result_text(self)
 
     def to_dict(self) -> dict:
+        tree = self.status.has_tree          # no tree: no size or reliability (null), as the tables show "-"
         return {
             "method": self.method, "goal": self.goal.to_dict(), "status": self.status.value,
-            "semantics": self.semantics.value, "n_units": self.n_units,
-            "reliability": self.reliability, "total_inputs": self.total_inputs,
+            "semantics": self.semantics.value, "n_units": self.n_units if tree else None,
+            "reliability": self.reliability if tree else None, "total_inputs": self.total_inputs if tree else None,
             "seconds": self.seconds, "timings": self.timings, "unit_ids": self.unit_ids,
             "units": [{"motion": u.motion, "inputs": [o.to_dict() for o in u.inputs],
                        "outputs": [o.to_dict() for o in u.outputs]} for u in self.units],
