@@ -44,9 +44,12 @@ def _search(name: str, fn, claim: str) -> Retriever:
     return run
 
 
-def _keywords(fn) -> tuple[str, ...]:
-    """The options a retriever or search takes (its parameters after ``ctx`` and ``goal``)."""
+def _keywords(fn) -> tuple[str, ...] | None:
+    """The options a retriever or search takes (its parameters after ``ctx`` and ``goal``);
+    None when it takes any (``**options``)."""
     params = list(inspect.signature(fn).parameters.values())[2:]
+    if any(p.kind is p.VAR_KEYWORD for p in params):
+        return None
     return tuple(p.name for p in params if p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY))
 
 
@@ -58,8 +61,8 @@ RETRIEVERS: dict[str, Retriever] = {
     "ilp": retrieve_ilp,
 }
 #: The keyword options of each retriever, checked before a call (a typo would be a TypeError deep inside).
-OPTIONS: dict[str, tuple[str, ...]] = {name: getattr(fn, "options", None) or _keywords(fn)
-                                       for name, fn in RETRIEVERS.items()}
+OPTIONS: dict[str, tuple[str, ...] | None] = {name: fn.options if hasattr(fn, "options") else _keywords(fn)
+                                              for name, fn in RETRIEVERS.items()}
 
 
 def retrieve(ctx: Context, goal: int, method: str = "iddfs", **options) -> Result:
@@ -69,8 +72,8 @@ def retrieve(ctx: Context, goal: int, method: str = "iddfs", **options) -> Resul
     except KeyError:
         raise InputError(f"unknown method {method!r}; choose from {', '.join(RETRIEVERS)}") from None
     if options:
-        takes = OPTIONS[method]
-        odd = next((k for k in options if k not in takes), None)
+        takes = OPTIONS[method] if method in OPTIONS else _keywords(fn)     # one registered later too
+        odd = None if takes is None else next((k for k in options if k not in takes), None)
         if odd is not None:
             which = f"its options: {', '.join(takes)}" if takes else "it takes no options"
             hint = "; objective, costs, time_limit and mip_gap are options of method 'ilp'" if method != "ilp" else ""
