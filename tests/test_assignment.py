@@ -201,3 +201,14 @@ def test_cli_render_and_export_say_who_does_each_step(capsys, tmp_path):
     rc, out, _ = run_cli(capsys, "export", "--format", "official", "--goal", "whipped cream", "--method", "ilp",
                          "--human-costs", h, "--max-human", "1")
     assert rc == 0 and out.startswith("# who does each step (foon_opt): 1 by the human")
+
+
+def test_limits_that_no_tree_meets_are_not_called_unreachable_by_reachability(capsys):
+    d = need_shared("foon", "course-2021-10")
+    rc, out, err = run_cli(capsys, "retrieve", "--data", d, "--goal", "macaroni", "--method", "ilp",
+                           "--human-costs", "human-costs-course.txt", "--max-human", "1", "--min-reliability", "0.2")
+    assert rc == 1 and "the solver proved these limits infeasible; the goal itself is reachable" in out
+    assert "forward reachability" not in out
+    rc, out, err = run_cli(capsys, "retrieve", "--data", d, "--goal", "macaroni", "--method", "ilp",
+                           "--human-costs", "human-costs-course.txt", "--avoid-motion", "cook")
+    assert rc == 2 and "--human-costs does not combine with a pattern (--with, --without, --avoid-motion" in err

@@ -491,3 +491,9 @@ def test_no_tree_has_no_size_in_json(capsys):
     res = json.loads(out)
     assert rc == 1 and res["status"] == "unreachable" and res["units"] == []
     assert res["n_units"] is None and res["reliability"] is None and res["total_inputs"] is None
+
+
+def test_a_misspelt_motion_to_avoid_gets_the_closest_motions(capsys):
+    for method in ("ilp", "h2"):
+        rc, out, err = run(capsys, "retrieve", "--goal", "tea cup", "--method", method, "--avoid-motion", "stirr")
+        assert rc == 2 and "motion 'stirr' to avoid: no unit of this FOON has it; closest: 'stir'" in err, err

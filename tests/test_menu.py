@@ -116,3 +116,25 @@ def test_one_time_limit_covers_the_whole_menu(monkeypatch):
     assert all(now + t <= end + 1e-3 for now, t, end in shares)
     alone = shares[:3]                                          # p, q and c (w cannot be made)
     assert all(now + t <= end - 4.0 + 1e-3 for now, t, end in alone)
+
+
+def test_the_most_dishes_is_not_claimed_when_the_next_count_is_not_settled(monkeypatch):
+    """A limit that stops the step for m + 1 dishes leaves m the best found, not the proved most
+    (a fresh-eyes run saw 'optimal: the most dishes within 40 units: 3' where 6 fit)."""
+    import foon_opt.analysis.menu as menu_module
+    from foon_opt.planning.solution import Solution
+    from foon_opt.retrieval.examples import tiny_context
+
+    ctx, goal = tiny_context()
+    settled = menu(ctx, [goal, 2], max_units=2)
+    assert settled.status is Status.OPTIMAL and settled.wanted == 2
+    real = menu_module._select
+
+    def stopped_after_one(ctx, dishes, m, *rest):
+        return real(ctx, dishes, m, *rest) if m == 1 else (Solution(Status.TIME_LIMIT_NO_TREE), [], [])
+
+    monkeypatch.setattr(menu_module, "_select", stopped_after_one)
+    cut = menu(ctx, [goal, 2], max_units=2)
+    assert cut.wanted == 1 and cut.status is Status.TIME_LIMIT and cut.tree.valid
+    assert "2 dishes: time_limit_no_tree, so 1 is not proved the most" in cut.message
+    assert "optimal" not in menu_text(cut).split("status", 1)[1].split(":")[0]

@@ -30,6 +30,14 @@ def test_cycle_named():
     assert not rep.valid and rep.problems[0].kind == "cycle" and set(rep.problems[0].units) == {0, 1}
 
 
+def test_a_cycle_is_named_beside_a_missing_item():
+    """beef stroganoff's H1 tree: a missing item elsewhere once hid the cycle of units 11 and 12."""
+    units = [U((k, a), "mix", (c,)), U((p,), "a", (q,)), U((q,), "b", (p,)), U((q, c), "c", (g,))]
+    rep = validate(units, [k], g)
+    assert not rep.valid and {x.kind for x in rep.problems} == {"missing", "cycle", "goal_not_made"}
+    assert set(next(x for x in rep.problems if x.kind == "cycle").units) == {1, 2}
+
+
 def test_own_output_never_satisfies_own_input():
     rep = validate([U((q, k), "stir", (q,)), U((q,), "cook", (g,))], [k], g)
     assert not rep.valid and rep.problems[0].kind == "needs_own_output"

@@ -135,8 +135,8 @@ def judge(units: Sequence[FunctionalUnit], needs: Sequence[Sequence[int]], outpu
                 else:
                     problems.append(Issue(IssueKind.NEEDS_OWN_OUTPUT, what + "only it makes itself", (i,),
                                           (obj(o),)))
-        blocked = any(p.kind in (IssueKind.MISSING, IssueKind.NEEDS_OWN_OUTPUT) for p in problems)
-        cycle = [] if blocked else find_cycle(waits)
+        # a cycle is its own reason, also beside a missing item or a unit that needs its own output
+        cycle = find_cycle(waits)
         if cycle:
             names = " -> ".join(f"{c + 1} ({units[c].motion})" for c in cycle + cycle[:1])
             problems.append(Issue(IssueKind.CYCLE, f"units wait on each other in a cycle: {names}", tuple(cycle)))

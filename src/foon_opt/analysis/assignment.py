@@ -45,7 +45,7 @@ from ..retrieval.extend import Extension
 from ..retrieval.ilp import claim, solution_stats
 from ..retrieval.meal import tree_lines
 from ..retrieval.result import Result, finish
-from ..retrieval.unreachable import unreachable_message
+from ..retrieval.unreachable import is_reachable, unreachable_message
 
 __all__ = ["HumanCosts", "AssignedResult", "assign", "assign_after", "human_pareto", "assignment_text"]
 
@@ -237,9 +237,11 @@ def assign(ctx: Context, goal: int, human: HumanCosts, *, max_human: int | None 
                        rows=_rows(tw, max_human, min_reliability))
     stats, timings = solution_stats(sol, objective)
     message = claim(sol, objective)
-    if sol.status is Status.UNREACHABLE:
-        message = (f"proved: no tree with {question} (the model is infeasible, or the goal unreachable: "
-                   f"{unreachable_message(ctx, goal)[1]})")
+    if sol.status is Status.UNREACHABLE and is_reachable(ctx, goal):
+        message = (f"proved: no tree with {question} (the solver proved these limits infeasible; the goal "
+                   "itself is reachable: loosen --max-human or --min-reliability)")
+    elif sol.status is Status.UNREACHABLE:
+        message = f"proved: no tree with {question}: {unreachable_message(ctx, goal)[1]}"
     res = tw.result(goal, sol, time.perf_counter() - t0, f"{question}: {message}", question, stats)
     res.timings = timings
     return res

@@ -254,6 +254,14 @@ def menu(ctx: Context, goal_ids: Sequence[int], dishes: int | None = None, max_u
         if sol.status is not Status.OPTIMAL:
             break                                     # the next M would rest on an unproved step
     m, sol, units, taken = best
+    unsettled = ""
+    if dishes is None and sol.status is Status.OPTIMAL and m < len(makeable):
+        # "the most dishes" is proved only when m + 1 dishes are proved not to fit
+        nxt = res.curve[-1]
+        if not (nxt[0] == m + 1 and nxt[2] == Status.UNREACHABLE.value):
+            limit = nxt[2] in (Status.TIME_LIMIT.value, Status.TIME_LIMIT_NO_TREE.value)
+            sol.status, sol.proof = (Status.TIME_LIMIT if limit else Status.FEASIBLE), ""
+            unsettled = f" ({m + 1} dishes: {nxt[2]}, so {m} is not proved the most)"
     res.seconds = time.perf_counter() - t0
     res.wanted = m if sol.status.has_tree else dishes
     res.status = sol.status
@@ -272,7 +280,7 @@ def menu(ctx: Context, goal_ids: Sequence[int], dishes: int | None = None, max_u
     what = (f"the best {m} dishes{budget}" if dishes is not None else
             f"the most dishes{budget}: {m}" + (f" ({m + 1} do not fit, proved)"
                                                  if m < len(makeable) and res.curve[-1][2] == "unreachable" else
-                                                 " (every makeable dish)" if m == len(makeable) else ""))
+                                                 " (every makeable dish)" if m == len(makeable) else unsettled))
     res.message = f"{what}; " + claim(sol, objective)
     res.tree = meal_finish(ctx, "menu", taken, sol.status, units, res.seconds, res.stats, res.message,
                            objective=objective, separate=[next(d.alone for d in table if d.goal_id == g)
@@ -295,8 +303,14 @@ def menu_text(res: MenuResult) -> str:
     lines = [f"menu      {len(res.makeable)} of {len(res.dishes)} dishes can be made; objective '{res.objective}'"
              + (f"; budget {res.max_units} units" if res.max_units is not None else ""), "dishes"]
     for d in res.dishes:
-        alone = (f"makeable, {d.alone.n_units} units alone" if d.alone is not None and d.alone.status.has_tree
-                 else "makeable" if d.makeable else "cannot be made (proved)")
+        if d.alone is not None and d.alone.status.has_tree:
+            # a value is "alone" only when proved; under a limit it is the best tree found, an upper bound
+            proved = d.alone.status is Status.OPTIMAL
+            n = d.alone.n_units
+            alone = (f"makeable, {n} unit{'s' if n != 1 else ''} alone"
+                     + ("" if proved else f" (the best found: {d.alone.status.value}, not proved)"))
+        else:
+            alone = "makeable" if d.makeable else "cannot be made (proved)"
         lines.append(f"  {'*' if d.chosen else ' '}{d.number:>2}. {d.goal.describe()[:100]}  {alone}")
     if len(res.curve) > 1:
         lines.append("joint optimum by number of dishes: " + ", ".join(

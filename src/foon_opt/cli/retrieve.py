@@ -70,8 +70,10 @@ def cmd_retrieve(args, console: Console) -> int:
                                     ("--human-costs", asks_human(args)), ("--substitutes", bool(args.substitutes)))
               if on]
     if len(beyond) > 1 or (beyond and (asks_variants(args) or args.all_goals or args.out_dir or args.k)):
-        raise InputError(f"{' and '.join(beyond) or beyond[0]} cannot be combined with each other, with a pattern, "
-                         "--all-goals, --out-dir or --k; ask one question at a time")
+        if len(beyond) > 1:
+            raise InputError(f"{' and '.join(beyond)} cannot be combined; ask one question at a time")
+        raise InputError(f"{beyond[0]} does not combine with a pattern (--with, --without, --avoid-motion, "
+                         "--patterns), --all-goals, --out-dir or --k; ask one question at a time")
     if beyond:
         from .beyond import cmd_assign, cmd_meal, cmd_substitutes
         return {"a meal": cmd_meal, "--human-costs": cmd_assign, "--substitutes": cmd_substitutes}[beyond[0]](

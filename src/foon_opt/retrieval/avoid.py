@@ -10,11 +10,13 @@ units whose objects map back to the full FOON by identity).
 """
 from __future__ import annotations
 
+import difflib
 from collections.abc import Iterable
 from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import InputError
 from ..foon import Foon
 from ..goals import GoalPattern
 from ..model import FunctionalUnit
@@ -133,6 +135,26 @@ class View:
         return [int(self.units[u]) for u in view_ids]
 
 
+def check_motions(avoid: Avoidance, foon: Foon) -> None:
+    """Every motion ``avoid`` names is a motion of ``foon``: a typo would forbid nothing and
+    answer another question. Raises :class:`~foon_opt.errors.InputError` with the closest motions.
+
+    >>> from foon_opt.retrieval.examples import tiny_context
+    >>> check_motions(Avoidance(motions={"crak"}), tiny_context()[0].foon)
+    Traceback (most recent call last):
+    ...
+    foon_opt.errors.InputError: motion 'crak' to avoid: no unit of this FOON has it; closest: 'crack'
+    """
+    if not avoid.motions:
+        return
+    known = {name for u in foon.units for name in (u.motion.strip().lower(), u.motion_name.lower())}
+    unknown = sorted(avoid.motions - known)
+    if unknown:
+        close = difflib.get_close_matches(unknown[0], sorted(known), n=3)
+        raise InputError(f"motion {unknown[0]!r} to avoid: no unit of this FOON has it"
+                         + (f"; closest: {', '.join(map(repr, close))}" if close else ""))
+
+
 def restricted_view(ctx: Context, avoid: Avoidance) -> View:
     """The context restricted to the units ``avoid`` allows (built once per context and avoidance).
 
@@ -142,6 +164,8 @@ def restricted_view(ctx: Context, avoid: Avoidance) -> View:
     >>> v.ctx.foon.n_units, v.units.tolist()
     (2, [1, 2])
     """
+    check_motions(avoid, ctx.foon)
+
     def build() -> View:
         ids = np.flatnonzero(avoid.allowed(ctx.foon))
         foon = Foon.from_units([ctx.foon.units[u] for u in ids], identity=ctx.foon.identity)
