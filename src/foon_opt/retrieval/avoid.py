@@ -138,6 +138,8 @@ class View:
 def check_motions(avoid: Avoidance, foon: Foon) -> None:
     """Every motion ``avoid`` names is a motion of ``foon``: a typo would forbid nothing and
     answer another question. Raises :class:`~foon_opt.errors.InputError` with the closest motions.
+    The command line checks what a user typed; the library lets a pattern avoid a motion a FOON
+    does not have (it forbids nothing there).
 
     >>> from foon_opt.retrieval.examples import tiny_context
     >>> check_motions(Avoidance(motions={"crak"}), tiny_context()[0].foon)
@@ -164,8 +166,6 @@ def restricted_view(ctx: Context, avoid: Avoidance) -> View:
     >>> v.ctx.foon.n_units, v.units.tolist()
     (2, [1, 2])
     """
-    check_motions(avoid, ctx.foon)
-
     def build() -> View:
         ids = np.flatnonzero(avoid.allowed(ctx.foon))
         foon = Foon.from_units([ctx.foon.units[u] for u in ids], identity=ctx.foon.identity)

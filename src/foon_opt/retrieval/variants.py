@@ -30,7 +30,7 @@ from ..planning.bounds import relevant_units
 from ..planning.limits import Limits
 from ..planning.plans import plan_cost
 from ..planning.status import Status
-from .avoid import Avoidance, check_motions, restricted_view
+from .avoid import Avoidance, restricted_view
 from .context import Context
 from .extend import Extension
 from .ilp import claim, objective_costs, solution_stats
@@ -197,7 +197,6 @@ def retrieve_variants(ctx: Context, what: GoalPattern | int | Sequence[int], met
     pattern, matches = _matches(ctx, what)
     avoid = Avoidance.of(pattern, avoid.motions if avoid else (), avoid.ingredients if avoid else ())
     objective_costs(ctx, objective, costs)          # a bad objective is bad input, whatever the method
-    check_motions(avoid, ctx.foon)
     n_forbidden = int(avoid.forbidden(ctx.foon).sum())
     extra = {"pattern": pattern, "avoid": avoid, "n_forbidden": n_forbidden}
     if not matches:
