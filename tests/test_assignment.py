@@ -212,3 +212,11 @@ def test_limits_that_no_tree_meets_are_not_called_unreachable_by_reachability(ca
     rc, out, err = run_cli(capsys, "retrieve", "--data", d, "--goal", "macaroni", "--method", "ilp",
                            "--human-costs", "human-costs-course.txt", "--avoid-motion", "cook")
     assert rc == 2 and "--human-costs does not combine with a pattern (--with, --without, --avoid-motion" in err
+
+
+def test_a_human_cost_for_a_motion_the_foon_lacks_is_a_warning(capsys, tmp_path):
+    costs = tmp_path / "hc.txt"
+    costs.write_text("*\t2\nstirr\t1\n")
+    rc, out, err = run_cli(capsys, "retrieve", "--goal", "tea cup", "--method", "ilp", "--human-costs", costs,
+                           "--max-human", "1")
+    assert rc == 0 and f"warning: {costs}: motion 'stirr' is not a motion of this FOON (closest: 'stir')" in err

@@ -27,6 +27,7 @@ expansion", ICRA 2018; D. Paulius et al., weighted FOON with a human in the loop
 """
 from __future__ import annotations
 
+import difflib
 import math
 import time
 from collections.abc import Mapping
@@ -83,6 +84,17 @@ class HumanCosts:
 
     def rate(self, unit: FunctionalUnit) -> float:
         return float(self.rates.get(unit.motion_name, self.rates.get("*", 1.0)))
+
+    def unknown_motions(self, motions) -> list[tuple[str, list[str]]]:
+        """The table's motions (not ``*``) that are not in ``motions``, each with the closest of
+        those: a typo's cost applies to nothing, and the default takes its place.
+
+        >>> HumanCosts({"*": 2.0, "slcie": 1.0}).unknown_motions(["slice", "pour"])
+        [('slcie', ['slice'])]
+        """
+        known = sorted(set(motions))
+        return [(m, difflib.get_close_matches(m, known, n=3)) for m in sorted(set(self.costs) | set(self.rates))
+                if m != "*" and m not in known]
 
 
 @dataclass(repr=False)

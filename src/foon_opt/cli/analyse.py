@@ -153,12 +153,10 @@ def cmd_pareto(args, console: Console) -> int:
 
 def print_human_front(args, ctx, gid: int) -> int:
     """``pareto --human FILE``: human cost against reliability, each point proved."""
-    from ..analysis.assignment import HumanCosts, assignment_text, human_pareto
-    from .common import limits
+    from ..analysis.assignment import assignment_text, human_pareto
+    from .common import human_costs, limits
 
-    from .common import data_file
-
-    points = human_pareto(ctx, gid, HumanCosts.read(data_file(args, args.human_costs)), limits=limits(args))
+    points = human_pareto(ctx, gid, human_costs(args, ctx), limits=limits(args))
     title = "Pareto front: human cost against reliability (tree and assignment chosen together)"
     if args.json:
         dump({"title": title, "results": [r.to_dict() for r in points]})

@@ -11,6 +11,7 @@ from .common import (
     data_file,
     dump,
     exit_code,
+    human_costs,
     limits,
     load,
     meal_goals,
@@ -105,7 +106,7 @@ def cmd_meal(args, console: Console) -> int:
 
 def cmd_assign(args, console: Console) -> int:
     """``retrieve --human-costs FILE [--max-human H] [--min-reliability R]``."""
-    from ..analysis.assignment import HumanCosts, assign, assignment_text
+    from ..analysis.assignment import assign, assignment_text
     from ..export import who_header
     from .common import chosen_goals
 
@@ -115,7 +116,7 @@ def cmd_assign(args, console: Console) -> int:
         console.note("note: every robot success rate is 1 (no profile), so a human step never adds reliability")
     (gid,) = chosen_goals(args, ws)
     ctx = ws.context()
-    res = assign(ctx, gid, HumanCosts.read(data_file(args, args.human_costs)), max_human=args.max_human,
+    res = assign(ctx, gid, human_costs(args, ctx), max_human=args.max_human,
                  min_reliability=args.min_reliability, limits=limits(args))
     _write_tree(args, console, ws, res, who_header([res.who(u) for u in res.unit_ids], res.units))
     recipe = _recipe(args, res, ctx)

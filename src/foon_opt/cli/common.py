@@ -197,12 +197,25 @@ def retrieve_one(args, ctx, gid: int):
     if not asks_human(args):
         from ..retrieval import retrieve
         return retrieve(ctx, gid, args.method, **method_options(args))
-    from ..analysis.assignment import HumanCosts, assign
+    from ..analysis.assignment import assign
 
     if args.method != "ilp":
         raise InputError("choosing the tree and who does each step is an exact model: use --method ilp")
-    return assign(ctx, gid, HumanCosts.read(data_file(args, args.human_costs)), max_human=args.max_human,
+    return assign(ctx, gid, human_costs(args, ctx), max_human=args.max_human,
                   min_reliability=args.min_reliability, limits=limits(args))
+
+
+def human_costs(args, ctx):
+    """``--human-costs FILE``, read; a motion of it that the FOON lacks gets a warning (its cost
+    would apply to nothing, and the default line's cost take its place)."""
+    from ..analysis.assignment import HumanCosts
+    from ..io.files import reader_warning
+
+    table = HumanCosts.read(data_file(args, args.human_costs))
+    for motion, close in table.unknown_motions(u.motion_name for u in ctx.foon.units):
+        reader_warning(f"{table.source}: motion {motion!r} is not a motion of this FOON"
+                       + (f" (closest: {', '.join(map(repr, close))})" if close else "") + "; its line applies to nothing")
+    return table
 
 
 def step_rates(res, ctx) -> tuple[list[float], list[str] | None]:
