@@ -497,3 +497,11 @@ def test_a_misspelt_motion_to_avoid_gets_the_closest_motions(capsys):
     for method in ("ilp", "h2"):
         rc, out, err = run(capsys, "retrieve", "--goal", "tea cup", "--method", method, "--avoid-motion", "stirr")
         assert rc == 2 and "motion 'stirr' to avoid: no unit of this FOON has it; closest: 'stir'" in err, err
+
+
+def test_quiet_and_times_work_before_the_subcommand_too(capsys):
+    mine = ["--foon", M["foon"], "--kitchen", M["kitchen"], "--goals", M["goals"]]    # no profile: a note
+    rc, out, err = run(capsys, "-q", "--times", "retrieve", "--goal", "tea cup", "--method", "h2", *mine)
+    assert rc == 0 and err == "" and _TIMING.search(out)
+    rc, out, err = run(capsys, "retrieve", "--goal", "tea cup", "--method", "h2", *mine)
+    assert rc == 0 and "note:" in err and not _TIMING.search(out)

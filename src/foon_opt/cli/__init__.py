@@ -30,6 +30,10 @@ def build_parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="foon-opt", description="Task-tree retrieval from FOON knowledge graphs: "
                                  "the paper's searches, a validator, and provably optimal trees.")
     ap.add_argument("--version", action="version", version=f"foon-opt {_version()}")
+    # -q and --times also before the subcommand (their own dests: a subcommand's defaults would
+    # overwrite a value set here)
+    ap.add_argument("-q", "--quiet", dest="quiet_first", action="store_true", help="nothing on stderr but errors")
+    ap.add_argument("--times", dest="times_first", action="store_true", help="print measured times")
     quiet = argparse.ArgumentParser(add_help=False)
     quiet.add_argument("-q", "--quiet", action="store_true", help="nothing on stderr but errors")
     quiet.add_argument("--times", action="store_true", help="print measured times (search ms, seconds in JSON "
@@ -139,8 +143,8 @@ def main(argv: list[str] | None = None) -> int:
     sys.stdout = out
     try:
         args = parse(build_parser(), argv)
-        console = Console(getattr(args, "quiet", False))
-        timing.show(getattr(args, "times", False))
+        console = Console(getattr(args, "quiet", False) or args.quiet_first)
+        timing.show(getattr(args, "times", False) or args.times_first)
         try:
             with reader_warnings(console.quirk):     # a tree file's warnings too, grouped and quiet-able
                 try:
