@@ -14,11 +14,11 @@ from pathlib import Path
 from ..errors import InputError
 from ..io.foonfile import read_parsed
 from ..model import FunctionalUnit, ObjectNode
-from ..timing import visible
 from ..retrieval import retrieve
 from ..retrieval.context import Context
 from ..retrieval.result import Status
 from ..semantics import Semantics
+from ..timing import visible
 from ..validate import validate
 
 DEFAULT_METHODS = ("iddfs", "iddfs-full", "h1", "h2", "ilp:units", "ilp:reliability")

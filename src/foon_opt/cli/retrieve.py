@@ -176,8 +176,7 @@ def print_alternatives(args, ctx, gid: int, console: Console) -> int:
         results = k_best(ctx, gid, args.k, args.objective, limits=limits(args),
                          costs=read_costs(args.costs) if args.costs else None)
         title = f"the {args.k} best distinct trees for '{args.objective}'"
-        proved = [r for r in results if r.status.value == "optimal"]
-        if len(results) < args.k and len(proved) == len(results):
+        if len(results) < args.k and all(r.status.value == "optimal" for r in results):
             # k_best stopped on the solver's infeasibility proof: no other minimal tree exists
             title += f" (only {len(results)} exist: no other minimal tree makes the goal)"
     if getattr(args, "output", None):
@@ -256,12 +255,11 @@ def cmd_batch(args, console: Console) -> int:
         statuses.append(res.status)
         if res.status.has_tree:
             write_atomic(out / name, format_tree(res.units, fmt))
-        goal = ws.foon.objects[gid]
+        goal, tree = ws.foon.objects[gid], res.status.has_tree
         rows.append({"goal": goal.describe(), "source": ws.foon.goal_files.get(goal) or None,
-                     "status": res.status.value, "valid": res.valid if res.status.has_tree else None,
-                     "n_units": res.n_units if res.status.has_tree else None,
-                     "reliability": res.reliability if res.status.has_tree else None,
-                     "seconds": round(res.seconds, 6), "tree": name if res.status.has_tree else None})
+                     "status": res.status.value, "valid": res.valid if tree else None,
+                     "n_units": res.n_units if tree else None, "reliability": res.reliability if tree else None,
+                     "seconds": round(res.seconds, 6), "tree": name if tree else None})
         progress.step(name)
     write_atomic(out / "summary.json", json.dumps(without_times(rows), indent=2) + "\n")
     buf = io.StringIO()

@@ -88,7 +88,7 @@ class Avoidance:
 
         The motion is compared as written and without the ``*`` of folded additions, so
         avoiding ``pour`` also avoids ``pour*``."""
-        if self.motions and ({unit.motion.strip().lower(), unit.motion_name.lower()} & self.motions):
+        if self.motions and (motion_names(unit) & self.motions):
             return f"motion {unit.motion_name.lower()}"
         if self.ingredients:
             for o in (*unit.inputs, *unit.outputs):
@@ -135,6 +135,11 @@ class View:
         return [int(self.units[u]) for u in view_ids]
 
 
+def motion_names(unit: FunctionalUnit) -> set[str]:
+    """The names an avoided motion matches: as written, and without the ``*`` of folded additions."""
+    return {unit.motion.strip().lower(), unit.motion_name.lower()}
+
+
 def check_motions(avoid: Avoidance, foon: Foon) -> None:
     """Every motion ``avoid`` names is a motion of ``foon``: a typo would forbid nothing and
     answer another question. Raises :class:`~foon_opt.errors.InputError` with the closest motions.
@@ -149,7 +154,7 @@ def check_motions(avoid: Avoidance, foon: Foon) -> None:
     """
     if not avoid.motions:
         return
-    known = {name for u in foon.units for name in (u.motion.strip().lower(), u.motion_name.lower())}
+    known = set().union(*map(motion_names, foon.units))
     unknown = sorted(avoid.motions - known)
     if unknown:
         close = difflib.get_close_matches(unknown[0], sorted(known), n=3)
