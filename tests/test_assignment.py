@@ -197,7 +197,7 @@ def test_cli_render_and_export_say_who_does_each_step(capsys, tmp_path):
     h.write_text("*\t1\n")
     rc, out, _ = run_cli(capsys, "render", "--goal", "whipped cream", "--method", "ilp", "--human-costs", h,
                          "--max-human", "1")
-    assert rc == 0 and "(human)" in out and "steps by the human" in out
+    assert rc == 0 and "(human)" in out and "; 1 step by the human" in out    # one human step: not "1 steps"
     rc, out, _ = run_cli(capsys, "export", "--format", "official", "--goal", "whipped cream", "--method", "ilp",
                          "--human-costs", h, "--max-human", "1")
     assert rc == 0 and out.startswith("# who does each step (foon_opt): 1 by the human")

@@ -184,11 +184,17 @@ def test_a_kitchen_of_labels_the_foon_lacks_is_named_with_close_matches(capsys, 
     kitchen.write_text('["tea bag", "kettel", "faucet"]')
     rc, out, err = run(capsys, "retrieve", "--data", "models", "--kitchen", kitchen, "--goal", "tea cup")
     assert rc == 1 and "status    unreachable" in out
+    # a label close to a FOON label, or a FOON label without the states of any of its objects: a warning
+    warning = next(line for line in err.splitlines() if line.startswith("warning:"))
+    assert warning.startswith(f"warning: {kitchen}: 3 of 3 kitchen items match no object of this FOON"), warning
+    assert "'kettel' (closest: 'kettle (empty)')" in warning and "'faucet' (closest: 'faucet (" in warning
+    # a label far from every FOON label: a note with the closest labels
+    kitchen.write_text('["tea bag", "rooibos"]')
+    rc, out, err = run(capsys, "retrieve", "--data", "models", "--kitchen", kitchen, "--goal", "tea cup")
     note = next(line for line in err.splitlines() if line.startswith("note: kitchen:"))
-    assert note.startswith("note: kitchen: 1 of 3 items name no object of this FOON and cannot be used: "
-                           "'kettel' (closest: 'kettle'"), note
+    assert note.startswith("note: kitchen: 1 of 2 items name no object of this FOON and cannot be used: 'rooibos'"), note
     rc, _, err = run(capsys, "retrieve", "--data", "models", "--goal", "tea cup")
-    assert rc == 0 and "note: kitchen:" not in err       # the embedded kitchen names FOON objects only
+    assert rc == 0 and "note: kitchen:" not in err and "warning" not in err  # the embedded kitchen: FOON objects only
 
 
 def test_retrieve_bare_kitchen_json(capsys, tmp_path):

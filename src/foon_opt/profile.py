@@ -47,11 +47,18 @@ class Profile:
             return min(over)
         if motion in self.rates:
             return self.rates[motion]
+        return self.fallback
+
+    @property
+    def fallback(self) -> float:
+        """The rate of a motion not in ``rates``: ``default``, else the lowest rate given
+        (a profile never makes an unlisted motion look safer than a listed one), else 1."""
         if self.default is not None:
             return self.default
         return min(self.rates.values()) if self.rates else 1.0
 
     def missing(self, motions) -> list[str]:
+        """The ``motions`` without a rate of their own (they get :attr:`fallback`), sorted."""
         return sorted(m for m in set(motions) if m not in self.rates)
 
     def cost(self, unit: FunctionalUnit) -> float:

@@ -14,7 +14,6 @@ data), and :attr:`Workspace.notes` says what was assumed.
 """
 from __future__ import annotations
 
-import difflib
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -335,40 +334,14 @@ def load(data: str | Path | None = None, *, foon=None, kitchen=None, goals=None,
                       quirks=quirks, warn=warn, cache=cache)
 
 
-def unmatched_kitchen_notes(foon: Foon, kitchen: Iterable[ObjectNode], shown: int = 5) -> list[str]:
-    """A note naming the kitchen items whose label no object of ``foon`` has (with the closest
-    labels): such an item can never be used, and a typo in a kitchen of one's own otherwise
-    shows only as an unreachable goal.
-
-    >>> f = Foon.from_units([FunctionalUnit((ObjectNode.make("bread", ["whole"]),), "slice",
-    ...                                     (ObjectNode.make("bread", ["sliced"]),))])
-    >>> unmatched_kitchen_notes(f, [ObjectNode.make("bread whole"), ObjectNode.make("bread", ["whole"])])
-    ["kitchen: 1 of 2 items name no object of this FOON and cannot be used: 'bread whole' (closest: 'bread')"]
-    """
-    items = list(kitchen)
-    if not foon.n_units or not items:
-        return []
-    labels = {o.label for o in foon.objects}
-    # only the missing items are sorted and matched: both cost milliseconds on a 1,174-item kitchen
-    missing = sorted((o for o in items if o.label not in labels), key=lambda o: o.describe())
-    if not missing:
-        return []
-    known = sorted(labels)
-    named = []
-    for o in missing[:shown]:
-        close = difflib.get_close_matches(o.label, known, n=2, cutoff=0.6)
-        named.append(repr(o.describe()) + (f" (closest: {', '.join(map(repr, close))})" if close else ""))
-    more = f", and {len(missing) - shown} more" if len(missing) > shown else ""
-    return [f"kitchen: {len(missing)} of {len(items)} items name no object of this FOON and cannot be used: "
-            + ", ".join(named) + more]
-
-
 def load_files(files: DataFiles, *, semantics: Semantics | str = Semantics.COURSE, identity: str | None = None,
                quirks: bool = False, warn: Callable[[str], None] | None = None, need_kitchen: bool = True,
                need_foon: bool = True, fmt: str = "auto", cache: bool = False) -> Workspace:
     """Read the parts :class:`DataFiles` names into a :class:`Workspace` (``fmt`` forces the FOON
     format; without ``need_kitchen`` a missing kitchen is an empty one; without ``need_foon`` a
     missing FOON is an empty one, for judging a tree file on its own; ``cache``: see :func:`load`)."""
+    from .datachecks import kitchen_mismatches, unrated_motions
+    from .io.files import reader_warning, source_name
     from .io.foonfile import read_foon
     from .io.kitchen import read_goals, read_kitchen
     from .io.profile import read_profile, read_utensils
@@ -384,7 +357,10 @@ def load_files(files: DataFiles, *, semantics: Semantics | str = Semantics.COURS
         notes.append(f"kitchen: the official default rule ({len(kitchen)} objects no unit makes or in raw states)")
     elif files.kitchen is not None:
         kitchen = frozenset(read_kitchen(files.kitchen))
-        notes += unmatched_kitchen_notes(foon, kitchen)
+        typos, unused = kitchen_mismatches(foon, kitchen, source_name(files.kitchen))
+        for w in typos:
+            (warn or reader_warning)(w)
+        notes += unused
     elif foon.identity == "official" and foon.n_units and need_kitchen:
         kitchen = foon.official_kitchen()
         notes.append(f"no kitchen given: the official default rule on this official FOON ({len(kitchen)} objects)")
@@ -397,6 +373,8 @@ def load_files(files: DataFiles, *, semantics: Semantics | str = Semantics.COURS
     profile = read_profile(files.profile) if files.profile is not None else None
     if profile is None and need_foon:
         notes.append("no robot profile: every success rate is 1 (give --profile motion.txt)")
+    elif profile is not None and (unrated := unrated_motions(foon, profile)):
+        (warn or reader_warning)(unrated)
     utensils = read_utensils(files.utensils) if files.utensils is not None else frozenset()
     if files.utensils is None and Semantics.parse(semantics) is Semantics.COURSE and files.origin != "models":
         notes.append("no utensils list: the course utensil convention pairs no objects (give --utensils utensils.txt)")

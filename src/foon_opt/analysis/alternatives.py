@@ -59,6 +59,7 @@ from ..planning.status import Status
 from ..retrieval.context import Context
 from ..retrieval.ilp import claim, objective_costs, retrieve_ilp, solution_stats
 from ..retrieval.result import Result, finish
+from ..wording import counted
 
 __all__ = ["k_best", "pareto", "minimal_subtree"]
 
@@ -241,18 +242,18 @@ def pareto(ctx: Context, goal: int, time_limit: float | None = None, *, mip_gap:
             # last point and it is unexplored: a time limit, said as such
             out.append(finish(ctx, "pareto", goal, Status.TIME_LIMIT, list(safest.units),
                               time.perf_counter() - t_pt, {**extra, "max_units": n_max, "objective_value": r_star},
-                              message=f"time limit at {n} units: this is the proved most reliable tree, but "
+                              message=f"time limit at {counted(n, 'unit')}: this is the proved most reliable tree, but "
                                       "points between it and the previous one may be missing; raise the time limit"))
             break
         sol = q.solve(c_rel, rows=[(q.model.units_row(q.model.units), float(n))])
         if not sol.status.has_tree:
-            out.append(_failed(ctx, goal, "pareto", sol, f"at most {n} units", extra))
+            out.append(_failed(ctx, goal, "pareto", sol, f"at most {counted(n, 'unit')}", extra))
             break
         plan = minimal_subtree(q.problem, sol.units, c_rel + 1e-3 * c_units)
         value = plan_cost(c_rel, plan)
         if value < prev - tol:
-            text = (f"most reliable tree with at most {n} units (proved); Pareto point {len(out) + 1}"
-                    if sol.status is Status.OPTIMAL else f"at most {n} units: {claim(sol, 'reliability')}")
+            text = (f"most reliable tree with at most {counted(n, 'unit')} (proved); Pareto point {len(out) + 1}"
+                    if sol.status is Status.OPTIMAL else f"at most {counted(n, 'unit')}: {claim(sol, 'reliability')}")
             stats, timings = solution_stats(sol, "reliability")
             stats.update(extra, objective_value=value, reliability_optimum=r_star)
             r = finish(ctx, "pareto", goal, sol.status, plan, time.perf_counter() - t_pt, stats, message=text)

@@ -47,6 +47,7 @@ from ..retrieval.ilp import claim, solution_stats
 from ..retrieval.meal import tree_lines
 from ..retrieval.result import Result, finish
 from ..retrieval.unreachable import is_reachable, unreachable_message
+from ..wording import counted
 
 __all__ = ["HumanCosts", "AssignedResult", "assign", "assign_after", "human_pareto", "assignment_text"]
 
@@ -118,7 +119,7 @@ class AssignedResult(Result):
         return self.assignment.get(unit_id, "robot")
 
     def __repr__(self) -> str:
-        tree = (f", {self.n_units} units ({self.human_steps} human), reliability {self.reliability:.3g}, "
+        tree = (f", {counted(self.n_units, 'unit')} ({self.human_steps} human), reliability {self.reliability:.3g}, "
                 f"human cost {self.human_cost:g}") if self.status.has_tree else ""
         return f"<AssignedResult {self.goal.label[:40]!r}: {self.status.value}{tree}>"
 

@@ -48,6 +48,7 @@ from ..retrieval.ilp import claim, objective_costs, retrieve_ilp, solution_stats
 from ..retrieval.meal import MealResult, meal_finish
 from ..retrieval.result import Result
 from ..retrieval.unreachable import is_reachable
+from ..wording import counted
 
 __all__ = ["Dish", "MenuResult", "menu", "menu_text"]
 
@@ -101,7 +102,8 @@ class MenuResult:
 
     def __repr__(self) -> str:
         return (f"<MenuResult {self.status.value}: {len(self.chosen)} of {len(self.makeable)} makeable dishes"
-                + (f", {self.tree.n_units} units" if self.tree is not None and self.tree.status.has_tree else "")
+                + (f", {counted(self.tree.n_units, 'unit')}" if self.tree is not None and self.tree.status.has_tree
+                   else "")
                 + ">")
 
     def __str__(self) -> str:
@@ -269,15 +271,16 @@ def menu(ctx: Context, goal_ids: Sequence[int], dishes: int | None = None, max_u
     res.stats = {k: v for k, v in stats.items() if v is not None}
     if not sol.status.has_tree:
         if sol.status is Status.UNREACHABLE:
-            res.message = (f"proved: no {m} dishes can be made with at most {max_units} units (the model is "
-                           "infeasible)" if max_units is not None else f"proved: no {m} dishes can be made together")
+            res.message = (f"proved: no {counted(m, 'dish', 'dishes')} can be made with at most "
+                           f"{counted(max_units, 'unit')} (the model is infeasible)" if max_units is not None else
+                           f"proved: no {counted(m, 'dish', 'dishes')} can be made together")
         else:
             res.message = claim(sol, objective)
         return res
     for d in table:
         d.chosen = d.goal_id in taken
-    budget = f" within {max_units} units" if max_units is not None else ""
-    what = (f"the best {m} dishes{budget}" if dishes is not None else
+    budget = f" within {counted(max_units, 'unit')}" if max_units is not None else ""
+    what = (f"the best {counted(m, 'dish', 'dishes')}{budget}" if dishes is not None else
             f"the most dishes{budget}: {m}" + (f" ({m + 1} do not fit, proved)"
                                                  if m < len(makeable) and res.curve[-1][2] == "unreachable" else
                                                  " (every makeable dish)" if m == len(makeable) else unsettled))
@@ -301,13 +304,13 @@ def menu_text(res: MenuResult) -> str:
         1. egg (scrambled; in [bowl])  makeable, 2 units alone
     """
     lines = [f"menu      {len(res.makeable)} of {len(res.dishes)} dishes can be made; objective '{res.objective}'"
-             + (f"; budget {res.max_units} units" if res.max_units is not None else ""), "dishes"]
+             + (f"; budget {counted(res.max_units, 'unit')}" if res.max_units is not None else ""), "dishes"]
     for d in res.dishes:
         if d.alone is not None and d.alone.status.has_tree:
             # a value is "alone" only when proved; under a limit it is the best tree found, an upper bound
             proved = d.alone.status is Status.OPTIMAL
             n = d.alone.n_units
-            alone = (f"makeable, {n} unit{'s' if n != 1 else ''} alone"
+            alone = (f"makeable, {counted(n, 'unit')} alone"
                      + ("" if proved else f" (the best found: {d.alone.status.value}, not proved)"))
         else:
             alone = "makeable" if d.makeable else "cannot be made (proved)"
@@ -318,6 +321,7 @@ def menu_text(res: MenuResult) -> str:
             for m, v, s in res.curve))
     lines.append(f"status    {res.status.value}: {res.message}")
     if res.tree is not None:
-        lines.append(f"chosen    {', '.join(d.goal.label for d in res.chosen)}: {res.tree.n_units} units together "
+        lines.append(f"chosen    {', '.join(d.goal.label for d in res.chosen)}: "
+                     f"{counted(res.tree.n_units, 'unit')} together "
                      f"(alone {sum(d.alone.n_units for d in res.chosen)}), reliability {res.tree.reliability:.4g}")
     return "\n".join(lines)

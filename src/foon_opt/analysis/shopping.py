@@ -46,6 +46,7 @@ from ..retrieval.extend import Extension
 from ..retrieval.ilp import claim
 from ..retrieval.result import Result, Status, finish
 from ..validate import ValidationReport, validate
+from ..wording import counted
 
 __all__ = ["BUYABLE", "ShoppingResult", "buy_costs", "buyable_objects", "shopping_list"]
 
@@ -379,7 +380,7 @@ def shopping_list(ctx: Context, goal: int, costs: Mapping[str, float] | None = N
                       message=said)
     if not bought:
         res.message = (f"nothing to buy: {goal_obj.describe()} can be made from the kitchen "
-                       f"with {len(tree_ids)} units" + (" (fewest units, proved)."
+                       f"with {counted(len(tree_ids), 'unit')}" + (" (fewest units, proved)."
                                                       if status is Status.OPTIMAL else "."))
     else:
         res.message = (f"buy {len(bought)} object(s) for {res.total_cost:g}: "

@@ -6,6 +6,7 @@ import sys
 from pathlib import Path
 
 from ..errors import InputError
+from ..wording import counted
 from .common import Console, add_data, add_limits, chosen_goals, dump, exit_code, load
 from .common import add_variants, asks_variants, chosen_variants
 
@@ -81,7 +82,8 @@ def cmd_compare(args, console: Console) -> int:
         if ws.goals is not None:
             missing = [g.describe() for g in ws.goals if g.with_identity(ws.foon.identity) not in ws.foon.object_id]
             if missing:
-                console.note(f"warning: {len(missing)} goals are not objects of this FOON: {'; '.join(missing[:5])}")
+                are = "is not an object" if len(missing) == 1 else "are not objects"
+                console.note(f"warning: {counted(len(missing), 'goal')} {are} of this FOON: {'; '.join(missing[:5])}")
         if not chosen:
             raise InputError("compare needs --goal LABEL, --goals FILE or a FOON that marks its goals")
     trees: dict[str, dict[str, Path]] = {}

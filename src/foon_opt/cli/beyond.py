@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 from ..errors import InputError
+from ..wording import counted
 from .common import (
     Console,
     add_data,
@@ -65,7 +66,7 @@ def _write_tree(args, console: Console, ws, res, header: str = "") -> None:
     fmt = tree_format(args, ws.foon)
     text = format_tree(res.units, fmt)
     write_atomic(args.output, (header if fmt != "json" else "") + text)
-    console.note(f"wrote {len(res.units)} units to {args.output}")
+    console.note(f"wrote {counted(len(res.units), 'unit')} to {args.output}")
 
 
 def _print(args, res, text, recipe) -> int:

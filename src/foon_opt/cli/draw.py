@@ -7,6 +7,7 @@ from pathlib import Path
 
 from ..errors import InputError
 from ..io.files import make_folder
+from ..wording import counted
 from .common import (
     EXIT_NO_GRAPHVIZ,
     EXIT_OK,
@@ -100,8 +101,8 @@ def _picture(graph, path, console: Console) -> tuple[int, dict]:
     c = graph.counts()
     if outcome.message:
         console.note(f"warning: {outcome.message}")
-    tools = f", {c['tools']} tool use{'s' if c['tools'] != 1 else ''}" if c["tools"] else ""
-    console.note(f"wrote {outcome.path} ({c['motions']} motions, {c['objects']} objects{tools})")
+    tools = f", {counted(c['tools'], 'tool use')}" if c["tools"] else ""
+    console.note(f"wrote {outcome.path} ({counted(c['motions'], 'motion')}, {counted(c['objects'], 'object')}{tools})")
     report = {"written": str(outcome.path), "format": outcome.format, "complete": outcome.complete,
               "message": outcome.message, "counts": c}
     return (EXIT_OK if outcome.complete else EXIT_NO_GRAPHVIZ), report
@@ -166,7 +167,7 @@ def _render_all(args, console: Console) -> int:
             if not outcome.complete:
                 console.note(f"warning: {outcome.message}")
                 return EXIT_NO_GRAPHVIZ
-    console.note(f"wrote {sum(s.has_tree for s in statuses)} pictures to {out}")
+    console.note(f"wrote {counted(sum(s.has_tree for s in statuses), 'picture')} to {out}")
     return worst_exit(statuses)
 
 
@@ -193,7 +194,7 @@ def _render_tree(args, console: Console) -> int:
             note = "drawn in file order"
             console.note(f"warning: the tree cannot run under {args.semantics}: {rep.reason}")
     rates = None if ws.profile.uniform else [ws.profile.rate(u) for u in units]
-    title = f"{Path(args.tree).name}: {len(units)} units" + (f" ({note})" if note else "")
+    title = f"{Path(args.tree).name}: {counted(len(units), 'unit')}" + (f" ({note})" if note else "")
     g = tree_graph(units, goal=goal, rates=rates, title=title, rankdir=args.rankdir or "TB",
                    available=available_objects(units, ws.kitchen, args.semantics, ws.utensils), report=rep,
                    layout=args.layout)
@@ -222,7 +223,7 @@ def _render_around(args, console: Console) -> int:
     g, hood = neighbourhood_graph(foon, [foon.object_id[o] for o in objs], args.levels, rates,
                                   args.max_units, args.rankdir, args.layout)
     if hood.truncated:
-        console.note(f"warning: drew {len(hood.unit_ids)} units; {hood.summary(foon)}")
+        console.note(f"warning: drew {counted(len(hood.unit_ids), 'unit')}; {hood.summary(foon)}")
     code, rep = _picture(g, args.output, console)
     if args.json and args.output:
         dump({"around": label, "centres": len(hood.centres), "units": len(hood.unit_ids),
@@ -258,13 +259,13 @@ def cmd_export(args, console: Console) -> int:
                 # pddl: a folder per goal (domain.pddl, problem.pddl); else NAME.suffix in the folder
                 target = f"{out / name}/" if args.to == "pddl" else out
                 written += write_export(texts, args.to, target, name)
-        console.note(f"wrote {len(written)} files to {out}")
+        console.note(f"wrote {counted(len(written), 'file')} to {out}")
         if args.json:
             dump({"format": args.to, "written": [str(w) for w in written]})
         return worst_exit(statuses)
     goal = ws.goal_id(args.goal, args.state, args.container) if args.goal else None
     unit_ids = None
-    what = f"the whole FOON ({foon.n_units} units)"
+    what = f"the whole FOON ({counted(foon.n_units, 'unit')})"
     who = None
     if args.method:
         res = retrieve_one(args, ctx, goal)
@@ -272,11 +273,11 @@ def cmd_export(args, console: Console) -> int:
             console.note(result_text(res))
             return exit_code(res.status)
         unit_ids = res.unit_ids
-        what = f"the {res.method} tree ({res.n_units} units, {res.status.value})"
+        what = f"the {res.method} tree ({counted(res.n_units, 'unit')}, {res.status.value})"
         rates, who = step_rates(res, ctx)
     elif args.prune:
         unit_ids = relevant_unit_ids(ctx, goal)
-        what = f"the {len(unit_ids)} units relevant to the goal"
+        what = f"the {counted(len(unit_ids), 'unit')} relevant to the goal"
     if who is None:
         rates = [ctx.rates[u] for u in (unit_ids if unit_ids is not None else range(foon.n_units))]
     texts = export_texts(args.to, foon, unit_ids, ctx, goal, rates, who)

@@ -6,6 +6,7 @@ import re
 from pathlib import Path
 
 from ..errors import InputError
+from ..wording import counted
 from .common import (
     TREE_FORMATS,
     Console,
@@ -105,7 +106,7 @@ def cmd_retrieve(args, console: Console) -> int:
         recipe = result_recipe(res, ctx)
     if args.output and res.status.has_tree:
         write_atomic(args.output, format_tree(res.units, tree_format(args, ws.foon)))
-        console.note(f"wrote {len(res.units)} units to {args.output}")
+        console.note(f"wrote {counted(len(res.units), 'unit')} to {args.output}")
     elif args.output:
         console.note(f"no tree, so {args.output} was not written")
     shopping = None
@@ -149,7 +150,7 @@ def cmd_variants(args, console: Console) -> int:
         recipes = [result_recipe(r, ctx) if r.status.has_tree else None for r in results]
     if args.output and results[0].status.has_tree:
         write_atomic(args.output, format_tree(results[0].units, tree_format(args, ws.foon)))
-        console.note(f"wrote {len(results[0].units)} units to {args.output}")
+        console.note(f"wrote {counted(len(results[0].units), 'unit')} to {args.output}")
     elif args.output:
         console.note(f"no tree, so {args.output} was not written")
     if args.json:
@@ -198,7 +199,7 @@ def write_numbered(args, foon, results, console: Console) -> None:
     for rank, r in enumerate(trees, 1):
         path = out.with_name(f"{out.stem}-{rank}{out.suffix}")
         write_atomic(path, format_tree(r.units, fmt))
-        console.note(f"wrote tree {rank} ({len(r.units)} units) to {path}")
+        console.note(f"wrote tree {rank} ({counted(len(r.units), 'unit')}) to {path}")
     if not trees:
         console.note(f"no tree, so {out} was not written")
 

@@ -19,6 +19,7 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 
 from ..errors import InputError
+from ..wording import counted
 from .render import Graph, draw_units
 
 MAX_UNITS = 12           # units drawn around an object by default (about a screen's worth)
@@ -38,9 +39,9 @@ class Neighbourhood:
             return ""
         parts = [f"{n} through {foon.objects[o].describe()}" for o, n in self.left_out[:shown]]
         if len(self.left_out) > shown:
-            parts.append(f"{sum(n for _, n in self.left_out[shown:])} through {len(self.left_out) - shown} other objects")
-        s = "s" if self.levels != 1 else ""
-        return (f"{self.truncated} more unit{'s' if self.truncated != 1 else ''} within {self.levels} level{s} "
+            rest = counted(len(self.left_out) - shown, "other object")
+            parts.append(f"{sum(n for _, n in self.left_out[shown:])} through {rest}")
+        return (f"{counted(self.truncated, 'more unit')} within {counted(self.levels, 'level')} "
                 f"left out ({', '.join(parts)}); raise --max-units to draw them")
 
 
@@ -98,7 +99,7 @@ def neighbourhood_graph(foon, centres: Iterable[int], levels: int = 1, rates: Se
     names = ", ".join(foon.objects[c].describe() for c in hood.centres[:3])
     if len(hood.centres) > 3:
         names += f" and {len(hood.centres) - 3} more"
-    title = f"around {names}: {len(units)} units, {levels} level{'s' if levels != 1 else ''}"
+    title = f"around {names}: {counted(len(units), 'unit')}, {counted(levels, 'level')}"
     legend = ("yellow: centre · red: motion (FOON unit number, success rate) · blue: made by a drawn unit · "
               "green: made by none · dashed: tool · pale: used by none")
     caption = "\n".join(filter(None, [title, hood.summary(foon), legend]))

@@ -11,6 +11,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from ..wording import counted
+
 # (what the dish is called, its label in models/goals.json)
 DISHES = (("sweetened tea", "tea cup"), ("whipped cream", "whipped cream"))
 BEST_RULE = "runs under both semantics, then most reliable, then fewest units, then proved optimal"
@@ -98,8 +100,8 @@ def run_demo(out_dir: str | Path, fmt: str = "svg", semantics: str = "course") -
         dish.best = _best(dish.runs)
         if dish.best is not None:
             res = dish.best.result
-            title = (f"{name}: best of {len(dish.runs)} runs = {dish.best.method}, {res.n_units} units, "
-                     f"reliability {res.reliability:.3f}")
+            title = (f"{name}: best of {counted(len(dish.runs), 'run')} = {dish.best.method}, "
+                     f"{counted(res.n_units, 'unit')}, reliability {res.reliability:.3f}")
             g = result_graph(res, ctx, title)
             dish.picture = g.write(out_dir / f"{name.replace(' ', '-')}.{fmt}")
             dish.recipe = result_recipe(res, ctx)

@@ -34,6 +34,7 @@ from pathlib import Path
 from ..errors import InputError
 from ..model import FunctionalUnit, ObjectNode
 from ..semantics import Rules
+from ..wording import counted
 from .dottext import clip, visible
 from .layout import (
     COLOURS,
@@ -142,8 +143,8 @@ class Graph:
     def __repr__(self) -> str:
         c = self.counts()
         head = clip(self.caption.split("\n", 1)[0], 80) if self.caption and not self.caption.startswith("green") else ""
-        return (f"<Graph: {c['motions']} motions, {c['objects']} objects, {'panels' if self.panels() else 'plain'} "
-                f"layout" + (f": {head}" if head else "") + ">")
+        return (f"<Graph: {counted(c['motions'], 'motion')}, {counted(c['objects'], 'object')}, "
+                f"{'panels' if self.panels() else 'plain'} layout" + (f": {head}" if head else "") + ">")
 
     def write(self, path: str | Path) -> RenderOutcome:
         """Save as ``path`` says (.svg, .png, .pdf or .dot); see :func:`write_picture`."""
@@ -353,10 +354,10 @@ def result_graph(res, ctx, title: str | None = None, rankdir: str = "TB", layout
 
     if title is None:
         runs = ", ".join(f"{k} {'yes' if v.valid else 'no'}" for k, v in res.validity.items())
-        title = (f"{res.goal.label}: {res.method}, {res.n_units} units, reliability {res.reliability:.3g} "
+        title = (f"{res.goal.label}: {res.method}, {counted(res.n_units, 'unit')}, reliability {res.reliability:.3g} "
                  f"({res.semantics.value} semantics; runs under {runs})")
         if notes and "human" in notes:
-            title += f"; {list(notes).count('human')} steps by the human"
+            title += f"; {counted(list(notes).count('human'), 'step')} by the human"
     report = None if res.valid else validate(res.units, ctx.kitchen, res.goal, res.semantics, ctx.utensils)
     rates = [ctx.rates[u] for u in res.unit_ids] if rates is None else list(rates)
     return tree_graph(res.units, goal=res.goal, rates=rates, title=title, rankdir=rankdir,

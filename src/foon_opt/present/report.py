@@ -8,13 +8,14 @@ from collections.abc import Sequence
 
 from ..retrieval.result import Result, result_text
 from ..timing import shown
+from ..wording import counted
 
 __all__ = ["result_text", "validation_text", "info_text", "shopping_line", "alternatives_text", "batch_text"]
 
 
 def validation_text(tree: str, units, goal, reports: dict, main) -> str:
     """``validate``'s report: the verdict under each semantics, then the execution order."""
-    lines = [f"tree      {tree} ({len(units)} units)", f"goal      {goal.describe()}"]
+    lines = [f"tree      {tree} ({counted(len(units), 'unit')})", f"goal      {goal.describe()}"]
     for s, r in reports.items():
         mark = "*" if r is main else " "
         verdict = "CAN RUN" if r.valid else "CANNOT RUN"
@@ -39,7 +40,7 @@ def shopping_line(shop) -> str:
     """One line after an unreachable retrieval: what to buy, or why buying cannot help."""
     if shop.status.has_tree and shop.purchases:
         items = "; ".join(o.describe() for o in shop.purchases)
-        return f"to make it reachable, buy: {items} (then {len(shop.units)} units; see foon-opt explain)"
+        return f"to make it reachable, buy: {items} (then {counted(len(shop.units), 'unit')}; see foon-opt explain)"
     return f"buying cannot help: {shop.message}"
 
 

@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 
 from ..model import FunctionalUnit, ObjectNode
 from ..semantics import Rules, Semantics
+from ..wording import counted
 
 # Destinations one puts things *onto* rather than *into* (matched on the label's last word).
 _SURFACES = {"board", "plate", "saucer", "stove", "table", "counter", "countertop", "tray", "sheet", "rack",
@@ -152,16 +153,17 @@ class Recipe:
 
     def __repr__(self) -> str:
         goal = self.goal.label if self.goal is not None else "a tree"
-        return f"<Recipe for {goal[:60]!r}: {len(self.steps)} steps, {len(self.kitchen_items)} kitchen items>"
+        return (f"<Recipe for {goal[:60]!r}: {counted(len(self.steps), 'step')}, "
+                f"{counted(len(self.kitchen_items), 'kitchen item')}>")
 
     def lines(self) -> list[str]:
         out = []
         if self.title or self.goal is not None:
             what = self.title or self.goal.describe()
-            out.append(f"To make {what} ({len(self.steps)} steps, {self.semantics.value} semantics)")
+            out.append(f"To make {what} ({counted(len(self.steps), 'step')}, {self.semantics.value} semantics)")
         if self.who:
             n = sum(w == "human" for w in self.who)
-            out.append(f"Shared work: {n} step{'s' if n != 1 else ''} by the human, {len(self.who) - n} by the robot")
+            out.append(f"Shared work: {counted(n, 'step')} by the human, {len(self.who) - n} by the robot")
         out.append("From the kitchen:" if self.kitchen_items else "From the kitchen: nothing")
         out += [f"  - {self.stand_ins[o].describe()} (standing in for {o.describe()})" if o in self.stand_ins
                 else f"  - {o.describe()}" for o in self.kitchen_items]

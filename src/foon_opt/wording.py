@@ -1,0 +1,15 @@
+"""Words for people: a count with its noun in the right number."""
+from __future__ import annotations
+
+
+def counted(n: int, noun: str, plural: str | None = None) -> str:
+    """``n`` and ``noun``, plural unless ``n`` is 1 (``plural``: an irregular plural).
+
+    The ``s`` goes on the last word, so ``"kitchen item"`` and ``"more unit"`` work.
+
+    >>> counted(1, "step"), counted(3, "step"), counted(0, "kitchen item"), counted(1, "dish", "dishes")
+    ('1 step', '3 steps', '0 kitchen items', '1 dish')
+    >>> counted(2, "dish", "dishes")
+    '2 dishes'
+    """
+    return f"{n} {noun if n == 1 else plural or noun + 's'}"
