@@ -105,6 +105,15 @@ def test_the_kitchen_warning_is_sorted_and_capped(tmp_path):
     assert "'onion (minced)'" not in warns[0] and warns[0].endswith(", and 4 more; correct them in the kitchen file")
 
 
+def test_one_mistyped_item_is_worded_in_the_singular(tmp_path):
+    d = data(tmp_path, [item("onion", "whole"), item("onion", "choped")])
+    ws = load(d, warn=lambda m: None)
+    warns, _ = kitchen_mismatches(ws.foon, ws.kitchen, "k.json")
+    assert warns == ["k.json: 1 of 2 kitchen items matches no object of this FOON, though it has its label or a "
+                     "close one (a typo? other states?), so it cannot be used: 'onion (choped)' (closest: "
+                     "'onion (chopped)'); correct it in the kitchen file"]
+
+
 @pytest.mark.parametrize("folder, kitchen", [("course-2021-10", "kitchen.json"), ("course-2021-09", "kitchen.txt")])
 def test_the_real_kitchens_give_no_warning(folder, kitchen):
     d = need_shared("foon", folder)

@@ -73,9 +73,12 @@ def kitchen_mismatches(foon: Foon, kitchen: Iterable[ObjectNode], source: str,
     warns, notes = [], []
     if typos:
         named = [f"{o.describe()!r} (closest: {_closest_object(foon, o, near)!r})" for o, near in typos[:shown]]
-        warns.append(f"{source}: {len(typos)} of {counted(len(items), 'kitchen item')} match no object of this FOON, "
-                     f"though it has their labels or close ones (a typo? other states?), so they cannot be used: "
-                     f"{listed(named, typos)}; correct them in the kitchen file")
+        one = len(typos) == 1
+        warns.append(f"{source}: {len(typos)} of {counted(len(items), 'kitchen item')} "
+                     f"{'matches' if one else 'match'} no object of this FOON, though it has "
+                     f"{'its label or a close one' if one else 'their labels or close ones'} (a typo? other states?), "
+                     f"so {'it' if one else 'they'} cannot be used: {listed(named, typos)}; "
+                     f"correct {'it' if one else 'them'} in the kitchen file")
     if unknown:
         named = []
         for o in unknown[:shown]:
