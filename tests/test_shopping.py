@@ -112,6 +112,37 @@ def test_self_loop_blocks_leaves_but_buying_the_unproduced_object_helps():
     assert_works(ctx, res)
 
 
+def test_explain_lists_what_blocks_the_question_it_answered():
+    from foon_opt.present.report import blocker_lines
+
+    # q is made only by a unit that needs q (buyable as 'unproduced'); p and r only from each other
+    r = o("r", ["z"])
+    cs = Case("loop_and_cycle", [U((q, k), "stir", (q,)), U((p,), "x", (r,)), U((r,), "y", (p,)),
+                                 U((q, p), "cook", (g,))], [k], g, None)
+    for buyable in ("leaves", "unproduced"):
+        ctx, res = shop(cs, buyable=buyable)
+        assert res.status is Status.UNREACHABLE
+        assert res.self_loop_units == [0] and set(res.cycle_objects) == {p, q, r}   # from the kitchen alone
+        lines = blocker_lines(res, ctx.foon)
+        still = {ctx.foon.objects[i] for i in res.still_blocking.cycle_objects}
+        listed = {line.strip()[2:] for line in lines if line.startswith("    - ")}
+        assert listed == {x.describe() for x in still}
+        if buyable == "leaves":     # nothing to buy: the plain blockers are the answer
+            assert still == {p, q, r} and lines[0].startswith("blocking (nothing to buy")
+            assert "  units that need their own output: 1 (stir)" in lines and not lines[-1].startswith("buying")
+        else:                       # q may be bought: the loop no longer blocks, the cycle does
+            assert still == {p, r} and res.still_blocking.self_loop_units == []
+            assert lines[0] == "still blocking when any of the 1 buyable objects (unproduced) may be bought:"
+            assert not any("need their own output" in line for line in lines[:-1])
+            assert lines[-1] == ("buying gets round the rest of what blocks from the kitchen alone: unit 1 (stir) "
+                                 "needing its own output; 1 object that can only be made from each other")
+    # a purchase that helps: the plain blockers are the reason to buy, not what still blocks
+    ctx, res = shop(case("self_loop"), buyable="unproduced")
+    lines = blocker_lines(res, ctx.foon)
+    assert res.status is Status.OPTIMAL and lines[0] == "from the kitchen alone (the purchases get round these):"
+    assert blocker_lines(shop(case("in_kitchen"))[1], ctx.foon) == []
+
+
 def test_course_semantics_never_buys_a_free_tool():
     knife = o("knife")
     cs = Case("tool", [U((knife, a), "cut", (g,))], [k], g, None)
@@ -232,6 +263,27 @@ def test_fried_rice_no_purchase_helps(course10, course10_ctx):
     water = ObjectNode.make("bottle", ingredients=["water"])
     still = {ctx.foon.objects[i] for i in res.still_blocking.cycle_objects}
     assert water in still and water in res.cycle_objects
+    # buying what only self-loop units make leaves the water bottle's two-object cycle and no loop unit
+    opened = ObjectNode.make("bottle", ["opened"], ["water"])
+    assert still == {water, opened} and res.still_blocking.self_loop_units == [] and res.self_loop_units
+
+
+def test_explain_fried_rice_lists_the_blockers_buying_leaves(capsys):
+    from conftest import need_shared, run_cli
+    data = need_shared("foon", "course-2021-10")
+    rc, out, _ = run_cli(capsys, "explain", "--goal", "fried rice", "--buyable", "unproduced", "--data", data)
+    lines = out.splitlines()
+    at = next(i for i, line in enumerate(lines) if line.startswith("still blocking when any of the"))
+    section = lines[at + 1:]
+    assert rc == 1 and "(unproduced) may be bought:" in lines[at]
+    assert section[:3] == ["  2 objects can only be made from each other (cyclic support), e.g.:",
+                           "    - bottle (contains water)", "    - bottle (opened; contains water)"]
+    assert not any("need their own output:" in line for line in section)
+    assert section[3].startswith("buying gets round the rest of what blocks from the kitchen alone: unit ")
+    # whipped cream: one purchase gives a tree, and its blockers are the kitchen's alone
+    rc, out, _ = run_cli(capsys, "explain", "--goal", "whipped cream", "--buyable", "unproduced", "--data", data)
+    assert rc == 0 and "from the kitchen alone (the purchases get round these):" in out
+    assert "still blocking" not in out and "units     15 " in out
 
 
 def test_course_greek_salad_needs_nothing(course10, course10_ctx):

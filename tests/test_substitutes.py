@@ -51,6 +51,53 @@ def test_a_stand_in_makes_the_goal_and_the_report_names_it():
     assert any("standing in for" in line for line in rec.lines())
 
 
+def test_every_listing_of_the_steps_names_the_stand_in_and_the_tree_file_the_foon_object():
+    import json
+
+    from foon_opt.io.foonfile import format_tree
+    from foon_opt.present.steps import result_recipe
+    cx = Context(Foon.from_units(UNITS), frozenset({veg, mixing}), None, "strict")
+    r = retrieve_with_substitutes(cx, cx.foon.object_id[salad], [("olive oil", "vegetable oil", 1),
+                                                                  ("bowl", "mixing bowl", 0.5)])
+    rec = result_recipe(r, cx)
+    # the step that consumes them says what to use, not what the kitchen lacks
+    assert rec.steps[0][0] == "pour vegetable oil (instead of olive oil) from bottle into mixing bowl (instead of bowl)"
+    assert rec.replaced == [[oil, bowl], []]
+    # the report's unit list (no --steps) and its JSON name the stand-in, the FOON object beside it
+    text = substitute_text(r)
+    assert ("1. pour: vegetable oil (liquid; in [bottle]) (instead of olive oil (liquid; in [bottle])), "
+            "mixing bowl (empty) (instead of bowl (empty)) -> bowl (contains olive oil)") in text
+    first = json.loads(json.dumps(r.to_dict()))["units"][0]["inputs"]
+    assert [(i["label"], i["instead_of"]["label"]) for i in first] == [("vegetable oil", "olive oil"),
+                                                                        ("mixing bowl", "bowl")]
+    step = json.loads(json.dumps(rec.to_dict()))["steps"][0]
+    assert [(x["uses"]["label"], x["for"]["label"]) for x in step["stand_ins"]] == [("vegetable oil", "olive oil"),
+                                                                                  ("mixing bowl", "bowl")]
+    # the tree file still means the FOON's own objects
+    tree = format_tree(r.units, "course")
+    assert "olive oil" in tree and "vegetable oil" not in tree and "mixing bowl" not in tree
+
+
+def test_a_step_names_a_stand_in_it_cannot_say_by_a_word_at_its_end():
+    from foon_opt.present.steps import phrase
+    spray, tray = o("cooking spray", ingredients=["vegetable oil"]), o("baking tray", ["empty"])
+    can = o("vegetable oil", container="spray bottle")
+    unit = U((tray, spray, can), "spray", (o("baking tray", ingredients=["vegetable oil"]),))
+    olive = o("cooking spray", ingredients=["olive oil"])
+    # 'vegetable oil' is the real oil of the spray bottle here: renaming it would misname that input
+    assert phrase(unit, stand_ins=[(spray, olive)]) == ("spray vegetable oil from spray bottle onto baking tray, using "
+                                                        "cooking spray (contains olive oil) instead of cooking spray "
+                                                        "(contains vegetable oil)")
+    # the shaker holding the salt is the salt's container, not another input: it becomes the grinder
+    salt, grinder_salt = o("salt", ["granulated"], container="shaker"), o("salt", ["granulated"], container="grinder")
+    pot = o("pot", ["hot"], ["water"], "stove")
+    sprinkle = U((pot, o("shaker", ingredients=["salt"]), salt), "sprinkle",
+                 (o("pot", ["hot"], ["salt", "water"], "stove"), o("salt", ["granulated"], container="pot")))
+    said = phrase(sprinkle, stand_ins=[(salt, grinder_salt)])
+    assert said == "sprinkle salt from grinder (instead of shaker) into pot"
+    assert phrase(sprinkle) == "sprinkle salt from shaker into pot"
+
+
 def test_a_cheaper_route_beats_a_penalty_and_none_helps_when_nothing_fits():
     cx = Context(Foon.from_units(UNITS), frozenset({oil, bowl, veg}), None, "strict")
     r = retrieve_with_substitutes(cx, cx.foon.object_id[salad], [("olive oil", "vegetable oil", 1)])
@@ -125,6 +172,47 @@ def test_course_greek_salad_without_olive_oil_uses_vegetable_oil():
     assert retrieve(cx, gid, "ilp").status is Status.UNREACHABLE
     r = retrieve_with_substitutes(cx, gid, read_substitutes(foon_opt.defaults.models_dir() / "substitutes-course.txt"))
     assert r.status is Status.OPTIMAL and r.valid and [s.rule.substitute for s in r.used] == ["vegetable oil"]
+    # every step that pours the stood-in-for oil says to pour the vegetable oil instead
+    from foon_opt.present.steps import result_recipe
+    (sub,) = r.used
+    rec = result_recipe(r, cx)
+    using = [i for i, u in enumerate(r.units) if sub.missing in u.inputs]
+    assert using and [i for i, here in enumerate(rec.replaced) if here] == using
+    for i in using:
+        text = rec.steps[i][0]
+        assert "vegetable oil (instead of olive oil)" in text
+        assert "olive oil" not in text.replace("(instead of olive oil)", "")
+
+
+def test_the_45_one_item_missing_kitchens_never_ask_for_the_missing_item(monkeypatch):
+    """experiments/substitutes.py's kitchens: every step that consumes an object stood in for
+    names its stand-in, in the recipe and in the report's unit list."""
+    import sys
+    from pathlib import Path
+
+    import foon_opt
+    from foon_opt.present.steps import result_recipe
+    monkeypatch.syspath_prepend(str(Path(__file__).resolve().parents[1] / "experiments"))
+    monkeypatch.delitem(sys.modules, "substitutes", raising=False)
+    from substitutes import cases
+
+    ws = foon_opt.load(need_shared("foon", "course-2021-10"), warn=lambda m: None)
+    rules = read_substitutes(foon_opt.defaults.models_dir() / "substitutes-course.txt")
+    consuming = makeable = 0
+    for _, gid, _, cx, _ in cases(ws, 45):
+        r = retrieve_with_substitutes(cx, gid, rules)
+        if not r.status.has_tree:
+            continue
+        makeable += 1
+        rec, text = result_recipe(r, cx), substitute_text(r)
+        for u, here, (step, _) in zip(r.units, rec.replaced, rec.steps):
+            assert set(here) == {m for m in r.stand_ins if m in u.inputs}   # none of these is made by a unit
+            for m in here:
+                have = r.stand_ins[m]
+                consuming += 1
+                assert "(instead of " in step or f"using {have.describe()} instead of {m.describe()}" in step, step
+                assert f"{have.describe()} (instead of {m.describe()})" in text
+    assert makeable and consuming >= makeable       # each such tree consumes at least one stand-in
 
 
 def test_cli_substitutes_and_explain(capsys, tmp_path):
@@ -133,6 +221,12 @@ def test_cli_substitutes_and_explain(capsys, tmp_path):
     rc, out, _ = run_cli(capsys, "retrieve", "--kitchen", "kitchen-bare.json", "--data", "models", "--goal", "macaroni",
                          "--method", "ilp", "--substitutes", f, "--steps")
     assert rc == 0 and "stand-ins 1 used" in out and "egg (uncracked) (standing in for macaroni" in out
+    # the states differ, so no word of the sentence can be swapped: the step ends with what to use
+    assert "using egg (uncracked) instead of macaroni (uncooked; in [box]); success" in out
+    rc, _, _ = run_cli(capsys, "retrieve", "--kitchen", "kitchen-bare.json", "--data", "models", "--goal", "macaroni",
+                       "--method", "ilp", "--substitutes", f, "-o", tmp_path / "t.txt")
+    tree = (tmp_path / "t.txt").read_text()
+    assert rc == 0 and "macaroni" in tree and "egg" not in tree     # the tree file names the FOON's objects
     rc, out, _ = run_cli(capsys, "explain", "--data", "models", "--kitchen", "kitchen-bare.json", "--goal", "macaroni",
                          "--substitutes", f)
     assert "or with substitutes instead of buying" in out and "buy: macaroni" in out

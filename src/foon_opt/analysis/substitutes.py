@@ -45,7 +45,7 @@ from ..planning.status import Status
 from ..retrieval.context import Context
 from ..retrieval.extend import Extension
 from ..retrieval.ilp import claim, objective_costs, solution_stats
-from ..retrieval.result import Result, finish
+from ..retrieval.result import Result, finish, stood_in
 
 __all__ = ["Rule", "Substitution", "SubstituteResult", "read_substitutes", "substitutions",
            "retrieve_with_substitutes", "substitute_text", "swap"]
@@ -202,8 +202,19 @@ class SubstituteResult(Result):
     def __str__(self) -> str:
         return substitute_text(self)
 
+    @property
+    def stand_ins(self) -> dict[ObjectNode, ObjectNode]:
+        """Missing object -> the kitchen object standing in for it, for every substitution used."""
+        return {s.missing: s.have for s in self.used}
+
     def to_dict(self) -> dict:
+        """The result's dict; a unit input a stand-in replaces is the stand-in, with the FOON's
+        object under ``instead_of`` (``unit_ids`` and tree files keep the FOON's objects)."""
         d = super().to_dict()
+        have = self.stand_ins
+        for entry, u, here in zip(d["units"], self.units, stood_in(self.units, have)):
+            entry["inputs"] = [dict(have[o].to_dict(), instead_of=o.to_dict()) if o in here else o.to_dict()
+                               for o in u.inputs]
         d.update(substitutions=[s.to_dict() for s in self.used], penalty=self.penalty, value=self.value,
                  considered=self.considered, objective=self.objective)
         return d
@@ -282,10 +293,11 @@ def retrieve_with_substitutes(ctx: Context, goal: int, rules, *, objective: str 
 
 
 def substitute_text(res: SubstituteResult, recipe=None) -> str:
-    """The report: the retrieval's, with every substitution used (or that none was needed)."""
+    """The report: the retrieval's, with every substitution used (or that none was needed), and
+    each step that consumes a stood-in-for object naming the stand-in."""
     from ..retrieval.result import result_text
 
-    lines = result_text(res, recipe).split("\n")
+    lines = result_text(res, recipe, res.stand_ins).split("\n")
     at = 3 + res.message.count("\n")
     extra = [f"stand-ins {len(res.used)} used of {res.considered} possible"
              + (f", penalty {res.penalty:g}; objective with penalties {res.value:g}" if res.value is not None else "")]

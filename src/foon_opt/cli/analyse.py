@@ -172,7 +172,7 @@ def print_human_front(args, ctx, gid: int) -> int:
 def cmd_explain(args, console: Console) -> int:
     from ..analysis import shopping_list
     from ..io.profile import read_costs
-    from ..present.report import result_text
+    from ..present.report import blocker_lines, result_text
     from .common import limits
 
     ws = load(args, console)
@@ -198,15 +198,8 @@ def cmd_explain(args, console: Console) -> int:
         print("nothing to buy: the goal is reachable from the kitchen")
     for o in shop.purchases:
         print(f"  buy: {o.describe()}")
-    if shop.missing:
-        print("objects no unit makes and the kitchen lacks:")
-        print("\n".join(f"  - {o.describe()}" for o in shop.missing[:20]))
-    if shop.self_loop_units:
-        print("units that need their own output: " + ", ".join(
-            f"{u + 1} ({ws.foon.units[u].motion})" for u in shop.self_loop_units[:10]))
-    if shop.cycle_objects:
-        print(f"{len(shop.cycle_objects)} objects can only be made from each other (cyclic support), e.g.:")
-        print("\n".join(f"  - {o.describe()}" for o in shop.cycle_objects[:5]))
+    for line in blocker_lines(shop, ws.foon):
+        print(line)
     if shop.tree is not None and shop.tree.units:
         print("\nthe tree that then works:")
         print(result_text(shop.tree))

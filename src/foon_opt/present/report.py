@@ -9,7 +9,8 @@ from collections.abc import Sequence
 from ..retrieval.result import Result, result_text
 from ..timing import shown
 
-__all__ = ["result_text", "validation_text", "info_text", "shopping_line", "alternatives_text", "batch_text"]
+__all__ = ["result_text", "validation_text", "info_text", "shopping_line", "blocker_lines", "alternatives_text",
+           "batch_text"]
 
 
 def validation_text(tree: str, units, goal, reports: dict, main) -> str:
@@ -41,6 +42,54 @@ def shopping_line(shop) -> str:
         items = "; ".join(o.describe() for o in shop.purchases)
         return f"to make it reachable, buy: {items} (then {len(shop.units)} units; see foon-opt explain)"
     return f"buying cannot help: {shop.message}"
+
+
+def _blocking(missing, loops, cycle, units) -> list[str]:
+    """Indented lines: objects nothing supplies, units needing their own output, cycles."""
+    lines = []
+    if missing:
+        lines.append("  objects no unit makes and the kitchen lacks:")
+        lines += [f"    - {o.describe()}" for o in missing[:20]]
+    if loops:
+        lines.append("  units that need their own output: " + ", ".join(f"{u + 1} ({units[u].motion})"
+                                                                       for u in loops[:10]))
+    if cycle:
+        lines.append(f"  {len(cycle)} objects can only be made from each other (cyclic support), e.g.:")
+        lines += [f"    - {o.describe()}" for o in cycle[:5]]
+    return lines
+
+
+def blocker_lines(shop, foon) -> list[str]:
+    """``explain``'s blockers for the question it answered (a
+    :class:`~foon_opt.analysis.shopping.ShoppingResult` on ``foon``).
+
+    When no purchase helps: what still blocks with every buyable object allowed (for
+    ``--buyable unproduced`` that is less than from the kitchen alone), and what buying got
+    round. When a purchase helps, what blocks from the kitchen alone, as the reason to buy."""
+    plain = (shop.missing, shop.self_loop_units, shop.cycle_objects)
+    still = shop.still_blocking
+    if still is None:
+        if not any(plain):
+            return []
+        head = ("from the kitchen alone (the purchases get round these):" if shop.purchases
+                else "from the kitchen alone:")
+        return [head] + _blocking(*plain, foon.units)
+    objects = foon.objects.__getitem__
+    missing, cycle = [objects(o) for o in still.blockers], [objects(o) for o in still.cycle_objects]
+    buyable = shop.stats.get("buyable", "leaves")
+    head = (f"still blocking when any of the {shop.n_buyable} buyable objects ({buyable}) may be bought:"
+            if shop.n_buyable else f"blocking (nothing to buy: no object is buyable as {buyable}):")
+    lines = [head] + _blocking(missing, still.self_loop_units, cycle, foon.units)
+    # what blocks from the kitchen alone but no longer once buying is allowed
+    got_round = [f"unit {u + 1} ({foon.units[u].motion}) needing its own output" for u in shop.self_loop_units
+                 if u not in still.self_loop_units]
+    n_missing = sum(o not in missing for o in shop.missing)
+    n_cycle = sum(o not in cycle for o in shop.cycle_objects)
+    got_round += [f"{n} object{'s' if n != 1 else ''} {what}" for n, what in
+                  ((n_missing, "no unit makes"), (n_cycle, "that can only be made from each other")) if n]
+    if got_round:
+        lines.append("buying gets round the rest of what blocks from the kitchen alone: " + "; ".join(got_round))
+    return lines
 
 
 def alternatives_text(title: str, results: Sequence[Result]) -> str:

@@ -6,6 +6,10 @@ container to another), ``from X`` (where it was) and ``into Y``/``onto Y`` (wher
 up), the tools it uses; when nothing moves, the first input that is not a utensil. A unit
 that gives no handle falls back to ``motion: inputs -> outputs``.
 
+A step that consumes an object a kitchen object stands in for (``retrieve --substitutes``)
+names the stand-in: ``vegetable oil (instead of olive oil)`` where the sentence names the
+words the two differ in, else a closing ``using X instead of Y``.
+
 >>> from foon_opt.model import ObjectNode as O, FunctionalUnit as U
 >>> cup, pot = O.make("measuring cup", ingredients=["water"]), O.make("pot", ["empty"])
 >>> phrase(U((cup, pot), "pour", (O.make("pot", ingredients=["water"]), O.make("measuring cup", ["empty"]))))
@@ -13,10 +17,11 @@ that gives no handle falls back to ``motion: inputs -> outputs``.
 """
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 
-from ..model import FunctionalUnit, ObjectNode
+from ..model import INGREDIENTS, RELATION, FunctionalUnit, ObjectNode
+from ..retrieval.result import stood_in
 from ..semantics import Rules, Semantics
 
 # Destinations one puts things *onto* rather than *into* (matched on the label's last word).
@@ -99,18 +104,96 @@ def _things(what: list[str], where: str | None) -> str:
     return _join(what)
 
 
-def phrase(unit: FunctionalUnit, utensils: frozenset[str] = frozenset()) -> str:
-    """One imperative sentence for a unit (without the success rate)."""
+def _changed_words(missing: ObjectNode, have: ObjectNode) -> list[tuple[str, str]]:
+    """(word, stand-in's word) for the label, container and ingredients the two objects differ
+    in; empty unless they differ in those words alone (same states: a swapped word, as a label
+    rule makes, not a different object)."""
+    if len(missing.lines) != len(have.lines):
+        return []
+    pairs = [(missing.label, have.label)]
+    for a, b in zip(missing.lines, have.lines):
+        if a.kind != b.kind or a.word != b.word:
+            return []
+        if a.kind == RELATION:
+            pairs.append((a.value, b.value))
+        elif a.kind == INGREDIENTS:
+            if len(a.value) != len(b.value):
+                return []
+            pairs += [(x.strip(), y.strip()) for x, y in zip(a.value, b.value)]
+        elif a != b:
+            return []
+    return [(x, y) for x, y in pairs if x != y]
+
+
+class _Names:
+    """How one step names things: a word a stand-in changes is said as ``new (instead of old)``."""
+
+    def __init__(self, unit: FunctionalUnit, stand_ins: Sequence[tuple[ObjectNode, ObjectNode]]):
+        self.pairs = list(stand_ins)
+        replaced = {m for m, _ in self.pairs}
+        # A word that also names an input the kitchen really has (not one stood in for, nor the
+        # container holding it) is about that input: renaming it would misname the real thing.
+        holders = {(m.container, m.label) for m in replaced}
+        real = {o.label for o in unit.inputs if o not in replaced
+                and not (len(o.ingredients) == 1 and (o.label, o.ingredients[0]) in holders)}
+        self.words: dict[str, str] = {}
+        self.of: list[list[str]] = []
+        for missing, have in self.pairs:
+            mine = []
+            for old, new in _changed_words(missing, have):
+                if old in real or self.words.get(old, new) != new:
+                    continue
+                self.words[old] = new
+                mine.append(old)
+            self.of.append(mine)
+
+    def label(self, word: str | None) -> str | None:
+        """The word that applies (the stand-in's), for choosing ``into`` or ``onto``."""
+        return self.words.get(word, word) if word else word
+
+    def say(self, word: str | None) -> str | None:
+        if not word or word not in self.words:
+            return word
+        return f"{self.words[word]} (instead of {word})"
+
+    def finish(self, text: str) -> str:
+        """``text``, with a closing ``using X instead of Y`` for every stand-in it does not name."""
+        unnamed = [f"{h.describe()} instead of {m.describe()}" for (m, h), mine in zip(self.pairs, self.of)
+                   if not any(f"(instead of {w})" in text for w in mine)]
+        return text + (f", using {_join(unnamed)}" if unnamed else "")
+
+
+def phrase(unit: FunctionalUnit, utensils: frozenset[str] = frozenset(),
+           stand_ins: Sequence[tuple[ObjectNode, ObjectNode]] = ()) -> str:
+    """One imperative sentence for a unit (without the success rate).
+
+    ``stand_ins`` are (input of the unit, the kitchen object standing in for it): the sentence
+    names the stand-in instead.
+
+    >>> from foon_opt.model import ObjectNode as O, FunctionalUnit as U
+    >>> oil, pan = O.make("olive oil", container="bottle"), O.make("pan", ["empty"])
+    >>> pour = U((oil, pan), "pour", (O.make("olive oil", container="pan"), O.make("pan", ingredients=["olive oil"])))
+    >>> phrase(pour, stand_ins=[(oil, O.make("vegetable oil", container="bottle"))])
+    'pour vegetable oil (instead of olive oil) from bottle into pan'
+    >>> phrase(pour, stand_ins=[(oil, O.make("olive oil", ["liquid"], container="jar"))])
+    'pour olive oil from bottle into pan, using olive oil (liquid; in [jar]) instead of olive oil (in [bottle])'
+    """
+    names = _Names(unit, stand_ins)
+    return names.finish(_sentence(unit, utensils, names))
+
+
+def _sentence(unit: FunctionalUnit, utensils: frozenset[str], names: _Names) -> str:
+    say = names.say
     verb = unit.motion_name
     moves = _moves(unit, utensils)
     if moves:
         src, dst = moves[0][1], moves[0][2]
         what = list(dict.fromkeys(m[0] for m in moves if (m[1], m[2]) == (src, dst)))
-        text = f"{verb} {_things(what, src)}"
+        text = f"{verb} {_things([say(w) for w in what], say(src))}"
         if src:
-            text += f" from {src}"
+            text += f" from {say(src)}"
         if dst:
-            text += f" {'onto' if _onto(dst) else 'into'} {dst}"
+            text += f" {'onto' if _onto(names.label(dst)) else 'into'} {say(dst)}"
         named = set(what) | {src, dst}
     else:
         unchanged = set(unit.inputs) & set(unit.outputs)
@@ -124,14 +207,14 @@ def phrase(unit: FunctionalUnit, utensils: frozenset[str] = frozenset()) -> str:
             if subject is None:
                 return unit.describe()
             what, where = (list(subject.ingredients), subject.label) if subject.ingredients else ([subject.label], None)
-        text = f"{verb} {_things(list(dict.fromkeys(what)), where)}"
-        if where and not text.endswith(where):
-            text += f" {'on' if _onto(where) else 'in'} {where}"
+        text = f"{verb} {_things([say(w) for w in dict.fromkeys(what)], say(where))}"
+        if where and not text.endswith(say(where)):
+            text += f" {'on' if _onto(names.label(where)) else 'in'} {say(where)}"
         named = {subject.label, subject.container, *what}
     tools = [o.label for o in unit.inputs
              if (o.is_bare or (o.label in utensils and not o.ingredients)) and o.label not in named]
     if tools:
-        text += f" with {_join(tools)}"
+        text += f" with {_join([say(t) for t in tools])}"
     return text
 
 
@@ -147,7 +230,8 @@ class Recipe:
     steps: list[tuple[str, float | None]] = field(default_factory=list)
     reliability: float | None = None
     who: list[str] = field(default_factory=list)                     # per step: robot or human (when shared)
-    stand_ins: dict[ObjectNode, ObjectNode] = field(default_factory=dict)   # kitchen item -> what it stands in for
+    stand_ins: dict[ObjectNode, ObjectNode] = field(default_factory=dict)   # missing object -> kitchen item for it
+    replaced: list[list[ObjectNode]] = field(default_factory=list)   # per step: the inputs a stand-in replaces
     title: str = ""                                                  # instead of "To make <goal>" (a meal)
 
     def __repr__(self) -> str:
@@ -188,7 +272,10 @@ class Recipe:
         return {"goal": self.goal.to_dict() if self.goal else None, "semantics": self.semantics.value,
                 "kitchen": [o.to_dict() for o in self.kitchen_items], "tools": [o.to_dict() for o in self.tools],
                 "missing": [o.to_dict() for o in self.missing],
-                "steps": [{"step": i, "text": t, "success": r, **({"who": self.who[i - 1]} if self.who else {})}
+                "steps": [{"step": i, "text": t, "success": r, **({"who": self.who[i - 1]} if self.who else {}),
+                           **({"stand_ins": [{"uses": self.stand_ins[o].to_dict(), "for": o.to_dict()}
+                                             for o in self.replaced[i - 1]]}
+                              if self.replaced and self.replaced[i - 1] else {})}
                           for i, (t, r) in enumerate(self.steps, 1)],
                 "stand_ins": [{"uses": k.to_dict(), "for": o.to_dict()} for o, k in self.stand_ins.items()],
                 "reliability": self.reliability, **({"title": self.title} if self.title else {})}
@@ -196,10 +283,13 @@ class Recipe:
 
 def recipe(units: Sequence[FunctionalUnit], kitchen: Iterable[ObjectNode], goal: ObjectNode | None = None,
            semantics: Semantics | str = Semantics.COURSE, utensils: frozenset[str] = frozenset(),
-           rates: Sequence[float] | None = None) -> Recipe:
+           rates: Sequence[float] | None = None, stand_ins: Mapping[ObjectNode, ObjectNode] | None = None) -> Recipe:
     """The recipe of ``units`` taken in the given order (put them in an execution order first).
 
     ``rates`` gives each unit's success rate (same order); without it no rates are shown.
+    ``stand_ins`` (missing object -> the kitchen object standing in for it; the missing objects
+    belong to ``kitchen``) lists the stand-in among the kitchen items and names it in each step
+    that consumes the missing object.
 
     >>> from foon_opt.model import ObjectNode as O, FunctionalUnit as U
     >>> egg, bowl = O.make("egg", ["raw"]), O.make("bowl", ["empty"])
@@ -212,7 +302,9 @@ def recipe(units: Sequence[FunctionalUnit], kitchen: Iterable[ObjectNode], goal:
     kitchen = set(kitchen)
     made: set[ObjectNode] = set()
     seen: set[ObjectNode] = set()
-    rec = Recipe(goal, semantics)
+    rec = Recipe(goal, semantics, stand_ins=dict(stand_ins or {}))
+    if rec.stand_ins:
+        rec.replaced = stood_in(units, rec.stand_ins)
     for i, u in enumerate(units):
         for o in rules.needed_inputs(u):
             if o in made or o in seen:
@@ -225,7 +317,8 @@ def recipe(units: Sequence[FunctionalUnit], kitchen: Iterable[ObjectNode], goal:
             else:
                 rec.missing.append(o)
         made.update(u.outputs)
-        rec.steps.append((phrase(u, utensils), rates[i] if rates is not None else None))
+        here = [(o, rec.stand_ins[o]) for o in rec.replaced[i]] if rec.replaced else ()
+        rec.steps.append((phrase(u, utensils, here), rates[i] if rates is not None else None))
     if rates is not None:
         p = 1.0
         for r in rates:
@@ -239,7 +332,8 @@ def result_recipe(res, ctx) -> Recipe:
 
     A result whose steps are shared (an ``assignment``, see :mod:`foon_opt.analysis.assignment`)
     says who does each step, with that one's success rate; one with stand-ins (``used``
-    substitutions) lists the kitchen object that stands in; a meal (``goals``) names every dish."""
+    substitutions) lists the kitchen object that stands in and names it in the steps; a meal
+    (``goals``) names every dish."""
     assignment = getattr(res, "assignment", None)
     if assignment:
         rates = [res.rates[u] for u in res.unit_ids]
@@ -247,10 +341,10 @@ def result_recipe(res, ctx) -> Recipe:
         rates = [ctx.rates[u] for u in res.unit_ids]
     used = getattr(res, "used", None) or []
     kitchen = set(ctx.kitchen) | {s.missing for s in used}
-    rec = recipe(res.units, kitchen, res.goal, ctx.semantics, ctx.utensils, rates)
+    rec = recipe(res.units, kitchen, res.goal, ctx.semantics, ctx.utensils, rates,
+                 {s.missing: s.have for s in used})
     if assignment:
         rec.who = [assignment.get(u, "robot") for u in res.unit_ids]
-    rec.stand_ins = {s.missing: s.have for s in used}
     goals = getattr(res, "goals", None) or []
     if len(goals) > 1:
         rec.title = _join([g.label for g in goals])

@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 
 from ..model import FunctionalUnit, ObjectNode
@@ -11,7 +11,7 @@ from ..semantics import Semantics
 from ..timing import shown
 from ..validate import ValidationReport, judge_tree
 
-__all__ = ["Result", "Status", "Validity", "finish", "result_text"]
+__all__ = ["Result", "Status", "Validity", "finish", "result_text", "stood_in", "instead_text"]
 
 
 class Validity(Mapping):
@@ -131,9 +131,36 @@ def finish(ctx, method: str, goal_id: int, status: Status, unit_ids: list[int], 
                   list(map(foon.objects.__getitem__, blockers)) if blockers else [], message)
 
 
-def result_text(res: Result, recipe=None) -> str:
+def stood_in(units: Sequence[FunctionalUnit], stand_ins: Mapping[ObjectNode, ObjectNode]) -> list[list[ObjectNode]]:
+    """Per unit of a tree in execution order, its inputs a stand-in replaces: the keys of
+    ``stand_ins`` (missing object -> what stands in) that no earlier unit made.
+
+    >>> from foon_opt.model import ObjectNode as O, FunctionalUnit as U
+    >>> oil, veg = O.make("olive oil", container="bottle"), O.make("vegetable oil", container="bottle")
+    >>> pan = O.make("pan")
+    >>> hot = O.make("pan", ingredients=["olive oil"])
+    >>> stood_in([U((oil, pan), "pour", (hot, oil)), U((oil, hot), "pour", (hot,))], {oil: veg})
+    [[ObjectNode('olive oil (in [bottle])')], []]
+    """
+    made: set[ObjectNode] = set()
+    out = []
+    for u in units:
+        out.append([o for o in dict.fromkeys(u.inputs) if o in stand_ins and o not in made])
+        made.update(u.outputs)
+    return out
+
+
+def instead_text(missing: ObjectNode, have: ObjectNode) -> str:
+    """How a report names an input a stand-in replaces: the stand-in first, the FOON's object after."""
+    return f"{have.describe()} (instead of {missing.describe()})"
+
+
+def result_text(res: Result, recipe=None, stand_ins: Mapping[ObjectNode, ObjectNode] | None = None) -> str:
     """The report ``foon-opt retrieve`` prints (and ``print(result)`` shows); with ``recipe``
-    (a :class:`~foon_opt.present.steps.Recipe`) the steps are sentences a person can follow."""
+    (a :class:`~foon_opt.present.steps.Recipe`) the steps are sentences a person can follow.
+
+    ``stand_ins`` (missing object -> the kitchen object standing in for it) names the stand-in
+    in every unit that consumes one, so that no listed step asks for what the kitchen lacks."""
     lines = [f"method    {res.method} ({res.semantics.value} semantics)",
              f"goal      {res.goal.describe()}",
              f"status    {res.status.value}: {res.message}"]
@@ -147,8 +174,9 @@ def result_text(res: Result, recipe=None) -> str:
             lines += recipe.lines()
         elif not res.units:
             lines.append("  the goal is already in the kitchen: nothing to do")
-        for step, u in enumerate(res.units if recipe is None else (), 1):
-            ins = ", ".join(o.describe() for o in u.inputs)
+        swapped = stood_in(res.units, stand_ins or {}) if recipe is None else ()
+        for step, (u, here) in enumerate(zip(res.units, swapped), 1):
+            ins = ", ".join(instead_text(o, stand_ins[o]) if o in here else o.describe() for o in u.inputs)
             outs = ", ".join(o.describe() for o in u.outputs)
             lines.append(f"  {step:>3}. {u.motion}: {ins} -> {outs}")
     elif res.blockers:
