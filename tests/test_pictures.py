@@ -147,6 +147,49 @@ def test_large_course_trees_fit_the_screen(course10_ctx, course10, tmp_path, goa
     assert width <= SCREEN
 
 
+def test_left_to_right_panels_wrap_in_rows_that_read_top_down():
+    """LR: a row of panels is chained left to right by one invisible edge per pair (the top-down
+    anchor would stack them), rows are packed as a column, written last row first (Graphviz packs
+    before it turns the picture), and top-down drawings keep their anchors."""
+    units, salad = _branchy()
+    g = tree_graph(units, goal=salad, layout="panels", rankdir="LR")
+    panels = g.panels()
+    rows = pack_rows([p.width for p in panels], max(1500, *(p.width for p in panels)))
+    assert len(rows) >= 2 and any(len(r) > 1 for r in rows)
+    dot = g.to_dot()
+    assert 'packmode="array_ctu1"' in dot and "row0" not in dot
+    written = [int(k) for k in re.findall(r"subgraph cluster_p(\d+)", dot)]
+    assert written == [k for r in reversed(rows) for k in r]
+    home = {n.id: k for k, p in enumerate(panels) for n in p.nodes}
+    chained = [(home[a], home[b]) for a, b in re.findall(r"^  (\w+) -> (\w+) \[style=invis, weight=8\];", dot, re.M)]
+    assert chained == [(a, b) for r in rows for a, b in zip(r, r[1:])]
+    top_down = tree_graph(units, goal=salad, layout="panels").to_dot()
+    assert 'packmode="array_u1"' in top_down and "weight=8" not in top_down
+
+
+def test_beef_stroganoff_left_to_right_wraps(course10_ctx, course10, tmp_path):
+    """46 ILP units drawn LR were one row of panels, 13,603x697 px; now rows of panels, each read
+    left to right and the rows top down, in the order of the steps."""
+    need_graphviz()
+    from foon_opt.present.picture import graphviz_json
+
+    g = result_graph(course_tree(course10_ctx, course10[2], "beef stroganoff", "ilp"), course10_ctx, rankdir="LR")
+    width, height = png_size(g.write(tmp_path / "beef.png").path)
+    assert width < 3000 and 1 / 3 < width / height < 3, (width, height)
+    panels = g.panels(measure=True)
+    assert panels[-1].title == "beef stroganoff" and len(panels) >= 8
+    texts, _ = svg_texts(g.svg())
+    steps = [t for t in texts if re.fullmatch(r"\d+\. .+", t)]
+    assert sorted(int(t.split(".")[0]) for t in steps) == list(range(1, 47))        # every unit once
+    boxes = {int(o["name"][len("cluster_p"):]): [float(v) for v in o["bb"].split(",")]
+             for o in graphviz_json(g.to_dot(measure=True))["objects"] if o.get("name", "").startswith("cluster_p")}
+    assert sorted(boxes) == list(range(len(panels)))
+    for k in range(len(panels) - 1):       # y grows upwards: the next panel is to the right, or in a lower row
+        (_, y0, x1, y1), (u0, v0, _, v1) = boxes[k], boxes[k + 1]
+        assert (u0 >= x1 and v0 < y1 and v1 > y0) or v1 <= y0 + 1, (k, boxes[k], boxes[k + 1])
+    assert boxes[0][0] == min(b[0] for b in boxes.values()) and boxes[0][3] == max(b[3] for b in boxes.values())
+
+
 def assert_nothing_lost(g: Graph) -> None:
     """Panels lose nothing: each edge of the drawing is an edge of a panel or a row of a box."""
     panels = g.panels()

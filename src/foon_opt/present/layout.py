@@ -13,6 +13,7 @@ panel, is listed in a blue *from earlier steps* box under its step number, and t
 where it is made says where it goes (``to step 22``). Panels are packed into rows at most
 :data:`ROW_WIDTH` pixels wide (widths estimated from the label lengths), in the order they
 finish, the goal's panel last: a 35-unit tree reads at 1600 px screen width.
+Left to right (``rankdir`` LR or RL) the rows are built as :mod:`~foon_opt.present.rows` says.
 
 Only this module writes node and edge attributes; every text goes through
 :mod:`~foon_opt.present.dottext`.
@@ -47,6 +48,7 @@ SMALL = 1                # a branch of this many units stays in the panel it fee
 NEAR = 2                 # an input made at most this many levels up the same panel keeps its edge
 BOXED = 4                # panels: more kitchen inputs (or outputs for later panels) of one unit go in one box
 LAYOUTS = ("auto", "plain", "panels")
+HORIZONTAL = ("LR", "RL")   # directions whose ranks run across: rows of panels are built otherwise
 BOXES = ("link", "kitchen", "onward")   # nodes that list several objects, one a row
 
 
@@ -218,7 +220,9 @@ def header(caption: str, rankdir: str, compact: bool, pack: bool = True) -> list
     # no newrank: with pack, Graphviz 2.43 then drops every cluster
     sep = "nodesep=0.12, ranksep=0.25" if compact else "nodesep=0.18, ranksep=0.32"
     if compact and pack:
-        sep += ', pack=16, packmode="array_u1"'
+        # one component per row, in order, one under the other; left to right, Graphviz packs before
+        # it turns the picture: a row there ("c": column-major, "t": flush with the start side)
+        sep += f', pack=16, packmode="{"array_ctu1" if rankdir in HORIZONTAL else "array_u1"}"'
     size = 10 if compact else 11
     return ["digraph foon {",
             f'  graph [rankdir={rankdir}, {sep}, fontname="Helvetica", fontsize=12, labelloc=t, '

@@ -16,6 +16,7 @@ from .dottext import html_text
 from .layout import (
     BOXED,
     BOXES,
+    HORIZONTAL,
     NEAR,
     PANEL_UNITS,
     ROW_WIDTH,
@@ -31,6 +32,7 @@ from .layout import (
     tree_of,
 )
 from .picture import graphviz_json
+from .rows import across, chain_lines, row_budget
 
 PX = 96 / 72             # pixels per point in Graphviz's PNG output
 
@@ -110,10 +112,11 @@ def _steps_text(steps: list[int]) -> str:
 
 
 def cut_panels(nodes: Sequence[Node], edges, goal_title: str = "", min_units: int = 2,
-               small: int = SMALL, most: int = PANEL_UNITS, trunk_most: int = TRUNK_UNITS) -> list[Panel]:
+               small: int = SMALL, most: int = PANEL_UNITS, trunk_most: int = TRUNK_UNITS,
+               rankdir: str = "TB") -> list[Panel]:
     """The panels of a drawing whose motions are in execution order (empty when it gives fewer than
     ``min_units``); a branch of at most ``small`` units stays in the panel it feeds, one of more than
-    ``most`` is cut again, a trunk is wrapped every ``trunk_most`` units."""
+    ``most`` is cut again, a trunk is wrapped every ``trunk_most`` units; widths estimated for ``rankdir``."""
     t = tree_of(nodes, edges)
     if not t.motions:
         return []
@@ -194,7 +197,7 @@ def cut_panels(nodes: Sequence[Node], edges, goal_title: str = "", min_units: in
         made = Counter(n.title for n in panel.nodes if n.kind in ("made", "byproduct", "goal")) or Counter(
             n.title for n in panel.nodes if n.obj is not None) or Counter(["steps"])
         panel.title = goal_title if goal in group and goal_title else made.most_common(1)[0][0]
-        panel.width = _panel_width(t, panel, set(group))
+        panel.width = _estimate(t, panel, set(group), rankdir)
     mine = owner[goal]                        # the goal's panel comes last, the others as they finish
     return sorted((p for k, p in enumerate(panels) if k != mine), key=lambda p: max(p.steps)) + [panels[mine]]
 
@@ -251,6 +254,13 @@ def _panel_width(t: Tree, panel: Panel, units: set[str]) -> float:
     return (best + 24) * PX
 
 
+def _estimate(t: Tree, panel: Panel, units: set[str], rankdir: str) -> float:
+    """A panel's width in px before Graphviz measures it: top-down a tidy tree, left to right its ranks."""
+    if rankdir in HORIZONTAL:
+        return (max(across(panel.nodes, panel.edges, _width), 8 * len(panel.title) + 70) + 24) * PX
+    return _panel_width(t, panel, units)
+
+
 def _top(panel: Panel) -> str:
     """The node at the top of a panel: the first input of its unit farthest from the panel's last unit."""
     motions = [n.id for n in panel.nodes if n.kind == "motion"]
@@ -305,10 +315,10 @@ def component_panels(nodes: Sequence[Node], edges, most_named: int = 10) -> list
     return panels
 
 
-def tree_width(nodes: Sequence[Node], edges) -> float:
+def tree_width(nodes: Sequence[Node], edges, rankdir: str = "TB") -> float:
     """An estimate of the plain picture's width in px (the whole tree as one panel)."""
     t = tree_of(nodes, edges)
-    return _panel_width(t, Panel("", [], list(nodes), list(edges)), set(t.motions))
+    return _estimate(t, Panel("", [], list(nodes), list(edges)), set(t.motions), rankdir)
 
 
 def pack_rows(widths: Sequence[float], budget: float = ROW_WIDTH) -> list[list[int]]:
@@ -329,15 +339,24 @@ def pack_rows(widths: Sequence[float], budget: float = ROW_WIDTH) -> list[list[i
 
 
 def panel_dot(panels: Sequence[Panel], caption: str, rankdir: str = "TB", anchors: bool = True) -> str:
-    """The DOT text of panels packed in rows of at most :data:`ROW_WIDTH` px (``anchors=False``:
+    """The DOT text of panels packed in rows of at most :func:`row_budget` px (``anchors=False``:
     every panel on its own, to be measured)."""
-    rows = pack_rows([p.width for p in panels]) if anchors else []
+    widths = [p.width for p in panels]
+    horizontal = rankdir in HORIZONTAL
+    rows = pack_rows(widths, row_budget(widths, rankdir)) if anchors else []
     out = header(caption, rankdir, True, pack=anchors)
     all_nodes = [n for p in panels for n in p.nodes]
     all_edges = [e for p in panels for e in p.edges]
     red = alert_edges(all_nodes, all_edges)
     heavy = spine(all_nodes, all_edges)
-    for k, p in enumerate(panels):
+    order = list(range(len(panels)))
+    if rows and horizontal:
+        # Graphviz packs left-to-right components before it turns the picture, so the rows,
+        # packed as a column (see header), come out bottom first: written last row first,
+        # they read top down
+        order = [k for row in reversed(rows) for k in row]
+    for k in order:
+        p = panels[k]
         steps = _steps_text(p.steps)
         label = f'<<b>{html_text(p.title)}</b>' + (f'  <font point-size="9">{steps}</font>>' if steps else ">")
         out.append(f'  subgraph cluster_p{k} {{')
@@ -347,6 +366,10 @@ def panel_dot(panels: Sequence[Panel], caption: str, rankdir: str = "TB", anchor
         out += ["    " + edge_line(a, b, kind, (a, b) in red, "weight=6" if (a, b) in heavy else "")
                 for a, b, kind in p.edges]
         out.append("  }")
+    if horizontal:
+        # to be measured, all in one row: panels on shared ranks would widen each other's ranks
+        out += chain_lines(panels, rows if anchors else [order], heavy)
+        rows = []
     for r, row in enumerate(rows):
         # an invisible anchor above the top of each panel of a row makes the row one component
         # (Graphviz packs the rows one under the other, in order) and starts its panels on one rank

@@ -102,15 +102,15 @@ class Graph:
         if self.layout == "auto":
             # a tree stays plain unless its plain picture is wider than the screen
             width = drawn_width(plain_dot(self.nodes, self.edges, "", self.rankdir, True)) if measure else None
-            if (width if width is not None else tree_width(self.nodes, self.edges)) <= SCREEN:
+            if (width if width is not None else tree_width(self.nodes, self.edges, self.rankdir)) <= SCREEN:
                 return []
         best: list[Panel] = []
         # a panel still too wide: every branch its own panel, then smaller panels and a shorter trunk
         for small, most, trunk_most in ((SMALL, PANEL_UNITS, TRUNK_UNITS), (0, PANEL_UNITS, TRUNK_UNITS), (0, 4, 5)):
             found = cut_panels(self.nodes, self.edges, self.goal_title, 1 if self.layout == "panels" else 2, small,
-                               most, trunk_most)
+                               most, trunk_most, self.rankdir)
             if measure:
-                measure_panels(found)
+                measure_panels(found, self.rankdir)
             if found and (not best or max(p.width for p in found) < max(p.width for p in best)):
                 best = found
             if best and max(p.width for p in best) <= ROW_WIDTH:
