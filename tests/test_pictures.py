@@ -466,3 +466,44 @@ def test_picture_of_units_validates_them(models_ws):
     assert [n.title for n in g.nodes if n.kind == "motion"][0] == "1. turn on" and g.counts()["alerts"] == 0
     broken = models_ws.picture(res.units[1:], goal="tea cup")             # the faucet is never turned on
     assert broken.counts()["alerts"] >= 1 and "cannot run" in broken.caption
+
+
+# -- a tree of no units ---------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("method", ["ilp", "h1", "iddfs"])
+def test_a_goal_already_in_the_kitchen_is_drawn_on_hand(capsys, tmp_path, method):
+    """models/ with whipped cream in its kitchen: every method's tree has no units, and the picture
+    shows the goal as a kitchen object (green, double border) with a caption saying it is on hand."""
+    import json
+    import shutil
+
+    from foon_opt.defaults import default_paths
+
+    paths = default_paths()
+    for key in ("foon", "goals", "profile", "utensils"):
+        shutil.copy(paths[key], tmp_path / paths[key].name)
+    goals = json.loads(paths["goals"].read_text())
+    cream = next(g for g in goals if g["label"] == "whipped cream")
+    kitchen = json.loads(paths["kitchen"].read_text()) + [cream]
+    (tmp_path / "kitchen.json").write_text(json.dumps(kitchen))
+    rc, out, err = run(capsys, "render", "--data", tmp_path, "--goal", "whipped cream", "--method", method, "--json",
+                       "-o", tmp_path / "cream.dot")
+    assert rc == 0 and json.loads(out)["units"] == 0 and json.loads(out)["counts"]["objects"] == 1
+    dot = (tmp_path / "cream.dot").read_text()
+    (node,) = [line for line in dot.splitlines() if line.startswith("  o")]
+    assert "<i>on hand: in the kitchen</i>" in node and "peripheries=2" in node
+    assert f'fillcolor="{COLOURS["start"][0]}"' in node and "the goal is on hand in the kitchen" in dot
+    need_graphviz()
+    run(capsys, "render", "--data", tmp_path, "--goal", "whipped cream", "--method", method, "-o", tmp_path / "c.svg")
+    texts, tips = svg_texts((tmp_path / "c.svg").read_bytes())
+    assert "whipped cream" in texts and "on hand: in the kitchen" in texts
+    assert any("the goal is on hand in the kitchen" in t for t in texts)
+    assert "whipped cream (whipped; contains heavy cream, sugar; in [mixing bowl])" in tips
+
+
+def test_a_tree_of_no_units_for_a_goal_not_on_hand_shows_it_missing(models_ws):
+    g = models_ws.picture([], goal="whipped cream")
+    (node,) = g.nodes
+    assert node.kind == "missing" and node.title == "whipped cream" and "not in the kitchen" in node.alert
+    assert "cannot run under course: the goal whipped cream" in g.caption and "on hand" not in g.to_dot()
+    assert tree_graph([], goal=node.obj).nodes[0].note == "no steps"          # on hand or not: not known

@@ -31,6 +31,7 @@ COLOURS = {
     "made": ("#bbdefb", "#1565c0"),       # an object some unit of the drawing makes
     "byproduct": ("#e3f2fd", "#90a4ae"),  # made, but used by no unit of the drawing (and not the goal)
     "goal": ("#64b5f6", "#0d47a1"),
+    "on_hand": ("#c8e6c9", "#2e7d32"),    # the goal of a tree of no units: in the kitchen already (double border)
     "centre": ("#ffe082", "#ff8f00"),     # the object a neighbourhood is drawn around
     "tool": ("#e8f5e9", "#66bb6a"),       # taken and given back unchanged by one unit
     "motion": ("#ef9a9a", "#c62828"),
@@ -55,7 +56,7 @@ BOXES = ("link", "kitchen", "onward")   # nodes that list several objects, one a
 @dataclass
 class Node:
     id: str
-    kind: str                      # start | made | byproduct | goal | centre | tool | motion | link | missing
+    kind: str                      # start | made | byproduct | goal | on_hand | centre | tool | motion | link | missing
     title: str
     detail: list[str] = field(default_factory=list)
     tooltip: str = ""
@@ -156,7 +157,7 @@ def node_line(n: Node, compact: bool = False) -> str:
         attrs.update(shape="box", style='"filled,rounded"') if compact else attrs.update(shape="ellipse")
         if n.kind == "byproduct":
             attrs["fontcolor"] = '"#607d8b"'
-    if n.kind in ("goal", "centre"):
+    if n.kind in ("goal", "centre", "on_hand"):
         attrs.update(peripheries="2", penwidth="2")
     return f"{n.id} [" + ", ".join(f"{k}={v}" for k, v in attrs.items()) + "];"
 

@@ -8,7 +8,9 @@ a small dashed node beside that one unit, so that tools do not tie the picture i
 Labels are compact: the object's label on one line, its states, ingredients and
 container below in a smaller font. A unit that cannot run (in a cycle, waiting on its own
 output, or missing an input) is dark red with the validator's reason in its box; a
-missing input is a red dashed node. A tree whose plain picture would be wider than a
+missing input is a red dashed node. A tree of no units (the goal is in the kitchen already) is
+the goal alone, green as a kitchen object, with its double border and a caption saying it is on
+hand. A tree whose plain picture would be wider than a
 1600 px screen is drawn as panels of sub-dishes (:mod:`~foon_opt.present.panels`).
 
 The DOT text is built here without any dependency; pictures (SVG, PNG, PDF) come from the
@@ -59,6 +61,7 @@ __all__ = ["COLOURS", "Graph", "GraphvizError", "Node", "RenderOutcome", "availa
            "object_detail", "output_format", "result_graph", "tree_graph", "write_picture"]
 WRAP = 34          # characters per line of the small detail text
 SCREEN = 1600      # px: a plain picture wider than this is drawn as panels (layout "auto")
+ON_HAND = "the goal is on hand in the kitchen: no step to do · green: from the kitchen · double border: goal"
 LEGEND = ("green: from the kitchen · dashed: tool · red: motion (step, success rate) · blue: made · "
           "pale: by-product · double border: goal")
 
@@ -84,8 +87,9 @@ class Graph:
     def counts(self) -> dict[str, int]:
         kinds = [n.kind for n in self.nodes]
         return {"motions": kinds.count("motion"),
-                "objects": sum(k in ("start", "made", "byproduct", "goal", "centre", "missing") for k in kinds),
-                "start": kinds.count("start"),
+                "objects": sum(k in ("start", "made", "byproduct", "goal", "on_hand", "centre", "missing")
+                               for k in kinds),
+                "start": kinds.count("start") + kinds.count("on_hand"),
                 "made": kinds.count("made") + kinds.count("byproduct") + kinds.count("goal"),
                 "tools": kinds.count("tool"), "edges": len(self.edges),
                 "alerts": sum(bool(n.alert) and n.kind == "motion" for n in self.nodes)}
@@ -323,8 +327,22 @@ def tree_graph(units: Sequence[FunctionalUnit], goal: ObjectNode | None = None,
     g.layout, g.goal_title = layout, goal.label if goal is not None else ""
     problem = mark_problems(g, report)
     legend = LEGEND + (" · dark red: cannot run (the reason in its box) · red dashed: missing" if problem else "")
+    if not units and goal is not None:
+        alone = goal_alone(goal, available)
+        g.nodes.append(alone)
+        legend = ON_HAND if alone.kind == "on_hand" else legend
     g.caption = "\n".join(filter(None, [title, problem, legend]))
     return g
+
+
+def goal_alone(goal: ObjectNode, available: frozenset[ObjectNode] | set[ObjectNode] | None) -> Node:
+    """The one node of a tree of no units: the goal on hand (green, as the kitchen's objects, with
+    the goal's double border), missing (red dashed: the tree cannot make it), or, when ``available``
+    is not known, the goal alone."""
+    kind = "goal" if available is None else "on_hand" if goal in available else "missing"
+    note = {"on_hand": "on hand: in the kitchen", "goal": "no steps"}.get(kind, "")
+    return Node("o0", kind, goal.label, object_detail(goal), goal.describe(), goal, note=note,
+                alert="not in the kitchen, made by no unit" if kind == "missing" else "")
 
 
 def available_objects(units: Iterable[FunctionalUnit], kitchen: Iterable[ObjectNode], semantics="course",
