@@ -13,6 +13,7 @@ from foon_opt.analysis.menu import menu, menu_text
 from foon_opt.errors import InputError
 from foon_opt.model import FunctionalUnit as U
 from foon_opt.model import ObjectNode
+from foon_opt.validate import validate
 
 o = ObjectNode.make
 x, w = o("x", ["raw"]), o("w", ["w"])
@@ -138,3 +139,72 @@ def test_the_most_dishes_is_not_claimed_when_the_next_count_is_not_settled(monke
     assert cut.wanted == 1 and cut.status is Status.TIME_LIMIT and cut.tree.valid
     assert "2 dishes: time_limit_no_tree, so 1 is not proved the most" in cut.message
     assert "optimal" not in menu_text(cut).split("status", 1)[1].split(":")[0]
+
+
+def _phase_one_stopped(monkeypatch, bound):
+    """Phase 1's solver stopped by its limit before any point: the selection gives no tree (a
+    patched solver, so the test is no race against the clock)."""
+    import foon_opt.analysis.menu as menu_module
+    from foon_opt.planning.answers import Answer, Outcome
+
+    calls = []
+
+    def stopped(*args, **kwargs):
+        calls.append(1)
+        return Answer(Outcome.LIMIT, None, bound, solver="patched", message="stopped by the test")
+
+    monkeypatch.setattr(menu_module, "solve_mip", stopped)
+    return calls
+
+
+def test_no_joint_tree_in_time_falls_back_to_the_dishes_own_trees(monkeypatch):
+    """The N cheapest makeable dishes alone (ties by number), their union validated, status
+    time_limit with a bound: the selection's, or the N-th least own optimum when higher."""
+    calls = _phase_one_stopped(monkeypatch, 1.5)
+    cx = ctx()
+    ids = [cx.foon.object_id[d] for d in (p, q, w, c)]
+    r = menu(cx, ids, dishes=2, time_limit=30.0)
+    assert calls and r.status is Status.TIME_LIMIT and r.tree.valid and r.tree.status is Status.TIME_LIMIT
+    # c alone is 1 unit, p and q 2 each: p is first in the goals, so p and c
+    assert [d.goal for d in r.chosen] == [p, c] and r.tree.n_units == 2
+    assert r.stats["best_bound"] == 2.0 and r.stats["gap"] == 0.0        # 2nd least own optimum: 2 > 1.5
+    assert r.curve == [(2, 2.0, "time_limit")] and "not proved the best" in r.message
+    assert "optimal" not in menu_text(r).split("status", 1)[1].split(":")[0]
+    r3 = menu(cx, ids, dishes=3, time_limit=30.0)
+    assert r3.status is Status.TIME_LIMIT and r3.tree.n_units == 3 and r3.tree.valid
+    assert r3.stats["best_bound"] == 2.0 and abs(r3.stats["gap"] - 1 / 3) < 1e-9
+    assert "best bound 2, gap 0.333" in r3.message
+    for res in (r, r3):
+        for d in res.chosen:     # the project's validator, once per chosen dish
+            assert validate(res.tree.units, cx.kitchen, d.goal, cx.semantics).valid
+
+
+def test_the_fallback_keeps_the_budget_and_the_validator(monkeypatch):
+    import foon_opt.analysis.menu as menu_module
+
+    _phase_one_stopped(monkeypatch, None)
+    cx = ctx()
+    ids = [cx.foon.object_id[d] for d in (p, q, w, c)]
+    r = menu(cx, ids, dishes=3, max_units=2, time_limit=30.0)       # the union has 3 units
+    assert r.status is Status.TIME_LIMIT_NO_TREE and r.tree is None
+    r = menu(cx, ids, max_units=5, time_limit=30.0)                 # the most dishes: stopped at 1
+    assert r.status is Status.TIME_LIMIT and [d.goal for d in r.chosen] == [c] and "nor the most" in r.message
+
+    class Refused:
+        valid = False
+
+    monkeypatch.setattr(menu_module, "validate", lambda *a, **k: Refused())
+    r = menu(cx, ids, dishes=2, time_limit=30.0)
+    assert r.status is Status.TIME_LIMIT_NO_TREE and r.tree is None  # a union the validator refuses is not returned
+
+
+def test_cli_menu_falls_back_under_a_stopped_selection(capsys, monkeypatch):
+    import json
+
+    _phase_one_stopped(monkeypatch, None)
+    rc, out, _ = run_cli(capsys, "menu", "--dishes", "2", "--time-limit", "60", "--json")
+    d = json.loads(out)
+    assert rc == 0 and d["status"] == "time_limit" and d["tree"]["status"] == "time_limit"
+    assert d["tree"]["validity"]["course"]["valid"] and "best_bound" in d["stats"] and "gap" in d["stats"]
+    sizes = sorted((x["alone_units"], x["number"]) for x in d["dishes"] if x["alone_units"] is not None)
+    assert sorted(x["number"] for x in d["dishes"] if x["chosen"]) == sorted(n for _, n in sizes[:2])

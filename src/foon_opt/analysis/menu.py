@@ -23,6 +23,13 @@ for phase 1.)
 The joint optimum for ``M`` dishes never decreases as ``M`` grows (a tree for ``M + 1``
 dishes makes ``M`` of them), so the largest ``M`` within the budget is the last ``M`` whose
 optimum fits, found by solving ``M = 1, 2, ...`` in turn, each proved.
+
+When a limit leaves the selection without a tree, the menu still holds each dish's own tree: it
+returns the union of the own trees of the ``M`` dishes cheapest alone (their proved or best
+values, ties by their order in the goals file), when it fits the budget and the validator runs it
+for each of those dishes. Its status is ``time_limit``, never ``optimal``; its bound is the
+selection's, or the ``M``-th least of the dishes' own lower bounds (a joint tree makes each of
+its dishes), whichever is higher.
 """
 from __future__ import annotations
 
@@ -48,6 +55,7 @@ from ..retrieval.ilp import claim, objective_costs, retrieve_ilp, solution_stats
 from ..retrieval.meal import MealResult, meal_finish
 from ..retrieval.result import Result
 from ..retrieval.unreachable import is_reachable
+from ..validate import validate
 
 __all__ = ["Dish", "MenuResult", "menu", "menu_text"]
 
@@ -165,16 +173,49 @@ def _select(ctx: Context, dishes: list[int], m: int, budget: int | None, c1, c2,
     sol = meal.solve(meal.vector(c1), meal.vector(c2) if c2 is not None else None, deadline.share(), backend=backend,
                      rows=rows)
     units, _ = meal.split(sol.units)
+    # the meal's bound holds for the chosen set only: for every set when phase 1 proved that set the best
+    chosen_bound = sol.best_bound if outcome is Outcome.OPTIMAL else None
+    sol.best_bound = max((v for v in (bound, chosen_bound) if v is not None), default=None)
     if not sol.status.has_tree:
         return sol, [], []
     value = plan_cost(c1, units)
     proved = (outcome is Outcome.OPTIMAL and sol.status is Status.OPTIMAL and bound is not None
               and closes(value, bound, is_integral(c1)))
-    sol.best_bound = bound if bound is not None else sol.best_bound
     sol.gap = 0.0 if proved else gap(value, sol.best_bound)
     sol.status = Status.OPTIMAL if proved else (Status.TIME_LIMIT if outcome is Outcome.LIMIT else Status.FEASIBLE)
     sol.proof = "selection model's bound meets the chosen dishes' proved meal" if proved else ""
     return sol, units, made
+
+
+def _own_trees(ctx: Context, table: list[Dish], m: int, budget: int | None, c1, bound: float | None):
+    """When the selection gives no tree in time: the union of the own trees of the ``m`` makeable
+    dishes cheapest alone (their own proved or best values, ties by number), if it fits the budget
+    and the validator runs it for each of them; else None. Its bound is the selection's, or the
+    ``m``-th least of the dishes' own lower bounds (a joint tree makes each of its dishes, so it costs
+    at least what the costliest of them costs alone), whichever is higher; never a proof."""
+    own = sorted((d for d in table if d.alone is not None and d.alone.status.has_tree),
+                 key=lambda d: (plan_cost(c1, d.alone.unit_ids), d.number))[:m]
+    units = list(dict.fromkeys(u for d in own for u in d.alone.unit_ids))
+    if len(own) < m or (budget is not None and len(units) > budget):
+        return None
+    steps = [ctx.foon.units[u] for u in units]
+    if not all(validate(steps, ctx.kitchen, d.goal, ctx.semantics, ctx.utensils).valid for d in own):
+        return None
+    lows = sorted(_lower(d, c1) for d in table if d.makeable)
+    best = max(lows[m - 1], bound if bound is not None else 0.0)
+    value = plan_cost(c1, units)
+    sol = Solution(Status.TIME_LIMIT, units, objective=value, best_bound=best, gap=gap(value, best),
+                   source="the dishes' own trees")
+    return sol, units, [d.goal_id for d in sorted(own, key=lambda d: d.number)]
+
+
+def _lower(d: Dish, c1) -> float:
+    """A proved lower bound on one dish's own cost: its optimum, else its search's bound, else 0."""
+    a = d.alone
+    if a is not None and a.status is Status.OPTIMAL:
+        return plan_cost(c1, a.unit_ids)
+    found = a.stats.get("best_bound") if a is not None else None
+    return max(float(found), 0.0) if found is not None else 0.0
 
 
 def menu(ctx: Context, goal_ids: Sequence[int], dishes: int | None = None, max_units: int | None = None, *,
@@ -254,6 +295,12 @@ def menu(ctx: Context, goal_ids: Sequence[int], dishes: int | None = None, max_u
         if sol.status is not Status.OPTIMAL:
             break                                     # the next M would rest on an unproved step
     m, sol, units, taken = best
+    fallback = None
+    if sol.status is Status.TIME_LIMIT_NO_TREE:
+        fallback = _own_trees(ctx, table, m, max_units, c1, sol.best_bound)
+        if fallback is not None:
+            sol, units, taken = fallback
+            res.curve[-1] = (m, plan_cost(c1, units), sol.status.value)
     unsettled = ""
     if dishes is None and sol.status is Status.OPTIMAL and m < len(makeable):
         # "the most dishes" is proved only when m + 1 dishes are proved not to fit
@@ -277,7 +324,10 @@ def menu(ctx: Context, goal_ids: Sequence[int], dishes: int | None = None, max_u
     for d in table:
         d.chosen = d.goal_id in taken
     budget = f" within {max_units} units" if max_units is not None else ""
-    what = (f"the best {m} dishes{budget}" if dishes is not None else
+    own = f"the union of the own trees of the {m} dishes" if m != 1 else "the own tree of the dish"
+    what = (f"{m} dish{'es' if m != 1 else ''}{budget}, not proved the best{'' if dishes else ' nor the most'}: the "
+            f"selection gave no tree in time, so this is {own} cheapest alone" if fallback is not None else
+            f"the best {m} dishes{budget}" if dishes is not None else
             f"the most dishes{budget}: {m}" + (f" ({m + 1} do not fit, proved)"
                                                  if m < len(makeable) and res.curve[-1][2] == "unreachable" else
                                                  " (every makeable dish)" if m == len(makeable) else unsettled))
