@@ -147,6 +147,49 @@ def test_large_course_trees_fit_the_screen(course10_ctx, course10, tmp_path, goa
     assert width <= SCREEN
 
 
+def test_left_to_right_panels_wrap_in_rows_that_read_top_down():
+    """LR: a row of panels is chained left to right by one invisible edge per pair (the top-down
+    anchor would stack them), rows are packed as a column, written last row first (Graphviz packs
+    before it turns the picture), and top-down drawings keep their anchors."""
+    units, salad = _branchy()
+    g = tree_graph(units, goal=salad, layout="panels", rankdir="LR")
+    panels = g.panels()
+    rows = pack_rows([p.width for p in panels], max(1500, *(p.width for p in panels)))
+    assert len(rows) >= 2 and any(len(r) > 1 for r in rows)
+    dot = g.to_dot()
+    assert 'packmode="array_ctu1"' in dot and "row0" not in dot
+    written = [int(k) for k in re.findall(r"subgraph cluster_p(\d+)", dot)]
+    assert written == [k for r in reversed(rows) for k in r]
+    home = {n.id: k for k, p in enumerate(panels) for n in p.nodes}
+    chained = [(home[a], home[b]) for a, b in re.findall(r"^  (\w+) -> (\w+) \[style=invis, weight=8\];", dot, re.M)]
+    assert chained == [(a, b) for r in rows for a, b in zip(r, r[1:])]
+    top_down = tree_graph(units, goal=salad, layout="panels").to_dot()
+    assert 'packmode="array_u1"' in top_down and "weight=8" not in top_down
+
+
+def test_beef_stroganoff_left_to_right_wraps(course10_ctx, course10, tmp_path):
+    """46 ILP units drawn LR were one row of panels, 13,603x697 px; now rows of panels, each read
+    left to right and the rows top down, in the order of the steps."""
+    need_graphviz()
+    from foon_opt.present.picture import graphviz_json
+
+    g = result_graph(course_tree(course10_ctx, course10[2], "beef stroganoff", "ilp"), course10_ctx, rankdir="LR")
+    width, height = png_size(g.write(tmp_path / "beef.png").path)
+    assert width < 3000 and 1 / 3 < width / height < 3, (width, height)
+    panels = g.panels(measure=True)
+    assert panels[-1].title == "beef stroganoff" and len(panels) >= 8
+    texts, _ = svg_texts(g.svg())
+    steps = [t for t in texts if re.fullmatch(r"\d+\. .+", t)]
+    assert sorted(int(t.split(".")[0]) for t in steps) == list(range(1, 47))        # every unit once
+    boxes = {int(o["name"][len("cluster_p"):]): [float(v) for v in o["bb"].split(",")]
+             for o in graphviz_json(g.to_dot(measure=True))["objects"] if o.get("name", "").startswith("cluster_p")}
+    assert sorted(boxes) == list(range(len(panels)))
+    for k in range(len(panels) - 1):       # y grows upwards: the next panel is to the right, or in a lower row
+        (_, y0, x1, y1), (u0, v0, _, v1) = boxes[k], boxes[k + 1]
+        assert (u0 >= x1 and v0 < y1 and v1 > y0) or v1 <= y0 + 1, (k, boxes[k], boxes[k + 1])
+    assert boxes[0][0] == min(b[0] for b in boxes.values()) and boxes[0][3] == max(b[3] for b in boxes.values())
+
+
 def assert_nothing_lost(g: Graph) -> None:
     """Panels lose nothing: each edge of the drawing is an edge of a panel or a row of a box."""
     panels = g.panels()
@@ -423,3 +466,44 @@ def test_picture_of_units_validates_them(models_ws):
     assert [n.title for n in g.nodes if n.kind == "motion"][0] == "1. turn on" and g.counts()["alerts"] == 0
     broken = models_ws.picture(res.units[1:], goal="tea cup")             # the faucet is never turned on
     assert broken.counts()["alerts"] >= 1 and "cannot run" in broken.caption
+
+
+# -- a tree of no units ---------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("method", ["ilp", "h1", "iddfs"])
+def test_a_goal_already_in_the_kitchen_is_drawn_on_hand(capsys, tmp_path, method):
+    """models/ with whipped cream in its kitchen: every method's tree has no units, and the picture
+    shows the goal as a kitchen object (green, double border) with a caption saying it is on hand."""
+    import json
+    import shutil
+
+    from foon_opt.defaults import default_paths
+
+    paths = default_paths()
+    for key in ("foon", "goals", "profile", "utensils"):
+        shutil.copy(paths[key], tmp_path / paths[key].name)
+    goals = json.loads(paths["goals"].read_text())
+    cream = next(g for g in goals if g["label"] == "whipped cream")
+    kitchen = json.loads(paths["kitchen"].read_text()) + [cream]
+    (tmp_path / "kitchen.json").write_text(json.dumps(kitchen))
+    rc, out, err = run(capsys, "render", "--data", tmp_path, "--goal", "whipped cream", "--method", method, "--json",
+                       "-o", tmp_path / "cream.dot")
+    assert rc == 0 and json.loads(out)["units"] == 0 and json.loads(out)["counts"]["objects"] == 1
+    dot = (tmp_path / "cream.dot").read_text()
+    (node,) = [line for line in dot.splitlines() if line.startswith("  o")]
+    assert "<i>on hand: in the kitchen</i>" in node and "peripheries=2" in node
+    assert f'fillcolor="{COLOURS["start"][0]}"' in node and "the goal is on hand in the kitchen" in dot
+    need_graphviz()
+    run(capsys, "render", "--data", tmp_path, "--goal", "whipped cream", "--method", method, "-o", tmp_path / "c.svg")
+    texts, tips = svg_texts((tmp_path / "c.svg").read_bytes())
+    assert "whipped cream" in texts and "on hand: in the kitchen" in texts
+    assert any("the goal is on hand in the kitchen" in t for t in texts)
+    assert "whipped cream (whipped; contains heavy cream, sugar; in [mixing bowl])" in tips
+
+
+def test_a_tree_of_no_units_for_a_goal_not_on_hand_shows_it_missing(models_ws):
+    g = models_ws.picture([], goal="whipped cream")
+    (node,) = g.nodes
+    assert node.kind == "missing" and node.title == "whipped cream" and "not in the kitchen" in node.alert
+    assert "cannot run under course: the goal whipped cream" in g.caption and "on hand" not in g.to_dot()
+    assert tree_graph([], goal=node.obj).nodes[0].note == "no steps"          # on hand or not: not known

@@ -13,6 +13,7 @@ panel, is listed in a blue *from earlier steps* box under its step number, and t
 where it is made says where it goes (``to step 22``). Panels are packed into rows at most
 :data:`ROW_WIDTH` pixels wide (widths estimated from the label lengths), in the order they
 finish, the goal's panel last: a 35-unit tree reads at 1600 px screen width.
+Left to right (``rankdir`` LR or RL) the rows are built as :mod:`~foon_opt.present.rows` says.
 
 Only this module writes node and edge attributes; every text goes through
 :mod:`~foon_opt.present.dottext`.
@@ -30,6 +31,7 @@ COLOURS = {
     "made": ("#bbdefb", "#1565c0"),       # an object some unit of the drawing makes
     "byproduct": ("#e3f2fd", "#90a4ae"),  # made, but used by no unit of the drawing (and not the goal)
     "goal": ("#64b5f6", "#0d47a1"),
+    "on_hand": ("#c8e6c9", "#2e7d32"),    # the goal of a tree of no units: in the kitchen already (double border)
     "centre": ("#ffe082", "#ff8f00"),     # the object a neighbourhood is drawn around
     "tool": ("#e8f5e9", "#66bb6a"),       # taken and given back unchanged by one unit
     "motion": ("#ef9a9a", "#c62828"),
@@ -47,13 +49,14 @@ SMALL = 1                # a branch of this many units stays in the panel it fee
 NEAR = 2                 # an input made at most this many levels up the same panel keeps its edge
 BOXED = 4                # panels: more kitchen inputs (or outputs for later panels) of one unit go in one box
 LAYOUTS = ("auto", "plain", "panels")
+HORIZONTAL = ("LR", "RL")   # directions whose ranks run across: rows of panels are built otherwise
 BOXES = ("link", "kitchen", "onward")   # nodes that list several objects, one a row
 
 
 @dataclass
 class Node:
     id: str
-    kind: str                      # start | made | byproduct | goal | centre | tool | motion | link | missing
+    kind: str                      # start | made | byproduct | goal | on_hand | centre | tool | motion | link | missing
     title: str
     detail: list[str] = field(default_factory=list)
     tooltip: str = ""
@@ -154,7 +157,7 @@ def node_line(n: Node, compact: bool = False) -> str:
         attrs.update(shape="box", style='"filled,rounded"') if compact else attrs.update(shape="ellipse")
         if n.kind == "byproduct":
             attrs["fontcolor"] = '"#607d8b"'
-    if n.kind in ("goal", "centre"):
+    if n.kind in ("goal", "centre", "on_hand"):
         attrs.update(peripheries="2", penwidth="2")
     return f"{n.id} [" + ", ".join(f"{k}={v}" for k, v in attrs.items()) + "];"
 
@@ -218,7 +221,9 @@ def header(caption: str, rankdir: str, compact: bool, pack: bool = True) -> list
     # no newrank: with pack, Graphviz 2.43 then drops every cluster
     sep = "nodesep=0.12, ranksep=0.25" if compact else "nodesep=0.18, ranksep=0.32"
     if compact and pack:
-        sep += ', pack=16, packmode="array_u1"'
+        # one component per row, in order, one under the other; left to right, Graphviz packs before
+        # it turns the picture: a row there ("c": column-major, "t": flush with the start side)
+        sep += f', pack=16, packmode="{"array_ctu1" if rankdir in HORIZONTAL else "array_u1"}"'
     size = 10 if compact else 11
     return ["digraph foon {",
             f'  graph [rankdir={rankdir}, {sep}, fontname="Helvetica", fontsize=12, labelloc=t, '
