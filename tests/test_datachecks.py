@@ -73,6 +73,16 @@ def test_no_profile_and_a_full_profile_give_no_warning(capsys, tmp_path):
     assert rc == 0 and warnings_of(err) == []
 
 
+def test_most_reliable_without_a_profile_says_how_to_break_the_tie(capsys, tmp_path):
+    """With every rate 1 any tree is the most reliable: the note points to reliability-units."""
+    d = data(tmp_path, [item("onion", "whole")], profile=None)
+    args = ["retrieve", "--data", d, "--goal", "onion", "--state", "fried", "--method", "ilp"]
+    rc, _, err = run(capsys, *args, "--objective", "reliability")
+    assert rc == 0 and "--objective reliability-units breaks the tie by the fewest units" in err
+    rc, _, err = run(capsys, *args, "--objective", "reliability-units")
+    assert rc == 0 and "no rates to compare" in err and "breaks the tie" not in err
+
+
 def test_course_2021_10_motion_file_rates_every_motion(course10):
     foon, _, _, profile, _ = course10
     assert len(foon.motions) == 129 and profile.missing(foon.motions) == []

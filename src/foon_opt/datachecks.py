@@ -101,6 +101,11 @@ def unrated_motions(foon: Foon, profile: Profile, shown: int = 5) -> str | None:
     motion.txt: no rate for 1 motion of this FOON ('whisk'), so its units get the lowest rate given, 0.6; add a 'motion<TAB>rate' line for it to the profile
     >>> unrated_motions(f, Profile({"crack": 0.9, "whisk": 0.8})) is None
     True
+
+    A rated motion that the FOON lacks and that reads like a missing one is named beside it:
+
+    >>> print(unrated_motions(f, Profile({"crack": 0.9, "wisk": 0.6}, source="motion.txt")))
+    motion.txt: no rate for 1 motion of this FOON ('whisk': the profile's 'wisk'?), so its units get the lowest rate given, 0.6; add a 'motion<TAB>rate' line for it to the profile
     """
     if profile.uniform:
         return None
@@ -109,7 +114,14 @@ def unrated_motions(foon: Foon, profile: Profile, shown: int = 5) -> str | None:
         return None
     one = len(missing) == 1
     more = len(missing) - shown
-    names = ", ".join(map(repr, missing[:shown])) + (f", and {more} more" if more > 0 else "")
+    # a profile line for a motion this FOON lacks applies to nothing: likely the typo of a missing one
+    spare = sorted(set(profile.rates) - set(foon.motions))
+
+    def named(motion: str) -> str:
+        near = difflib.get_close_matches(motion, spare, n=1, cutoff=TYPO_CUTOFF)
+        return repr(motion) + (f": the profile's {near[0]!r}?" if near else "")
+
+    names = ", ".join(map(named, missing[:shown])) + (f", and {more} more" if more > 0 else "")
     if profile.default is not None:
         rate = f"the profile's default rate ('*'), {profile.fallback:g}"
     elif profile.rates:

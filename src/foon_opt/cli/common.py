@@ -421,4 +421,7 @@ def warn_uniform(args, ws, console: Console) -> None:
     """Say so when a method compares success rates and there are none."""
     wants_rates = args.method == "h1" or (args.method == "ilp" and "reliability" in args.objective)
     if wants_rates and ws.profile.uniform:
-        console.note("note: every success rate is 1 (no profile), so this method has no rates to compare")
+        pure = args.method == "ilp" and args.objective == "reliability"
+        console.note("note: every success rate is 1 (no profile), so this method has no rates to compare"
+                     + ("; every tree is equally reliable, so the one returned need not be small: "
+                        "--objective reliability-units breaks the tie by the fewest units" if pure else ""))
