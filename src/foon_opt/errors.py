@@ -73,23 +73,41 @@ class UnknownGoalError(FoonError):
         ``close_matches``.
     hint : str
         A sentence appended to the message, saying what to do.
+    objects : list of str, optional
+        The objects that do carry the label (described), listed one a line after the message
+        (the first 20), as :class:`AmbiguousGoalError` lists its candidates.
+    label : str, optional
+        The label to find close labels for when ``wanted`` is a described object.
+    what : str, optional
+        The first sentence instead of "goal ... is not an object of this FOON".
 
     >>> e = UnknownGoalError("greek salat", ["greek salad", "salad", "egg"])
     >>> print(e)
     goal 'greek salat' is not an object of this FOON; closest labels: 'greek salad', 'salad'
     >>> e.close_matches
     ['greek salad', 'salad']
+    >>> print(UnknownGoalError("tea", [], "No object with that label has those states/container",
+    ...                        objects=["tea (liquid)", "tea (in [cup])"]))
+    goal 'tea' is not an object of this FOON. No object with that label has those states/container; the 2 objects labelled 'tea':
+      tea (liquid)
+      tea (in [cup])
     """
 
-    def __init__(self, wanted: str, known: Iterable[str], hint: str = ""):
-        close = difflib.get_close_matches(wanted, sorted(set(known)), n=5, cutoff=0.5)
-        msg = f"goal {wanted!r} is not an object of this FOON"
+    def __init__(self, wanted: str, known: Iterable[str], hint: str = "", *, objects: list[str] | None = None,
+                 label: str | None = None, what: str | None = None):
+        close = difflib.get_close_matches(label or wanted, sorted(set(known)), n=5, cutoff=0.5)
+        msg = what or f"goal {wanted!r} is not an object of this FOON"
         if close:
             msg += "; closest labels: " + ", ".join(repr(c) for c in close)
         if hint:
             msg += f". {hint}"
+        if objects:
+            one = "object" if len(objects) == 1 else "objects"
+            msg += (f"; the {len(objects)} {one} labelled {(label or wanted)!r}:\n  " + "\n  ".join(objects[:20])
+                    + (f"\n  ... and {len(objects) - 20} more" if len(objects) > 20 else ""))
         super().__init__(msg)
         self.close_matches = close
+        self.objects = list(objects or [])
 
 
 class AmbiguousGoalError(FoonError):

@@ -2,6 +2,7 @@
 object, or a pattern (a label with the ingredients it must and must not have) into every match."""
 from __future__ import annotations
 
+import difflib
 from dataclasses import dataclass
 
 from .errors import AmbiguousGoalError, InputError, UnknownGoalError
@@ -10,7 +11,8 @@ from .model import ObjectNode
 
 
 def resolve_goal(foon: Foon, label: str, goals: list[ObjectNode] | None = None,
-                 states: list[str] | None = None, container: str | None = None) -> ObjectNode:
+                 states: list[str] | None = None, container: str | None = None,
+                 source: str | None = "the goal file") -> ObjectNode:
     """The one goal object meant by ``label``.
 
     With ``goals`` (a goal_nodes file) the full object comes from there; otherwise the
@@ -26,6 +28,10 @@ def resolve_goal(foon: Foon, label: str, goals: list[ObjectNode] | None = None,
         The objects of a goal file (:func:`~foon_opt.io.kitchen.read_goals`).
     states, container : optional
         Narrow the objects with the label to those with every state and this container.
+    source : str or None
+        The goal file as messages name it when the user gave it; None when it came with a
+        data folder (then an unknown label is not answered with "pick a label from" a file
+        the user never named).
 
     Returns
     -------
@@ -35,7 +41,8 @@ def resolve_goal(foon: Foon, label: str, goals: list[ObjectNode] | None = None,
     Raises
     ------
     UnknownGoalError
-        No object matches (the message names the closest labels).
+        No object matches (the message names the closest labels, or lists the objects that
+        carry the label).
     AmbiguousGoalError
         Several objects match (the message lists them).
 
@@ -52,18 +59,25 @@ def resolve_goal(foon: Foon, label: str, goals: list[ObjectNode] | None = None,
     """
     label = label.strip().lower()
     if goals is not None:
-        goal = goal_from_file(goals, label, states, container).with_identity(foon.identity)
+        if label in foon.by_label and not any(g.label == label for g in goals):
+            # the FOON has the label, so "not an object of this FOON" would be false: the file is why
+            where = source or "the data folder's goals file"
+            raise UnknownGoalError(label, [g.label for g in goals], ("Pick one of its labels" if source else
+                                   "With a goals file, --goal names one of its goals"),
+                                   what=f"goal {label!r} is not a goal of {where}")
+        goal = goal_from_file(goals, label, states, container, source).with_identity(foon.identity)
         if goal not in foon.object_id:
-            raise UnknownGoalError(goal.describe(), [o.describe() for o in foon.objects if o.label == label]
-                                   or foon.by_label, "The goal file names an object this FOON does not hold")
+            same = labelled(foon, label)
+            raise UnknownGoalError(goal.describe(), [] if same else foon.by_label,
+                                   "The goal file names an object this FOON does not hold", objects=same, label=label)
         return goal
     ids = foon.by_label.get(label)
     if not ids:
         raise UnknownGoalError(label, foon.by_label)
     hits = narrow([foon.objects[i] for i in ids], states, container)
     if not hits:
-        raise UnknownGoalError(label, [foon.objects[i].describe() for i in ids],
-                               "No object with that label has those states/container")
+        raise UnknownGoalError(label, [], "No object with that label has those states/container",
+                               objects=labelled(foon, label))
     if len(hits) > 1:
         marked = [h for h in hits if h in foon.goal_files]
         if len(marked) == 1:            # a subgraph's goal marker says which one is meant
@@ -77,11 +91,11 @@ def resolve_goal(foon: Foon, label: str, goals: list[ObjectNode] | None = None,
 
 
 def goal_from_file(goals: list[ObjectNode], label: str, states: list[str] | None = None,
-                   container: str | None = None) -> ObjectNode:
+                   container: str | None = None, source: str | None = "the goal file") -> ObjectNode:
     """The one object of a goal file with this label (narrowed by states and container).
 
     Raises :class:`~foon_opt.errors.UnknownGoalError` or
-    :class:`~foon_opt.errors.AmbiguousGoalError` as :func:`resolve_goal` does.
+    :class:`~foon_opt.errors.AmbiguousGoalError` as :func:`resolve_goal` does (``source`` as there).
 
     >>> goals = [ObjectNode.make("egg", ["scrambled"], container="bowl"), ObjectNode.make("tea cup")]
     >>> goal_from_file(goals, "egg").describe()
@@ -90,14 +104,80 @@ def goal_from_file(goals: list[ObjectNode], label: str, states: list[str] | None
     label = label.strip().lower()
     named = [g for g in goals if g.label == label]
     if not named:
-        raise UnknownGoalError(label, [g.label for g in goals], "Pick a label from the goal file")
+        raise UnknownGoalError(label, [g.label for g in goals], f"Pick a label from {source}" if source else "")
     hits = narrow(named, states, container)
     if not hits:
-        raise UnknownGoalError(label, [g.describe() for g in named],
-                               "No goal with that label has those states/container")
+        raise UnknownGoalError(label, [], "No goal with that label has those states/container",
+                               objects=sorted(g.describe() for g in named))
     if len(hits) > 1:
         raise AmbiguousGoalError(label, [g.describe() for g in hits], in_goal_file=True)
     return hits[0]
+
+
+def labelled(foon: Foon, label: str) -> list[str]:
+    """The objects of ``foon`` with this label, described and sorted (what an unknown goal lists)."""
+    return sorted(foon.objects[i].describe() for i in foon.by_label.get(label, ()))
+
+
+def close_labels(foon: Foon, label: str, n: int = 5) -> list[str]:
+    """The labels of ``foon`` closest to ``label`` (as :class:`~foon_opt.errors.UnknownGoalError` names them)."""
+    return difflib.get_close_matches(label, sorted(foon.by_label), n=n, cutoff=0.5)
+
+
+def missing_goals(foon: Foon, goals: list[ObjectNode]) -> list[ObjectNode]:
+    """The goals of a goal file that are not objects of ``foon`` (under its identity rule), in file order.
+
+    >>> from foon_opt.retrieval.examples import tiny_context
+    >>> foon = tiny_context()[0].foon
+    >>> [g.describe() for g in missing_goals(foon, [ObjectNode.make("egg", ["scrambled"], container="bowl"),
+    ...                                             ObjectNode.make("eggs")])]
+    ['eggs']
+    """
+    return [g for g in goals if g.with_identity(foon.identity) not in foon.object_id]
+
+
+def why_not_held(foon: Foon, goal: ObjectNode, n: int = 3) -> str:
+    """Why a goal file's object is not one of ``foon``, for people: the objects that carry its
+    label (the first ``n``), else the closest labels.
+
+    >>> from foon_opt.retrieval.examples import tiny_context
+    >>> foon = tiny_context()[0].foon
+    >>> why_not_held(foon, ObjectNode.make("eggs")), why_not_held(foon, ObjectNode.make("egg", ["fried"]))
+    ("closest labels: 'egg'", "the FOON's 2 objects labelled 'egg': egg (raw); egg (scrambled; in [bowl])")
+    """
+    same = labelled(foon, goal.label)
+    if same:
+        one = "object" if len(same) == 1 else "objects"
+        return (f"the FOON's {len(same)} {one} labelled {goal.label!r}: " + "; ".join(same[:n])
+                + (f"; ... and {len(same) - n} more" if len(same) > n else ""))
+    close = close_labels(foon, goal.label)
+    return f"closest labels: {', '.join(map(repr, close))}" if close else "no label of this FOON is close"
+
+
+def goals_file_problem(foon: Foon, goals: list[ObjectNode], source: str, n: int = 20) -> str | None:
+    """What is wrong with a goal file for this FOON, for people, or None when it holds every goal:
+    each goal that is not an object of ``foon`` (the first ``n``) with :func:`why_not_held`.
+
+    >>> from foon_opt.retrieval.examples import tiny_context
+    >>> foon = tiny_context()[0].foon
+    >>> print(goals_file_problem(foon, [ObjectNode.make("eggs")], "g.txt"))
+    the one goal in g.txt is not an object of this FOON:
+      eggs: closest labels: 'egg'
+    """
+    missing = missing_goals(foon, goals)
+    if not missing:
+        return None
+    if len(goals) == 1:
+        head = f"the one goal in {source} is not an object of this FOON:"
+    elif len(missing) == len(goals):
+        head = f"none of the {len(goals)} goals in {source} is an object of this FOON:"
+    else:
+        are = "is not an object" if len(missing) == 1 else "are not objects"
+        head = f"{len(missing)} of the {len(goals)} goals in {source} {are} of this FOON:"
+    lines = [head] + [f"  {g.describe()}: {why_not_held(foon, g)}" for g in missing[:n]]
+    if len(missing) > n:
+        lines.append(f"  ... and {len(missing) - n} more")
+    return "\n".join(lines)
 
 
 def narrow(objs: list[ObjectNode], states, container) -> list[ObjectNode]:
@@ -223,8 +303,6 @@ class GoalPattern:
         """Why nothing matches, for people: the closest labels when none carries this one,
         else the objects of the label nearest to the pattern, each with what it lacks or has
         too much, and the wanted ingredients no object of the label contains at all."""
-        import difflib
-
         ids = foon.by_label.get(self.label)
         if not ids:
             close = difflib.get_close_matches(self.label, sorted(foon.by_label), n=n, cutoff=0.5)

@@ -20,7 +20,7 @@ from pathlib import Path
 
 from .errors import InputError
 from .foon import Foon
-from .goals import GoalPattern, resolve_goal
+from .goals import GoalPattern, goals_file_problem, resolve_goal
 from .io.datafolder import OFFICIAL, DataFiles
 from .model import FunctionalUnit, ObjectNode
 from .profile import Profile, uniform_profile
@@ -76,7 +76,24 @@ class Workspace:
         if not isinstance(goal, str):
             raise InputError(f"a goal is a label (str), an object (ObjectNode) or an object id (int), got "
                              f"{type(goal).__name__} {goal!r:.60}")
-        return self.foon.object_id[resolve_goal(self.foon, goal, self.goals, list(states or ()) or None, container)]
+        return self.foon.object_id[resolve_goal(self.foon, goal, self.goals, list(states or ()) or None, container,
+                                                self.goals_source)]
+
+    @property
+    def goals_source(self) -> str | None:
+        """The goals file as messages name it when the user gave it; None when it came with a data
+        folder (or there is none), so an unknown goal is not told to pick from a file never named."""
+        if self.goals is None or (self.files is not None and "goals" not in self.files.given):
+            return None
+        return f"the goals file {self.files.goals}" if self.files is not None else "the goal file"
+
+    def goals_problem(self) -> str | None:
+        """The goals of the goals file that are not objects of this FOON, each with its closest labels
+        (:func:`~foon_opt.goals.goals_file_problem`), or None when it holds them all (or there is none)."""
+        if self.goals is None:
+            return None
+        name = str(self.files.goals) if self.files is not None and self.files.goals is not None else "the goal file"
+        return goals_file_problem(self.foon, self.goals, name)
 
     def goal(self, goal: str | ObjectNode | int, **narrow) -> ObjectNode:
         """The goal object."""

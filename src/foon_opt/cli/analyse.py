@@ -7,7 +7,7 @@ from pathlib import Path
 
 from ..errors import InputError
 from ..wording import counted
-from .common import Console, add_data, add_limits, chosen_goals, dump, exit_code, load
+from .common import FIX_GOALS, Console, add_data, add_limits, chosen_goals, dump, exit_code, load
 from .common import add_variants, asks_variants, chosen_variants
 
 EXAMPLES = {
@@ -78,12 +78,14 @@ def cmd_compare(args, console: Console) -> int:
     if args.goal or args.all_goals:
         chosen = [ws.foon.objects[g] for g in chosen_goals(args, ws)]
     else:
-        chosen = ws.all_goals()
-        if ws.goals is not None:
-            missing = [g.describe() for g in ws.goals if g.with_identity(ws.foon.identity) not in ws.foon.object_id]
-            if missing:
-                are = "is not an object" if len(missing) == 1 else "are not objects"
-                console.note(f"warning: {counted(len(missing), 'goal')} {are} of this FOON: {'; '.join(missing[:5])}")
+        # compare reads the whole goals file unasked: it compares what it can and names the rest,
+        # unless nothing is left (--all-goals asks for every goal, and refuses a file with a gap)
+        chosen, problem = ws.all_goals(), ws.goals_problem()
+        if problem and chosen:
+            console.note(f"warning: {problem}\ncompared the other {counted(len(chosen), 'goal')}; fix the goals "
+                         "file to compare them all")
+        elif problem:
+            raise InputError(f"{problem}\n{FIX_GOALS}")
         if not chosen:
             raise InputError("compare needs --goal LABEL, --goals FILE or a FOON that marks its goals")
     trees: dict[str, dict[str, Path]] = {}

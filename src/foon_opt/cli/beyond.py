@@ -11,6 +11,7 @@ from .common import (
     add_limits,
     data_file,
     dump,
+    every_goal,
     exit_code,
     human_costs,
     limits,
@@ -149,9 +150,7 @@ def cmd_menu(args, console: Console) -> int:
     if args.max_units is not None and args.max_units < 0:
         args.parser.error("--max-units must be at least 0")
     ws = load(args, console)
-    goals = [ws.foon.object_id[g] for g in ws.all_goals()]
-    if not goals:
-        raise InputError("menu: no dishes: give --goals FILE (or a data folder with goal_nodes.json)")
+    goals = every_goal(ws, "menu", empty="menu: no dishes: give --goals FILE (or a data folder with goal_nodes.json)")
     ctx = ws.context()
     res = menu(ctx, goals, args.dishes, args.max_units, objective=args.objective, costs=_costs(args),
                limits=limits(args))

@@ -232,10 +232,7 @@ def meal_goals(args, ws) -> list[int] | None:
     if getattr(args, "all_of", False):
         if labels:
             raise InputError("give either several --goal LABEL or --all-of (every goal of --goals), not both")
-        goals = [ws.foon.object_id[g] for g in ws.all_goals()]
-        if not goals:
-            raise InputError("--all-of: no goals file given (--goals FILE) and the FOON marks no goal objects")
-        return goals
+        return every_goal(ws, "--all-of")
     if len(labels) < 2:
         return None
     if getattr(args, "state", None) or getattr(args, "container", None):
@@ -357,13 +354,29 @@ def chosen_goals(args, ws) -> list[int]:
     if getattr(args, "all_goals", False):
         if args.goal:
             raise InputError("give either --goal LABEL or --all-goals, not both")
-        goals = [ws.foon.object_id[g] for g in ws.all_goals()]
-        if not goals:
-            raise InputError("--all-goals: no goals file given (--goals FILE) and the FOON marks no goal objects")
-        return goals
+        return every_goal(ws, "--all-goals")
     if not args.goal:
         args.parser.error("give --goal LABEL" + (" or --all-goals" if hasattr(args, "all_goals") else ""))
     return [ws.goal_id(args.goal, args.state, args.container)]
+
+
+#: What to do about a goals file naming objects the FOON lacks (every command says the same).
+FIX_GOALS = "fix the goals file (each goal an object of this FOON), or name one goal with --goal LABEL"
+
+
+def every_goal(ws, option: str, *, empty: str = "") -> list[int]:
+    """The ids of every goal of the goals file (else the FOON's goal-marked objects) for ``option``.
+
+    A goals file with a goal this FOON lacks is refused before any work, every such goal named
+    with its closest labels: a batch that skipped it would look complete. ``empty`` is the
+    message when there are no goals at all."""
+    problem = ws.goals_problem()
+    if problem:
+        raise InputError(f"{option}: {problem}\n{FIX_GOALS}")
+    goals = [ws.foon.object_id[g] for g in ws.all_goals()]
+    if not goals:
+        raise InputError(empty or f"{option}: no goals file given (--goals FILE) and the FOON marks no goal objects")
+    return goals
 
 
 def data_file(args, path: str | None) -> str | None:

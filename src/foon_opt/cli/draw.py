@@ -182,8 +182,8 @@ def _render_tree(args, console: Console) -> int:
     units = read_parsed(args.tree).units
     goal = None
     if args.goal:
-        goal = (goal_from_file(ws.goals, args.goal, args.state, args.container) if ws.goals is not None
-                else resolve_goal(Foon.from_units(units), args.goal, None, args.state, args.container))
+        goal = (goal_from_file(ws.goals, args.goal, args.state, args.container, ws.goals_source)
+                if ws.goals is not None else resolve_goal(Foon.from_units(units), args.goal, None, args.state, args.container))
     note, rep = "", None
     if goal is not None:
         rep = validate(units, ws.kitchen, goal, args.semantics, ws.utensils)

@@ -69,7 +69,7 @@ def cmd_validate(args, console: Console) -> int:
     tree = read_parsed(args.tree)
     units = tree.units
     if ws.goals is not None:
-        goal = goal_from_file(ws.goals, args.goal, args.state, args.container)
+        goal = goal_from_file(ws.goals, args.goal, args.state, args.container, ws.goals_source)
     elif ws.foon.n_units:
         # the goal as retrieve names it (a goal-marked object first), so its tree files check as written
         goal = ws.goal(args.goal, states=args.state, container=args.container).with_identity(tree.identity)

@@ -52,7 +52,8 @@ def foon_files_in(folder: str | Path) -> list[Path]:
 
 @dataclass(frozen=True)
 class DataFiles:
-    """Where each part of a data set is. ``kitchen`` is a file or :data:`OFFICIAL`."""
+    """Where each part of a data set is. ``kitchen`` is a file or :data:`OFFICIAL`; ``given``
+    names the parts given on their own (not found in a data folder), for messages."""
 
     foon: tuple[Path, ...]
     kitchen: Path | str | None = None
@@ -60,6 +61,7 @@ class DataFiles:
     profile: Path | None = None
     utensils: Path | None = None
     origin: str = "files"
+    given: tuple[str, ...] = ()
 
     @classmethod
     def in_folder(cls, folder: str | Path) -> "DataFiles":
@@ -118,4 +120,5 @@ class DataFiles:
         if foon is not None:
             paths = [foon] if isinstance(foon, (str, Path)) else list(foon)
             base = replace(base, foon=tuple(Path(where(p)) for p in paths))
-        return replace(base, **{k: where(v) for k, v in given.items() if v is not None})
+        return replace(base, given=tuple(k for k, v in given.items() if v is not None),
+                       **{k: where(v) for k, v in given.items() if v is not None})

@@ -1,0 +1,147 @@
+"""A goals file naming objects the FOON lacks, and the words of an unknown goal: every command
+that takes the whole file refuses it before writing anything (compare, which reads it unasked,
+warns), each missing goal named with its closest labels or the objects that carry its label."""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+from conftest import need_shared
+
+from foon_opt import read_foon
+from foon_opt.cli import main
+from foon_opt.defaults import default_paths
+from foon_opt.errors import UnknownGoalError
+from foon_opt.goals import goals_file_problem, resolve_goal
+from foon_opt.io.kitchen import read_goals
+
+M = {k: str(v) for k, v in default_paths().items()}
+
+
+def run(capsys, *argv) -> tuple[int, str, str]:
+    capsys.readouterr()
+    try:
+        rc = main([str(a) for a in argv])
+    except SystemExit as e:
+        rc = e.code
+    out, err = capsys.readouterr()
+    return rc, out, err
+
+
+@pytest.fixture
+def gapped(tmp_path) -> Path:
+    """The embedded goals with one label misspelt ('macaron') and a goal the FOON has no label near."""
+    goals = json.loads(Path(M["goals"]).read_text())
+    goals[1]["label"] = "macaron"
+    goals.append({"label": "zzqxj", "states": [], "ingredients": [], "container": None})
+    path = tmp_path / "g.json"
+    path.write_text(json.dumps(goals))
+    return path
+
+
+def test_goals_file_problem_names_each_missing_goal_with_its_closest_labels(gapped):
+    foon = read_foon(M["foon"], warn=lambda m: None)
+    text = goals_file_problem(foon, read_goals(gapped), "g.json")
+    lines = text.splitlines()
+    assert lines[0] == "2 of the 6 goals in g.json are not objects of this FOON:"
+    assert lines[1] == "  macaron (cooked; in [pot]): closest labels: 'macaroni'"
+    assert lines[2] == "  zzqxj: no label of this FOON is close"
+    assert goals_file_problem(foon, read_goals(M["goals"]), "goals.json") is None
+
+
+def test_a_goal_whose_label_exists_lists_the_objects_that_carry_it(tmp_path):
+    foon = read_foon(M["foon"], warn=lambda m: None)
+    path = tmp_path / "g.txt"
+    path.write_text("macaroni\n")
+    text = goals_file_problem(foon, read_goals(path), "g.txt")
+    want = sorted(o.describe() for o in foon.objects if o.label == "macaroni")
+    assert text.splitlines() == ["the one goal in g.txt is not an object of this FOON:",
+                                 f"  macaroni: the FOON's {len(want)} objects labelled 'macaroni': "
+                                 + "; ".join(want[:3]) + (f"; ... and {len(want) - 3} more" if len(want) > 3 else "")]
+
+
+@pytest.mark.parametrize("argv", [
+    ["retrieve", "--all-goals", "--method", "h2", "--out-dir", "{out}"],
+    ["export", "--format", "dot", "--all-goals", "--method", "h2", "-o", "{out}/"],
+    ["render", "--all-goals", "--method", "h2", "-o", "{out}/"],
+    ["retrieve", "--all-of", "--method", "h2"],
+    ["menu", "--dishes", "2"],
+    ["compare", "--all-goals", "--method", "h2"],
+], ids=["retrieve", "export", "render", "meal", "menu", "compare-all-goals"])
+def test_every_goal_of_a_gapped_file_is_refused_before_anything_is_written(capsys, tmp_path, gapped, argv):
+    out = tmp_path / "out"
+    rc, stdout, err = run(capsys, *[a.format(out=out) for a in argv], "--data", "models", "--goals", gapped)
+    assert rc == 2 and stdout == "" and not out.exists()
+    assert "Traceback" not in err
+    assert f"2 of the 6 goals in {gapped} are not objects of this FOON:" in err
+    assert "macaron (cooked; in [pot]): closest labels: 'macaroni'" in err and "zzqxj: " in err
+    assert "fix the goals file" in err
+
+
+def test_compare_warns_with_the_names_and_compares_the_rest(capsys, gapped):
+    rc, out, err = run(capsys, "compare", "--data", "models", "--goals", gapped, "--method", "h2")
+    assert rc == 0
+    assert f"warning: 2 of the 6 goals in {gapped} are not objects of this FOON:" in err
+    assert "macaron (cooked; in [pot]): closest labels: 'macaroni'" in err
+    assert "compared the other 4 goals" in err
+    assert "tea cup" in out and "macaron" not in out.replace("macaroni", "")
+
+
+@pytest.mark.parametrize("command", [["retrieve", "--all-goals", "--method", "h2", "--out-dir", "x"], ["compare"]])
+def test_no_goal_of_the_file_matching_says_so_not_that_an_option_is_missing(capsys, tmp_path, command):
+    path = tmp_path / "gl.txt"
+    path.write_text("coffee\ntea\n")
+    rc, out, err = run(capsys, *command, "--data", "models", "--goals", path)
+    assert rc == 2 and out == ""
+    assert f"none of the 2 goals in {path} is an object of this FOON:" in err
+    assert "coffee: " in err and "tea: closest labels: 'tea cup'" in err
+    assert "no goals file given" not in err and "compare needs" not in err
+
+
+def test_pick_a_label_from_the_goals_file_only_when_one_was_given(capsys, tmp_path):
+    rc, _, err = run(capsys, "explain", "--goal", "coffee")
+    assert rc == 2 and "goal 'coffee' is not an object of this FOON" in err and "goal file" not in err
+    tree = tmp_path / "t.txt"
+    assert run(capsys, "retrieve", "--goal", "tea cup", "-o", tree)[0] == 0
+    rc, _, err = run(capsys, "validate", tree, "--goal", "greek salad")
+    assert rc == 2 and "closest labels: 'salad'" in err and "goal file" not in err
+    rc, _, err = run(capsys, "retrieve", "--data", "models", "--goals", M["goals"], "--goal", "macaron")
+    assert rc == 2 and "closest labels: 'macaroni'" in err and f"Pick a label from the goals file {M['goals']}" in err
+
+
+def test_a_label_of_the_foon_missing_from_the_goals_file_is_not_called_unknown_to_the_foon():
+    foon = read_foon(M["foon"], warn=lambda m: None)
+    goals = read_goals(M["goals"])
+    with pytest.raises(UnknownGoalError) as ei:
+        resolve_goal(foon, "egg", goals, source=None)
+    assert str(ei.value).startswith("goal 'egg' is not a goal of the data folder's goals file")
+    assert "not an object of this FOON" not in str(ei.value)
+
+
+def test_states_that_match_nothing_list_the_objects_of_the_label():
+    foon = read_foon(M["foon"], warn=lambda m: None)
+    with pytest.raises(UnknownGoalError) as ei:
+        resolve_goal(foon, "macaroni", states=["burnt"])
+    want = sorted(o.describe() for o in foon.objects if o.label == "macaroni")
+    assert ei.value.objects == want
+    assert str(ei.value).endswith(f"the {len(want)} objects labelled 'macaroni':\n  " + "\n  ".join(want))
+
+
+def test_a_misspelt_goal_file_object_gets_closest_labels_as_a_misspelt_goal_does(capsys, gapped):
+    rc, _, err = run(capsys, "retrieve", "--data", "models", "--goals", gapped, "--goal", "macaron")
+    assert rc == 2 and "closest labels: 'macaroni'" in err
+
+
+def test_course_2021_10_the_testers_batch(capsys, tmp_path):
+    S = need_shared("foon", "course-2021-10")
+    goals = json.loads((S / "goal_nodes.json").read_text())[:5]
+    goals[1]["label"] = "greek salat"
+    goals.append({"label": "nothing", "states": [], "ingredients": [], "container": None})
+    path = tmp_path / "g.json"
+    path.write_text(json.dumps(goals))
+    rc, out, err = run(capsys, "retrieve", "--data", S, "--goals", path, "--all-goals", "--method", "h2",
+                       "--out-dir", tmp_path / "OUT")
+    assert rc == 2 and out == "" and not (tmp_path / "OUT").exists()
+    assert "greek salat (mixed; contains black olive" in err and "closest labels: 'greek salad'" in err
+    assert "nothing: closest labels:" in err
