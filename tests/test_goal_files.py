@@ -12,7 +12,7 @@ from conftest import need_shared
 from foon_opt import read_foon
 from foon_opt.cli import main
 from foon_opt.defaults import default_paths
-from foon_opt.errors import UnknownGoalError
+from foon_opt.errors import AmbiguousGoalError, UnknownGoalError
 from foon_opt.goals import goals_file_problem, resolve_goal
 from foon_opt.io.kitchen import read_goals
 
@@ -110,13 +110,21 @@ def test_pick_a_label_from_the_goals_file_only_when_one_was_given(capsys, tmp_pa
     assert rc == 2 and "closest labels: 'macaroni'" in err and f"Pick a label from the goals file {M['goals']}" in err
 
 
-def test_a_label_of_the_foon_missing_from_the_goals_file_is_not_called_unknown_to_the_foon():
+def test_a_label_of_the_foon_missing_from_the_goals_file_is_read_among_the_foons_objects(capsys):
+    """The goals file names the dishes; it does not hide the rest of the FOON."""
     foon = read_foon(M["foon"], warn=lambda m: None)
     goals = read_goals(M["goals"])
-    with pytest.raises(UnknownGoalError) as ei:
-        resolve_goal(foon, "egg", goals, source=None)
-    assert str(ei.value).startswith("goal 'egg' is not a goal of the data folder's goals file")
+    label = next(o.label for o in foon.objects if all(g.label != o.label for g in goals)
+                 and len(foon.by_label[o.label]) == 1)
+    assert resolve_goal(foon, label, goals, source=None) == resolve_goal(foon, label)
+    many = next(o.label for o in foon.objects if all(g.label != o.label for g in goals)
+                and len(foon.by_label[o.label]) > 1)
+    with pytest.raises(AmbiguousGoalError) as ei:
+        resolve_goal(foon, many, goals, source=None)
     assert "not an object of this FOON" not in str(ei.value)
+    rc, out, _ = run(capsys, "retrieve", "--goal", label, "--method", "h2")
+    goal_line = next(line for line in out.splitlines() if line.startswith("goal "))
+    assert rc in (0, 1) and goal_line.split(None, 1)[1].startswith(label), goal_line
 
 
 def test_states_that_match_nothing_list_the_objects_of_the_label():

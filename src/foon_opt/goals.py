@@ -15,8 +15,9 @@ def resolve_goal(foon: Foon, label: str, goals: list[ObjectNode] | None = None,
                  source: str | None = "the goal file") -> ObjectNode:
     """The one goal object meant by ``label``.
 
-    With ``goals`` (a goal_nodes file) the full object comes from there; otherwise the
-    label must identify one object of the FOON, possibly narrowed by states and container.
+    With ``goals`` (a goal_nodes file) the full object comes from there; otherwise (no file, or a
+    label the file lacks but the FOON has) the label must identify one object of the FOON,
+    possibly narrowed by states and container.
     Among several objects with the label, the one a subgraph marks as its goal is meant.
 
     Parameters
@@ -58,13 +59,9 @@ def resolve_goal(foon: Foon, label: str, goals: list[ObjectNode] | None = None,
       bowl (contains egg)
     """
     label = label.strip().lower()
-    if goals is not None:
-        if label in foon.by_label and not any(g.label == label for g in goals):
-            # the FOON has the label, so "not an object of this FOON" would be false: the file is why
-            where = source or "the data folder's goals file"
-            raise UnknownGoalError(label, [g.label for g in goals], ("Pick one of its labels" if source else
-                                   "With a goals file, --goal names one of its goals"),
-                                   what=f"goal {label!r} is not a goal of {where}")
+    # a label the goal file lacks but the FOON has is read among the FOON's objects, as without a
+    # file: the file names the dishes, it does not forbid the rest of the FOON (tea on course-2021-10)
+    if goals is not None and not (label in foon.by_label and not any(g.label == label for g in goals)):
         goal = goal_from_file(goals, label, states, container, source).with_identity(foon.identity)
         if goal not in foon.object_id:
             same = labelled(foon, label)
