@@ -275,7 +275,7 @@ class Workspace:
         rates = None if self.profile.uniform else [self.profile.rate(u) for u in units]
         return tree_graph(units, goal=goal_obj, rates=rates, title=title, rankdir=rankdir, notes=notes,
                           available=available_objects(units, ctx.kitchen, ctx.semantics, ctx.utensils), report=report,
-                          layout=layout)
+                          layout=layout, rules=ctx.rules)
 
     def graph(self, what: Result | Sequence[int] | None = None):
         """The networkx graph of the FOON, or of a tree (a result or unit ids)."""

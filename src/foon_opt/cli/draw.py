@@ -176,6 +176,7 @@ def _render_tree(args, console: Console) -> int:
     from ..goals import goal_from_file, resolve_goal
     from ..io.foonfile import read_parsed
     from ..present.render import available_objects, tree_graph
+    from ..semantics import Rules
     from ..validate import validate
 
     ws = load(args, console, need_foon=False)
@@ -197,7 +198,7 @@ def _render_tree(args, console: Console) -> int:
     title = f"{Path(args.tree).name}: {counted(len(units), 'unit')}" + (f" ({note})" if note else "")
     g = tree_graph(units, goal=goal, rates=rates, title=title, rankdir=args.rankdir or "TB",
                    available=available_objects(units, ws.kitchen, args.semantics, ws.utensils), report=rep,
-                   layout=args.layout)
+                   layout=args.layout, rules=Rules(args.semantics, ws.utensils))
     code, rep = _picture(g, args.output, console)
     if args.json and args.output:
         dump({"tree": args.tree, "units": len(units), **rep})
@@ -255,7 +256,8 @@ def cmd_export(args, console: Console) -> int:
             res = retrieve(ctx, gid, args.method, **method_options(args))
             statuses.append(res.status)
             if res.status.has_tree:
-                texts = export_texts(args.to, foon, res.unit_ids, ctx, gid, [ctx.rates[u] for u in res.unit_ids])
+                texts = export_texts(args.to, foon, res.unit_ids, ctx, gid, [ctx.rates[u] for u in res.unit_ids],
+                                     tree=True)
                 # pddl: a folder per goal (domain.pddl, problem.pddl); else NAME.suffix in the folder
                 target = f"{out / name}/" if args.to == "pddl" else out
                 written += write_export(texts, args.to, target, name)
@@ -280,7 +282,7 @@ def cmd_export(args, console: Console) -> int:
         what = f"the {counted(len(unit_ids), 'unit')} relevant to the goal"
     if who is None:
         rates = [ctx.rates[u] for u in (unit_ids if unit_ids is not None else range(foon.n_units))]
-    texts = export_texts(args.to, foon, unit_ids, ctx, goal, rates, who)
+    texts = export_texts(args.to, foon, unit_ids, ctx, goal, rates, who, tree=bool(args.method))
     if not args.output:
         for part, text in texts.items():
             if part:

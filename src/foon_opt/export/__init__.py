@@ -17,7 +17,7 @@ from ..foon import Foon
 from ..io.files import make_folder, write_atomic
 from ..io.jsonfmt import format_foon_api_json
 from ..io.text import format_official
-from ..present.render import tree_graph
+from ..present.render import available_objects, foon_legend, tree_graph
 from .graph import foon_graph, format_graphml
 from .pddl import (
     action_name,
@@ -52,11 +52,15 @@ def who_header(who: Sequence[str], units: Sequence, comment: str = "#") -> str:
 
 def export_texts(fmt: str, foon: Foon, unit_ids: Sequence[int] | None = None, ctx=None,
                  goal: int | None = None, rates: Sequence[float] | None = None,
-                 who: Sequence[str] | None = None) -> dict[str, str]:
+                 who: Sequence[str] | None = None, tree: bool = False) -> dict[str, str]:
     """The text(s) of one export: ``{"": text}``, or ``{"domain": .., "problem": ..}`` for PDDL.
     ``who`` (one ``"robot"``/``"human"`` per unit of a tree) says who does each step: a comment
     header in official text and PDDL, a ``who`` attribute in GraphML, the motion node's title in
-    DOT (FOON JSON has no place for it and is left as is)."""
+    DOT (FOON JSON has no place for it and is left as is). ``tree``: ``unit_ids`` are a task tree
+    in execution order, whose DOT numbers the steps; otherwise (a FOON, or its part relevant to a
+    goal, which has no order) motions are named with their FOON unit number (``#12 fill``), as in
+    neighbourhood pictures, and every object is one node. With ``ctx``, DOT colours an object
+    green only when the kitchen has it (or it is free under the semantics)."""
     units = [foon.units[u] for u in (range(foon.n_units) if unit_ids is None else unit_ids)]
     who = list(who) if who is not None and unit_ids is not None else None
     if fmt == "official":
@@ -71,10 +75,26 @@ def export_texts(fmt: str, foon: Foon, unit_ids: Sequence[int] | None = None, ct
         dom, prob = format_pddl(ctx, goal, unit_ids)
         return {"domain": (who_header(who, units, ";") if who else "") + dom, "problem": prob}
     if fmt == "dot":
-        g = tree_graph(units, goal=foon.objects[goal] if goal is not None else None,
-                       rates=rates, numbered=unit_ids is not None, notes=who)
-        return {"": g.to_dot()}
+        return {"": dot_text(foon, units, unit_ids, ctx, goal, rates, who, tree)}
     raise InputError(f"unknown export format {fmt!r}; choose from {', '.join(FORMATS)}")
+
+
+def dot_text(foon: Foon, units: Sequence, unit_ids: Sequence[int] | None, ctx, goal: int | None,
+             rates: Sequence[float] | None, who: Sequence[str] | None, tree: bool) -> str:
+    """The DOT export (see :func:`export_texts`)."""
+    numbered = tree and unit_ids is not None
+    available = rules = None
+    if ctx is not None:
+        available = available_objects(units, ctx.kitchen, ctx.semantics, ctx.utensils)
+        rules = ctx.rules
+    g = tree_graph(units, goal=foon.objects[goal] if goal is not None else None, rates=rates, numbered=numbered,
+                   notes=who, available=available, rules=rules if numbered else None)
+    if not numbered:
+        ids = range(foon.n_units) if unit_ids is None else unit_ids
+        for node, u in zip((n for n in g.nodes if n.kind == "motion"), ids):
+            node.title = f"#{u + 1} {node.title}"
+        g.caption = foon_legend(g, available is not None)
+    return g.to_dot()
 
 
 def write_export(texts: dict[str, str], fmt: str, target: str | Path, stem: str = "foon") -> list[Path]:

@@ -34,10 +34,12 @@ COLOURS = {
     "on_hand": ("#c8e6c9", "#2e7d32"),    # the goal of a tree of no units: in the kitchen already (double border)
     "centre": ("#ffe082", "#ff8f00"),     # the object a neighbourhood is drawn around
     "tool": ("#e8f5e9", "#66bb6a"),       # taken and given back unchanged by one unit
+    "paired": ("#f5f5f5", "#9e9e9e"),     # an input the semantics does not need (a utensil paired with its content)
     "motion": ("#ef9a9a", "#c62828"),
     "link": ("#e3f2fd", "#1565c0"),       # panels: inputs made in another panel or far up this one
     "kitchen": ("#c8e6c9", "#2e7d32"),    # panels: the many kitchen inputs of one unit, in one box
     "onward": ("#bbdefb", "#1565c0"),     # panels: the many outputs of one unit used only elsewhere, in one box
+    "absent": ("#ffffff", "#757575"),     # a FOON drawing: neither in the kitchen nor made by a drawn unit
     "missing": ("#ffffff", "#b71c1c"),    # an input neither in the kitchen nor made by the tree
     "alert": ("#c62828", "#7f0000"),      # a unit that cannot run (cycle, needs its own output, missing input)
 }
@@ -51,12 +53,13 @@ BOXED = 4                # panels: more kitchen inputs (or outputs for later pan
 LAYOUTS = ("auto", "plain", "panels")
 HORIZONTAL = ("LR", "RL")   # directions whose ranks run across: rows of panels are built otherwise
 BOXES = ("link", "kitchen", "onward")   # nodes that list several objects, one a row
+SIDE = ("tool", "paired")               # small nodes beside their one unit (and their edges)
 
 
 @dataclass
 class Node:
     id: str
-    kind: str                      # start | made | byproduct | goal | on_hand | centre | tool | motion | link | missing
+    kind: str                      # start | made | byproduct | goal | on_hand | centre | tool | paired | motion | link | missing
     title: str
     detail: list[str] = field(default_factory=list)
     tooltip: str = ""
@@ -115,7 +118,7 @@ def _label(n: Node, compact: bool) -> str:
                 f'</td></tr>{rows}</table>>')
     text = html_text(n.title)
     head = f"<b>{text}</b>" if n.kind == "motion" else text
-    size = 8 if n.kind == "tool" or compact else 9
+    size = 8 if n.kind in SIDE or compact else 9
     colour = "#ffffff" if n.kind == "motion" and n.alert else "#333333"
     lines = [html_text(d) for d in n.detail]
     small = "<br/>".join(lines)
@@ -146,8 +149,9 @@ def node_line(n: Node, compact: bool = False) -> str:
         attrs.update(shape="box", style='"filled,rounded"', penwidth="3" if n.alert else "1.5")
         if n.alert:
             attrs["fontcolor"] = '"#ffffff"'
-    elif n.kind == "tool":
-        attrs.update(shape="ellipse", style='"filled,dashed"', fontsize="8" if compact else "9")
+    elif n.kind in SIDE:
+        line = "dashed" if n.kind == "tool" else "dotted"
+        attrs.update(shape="ellipse", style=f'"filled,{line}"', fontsize="8" if compact else "9")
     elif n.kind in BOXES:
         line = "dotted," if n.kind == "link" else ""
         attrs.update(shape="box", style=f'"filled,{line}rounded"', margin='"0.04,0.02"')
@@ -164,8 +168,8 @@ def node_line(n: Node, compact: bool = False) -> str:
 
 def edge_line(tail: str, head: str, kind: str, alert: bool = False, extra: str = "") -> str:
     attrs = []
-    if kind == "tool":
-        attrs += ["style=dashed", 'color="#66bb6a"']
+    if kind in SIDE:
+        attrs += ["style=dashed" if kind == "tool" else "style=dotted", f'color="{COLOURS[kind][1]}"']
     if alert:
         attrs += [f'color="{ALERT_TEXT}"', "penwidth=2.2"]
     if extra:

@@ -20,6 +20,7 @@ from .layout import (
     NEAR,
     PANEL_UNITS,
     ROW_WIDTH,
+    SIDE,
     SMALL,
     TRUNK_UNITS,
     Node,
@@ -133,7 +134,7 @@ def cut_panels(nodes: Sequence[Node], edges, goal_title: str = "", min_units: in
     for a, b, kind in edges:
         if kind == "out":
             producers.setdefault(b, []).append(a)
-        elif kind == "tool":
+        elif kind in SIDE:
             owner[a] = owner[b]
     panels = [Panel("", sorted(t.index[m] + 1 for m in group)) for group in groups]
     placed: dict[tuple[str, int], str] = {}         # (node id, panel) -> the id drawn in that panel

@@ -4,7 +4,10 @@ Object nodes are ellipses, motion nodes red boxes with the step number and the s
 rate. Objects the tree starts from are green, objects a unit makes are blue, the goal is
 blue with a double border; an object made by one unit and used by the next is drawn once.
 An object a unit takes and gives back unchanged (a tool: ``knife``, ``spoon``) is drawn as
-a small dashed node beside that one unit, so that tools do not tie the picture in knots.
+a small dashed node beside that one unit, so that tools do not tie the picture in knots; only an
+object at hand before the unit is a tool. An input the semantics does not need (under ``course``,
+``pot (contains water)`` beside ``water (in [pot])``: the pair describes one thing twice) is a small
+grey dotted node beside its unit, and when the unit gives it out, the unit makes it.
 Labels are compact: the object's label on one line, its states, ingredients and
 container below in a smaller font. A unit that cannot run (in a cycle, waiting on its own
 output, or missing an input) is dark red with the validator's reason in its box; a
@@ -58,13 +61,15 @@ from .picture import (
     write_picture,
 )
 
-__all__ = ["COLOURS", "Graph", "GraphvizError", "Node", "RenderOutcome", "available_objects", "mark_problems",
+__all__ = ["COLOURS", "Graph", "GraphvizError", "Node", "RenderOutcome", "available_objects", "foon_legend",
+           "mark_problems",
            "object_detail", "output_format", "result_graph", "tree_graph", "write_picture"]
 WRAP = 34          # characters per line of the small detail text
 SCREEN = 1600      # px: a plain picture wider than this is drawn as panels (layout "auto")
 ON_HAND = "the goal is on hand in the kitchen: no step to do · green: from the kitchen · double border: goal"
 LEGEND = ("green: from the kitchen · dashed: tool · red: motion (step, success rate) · blue: made · "
           "pale: by-product · double border: goal")
+PAIRED = "grey dotted: described by the paired input, not needed (course)"
 
 
 @dataclass
@@ -88,7 +93,7 @@ class Graph:
     def counts(self) -> dict[str, int]:
         kinds = [n.kind for n in self.nodes]
         return {"motions": kinds.count("motion"),
-                "objects": sum(k in ("start", "made", "byproduct", "goal", "on_hand", "centre", "missing")
+                "objects": sum(k in ("start", "made", "byproduct", "goal", "on_hand", "centre", "missing", "absent")
                                for k in kinds),
                 "start": kinds.count("start") + kinds.count("on_hand"),
                 "made": kinds.count("made") + kinds.count("byproduct") + kinds.count("goal"),
@@ -205,9 +210,14 @@ def _motion_node(nid: str, unit: FunctionalUnit, step: int | None, rate: float |
 def draw_units(units: Sequence[FunctionalUnit], *, steps: Sequence[int | None], rates: Sequence[float | None],
                highlight: dict[ObjectNode, str], caption: str, rankdir: str,
                available: frozenset[ObjectNode] | set[ObjectNode] | None = None, sequential: bool = False,
-               notes: Sequence[str | None] | None = None) -> Graph:
+               notes: Sequence[str | None] | None = None, rules: Rules | None = None) -> Graph:
     """One node per object, a unit's unchanged in-out objects (and bare tools used several
     times) as tool nodes of their own.
+
+    ``rules``: the inputs each unit needs, as the validator reads them; an input it does not need
+    (a utensil paired with what it holds, course) is drawn as any other input when ``available``
+    has it or an earlier unit made it, else as a ``paired`` node beside the unit; an output equal
+    to it is made by the unit (without ``rules`` every input is needed).
 
     ``sequential`` (units in execution order): an object the tree starts from that a later
     unit makes again (``kettle (empty)``: in the kitchen, and left behind by ``pour``) is
@@ -215,7 +225,9 @@ def draw_units(units: Sequence[FunctionalUnit], *, steps: Sequence[int | None], 
     input no earlier unit made that is not ``available`` joins its later producer's node, which
     shows a cycle or a unit waiting on its own output.
     """
-    made = {o for u in units for o in u.outputs if o not in set(u.inputs)}
+    needs = [set(rules.needed_inputs(u)) if rules is not None else set(u.inputs) for u in units]
+    # made: an output the unit does not need as an input (kept tools are not made)
+    made = {o for u, need in zip(units, needs) for o in u.outputs if o not in need}
     uses: dict[ObjectNode, int] = {}
     for u in units:
         for o in set(u.inputs):
@@ -232,44 +244,79 @@ def draw_units(units: Sequence[FunctionalUnit], *, steps: Sequence[int | None], 
         g.nodes.append(n)
         return n
 
+    def unordered(o: ObjectNode) -> str:
+        # no order (a FOON): with the kitchen known, green says the kitchen has it, whoever makes it
+        if available is None:
+            return "made" if o in made else "start"
+        return "start" if o in available else "made" if o in made else "absent"
+
     def source(o: ObjectNode) -> str:
         n = node_of.get(o)
         if n is None:
-            later = sequential and o in made and available is not None and o not in available
-            n = new_node(o, "made" if (o in made and (not sequential or later)) else "start")
+            later = o in made and available is not None and o not in available
+            n = new_node(o, ("made" if later else "start") if sequential else unordered(o))
         return n.id
 
     def target(o: ObjectNode) -> str:
         n = node_of.get(o)
         if n is None or (sequential and n.kind == "start"):
-            n = new_node(o, "made")
+            n = new_node(o, "made" if sequential else unordered(o))
         return n.id
 
     def tool(o: ObjectNode, kept: set[ObjectNode]) -> bool:
         """Drawn beside its unit: given back unchanged, or a bare tool (knife) several units take."""
         if o in made or o in highlight:
             return False
-        return o in kept or (o.is_bare and uses.get(o, 0) > 1)
+        # given back: a tool only when at hand before the unit (not one waiting on its own output)
+        at_hand = available is None or o in available
+        return (o in kept and at_hand) or (o.is_bare and uses.get(o, 0) > 1)
 
     for i, u in enumerate(units):
         m = f"m{i}"
         g.nodes.append(_motion_node(m, u, steps[i], rates[i], notes[i] if notes is not None else None))
-        kept = set(u.inputs) & set(u.outputs)
+        kept, taken = needs[i] & set(u.outputs), set()
         for j, o in enumerate(dict.fromkeys(u.inputs)):
-            if tool(o, kept):
+            # not needed, not at hand, and made by no earlier unit: drawn apart, not as a kitchen object
+            if o not in needs[i] and (available is None or o not in available) and o not in node_of:
+                t = f"t{i}_{j}"
+                g.nodes.append(Node(t, "paired", o.label, object_detail(o),
+                                    f"{o.describe()}: not needed, its paired input describes it", o))
+                g.edges.append((t, m, "paired"))
+            elif tool(o, kept):
                 t = f"t{i}_{j}"
                 g.nodes.append(Node(t, "tool", o.label, object_detail(o), o.describe(), o))
                 g.edges.append((t, m, "tool"))
             else:
                 g.edges.append((source(o), m, "in"))
+                taken.add(o)
         for o in dict.fromkeys(u.outputs):
-            if o not in kept:
-                g.edges.append((m, target(o), "out"))
+            # an input given back goes on in the node it came from (a tool's: beside the unit); one
+            # that was not at hand (the unit waits on its own output) is drawn as made, for the
+            # later units that take it
+            if o in taken and (available is None or o in available or not sequential or node_of[o].kind != "start"):
+                continue
+            if o in kept and o not in taken:
+                continue                    # drawn as a tool
+            g.edges.append((m, target(o), "out"))
     consumed = {tail for tail, _, _ in g.edges}
     for n in g.nodes:
         if n.kind == "made" and n.id not in consumed:
             n.kind = "byproduct"
     return g
+
+
+def foon_legend(g: Graph, kitchen: bool) -> str:
+    """The caption of a drawing of FOON units in no order (a whole FOON, or its part relevant to a
+    goal): motions by FOON unit number; ``kitchen``: the colours say what the kitchen has."""
+    made = "blue: made by a drawn unit" + (", not in the kitchen" if kitchen else "")
+    start = "green: in the kitchen" if kitchen else "green: made by no drawn unit"
+    parts = [start, "red: motion (FOON unit number, success rate)", made, "pale: used by no drawn unit",
+             "dashed: tool"]
+    if any(n.kind == "absent" for n in g.nodes):
+        parts.append("white: neither in the kitchen nor made by a drawn unit")
+    if any(n.kind == "goal" for n in g.nodes):
+        parts.append("double border: goal")
+    return " · ".join(parts)
 
 
 def mark_problems(g: Graph, report) -> str:
@@ -303,6 +350,8 @@ def mark_problems(g: Graph, report) -> str:
                             if kind == "missing":
                                 n.kind, n.alert = "missing", "not in the kitchen, made by no unit"
                             else:
+                                # not in the kitchen either: not green
+                                n.kind = "missing" if n.kind == "start" else n.kind
                                 n.alert = "only the unit taking it makes it"
     first = report.problems[0].message if report.problems else "the goal is never made"
     more = len(report.problems) - 1
@@ -312,22 +361,25 @@ def mark_problems(g: Graph, report) -> str:
 def tree_graph(units: Sequence[FunctionalUnit], goal: ObjectNode | None = None,
                rates: Sequence[float] | None = None, title: str = "", rankdir: str = "TB",
                numbered: bool = True, available: frozenset[ObjectNode] | set[ObjectNode] | None = None,
-               report=None, layout: str = "auto", notes: Sequence[str | None] | None = None) -> Graph:
+               report=None, layout: str = "auto", notes: Sequence[str | None] | None = None,
+               rules: Rules | None = None) -> Graph:
     """A task tree as a :class:`Graph`; ``units`` in execution order (numbered steps), unless
     ``numbered=False`` (any set of units, e.g. a whole FOON: one node per object).
     ``available``: the kitchen and the objects free under the semantics. ``report``: the
     validator's report on ``units`` in this order (its problems are drawn in red).
     ``layout``: ``auto`` (panels when the plain picture would be wider than 1600 px), ``plain`` or
-    ``panels``. ``notes``: a word per unit shown after its motion (who does the step)."""
+    ``panels``. ``notes``: a word per unit shown after its motion (who does the step). ``rules``: the
+    semantics (and utensils) the validator reads the units with; its unneeded inputs are drawn apart."""
     units = list(units)
     highlight = {goal: "goal"} if goal is not None else {}
     steps = list(range(1, len(units) + 1)) if numbered else [None] * len(units)
     g = draw_units(units, steps=steps, rates=list(rates) if rates is not None else [None] * len(units),
                    highlight=highlight, caption="", rankdir=rankdir, available=available, sequential=numbered,
-                   notes=notes)
+                   notes=notes, rules=rules)
     g.layout, g.goal_title = layout, goal.label if goal is not None else ""
     problem = mark_problems(g, report)
-    legend = LEGEND + (" · dark red: cannot run (the reason in its box) · red dashed: missing" if problem else "")
+    legend = LEGEND + (f" · {PAIRED}" if any(n.kind == "paired" for n in g.nodes) else "")
+    legend += " · dark red: cannot run (the reason in its box) · red dashed: missing" if problem else ""
     if not units and goal is not None:
         alone = goal_alone(goal, available)
         g.nodes.append(alone)
@@ -348,12 +400,13 @@ def goal_alone(goal: ObjectNode, available: frozenset[ObjectNode] | set[ObjectNo
 
 def available_objects(units: Iterable[FunctionalUnit], kitchen: Iterable[ObjectNode], semantics="course",
                       utensils: Iterable[str] = ()) -> frozenset[ObjectNode]:
-    """The kitchen, the inputs of ``units`` that are free under ``semantics`` (bare tools, course)
-    and those no unit needs (a utensil holding the object it is paired with, course convention)."""
+    """The kitchen and the inputs of ``units`` that are free under ``semantics`` (bare tools, course).
+
+    An input no unit needs (a utensil holding the object it is paired with, course convention) is
+    not among them unless the kitchen has it: :func:`tree_graph` given the same ``rules`` draws it
+    beside its unit, so a picture never calls it *from the kitchen* when it is not there."""
     rules = Rules(semantics, frozenset(utensils))
-    units = list(units)
-    needed = {o for u in units for o in rules.needed_inputs(u)}
-    return frozenset(kitchen) | {o for u in units for o in u.inputs if rules.is_free(o) or o not in needed}
+    return frozenset(kitchen) | {o for u in units for o in u.inputs if rules.is_free(o)}
 
 
 def result_graph(res, ctx, title: str | None = None, rankdir: str = "TB", layout: str = "auto",
@@ -380,4 +433,4 @@ def result_graph(res, ctx, title: str | None = None, rankdir: str = "TB", layout
     rates = [ctx.rates[u] for u in res.unit_ids] if rates is None else list(rates)
     return tree_graph(res.units, goal=res.goal, rates=rates, title=title, rankdir=rankdir,
                       available=available_objects(res.units, ctx.kitchen, ctx.semantics, ctx.utensils),
-                      report=report, layout=layout, notes=notes)
+                      report=report, layout=layout, notes=notes, rules=ctx.rules)
