@@ -209,7 +209,7 @@ KITCHEN_CASES = [
     ("json-label-not-string", "kitchen.json", '[{"label": 3}]', 1, "item 0: expected an object"),
     ("json-states-not-strings", "kitchen.json", '[\n  {"label": "pot", "states": [1, 2]}\n]', 2,
      "expected 'states' to be a list of strings"),
-    ("os-text-m-line", "kitchen.txt", f"O{T}pot\nS{T}empty\nM{T}boil\n", 3, "unexpected M line: a kitchen or goal file"),
+    ("os-text-m-line", "kitchen.txt", f"O{T}pot\nS{T}empty\nM{T}boil\n", 3, "an M line (a motion): this is a FOON file of units"),
     ("os-text-s-first", "kitchen.txt", f"S{T}empty\nO{T}pot\n", 1, "S line before any O line"),
     ("os-text-unclosed", "kitchen.txt", f"O{T}pot\nS{T}contains{T}{{water\n", 2, "unclosed '{'"),
     ("plain-unclosed", "kitchen.txt", f"pot\nbowl{T}empty{T}[shelf\n", 2, "unclosed '['"),

@@ -316,8 +316,8 @@ def test_bad_inputs_in_a_real_process_give_no_traceback(tmp_path):
 
 
 @pytest.mark.parametrize("argv", [["retrieve", "--goal", "tea cup", "--method", "astar"], ["retrieve"],
-                                  ["frobnicate"], ["info"], ["validate", "tree.txt"]],
-                         ids=["unknown-method", "no-goal", "unknown-command", "info-no-file", "validate-no-goal"])
+                                  ["frobnicate"], ["info"]],
+                         ids=["unknown-method", "no-goal", "unknown-command", "info-no-file"])
 def test_usage_errors_exit_2(capsys, argv):
     rc, out, err = run(capsys, *argv)
     assert rc == 2 and "usage: foon-opt" in err and "error:" in err and "Traceback" not in err and out == ""

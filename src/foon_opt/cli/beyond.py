@@ -56,7 +56,7 @@ def _ilp_only(args, what: str) -> None:
 def _write_tree(args, console: Console, ws, res, header: str = "") -> None:
     from ..io.files import write_atomic
     from ..io.foonfile import format_tree
-    from .common import tree_format
+    from .common import tree_format, tree_goals
 
     if not args.output:
         return
@@ -64,7 +64,7 @@ def _write_tree(args, console: Console, ws, res, header: str = "") -> None:
         console.note(f"no tree, so {args.output} was not written")
         return
     fmt = tree_format(args, ws.foon)
-    text = format_tree(res.units, fmt)
+    text = format_tree(res.units, fmt, tree_goals(res))
     write_atomic(args.output, (header if fmt != "json" else "") + text)
     console.note(f"wrote {counted(len(res.units), 'unit')} to {args.output}")
 

@@ -142,7 +142,8 @@ def add_data(p: argparse.ArgumentParser, *, foon: bool = True, goal: str = "one"
         g.add_argument("--goal", action=GoalAction, metavar="LABEL", help="the goal object's label (repeat it for "
                        "a meal: one tree that makes every goal)")
     elif goal != "none":
-        g.add_argument("--goal", required=goal == "one", metavar="LABEL", help="the goal object's label")
+        g.add_argument("--goal", required=goal == "one", metavar="LABEL", help="the goal object's label" + (
+            "" if goal == "one" else " (default: the one object the tree file marks as its goal)"))
     if goal != "none":
         g.add_argument("--state", action="append", metavar="STATE", help="narrow the goal by a state (repeatable)")
         g.add_argument("--container", metavar="LABEL", help="narrow the goal by its container")
@@ -384,8 +385,31 @@ def data_file(args, path: str | None) -> str | None:
 
 
 def tree_format(args, foon) -> str:
-    """The tree file format: as asked, else the FOON's own dialect."""
-    return args.tree_format or ("official" if "official" in foon.dialects else "course")
+    """The tree file format: as asked, else JSON for ``-o FILE.json`` (files are read by their
+    suffix: a ``.json`` file as JSON), else the FOON's own dialect."""
+    asked = check_tree_output(args)
+    return asked or ("official" if "official" in foon.dialects else "course")
+
+
+def check_tree_output(args) -> str | None:
+    """The format ``--tree-format`` and ``-o`` ask for (None: the FOON's own), or InputError for
+    a text format asked into a ``.json`` file, which no reader would take back (checked before
+    any work, so nothing is written)."""
+    from pathlib import Path
+
+    asked, out = getattr(args, "tree_format", None), getattr(args, "output", None)
+    if out is None or Path(out).suffix.lower() != ".json":
+        return asked
+    if asked not in (None, "json"):
+        raise InputError(f"-o {out}: a .json file is read as JSON, so a tree in the {asked} text format there "
+                         f"could not be read back; name it {Path(out).stem}.txt for --tree-format {asked}, or drop "
+                         "--tree-format to write the JSON tree format")
+    return "json"
+
+
+def tree_goals(res) -> list:
+    """The goals a tree file marks: a meal's every goal, else the result's goal."""
+    return list(getattr(res, "goals", None) or [res.goal])
 
 
 def limits(args):

@@ -31,7 +31,7 @@ def add_parsers(sub, fmt) -> None:
 
     p = sub.add_parser("validate", help="can this task tree run?", epilog=EXAMPLES["validate"], formatter_class=fmt)
     p.add_argument("tree", metavar="TREE", help="a task-tree file (course text format, or any FOON format)")
-    add_data(p)
+    add_data(p, goal="optional")
     p.set_defaults(run=cmd_validate)
 
 
@@ -58,8 +58,6 @@ def cmd_info(args, console: Console) -> int:
 
 
 def cmd_validate(args, console: Console) -> int:
-    from ..foon import Foon
-    from ..goals import goal_from_file, resolve_goal
     from ..io.foonfile import read_parsed
     from ..present.report import validation_text
     from ..semantics import Semantics
@@ -67,14 +65,12 @@ def cmd_validate(args, console: Console) -> int:
 
     ws = load_world_for_tree(args, console)
     tree = read_parsed(args.tree)
+    if ws.files.origin == "models" and args.data is None:
+        console.note("note: no --data, --foon or --kitchen given, so the tree is judged against the embedded demo "
+                     "data models/ (its FOON, kitchen and utensils); give --data DIR (or --kitchen FILE) for the "
+                     "tree's own data")
     units = tree.units
-    if ws.goals is not None:
-        goal = goal_from_file(ws.goals, args.goal, args.state, args.container)
-    elif ws.foon.n_units:
-        # the goal as retrieve names it (a goal-marked object first), so its tree files check as written
-        goal = ws.goal(args.goal, states=args.state, container=args.container).with_identity(tree.identity)
-    else:
-        goal = resolve_goal(Foon.from_units(units), args.goal, None, args.state, args.container)
+    goal = tree_goal(args, ws, tree)
     reports = {s: validate(units, ws.kitchen, goal, s, ws.utensils) for s in Semantics}
     main = reports[Semantics.parse(args.semantics)]
     if args.json:
@@ -83,6 +79,36 @@ def cmd_validate(args, console: Console) -> int:
     else:
         print(validation_text(args.tree, units, goal, reports, main))
     return EXIT_OK if main.valid else EXIT_NO_TREE
+
+
+def tree_goal(args, ws, tree):
+    """The goal a tree file is checked for: ``--goal`` (narrowed), preferring the object the
+    tree file marks; without ``--goal``, the one object the file marks."""
+    from ..errors import InputError
+    from ..foon import Foon
+    from ..goals import goal_from_file, narrow, resolve_goal
+
+    marked = list(dict.fromkeys(tree.goals))
+    if args.goal is None:
+        if len(marked) != 1:
+            raise InputError("give --goal LABEL: " + (
+                f"the tree file marks {len(marked)} goal objects ({'; '.join(g.describe() for g in marked)})"
+                if marked else "the tree file marks no goal object (of the tree formats, only the official "
+                               "one carries goal marks)"))
+        goal = marked[0]
+    elif ws.goals is not None:
+        goal = goal_from_file(ws.goals, args.goal, args.state, args.container)
+    elif ws.foon.n_units:
+        # the goal the tree file marks, when it names one object of the FOON with this label (a
+        # merged FOON may mark several: foon-111 has two macaroni and cheese); else the goal as
+        # retrieve names it (a goal-marked object first), so its tree files check as written
+        ours = [g for g in narrow([g for g in marked if g.label == args.goal.strip().lower()], args.state,
+                                  args.container) if g.with_identity(ws.foon.identity) in ws.foon.object_id]
+        goal = ours[0] if len(ours) == 1 else \
+            ws.goal(args.goal, states=args.state, container=args.container).with_identity(tree.identity)
+    else:
+        goal = resolve_goal(Foon.from_units(tree.units, goals=marked), args.goal, None, args.state, args.container)
+    return goal
 
 
 def load_world_for_tree(args, console: Console):

@@ -16,6 +16,7 @@ from .common import (
     add_variants,
     asks_human,
     asks_variants,
+    check_tree_output,
     chosen_goals,
     chosen_variants,
     dump,
@@ -24,6 +25,7 @@ from .common import (
     method_options,
     positive_int,
     tree_format,
+    tree_goals,
     variant_options,
     warn_uniform,
     worst_exit,
@@ -67,6 +69,7 @@ def add_parsers(sub, fmt) -> None:
 
 
 def cmd_retrieve(args, console: Console) -> int:
+    check_tree_output(args)          # a -o that could not be read back stops before any work
     beyond = [name for name, on in (("a meal", bool(args.all_of or len(getattr(args, "goal_list", None) or []) > 1)),
                                     ("--human-costs", asks_human(args)), ("--substitutes", bool(args.substitutes)))
               if on]
@@ -105,7 +108,7 @@ def cmd_retrieve(args, console: Console) -> int:
         from ..present.steps import result_recipe
         recipe = result_recipe(res, ctx)
     if args.output and res.status.has_tree:
-        write_atomic(args.output, format_tree(res.units, tree_format(args, ws.foon)))
+        write_atomic(args.output, format_tree(res.units, tree_format(args, ws.foon), tree_goals(res)))
         console.note(f"wrote {counted(len(res.units), 'unit')} to {args.output}")
     elif args.output:
         console.note(f"no tree, so {args.output} was not written")
@@ -149,7 +152,7 @@ def cmd_variants(args, console: Console) -> int:
         from ..present.steps import result_recipe
         recipes = [result_recipe(r, ctx) if r.status.has_tree else None for r in results]
     if args.output and results[0].status.has_tree:
-        write_atomic(args.output, format_tree(results[0].units, tree_format(args, ws.foon)))
+        write_atomic(args.output, format_tree(results[0].units, tree_format(args, ws.foon), tree_goals(results[0])))
         console.note(f"wrote {counted(len(results[0].units), 'unit')} to {args.output}")
     elif args.output:
         console.note(f"no tree, so {args.output} was not written")
@@ -198,7 +201,7 @@ def write_numbered(args, foon, results, console: Console) -> None:
     trees = [r for r in results if r.status.has_tree]
     for rank, r in enumerate(trees, 1):
         path = out.with_name(f"{out.stem}-{rank}{out.suffix}")
-        write_atomic(path, format_tree(r.units, fmt))
+        write_atomic(path, format_tree(r.units, fmt, tree_goals(r)))
         console.note(f"wrote tree {rank} ({counted(len(r.units), 'unit')}) to {path}")
     if not trees:
         console.note(f"no tree, so {out} was not written")
@@ -255,7 +258,7 @@ def cmd_batch(args, console: Console) -> int:
         res = retrieve(ctx, gid, args.method, **options)
         statuses.append(res.status)
         if res.status.has_tree:
-            write_atomic(out / name, format_tree(res.units, fmt))
+            write_atomic(out / name, format_tree(res.units, fmt, tree_goals(res)))
         goal, tree = ws.foon.objects[gid], res.status.has_tree
         rows.append({"goal": goal.describe(), "source": ws.foon.goal_files.get(goal) or None,
                      "status": res.status.value, "valid": res.valid if tree else None,

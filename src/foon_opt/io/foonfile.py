@@ -6,7 +6,7 @@ from pathlib import Path
 
 from ..errors import InputError, ParseError
 from ..foon import Foon
-from ..model import IDENTITIES, FunctionalUnit
+from ..model import IDENTITIES, FunctionalUnit, ObjectNode
 from .cache import cache_enabled, cache_key, lookup, store
 from .datafolder import foon_files_in
 from .files import STDIN, decode_text, read_binary, read_text, reader_warning, source_name, write_atomic
@@ -162,8 +162,47 @@ def _merge(files: list[Path], parsed: list[ParsedFoon], identity: str | None, wa
 TREE_FORMATS = ("course", "official", "json")
 
 
-def format_tree(units: list[FunctionalUnit], fmt: str) -> str:
-    """A task tree as text in one of :data:`TREE_FORMATS` (``json``: the FOON_API layout)."""
+def mark_goals(units: list[FunctionalUnit], goals: Iterable[ObjectNode]) -> list[FunctionalUnit]:
+    """The tree's units with a goal mark on each output that is one of ``goals`` and on no other
+    object.
+
+    A merged FOON's units keep the marks of the files they came from: a tree may carry another
+    recipe's goal mark, or lose its own goal's when a copy of the unit from another file was kept.
+    A mark the goal already had is kept (foon-111's recipe number), else ``!``, the official
+    writer's mark.
+
+    >>> egg, cracked = ObjectNode.make("egg", ["whole"]), ObjectNode.make("egg", ["cracked"])
+    >>> u = FunctionalUnit((egg,), "crack", (cracked,), input_marks=("3",))
+    >>> v, = mark_goals([u], [cracked])
+    >>> v.input_marks, v.output_marks
+    (('',), ('!',))
+    """
+    goals = set(goals)
+    own = {o: m for u in units for objs, marks in ((u.inputs, u.input_marks), (u.outputs, u.output_marks))
+           for o, m in zip(objs, marks) if m and o in goals}
+    out = []
+    for u in units:
+        ins = tuple("" for _ in u.inputs) if any(u.input_marks) else u.input_marks
+        outs = tuple(own.get(o, "!") if o in goals else "" for o in u.outputs)
+        if not any(outs) and not any(u.output_marks):
+            outs = u.output_marks
+        if ins == u.input_marks and outs == u.output_marks:
+            out.append(u)
+            continue
+        out.append(FunctionalUnit(u.inputs, u.motion, u.outputs, u.input_moving, u.output_moving, u.times, u.source,
+                                  u.motion_id, ins, outs))
+    return out
+
+
+def format_tree(units: list[FunctionalUnit], fmt: str, goals: Iterable[ObjectNode] = ()) -> str:
+    """A task tree as text in one of :data:`TREE_FORMATS` (``json``: the FOON_API layout).
+
+    ``goals``: the tree's goals, marked in the official format (:func:`mark_goals`) so that a
+    validator reading the file knows which object of the label is meant; the course format and
+    the JSON layout have no goal mark."""
+    goals = list(goals)
+    if goals:
+        units = mark_goals(units, goals)
     if fmt == "course":
         return format_course(units)
     if fmt == "official":

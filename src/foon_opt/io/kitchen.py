@@ -9,10 +9,12 @@ from ..errors import ParseError
 from ..model import ObjectNode
 from .files import parse_json, read_text, source_name
 from .jsonfmt import ShapeError, node_from_dict
-from .text import parse_lines
+from .text import NOT_OBJECTS, parse_lines
 
 _SPACED = re.compile(r" {2,}|\s*[{\[]|^[OS]\d* ")
+_RECORD = re.compile(r"[OSM]\d*\t")
 OBJECTS = "a list of objects (JSON like kitchen.json, O/S lines like kitchen.txt, or one label a line)"
+PLAIN = "one object a line, label<TAB>states<TAB>{ingredients}<TAB>[container]"
 
 
 def _object_from_json(item, path: str, line: int | None) -> ObjectNode:
@@ -42,6 +44,9 @@ def _item_lines(text: str) -> list[int]:
 def _json_objects(text: str, path: str) -> list[ObjectNode]:
     data = parse_json(text, path, OBJECTS)
     top_list = isinstance(data, list)
+    if isinstance(data, dict) and "functional_units" in data or \
+            isinstance(data, list) and data and isinstance(data[0], dict) and "motion_node" in data[0]:
+        raise ParseError(path, 1, f"FOON JSON (functional units): {NOT_OBJECTS}")
     if isinstance(data, dict):
         data = data.get("objects", data.get("kitchen", data.get("goals")))
         if data is None:
@@ -71,8 +76,9 @@ def _plain_objects(text: str, path: str) -> list[ObjectNode]:
     out = []
     for no, raw in enumerate(text.split("\n"), 1):
         line = raw.strip()
-        if not line or line.startswith("#"):
+        if not line or line.startswith("#") or line.startswith("//"):
             continue
+        _refuse_other_format(raw, path, no)
         label, *rest = [f.strip() for f in line.split("\t")]
         if _SPACED.search(label):
             # real labels never hold "  ", "{" or "[": an editor turned the TABs into spaces
@@ -95,6 +101,21 @@ def _plain_objects(text: str, path: str) -> list[ObjectNode]:
     if not out:
         raise ParseError(path, None, f"no objects found; expected {OBJECTS}")
     return out
+
+
+def _refuse_other_format(raw: str, path: str, no: int) -> None:
+    """Stop on a line of another format in a one-object-a-line file, which would otherwise be
+    read as a label that names nothing (and every goal then looks out of reach)."""
+    head = raw.lstrip()
+    if _RECORD.match(head):
+        if head[0] == "M":
+            raise ParseError(path, no, f"an M line (a motion): {NOT_OBJECTS}")
+        raise ParseError(path, no, f"an {head[0]} line among lines of the one-object-a-line layout; write the "
+                                   f"whole file as O/S lines or as {PLAIN}")
+    if "," in head.split("\t", 1)[0]:
+        # no label of the real data holds a comma: this is a CSV (or a header row of one)
+        raise ParseError(path, no, f"comma-separated fields {head.rstrip()[:60]!r} (a CSV file?); CSV is not "
+                                   f"read: write {PLAIN}, or a JSON list like kitchen.json")
 
 
 def read_objects(path: str | Path) -> list[ObjectNode]:
@@ -121,7 +142,8 @@ def read_objects(path: str | Path) -> list[ObjectNode]:
     head = text.lstrip()[:1]
     if head in "[{" or Path(p).suffix.lower() == ".json":
         return _json_objects(text, p)
-    first = next((l for l in text.split("\n") if l.strip() and not l.lstrip().startswith("#")), None)
+    # (a "//" between objects, as in a FOON, is skipped like the course programs' readers skip it)
+    first = next((l for l in text.split("\n") if l.strip() and not l.lstrip().startswith(("#", "//"))), None)
     if first is None:
         raise ParseError(p, None, f"only comments, no objects; expected {OBJECTS}")
     if re.match(r"[OS]\d*\s", first.lstrip()):      # O/S lines (with spaces for TABs: parse_lines says so)

@@ -78,6 +78,11 @@ class ReadFoon(ParsedFoon):
     units = cached_property(lambda self: self.tables.units())
     numbered = cached_property(lambda self: self.tables.numbered())
 
+# (said where a FOON is given as a kitchen or goal file: without it each line becomes a label)
+NOT_OBJECTS = ("this is a FOON file of units, not a list of objects; read a FOON with --data or --foon, and give "
+               "a kitchen or goal file of objects only: O/S lines (like course-2021-09/kitchen.txt), a JSON list "
+               "(like kitchen.json) or one label a line")
+
 
 class _Reader(UnitReader):
     """The state of one reading: the unit being read line by line, what was found so far."""
@@ -217,7 +222,7 @@ class _Reader(UnitReader):
             self.cur.states.append(state)
             return state
         if self.objects_only:
-            raise ParseError(path, no, "unexpected M line: a kitchen or goal file holds only O/S lines")
+            raise ParseError(path, no, f"an M line (a motion): {NOT_OBJECTS}")
         self.flush_obj()
         if self.motion is not None and not self.quirks:
             raise ParseError(path, no, "a second M line in one unit; expected // before it")
