@@ -93,7 +93,7 @@ def bench_case(name: str, units, kitchen, goals, repeat: int, ilp_limit: float) 
             t, res = median(lambda: retrieve(ctx, gid, m, **kw), reps)
             total += t
             statuses.add(res.status.value)
-            sizes += res.n_units
+            sizes += res.n_units or 0      # None without a tree
             if m == "h2":
                 trees[gid] = res
         base = total if m == "h2" else base

@@ -62,7 +62,7 @@ def test_one_tree_only_and_special_cases():
     assert [(r.status, r.n_units) for r in res] == [(Status.OPTIMAL, 0)]
     for name in ("cycle", "self_loop", "unreachable"):
         _, res = run(case(name), k_best, 2)
-        assert [(r.status, r.n_units, r.method) for r in res] == [(Status.UNREACHABLE, 0, "k-best")], name
+        assert [(r.status, r.n_units, r.method) for r in res] == [(Status.UNREACHABLE, None, "k-best")], name
         assert "no task tree exists" in res[0].message
     _, res = run(case("unreachable"), k_best, 1)
     assert res[0].blockers == [o("a", ["raw"])]

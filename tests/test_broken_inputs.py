@@ -100,7 +100,7 @@ def test_one_block_without_m_is_a_warning_and_the_others_are_read(tmp_path):
     assert sorted(u.motion for u in foon.units) == ["boil", "heat"]
     assert len(warnings) == 1
     assert warnings[0].startswith(f"{path}:7: ") and "without an M line (motion)" in warnings[0]
-    assert "1 object(s) were skipped" in warnings[0]
+    assert "its 1 object was skipped" in warnings[0]
 
 
 def test_warning_points_at_the_block_not_at_a_comment_before_it(tmp_path):

@@ -511,3 +511,12 @@ def test_quiet_and_times_work_before_the_subcommand_too(capsys):
     assert rc == 0 and err == "" and _TIMING.search(out)
     rc, out, err = run(capsys, "retrieve", "--goal", "tea cup", "--method", "h2", *mine)
     assert rc == 0 and "note:" in err and not _TIMING.search(out)
+
+
+def test_batch_counts_one_tree_file_in_the_singular(capsys, tmp_path):
+    models = Path(__file__).resolve().parents[1] / "models"
+    one = tmp_path / "goals.json"
+    one.write_text(json.dumps(json.loads((models / "goals.json").read_text())[:1]))
+    rc, _, err = run(capsys, "retrieve", "--foon", models / "foon.txt", "--kitchen", models / "kitchen.json",
+                     "--goals", one, "--all-goals", "--method", "ilp", "--out-dir", tmp_path / "out")
+    assert rc == 0 and f"wrote 1 tree file (course), summary.json and summary.csv to {tmp_path / 'out'}" in err

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 
 import networkx as nx
 import pytest
@@ -261,3 +262,16 @@ def test_cli_export_no_tree_exit_1(capsys, tmp_path):
     rc, out, err = run(capsys, "export", "--format", "official", "--goal", "macaroni", "--method", "ilp",
                        "--data", "models", "--kitchen", "kitchen-bare.json", "-o", tmp_path / "x.txt")
     assert rc == 1 and not (tmp_path / "x.txt").exists() and "unreachable" in err
+
+
+def test_pddl_action_names_and_comments_give_the_same_unit(models):
+    # names carry the unit id (0-based, as (have-oN) and GraphML's uN); the comment says which unit
+    # that is in the 1-based numbering of messages, so the two never seem to disagree
+    ctx = models_ctx(models)
+    foon = ctx.foon
+    goal = foon.object_id[resolve_goal(foon, "tea cup", models[1])]
+    dom = export_texts("pddl", foon, None, ctx, goal)["domain"]
+    actions = re.findall(r"\(:action u(\d+)-\S+  ; unit id (\d+) \(unit (\d+) numbered from 1\): ", dom)
+    assert len(actions) == dom.count("(:action ") > 0
+    assert all(int(name) == int(uid) == int(number) - 1 for name, uid, number in actions)
+    assert "; 39 FOON units as a delete-free" in dom and "unit id N is their unit N+1" in dom

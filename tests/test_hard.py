@@ -335,7 +335,7 @@ def test_hand_made_optima_by_every_backend(case):
     for b in ILP_BACKENDS:
         res = retrieve(ctx, case.goal_id(ctx), "ilp", ilp_backend=b)
         if case.fewest_units is None:
-            assert res.status is Status.UNREACHABLE and res.n_units == 0
+            assert res.status is Status.UNREACHABLE and res.n_units is None
         else:
             assert res.status is Status.OPTIMAL and res.valid and res.n_units == case.fewest_units
             assert res.stats["ilp_backend"] in {"auto": ("ihs", "reach"), "milp": ("milp", "ihs")}.get(b, (b,))

@@ -12,7 +12,7 @@ def test_hand_made_optima(case):
     ctx = case.context()
     res = retrieve(ctx, case.goal_id(ctx), "ilp")
     if case.fewest_units is None:
-        assert res.status is Status.UNREACHABLE and res.n_units == 0
+        assert res.status is Status.UNREACHABLE and res.n_units is None
     else:
         assert res.status is Status.OPTIMAL and res.valid and res.n_units == case.fewest_units
 

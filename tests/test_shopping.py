@@ -290,3 +290,15 @@ def test_course_greek_salad_needs_nothing(course10, course10_ctx):
     res = shopping_list(course10_ctx, _goal(course10, "greek salad"))
     assert res.status is Status.OPTIMAL and res.purchases == [] and res.n_units == 25
     assert_works(course10_ctx, res)
+
+
+def test_one_object_is_counted_in_the_singular():
+    # one purchase, one object in a cycle (its only producer needs it): "1 object", never "1 objects"/"object(s)"
+    ctx, res = shop(Case("buy_one", [U((a, k), "cook", (g,))], [k], g, None))
+    assert res.message.startswith("buy 1 object for ") and "(s)" not in res.message
+    cs = case("self_loop")
+    ctx = cs.context("strict")
+    said = [retrieve(ctx, cs.goal_id(ctx), "ilp").message, shopping_list(ctx, cs.goal_id(ctx)).message]
+    assert all("1 object on the way can only be made from itself" in m for m in said)
+    ctx, res = shop(case("cycle"))
+    assert "2 objects on the way can only be made from each other" in res.message

@@ -12,6 +12,7 @@ from itertools import count
 from operator import attrgetter
 
 from .model import FunctionalUnit, ObjectNode
+from .wording import counted
 
 _MOTION = attrgetter("motion")
 
@@ -243,7 +244,7 @@ class Foon:
 
     def __repr__(self) -> str:
         return (f"<Foon: {self.n_units} units, {self.n_objects} objects, {self.identity} identity, "
-                f"{len(self.sources)} file(s)>")
+                f"{counted(len(self.sources), 'file')}>")
 
     # -- sizes and lookups --------------------------------------------------------------------
     @property

@@ -14,7 +14,7 @@ data), and :attr:`Workspace.notes` says what was assumed.
 """
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -76,8 +76,8 @@ class Workspace:
         if not isinstance(goal, str):
             raise InputError(f"a goal is a label (str), an object (ObjectNode) or an object id (int), got "
                              f"{type(goal).__name__} {goal!r:.60}")
-        return self.foon.object_id[resolve_goal(self.foon, goal, self.goals, list(states or ()) or None, container,
-                                                self.goals_source)]
+        return self.foon.object_id[resolve_goal(self.foon, goal, self.goals, list(_words(states, "states")) or None,
+                                                container, self.goals_source)]
 
     @property
     def goals_source(self) -> str | None:
@@ -143,9 +143,8 @@ class Workspace:
                 raise InputError("give the pattern either as a GoalPattern or as a label with with_/without, not both")
             return goal
         if (with_ or without) and isinstance(goal, str):
-            return GoalPattern(goal, tuple([with_] if isinstance(with_, str) else with_ or ()),
-                               tuple([without] if isinstance(without, str) else without or ()), (),
-                               tuple(states or ()), container)
+            return GoalPattern(goal, _words(with_, "with_"), _words(without, "without"), (),
+                               _words(states, "states"), container)
         if with_ or without:
             raise InputError("with_/without make a pattern of a goal label; give the goal as a label")
         return self.goal_id(goal, states, container)
@@ -159,7 +158,7 @@ class Workspace:
         from .retrieval.avoid import Avoidance
 
         return compare_variants(self._context, self.variant_goal(goal, states, container, with_, without),
-                                Avoidance(motions=avoid_motions or ()), tuple(methods or DEFAULT_METHODS),
+                                Avoidance(motions=avoid_motions or ()), _words(methods, "methods") or DEFAULT_METHODS,
                                 time_limit)
 
     # -- beyond the paper: meals, menus, a human sharing the work, substitutes ---------------------
@@ -238,15 +237,56 @@ class Workspace:
             raise InputError("give the goal the tree should make")
         return validate(units, self.kitchen, self.goal(goal), semantics or self.semantics, self.utensils)
 
-    def compare(self, goals: Iterable | None = None, methods: Sequence[str] | None = None,
-                trees: dict[str, dict[str, Path]] | None = None, time_limit: float | None = None) -> list:
-        """Rows of :func:`foon_opt.analysis.compare.compare` (``pandas.DataFrame(rows)`` takes them)."""
-        from .analysis.compare import DEFAULT_METHODS, compare
+    def compare(self, goals: Iterable | None = None, methods: Sequence[str] | str | None = None,
+                trees: Mapping[str, str | Path | Mapping[str, str | Path]] | None = None,
+                time_limit: float | None = None) -> list:
+        """Rows of :func:`foon_opt.analysis.compare.compare` (``pandas.DataFrame(rows)`` takes them).
+
+        ``methods`` is a list of method names (a string: one method). ``trees`` names tree files
+        to score as extra rows: per name, a path (str or Path; ``{goal}`` in it stands for each
+        goal's label, as ``--tree NAME=PATH`` takes it) or a dict from goal label to path. A file
+        that cannot be read gets a row with status ``unreadable`` saying why.
+
+        >>> ws = load("models")
+        >>> [(r.method, r.units) for r in ws.compare("tea cup", methods="ilp:units")]
+        [('ilp:units', 9)]
+        """
+        from .analysis.compare import DEFAULT_METHODS, check_tree_names, compare
 
         if isinstance(goals, (str, ObjectNode, int)):
             goals = [goals]                  # one goal (a string is not a list of one-letter goals)
         chosen = [self.goal(g) for g in goals] if goals is not None else self.all_goals()
-        return compare(self._context, chosen, tuple(methods or DEFAULT_METHODS), trees, time_limit)
+        methods = _words(methods, "methods") or DEFAULT_METHODS
+        if isinstance(trees, Mapping):      # before looking for the files: the name is the mistake
+            check_tree_names(trees, methods, "trees:")
+        return compare(self._context, chosen, methods, self._tree_files(trees, chosen), time_limit)
+
+    @staticmethod
+    def _tree_files(trees, goals: list[ObjectNode]) -> dict[str, dict[str, Path]] | None:
+        """``compare``'s ``trees`` as a file per goal label for each name."""
+        from .analysis.compare import files_for_pattern
+
+        if trees is None:
+            return None
+        expected = ("a dict from a row name to a tree file's path (str or Path; {goal} stands for the goal's "
+                    "label) or to a dict from goal label to path")
+        if not isinstance(trees, Mapping):
+            raise InputError(f"trees: expected {expected}, got {type(trees).__name__}")
+        out: dict[str, dict[str, Path]] = {}
+        for name, spec in trees.items():
+            if not isinstance(name, str) or not name:
+                raise InputError(f"trees: a row name is a non-empty string, got {name!r:.60}")
+            what = f"trees[{name!r}]"
+            if isinstance(spec, (str, Path)):
+                out[name] = files_for_pattern(spec, goals, what, "foon_opt.analysis.compare.tree_files(folder, "
+                                              "goals) reads a folder")
+            elif isinstance(spec, Mapping) and all(isinstance(k, str) and isinstance(v, (str, Path))
+                                                   for k, v in spec.items()):
+                out[name] = {k: Path(v) for k, v in spec.items()}
+            else:
+                raise InputError(f"{what}: expected a path (str or Path; {{goal}} stands for the goal's label) or a "
+                                 f"dict from goal label to path, got {type(spec).__name__}")
+        return out
 
     def picture(self, what: Result | Sequence[FunctionalUnit], goal=None, *, title: str = "",
                 layout: str = "auto", rankdir: str = "TB"):
@@ -302,6 +342,22 @@ class Workspace:
             None if what is None else _sequence_of(what, int, "what", "a Result or unit ids (ints)"))
         goal = self.foon.object_id[what.goal] if isinstance(what, Result) else None
         return foon_graph(self.foon, ids, self._context, goal)
+
+
+def _words(items, name: str) -> tuple[str, ...]:
+    """States, methods or ingredients as a tuple of strings: a string is one of them (not its
+    letters), None none; anything else not strings is an :class:`InputError`."""
+    if items is None:
+        return ()
+    if isinstance(items, str):
+        return (items,)
+    if isinstance(items, bytes) or not hasattr(items, "__iter__"):
+        raise InputError(f"{name}: expected a string or a list of strings, got {type(items).__name__}")
+    out = tuple(items)
+    bad = next((x for x in out if not isinstance(x, str)), None)
+    if bad is not None:
+        raise InputError(f"{name}: expected strings, got an item of type {type(bad).__name__}")
+    return out
 
 
 def _sequence_of(items, kind: type, name: str, expected: str) -> list:

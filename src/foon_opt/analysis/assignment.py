@@ -329,5 +329,5 @@ def assignment_text(res: AssignedResult, recipe=None) -> str:
     lines = [f"method    {res.method} ({res.semantics.value} semantics): tree and assignment chosen together",
              f"goal      {res.goal.describe()}", f"status    {res.status.value}: {res.message}"]
     head = (f"units     {res.n_units} ({res.human_steps} by the human, {res.n_units - res.human_steps} by the robot)"
-            f"   reliability {res.reliability:.6g}   human cost {res.human_cost:g}")
+            f"   reliability {res.reliability:.6g}   human cost {res.human_cost:g}") if res.status.has_tree else ""
     return "\n".join(lines + tree_lines(res, recipe, head, lambda u: f"{res.who(u)} {res.rates[u]:.2f}"))

@@ -8,10 +8,12 @@ from __future__ import annotations
 
 import math
 import re
+from collections.abc import Callable, Iterable
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-from ..errors import InputError
+from ..errors import FoonError, InputError
+from ..io.files import reader_warning
 from ..io.foonfile import read_parsed
 from ..model import FunctionalUnit, ObjectNode
 from ..retrieval import retrieve
@@ -93,32 +95,116 @@ def tree_files(folder: str | Path, goals: list[ObjectNode]) -> dict[str, dict[st
     return out
 
 
-def pattern_files(spec: str, goals: list[ObjectNode]) -> tuple[str, dict[str, Path]]:
-    """``NAME=PATH`` with ``{goal}`` in PATH: the name, and the file of each goal that has one.
+def unmatched_files(folder: str | Path, goals: list[ObjectNode]) -> list[str]:
+    """The names of the files of ``folder`` that :func:`tree_files` matches to none of ``goals``
+    (sorted): files a ``--trees`` run leaves out, such as notes or a misspelt goal."""
+    matched = {p.name for files in tree_files(folder, goals).values() for p in files.values()}
+    return sorted(f.name for f in Path(folder).iterdir() if f.is_file() and f.name not in matched)
 
-    The goal's label replaces ``{goal}`` as it is (peer files are named after labels with
-    blanks), but a label that would leave the pattern's folder (a path separator, ``..``, a
-    NUL) is never substituted.
+
+def _leaves_folder(label: str) -> bool:
+    return any(c in label for c in "/\\\0") or label.startswith(".")
+
+
+def _exists(path: str) -> bool:
+    try:
+        return Path(path).exists()
+    except (OSError, ValueError):       # a NUL in the name, a name too long
+        return False
+
+
+def files_for_pattern(pattern: str | Path, goals: list[ObjectNode], what: str,
+                      folder_hint: str = "give the folder to --trees DIR",
+                      warn: Callable[[str], None] | None = None) -> dict[str, Path]:
+    """The file of each goal that has one: ``pattern`` with ``{goal}`` replaced by the goal's label.
+
+    The label replaces ``{goal}`` as it is (peer files are named after labels with blanks), but
+    a label that would leave the pattern's folder (a path separator, a leading ``.``, a NUL) is
+    never substituted; when such a file exists, the refusal is said (an error when no goal has a
+    file, else a warning to ``warn``). ``what`` starts the messages (``--tree NAME=PATH``).
+    A folder is refused with ``folder_hint``.
     """
-    name, sep, pattern = spec.partition("=")
-    if not sep or not name or not pattern:
-        raise InputError(f"--tree expects NAME=PATH, got {spec!r}")
+    pattern = str(pattern)
+    if "{goal}" not in pattern and Path(pattern).is_dir():
+        raise InputError(f"{what}: {pattern} is a folder, not a tree file; {folder_hint} "
+                         "(its files named PREFIX<goal label>.txt)")
     found: dict[str, Path] = {}
+    refused: list[str] = []
     for g in goals:
         label = g.label
-        if "{goal}" in pattern and (any(c in label for c in "/\\\0") or label.startswith(".")):
+        if "{goal}" in pattern and _leaves_folder(label):
+            if _exists(pattern.replace("{goal}", label)):
+                refused.append(label)
             continue
         path = Path(pattern.replace("{goal}", label))
         if path.is_file():
             found[label] = path
+    why = ("its label would take the path out of the folder of PATH (a '/', a '\\' or a leading '.'), "
+           "so it is refused")
+    if refused and not found:
+        raise InputError(f"{what}: the file of goal {refused[0]!r} was not read: {why}; no other goal has a file")
+    for label in refused:
+        (warn or reader_warning)(f"{what}: the file of goal {label!r} is left out: {why}")
     if not found:
-        raise InputError(f"--tree {spec}: no such file for any goal (use {{goal}} in PATH for several goals)")
-    return name, found
+        raise InputError(f"{what}: no such file for any goal (use {{goal}} in PATH for several goals)")
+    return found
+
+
+def pattern_files(spec: str, goals: list[ObjectNode],
+                  warn: Callable[[str], None] | None = None) -> tuple[str, dict[str, Path]]:
+    """``NAME=PATH`` with ``{goal}`` in PATH: the name, and the file of each goal that has one
+    (:func:`files_for_pattern`)."""
+    name, sep, pattern = spec.partition("=")
+    if not sep or not name or not pattern:
+        raise InputError(f"--tree expects NAME=PATH, got {spec!r}")
+    return name, files_for_pattern(pattern, goals, f"--tree {spec}", "use --trees DIR for a folder", warn)
+
+
+def check_tree_names(names: Iterable[str], methods: Iterable[str], what: str = "--tree") -> None:
+    """Refuse a tree name given twice, or one that is also a method's row name: the rows of both
+    would carry one name (a dict would keep only the last)."""
+    methods = set(methods)
+    seen: set[str] = set()
+    for name in names:
+        if name in seen:
+            raise InputError(f"{what} {name}: the name is given twice; give each tree file its own name")
+        if name in methods:
+            raise InputError(f"{what} {name}: the name is also a method's row; give the tree file another name")
+        seen.add(name)
+
+
+def _file_row(ctx: Context, goal: ObjectNode, name: str, path: Path, opt_units, opt_rel,
+              warn: Callable[[str], None] | None) -> Row:
+    """A tree file's row, scored as a retriever's tree is; a file that cannot be read gets a row
+    that says why (the reader's message, file:line), and a warning."""
+    try:
+        units = read_parsed(path).units
+    except FoonError as e:
+        (warn or reader_warning)(f"{e} (tree file of {name} for {goal.label!r}: its row says it could not be read)")
+        return Row(goal.label, name, UNREADABLE, None, None, None, False, False,
+                   f"could not read the file: {e}", None, None, None)
+    vc, vs, rel, why = _score(ctx, goal, units)
+    valid = vc if ctx.semantics is Semantics.COURSE else vs
+    gu, gr = _gaps(len(units), rel, valid, opt_units, opt_rel)
+    return Row(goal.label, name, "file", len(units), rel, sum(len(u.inputs) for u in units), vc, vs, why, gu, gr,
+               None)
+
+
+#: The status of a tree file's row when the file could not be read.
+UNREADABLE = "unreadable"
 
 
 def compare(ctx: Context, goals: list[ObjectNode], methods=DEFAULT_METHODS,
-            trees: dict[str, dict[str, Path]] | None = None, time_limit: float | None = None) -> list[Row]:
-    """One row per goal and method (``ilp:<objective>`` for the ILP), then per tree file."""
+            trees: dict[str, dict[str, Path]] | None = None, time_limit: float | None = None,
+            warn: Callable[[str], None] | None = None) -> list[Row]:
+    """One row per goal and method (``ilp:<objective>`` for the ILP), then per tree file.
+
+    A tree file that cannot be read (empty, malformed) gets a row with status ``unreadable``
+    and the reader's message in ``why_not``, and a warning to ``warn`` (default: stderr); the
+    other rows are made. A tree name that is also one of ``methods`` is refused.
+    """
+    methods = (methods,) if isinstance(methods, str) else tuple(methods)
+    check_tree_names(trees or (), methods, "trees:")
     rows: list[Row] = []
     for goal in goals:
         gid = ctx.foon.object_id[goal]
@@ -138,14 +224,8 @@ def compare(ctx: Context, goals: list[ObjectNode], methods=DEFAULT_METHODS,
             rows.append(_result_row(goal.label, m, res, opt_units, opt_rel, ctx.semantics))
         for name, files in (trees or {}).items():
             path = files.get(goal.label)
-            if path is None:
-                continue
-            units = read_parsed(path).units
-            vc, vs, rel, why = _score(ctx, goal, units)
-            valid = vc if ctx.semantics is Semantics.COURSE else vs
-            gu, gr = _gaps(len(units), rel, valid, opt_units, opt_rel)
-            rows.append(Row(goal.label, name, "file", len(units), rel, sum(len(u.inputs) for u in units),
-                            vc, vs, why, gu, gr, None))
+            if path is not None:
+                rows.append(_file_row(ctx, goal, name, Path(path), opt_units, opt_rel, warn))
     return rows
 
 

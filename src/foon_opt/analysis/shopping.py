@@ -345,8 +345,9 @@ def shopping_list(ctx: Context, goal: int, costs: Mapping[str, float] | None = N
                     f"anything: every object no unit makes ({buyable}) is already in the kitchen "
                     "or free, so there is nothing to buy.")]
         if still.cycle_objects:
-            parts.append(f"{len(still.cycle_objects)} objects on the way can only be made from each "
-                         f"other: {_object_names(ctx, still.cycle_objects)}.")
+            n = len(still.cycle_objects)
+            parts.append(f"{counted(n, 'object')} on the way can only be made from "
+                         f"{'each other' if n > 1 else 'itself'}: {_object_names(ctx, still.cycle_objects)}.")
         if still.self_loop_units:
             parts.append("Units that need their own output (FOON unit numbers, 1-based): "
                          f"{_unit_names(ctx, still.self_loop_units)}.")
@@ -383,7 +384,7 @@ def shopping_list(ctx: Context, goal: int, costs: Mapping[str, float] | None = N
                        f"with {counted(len(tree_ids), 'unit')}" + (" (fewest units, proved)."
                                                       if status is Status.OPTIMAL else "."))
     else:
-        res.message = (f"buy {len(bought)} object(s) for {res.total_cost:g}: "
+        res.message = (f"buy {counted(len(bought), 'object')} for {res.total_cost:g}: "
                        f"{_object_names(ctx, bought, limit=20)}; then a {len(tree_ids)}-unit tree "
                        f"makes {goal_obj.describe()}. " + said[0].upper() + said[1:] + ".")
     return res

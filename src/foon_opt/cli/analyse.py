@@ -7,7 +7,7 @@ from pathlib import Path
 
 from ..errors import InputError
 from ..wording import counted
-from .common import FIX_GOALS, Console, add_data, add_limits, chosen_goals, dump, exit_code, load
+from .common import EXIT_NO_TREE, FIX_GOALS, Console, add_data, add_limits, chosen_goals, dump, exit_code, load
 from .common import add_variants, asks_variants, chosen_variants
 
 EXAMPLES = {
@@ -61,14 +61,7 @@ def add_parsers(sub, fmt) -> None:
 
 
 def cmd_compare(args, console: Console) -> int:
-    from ..analysis.compare import (
-        DEFAULT_METHODS,
-        compare,
-        format_csv,
-        format_table,
-        pattern_files,
-        tree_files,
-    )
+    from ..analysis.compare import DEFAULT_METHODS, UNREADABLE, compare, format_csv, format_table
 
     if asks_variants(args):
         return cmd_compare_variants(args, console)
@@ -88,6 +81,20 @@ def cmd_compare(args, console: Console) -> int:
             raise InputError(f"{problem}\n{FIX_GOALS}")
         if not chosen:
             raise InputError("compare needs --goal LABEL, --goals FILE or a FOON that marks its goals")
+    methods = tuple(args.method or DEFAULT_METHODS)
+    trees = _tree_columns(args, chosen, ws.all_goals(), methods, console)
+    rows = compare(ws.context(), chosen, methods, trees, args.time_limit)
+    code = _emit_rows(args, rows, lambda: format_csv(rows), lambda: format_table(rows))
+    # Every other row was made, but a file given to score was not: 1, as for a goal without a tree.
+    return EXIT_NO_TREE if code == 0 and any(r.status == UNREADABLE for r in rows) else code
+
+
+def _tree_columns(args, chosen, known_goals, methods, console: Console) -> dict[str, dict[str, Path]]:
+    """The tree files of ``--tree`` and ``--trees`` by row name; a ``--tree`` name given twice or
+    equal to a method's row is refused, a ``--trees`` prefix that clashes gets its folder's name."""
+    from ..analysis.compare import check_tree_names, pattern_files, tree_files, unmatched_files
+
+    check_tree_names([spec.partition("=")[0] for spec in args.tree], methods)
     trees: dict[str, dict[str, Path]] = {}
     for spec in args.tree:
         name, files = pattern_files(spec, chosen)
@@ -99,9 +106,14 @@ def cmd_compare(args, console: Console) -> int:
         if not found:
             raise InputError(f"--trees {folder}: no file named after a goal label (PREFIX<goal>.txt)")
         for name, files in found.items():
-            trees[name if name not in trees else f"{Path(folder).name}/{name}"] = files
-    rows = compare(ws.context(), chosen, tuple(args.method or DEFAULT_METHODS), trees, args.time_limit)
-    return _emit_rows(args, rows, lambda: format_csv(rows), lambda: format_table(rows))
+            trees[name if name not in trees and name not in methods else f"{Path(folder).name}/{name}"] = files
+        # files named after a goal not chosen (--goal) are expected; the others may be typos
+        left = unmatched_files(folder, [*chosen, *known_goals])
+        if left:
+            shown = ", ".join(left[:10]) + (f" and {len(left) - 10} more" if len(left) > 10 else "")
+            console.note(f"note: --trees {folder}: {counted(len(left), 'file')} named after no goal, not compared "
+                         f"(files are named PREFIX<goal label>.txt): {shown}")
+    return trees
 
 
 def _emit_rows(args, rows, csv_text, table_text) -> int:

@@ -269,7 +269,7 @@ def cmd_batch(args, console: Console) -> int:
     w.writerows({k: ("" if v is None else v) for k, v in r.items()} for r in rows)
     write_atomic(out / "summary.csv", buf.getvalue())
     made = sum(s.has_tree for s in statuses)
-    console.note(f"wrote {made} tree files ({fmt}), summary.json and summary.csv to {out}")
+    console.note(f"wrote {counted(made, 'tree file')} ({fmt}), summary.json and summary.csv to {out}")
     if args.json:
         dump(rows)
     else:

@@ -14,6 +14,7 @@ from pathlib import Path
 from ..foon import Foon
 from ..planning.bounds import relevant_units
 from ..semantics import Semantics
+from ..wording import counted
 
 
 def _slug(text: str) -> str:
@@ -37,7 +38,7 @@ _CONTROL = re.compile(r"[\x00-\x1f\x7f]")
 
 
 def action_name(foon: Foon, u: int) -> str:
-    """``u12-pick-and-place``: the FOON unit id and the motion."""
+    """``u12-pick-and-place``: the FOON unit id (0-based, as ``(have-oN)`` and GraphML's ``uN``) and the motion."""
     return f"u{u}-{_slug(foon.units[u].motion_name)}"
 
 
@@ -64,10 +65,12 @@ def format_pddl(ctx, goal: int, unit_ids: Sequence[int] | None = None, domain_na
     ids = [u for u in (range(foon.n_units) if unit_ids is None else unit_ids) if foon.unit_outputs[u]]
     needs = ctx.needs
     facts = sorted({o for u in ids for o in needs[u]} | {o for u in ids for o in foon.unit_outputs[u]} | {goal})
-    d = [f"; {foon.n_units if unit_ids is None else len(ids)} FOON units as a delete-free STRIPS domain "
+    d = [f"; {counted(foon.n_units if unit_ids is None else len(ids), 'FOON unit')} as a delete-free STRIPS domain "
          f"(written by foon_opt).",
          f"; Semantics: {sem.value}: preconditions are the inputs a unit needs under it.",
          "; (have-oN): object N of the FOON is at hand; nothing is ever deleted.",
+         "; uN-MOTION: the action of unit id N. Ids count from 0, as in (have-oN) and GraphML's uN;",
+         "; messages and recipes number units from 1, so unit id N is their unit N+1.",
          f"(define (domain {domain_name})",
          "  (:requirements :strips)",
          "  (:predicates"]
@@ -77,7 +80,9 @@ def format_pddl(ctx, goal: int, unit_ids: Sequence[int] | None = None, domain_na
         unit = foon.units[u]
         pre = " ".join(f"(have-o{o})" for o in needs[u])
         eff = " ".join(f"(have-o{o})" for o in foon.unit_outputs[u])
-        d.append(f"  (:action {action_name(foon, u)}  ; unit {u + 1}: {_comment(unit.describe())}")
+        # the name is the id (what unit_of_action reads back); the comment gives both numberings
+        d.append(f"  (:action {action_name(foon, u)}  ; unit id {u} (unit {u + 1} numbered from 1): "
+                 f"{_comment(unit.describe())}")
         d.append("    :parameters ()")
         d.append(f"    :precondition (and {pre})" if pre else "    :precondition (and)")   # pyperplan needs one
         d.append(f"    :effect (and {eff}))")

@@ -34,6 +34,7 @@ from pathlib import Path
 
 from ..errors import InputError, ParseError
 from ..model import FunctionalUnit, ObjectNode
+from ..wording import counted
 from .files import read_text, source_name
 from .textlines import Block, dialect_of, no_gc, split_record, state_line
 from .texttables import ReadTables
@@ -251,7 +252,8 @@ class _Reader(UnitReader):
         elif inputs:
             self.no_motion.append(start or no)
             self.warnings.append(f"{path}:{start or no}: a unit without an M line (motion); "
-                                 f"its {len(inputs)} object(s) were skipped")
+                                 f"its {counted(len(inputs), 'object')} {'was' if len(inputs) == 1 else 'were'} "
+                                 "skipped")
         self.inputs, self.outputs, self.motion = [], [], None
         self.block_start = None
 

@@ -423,6 +423,8 @@ def result_graph(res, ctx, title: str | None = None, rankdir: str = "TB", layout
     """
     from ..validate import validate
 
+    if title is None and not res.status.has_tree:
+        title = f"{res.goal.label}: {res.method}, {res.status.value}, no tree"
     if title is None:
         runs = ", ".join(f"{k} {'yes' if v.valid else 'no'}" for k, v in res.validity.items())
         title = (f"{res.goal.label}: {res.method}, {counted(res.n_units, 'unit')}, reliability {res.reliability:.3g} "

@@ -55,7 +55,8 @@ def _blocking(missing, loops, cycle, units) -> list[str]:
         lines.append("  units that need their own output: " + ", ".join(f"{u + 1} ({units[u].motion})"
                                                                        for u in loops[:10]))
     if cycle:
-        lines.append(f"  {len(cycle)} objects can only be made from each other (cyclic support), e.g.:")
+        lines.append(f"  {counted(len(cycle), 'object')} can only be made from "
+                     f"{'each other' if len(cycle) > 1 else 'itself'} (cyclic support), e.g.:")
         lines += [f"    - {o.describe()}" for o in cycle[:5]]
     return lines
 

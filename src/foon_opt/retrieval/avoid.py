@@ -80,7 +80,7 @@ class Avoidance:
             parts.append("units that use or make " + ", ".join(sorted(self.ingredients))
                          + " (or anything containing it)")
         if self.motions:
-            parts.append("the motion(s) " + ", ".join(sorted(self.motions)))
+            parts.append(("the motion " if len(self.motions) == 1 else "the motions ") + ", ".join(sorted(self.motions)))
         return "; ".join(parts) or "nothing"
 
     def why(self, unit: FunctionalUnit) -> str | None:

@@ -285,7 +285,7 @@ def meal_text(res: MealResult, recipe=None) -> str:
         lines.append(f"  separate trees {vals} = {res.separate_total:g}; the meal {res.value:g}: saves "
                      f"{res.saving:g}" + (" (proved)" if res.saving_proved else " (not proved optimal)"))
     head = (f"units     {res.n_units}   reliability {res.reliability:.6g}   total inputs {res.total_inputs}   "
-            f"shared by several goals {len(res.shared)}")
+            f"shared by several goals {len(res.shared)}") if res.status.has_tree else ""
     return "\n".join(lines + tree_lines(res, recipe, head, lambda u: " ".join(str(i + 1) for i in res.serves.get(u, [])),
                                          "yes, every goal is made"))
 

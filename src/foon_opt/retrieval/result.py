@@ -47,15 +47,20 @@ class Validity(Mapping):
 
 @dataclass(repr=False)
 class Result:
-    """What a retrieval returned: the status, the tree in an execution order and its scores."""
+    """What a retrieval returned: the status, the tree in an execution order and its scores.
+
+    Without a tree (``status.has_tree`` false) ``n_units``, ``reliability`` and ``total_inputs``
+    are None, as :meth:`to_dict` and the tables give them: 0 units and reliability 1 would
+    read as the empty tree of a goal already in the kitchen.
+    """
 
     method: str
     goal: ObjectNode
     status: Status
     unit_ids: list[int] = field(default_factory=list)   # ids in the FOON, execution order if one exists
     units: list[FunctionalUnit] = field(default_factory=list)
-    reliability: float = 1.0
-    total_inputs: int = 0
+    reliability: float | None = 1.0        # None without a tree (a property below)
+    total_inputs: int | None = 0
     seconds: float = 0.0
     semantics: Semantics = Semantics.COURSE
     validity: Mapping[str, ValidationReport] = field(default_factory=dict)
@@ -65,8 +70,9 @@ class Result:
     timings: dict = field(default_factory=dict)      # seconds per phase; kept out of stats so stats are deterministic
 
     @property
-    def n_units(self) -> int:
-        return len(self.unit_ids)
+    def n_units(self) -> int | None:
+        """Units in the tree; None without a tree."""
+        return len(self.unit_ids) if self.status.has_tree else None
 
     @property
     def valid(self) -> bool:
@@ -83,17 +89,36 @@ class Result:
         return result_text(self)
 
     def to_dict(self) -> dict:
-        tree = self.status.has_tree          # no tree: no size or reliability (null), as the tables show "-"
+        # no tree: no size or reliability (null), as the tables show "-" (the properties give None)
         return {
             "method": self.method, "goal": self.goal.to_dict(), "status": self.status.value,
-            "semantics": self.semantics.value, "n_units": self.n_units if tree else None,
-            "reliability": self.reliability if tree else None, "total_inputs": self.total_inputs if tree else None,
+            "semantics": self.semantics.value, "n_units": self.n_units,
+            "reliability": self.reliability, "total_inputs": self.total_inputs,
             "seconds": self.seconds, "timings": self.timings, "unit_ids": self.unit_ids,
             "units": [{"motion": u.motion, "inputs": [o.to_dict() for o in u.inputs],
                        "outputs": [o.to_dict() for o in u.outputs]} for u in self.units],
             "validity": {k: v.to_dict() for k, v in self.validity.items()},
             "stats": self.stats, "blockers": [b.to_dict() for b in self.blockers], "message": self.message,
         }
+
+
+def _tree_only(name: str) -> property:
+    """A score that is None while the status has no tree; the value set is kept as it is (a
+    status set later to one with a tree shows it)."""
+    key = "_" + name
+
+    def get(self):
+        return getattr(self, key) if self.status.has_tree else None
+
+    def put(self, value) -> None:
+        setattr(self, key, value)
+
+    return property(get, put, doc=f"The tree's {name.replace('_', ' ')}; None without a tree.")
+
+
+# After the dataclass is made: __init__ assigns through the properties, fields() still lists them.
+Result.reliability = _tree_only("reliability")
+Result.total_inputs = _tree_only("total_inputs")
 
 
 def finish(ctx, method: str, goal_id: int, status: Status, unit_ids: list[int], seconds: float,

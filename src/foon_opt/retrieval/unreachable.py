@@ -7,6 +7,7 @@ from __future__ import annotations
 
 from ..planning.bounds import explain_unreachable, forward_reachable
 from ..planning.status import Status
+from ..wording import counted
 from .context import Context
 
 
@@ -27,7 +28,9 @@ def unreachable_message(ctx: Context, goal: int) -> tuple[list[int], str]:
         msg += (f" Blocking objects (no unit makes them and the kitchen lacks them): {names}{more}. "
                 "Add them to the kitchen.")
     if why.cycle_objects:
-        msg += f" {len(why.cycle_objects)} objects on the way can only be made from each other (cyclic support)."
+        n = len(why.cycle_objects)
+        msg += (f" {counted(n, 'object')} on the way can only be made from "
+                f"{'each other' if n > 1 else 'itself'} (cyclic support).")
     if why.self_loop_units:
         loops = ", ".join(f"{u + 1} ({ctx.foon.units[u].motion})" for u in why.self_loop_units[:5])
         msg += f" Units that need their own output: {loops}."
