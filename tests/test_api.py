@@ -103,3 +103,11 @@ def test_compare_takes_one_goal_as_a_string():
     ws = _models()
     assert [r.goal for r in ws.compare("tea cup", methods=["h2"])] == [r.goal for r in ws.compare(["tea cup"],
                                                                                                   methods=["h2"])]
+
+
+def test_a_meal_and_a_menu_take_one_goal_as_a_string():
+    """One label is one goal, not its letters (ws.meal("tea cup") failed on the goal 't')."""
+    ws = _models()
+    one, listed = ws.meal("tea cup"), ws.meal(["tea cup"])
+    assert one.status is listed.status is Status.OPTIMAL and one.unit_ids == listed.unit_ids
+    assert [d.goal for d in ws.menu(dishes=1, goals="tea cup").chosen] == [ws.goal("tea cup")]

@@ -173,7 +173,7 @@ class Workspace:
         """
         from .retrieval.meal import retrieve_meal
 
-        return retrieve_meal(self._context, [self.goal_id(g) for g in goals], method, **options)
+        return retrieve_meal(self._context, [self.goal_id(g) for g in _goal_list(goals)], method, **options)
 
     def menu(self, dishes: int | None = None, max_units: int | None = None, goals: Iterable | None = None,
              **options):
@@ -181,7 +181,7 @@ class Workspace:
         ``max_units`` units: a :class:`~foon_opt.analysis.menu.MenuResult`."""
         from .analysis.menu import menu
 
-        ids = [self.goal_id(g) for g in goals] if goals is not None else \
+        ids = [self.goal_id(g) for g in _goal_list(goals)] if goals is not None else \
             [self.foon.object_id[g] for g in self.all_goals()]
         return menu(self._context, ids, dishes, max_units, **options)
 
@@ -342,6 +342,11 @@ class Workspace:
             None if what is None else _sequence_of(what, int, "what", "a Result or unit ids (ints)"))
         goal = self.foon.object_id[what.goal] if isinstance(what, Result) else None
         return foon_graph(self.foon, ids, self._context, goal)
+
+
+def _goal_list(goals) -> list:
+    """Goals as a list: one label, object or id alone is one goal (not a label's letters)."""
+    return [goals] if isinstance(goals, (str, ObjectNode, int)) else list(goals)
 
 
 def _words(items, name: str) -> tuple[str, ...]:
