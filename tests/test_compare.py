@@ -44,6 +44,17 @@ def test_unreachable_goal_rows_say_so(course10, course10_ctx):
     assert ilp.status == "unreachable" and ilp.units is None and "no task tree exists" in ilp.why_not
 
 
+def test_an_equally_reliable_tree_is_at_ratio_one_exactly(course10, course10_ctx):
+    """Products of the same rates in another order differ in their last bits (onigiri's H2 tree
+    read 0.9999999999999996, better than the proved optimum): such a ratio is 1."""
+    _, _, goals, _, _ = course10
+    rows = compare(course10_ctx, goals)
+    ratios = [r.gap_reliability for r in rows if r.gap_reliability is not None]
+    assert ratios and all(g == 1.0 or g > 1.0 + 1e-9 for g in ratios)
+    onigiri = {r.method: r.gap_reliability for r in rows if r.goal == "onigiri"}
+    assert onigiri["h2"] == onigiri["ilp:reliability"] == 1.0
+
+
 def test_compare_command_with_peer_folders(capsys):
     from foon_opt.cli import main
 

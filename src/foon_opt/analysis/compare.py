@@ -61,6 +61,10 @@ def _gaps(n: int, rel: float, valid: bool, opt_units: int | None, opt_rel: float
         return None, None
     gu = n - opt_units if opt_units is not None else None
     gr = (opt_rel / rel) if (opt_rel is not None and rel) else None
+    if gr is not None and abs(gr - 1.0) <= 1e-9:
+        # the same product taken in another order differs in its last bits (0.9999999999999996):
+        # an equally reliable tree is at ratio 1, and never reads as beating the proved optimum
+        gr = 1.0
     return gu, gr
 
 
