@@ -169,7 +169,7 @@ def child(repeat: int, shared: Path) -> dict:
             res = RETRIEVERS[m](ctx, g)
             t = _medians({"bare": lambda: fn(ctx, g), "retrieve": lambda: RETRIEVERS[m](ctx, g),
                           "course style": lambda: baseline(ctx, g, m, data)}, n, time.perf_counter)
-            rows.append({"goal": label, "method": m, "units": res.n_units,
+            rows.append({"goal": label, "method": m, "units": res.n_units if res.status.has_tree else None,
                          "valid": res.validity[ctx.semantics.value].valid, **t})
     out["validate"] = rows
 
@@ -179,7 +179,8 @@ def child(repeat: int, shared: Path) -> dict:
         row = {}
         for m in ("iddfs", "h1", "h2", "ilp"):
             r = ws.retrieve(gid, m)
-            row[m] = {"status": r.status.value, "units": r.n_units, "ids": sorted(r.unit_ids) if m != "ilp" else None,
+            # no tree: None (the code before 2026-12-24 gave 0), so the two runs compare equal
+            row[m] = {"status": r.status.value, "units": r.n_units if r.status.has_tree else None, "ids": sorted(r.unit_ids) if m != "ilp" else None,
                       "course": r.validity["course"].valid, "strict": r.validity["strict"].valid}
         optima[g.label] = row
     out["optima"] = optima

@@ -53,6 +53,8 @@ def main(argv=None) -> int:
         for h in range(args.max_human + 1):
             j = assign(ctx, gid, human, max_human=h)
             a = assign_after(ctx, gid, fewest, human, max_human=h)
+            if not (j.status.has_tree and a.status.has_tree):
+                continue     # no ratio to take (cannot happen with the fewest tree at hand: all robot fits)
             joint_rows.append({"goal": g.label, "max_human": h, "joint_status": j.status.value,
                                "joint_reliability": j.reliability, "joint_units": j.n_units,
                                "after_status": a.status.value, "after_reliability": a.reliability,
