@@ -77,6 +77,8 @@ def test_every_goal_of_a_gapped_file_is_refused_before_anything_is_written(capsy
     assert f"2 of the 6 goals in {gapped} are not objects of this FOON:" in err
     assert "macaron (cooked; in [pot]): closest labels: 'macaroni'" in err and "zzqxj: " in err
     assert "fix the goals file" in err
+    # menu has no --goal, so it is not offered
+    assert ("--goal LABEL" in err) == (argv[0] != "menu")
 
 
 def test_compare_warns_with_the_names_and_compares_the_rest(capsys, gapped):
@@ -106,8 +108,20 @@ def test_pick_a_label_from_the_goals_file_only_when_one_was_given(capsys, tmp_pa
     assert run(capsys, "retrieve", "--goal", "tea cup", "-o", tree)[0] == 0
     rc, _, err = run(capsys, "validate", tree, "--goal", "greek salad")
     assert rc == 2 and "closest labels: 'salad'" in err and "goal file" not in err
+    # with a goals file too, any FOON label is a goal: the closest labels are the FOON's
     rc, _, err = run(capsys, "retrieve", "--data", "models", "--goals", M["goals"], "--goal", "macaron")
-    assert rc == 2 and "closest labels: 'macaroni'" in err and f"Pick a label from the goals file {M['goals']}" in err
+    assert rc == 2 and "closest labels: 'macaroni'" in err and "goal file" not in err
+
+
+def test_states_the_goals_file_does_not_match_are_read_among_the_foons_objects(capsys):
+    """course-2021-10's goals file holds macaroni cooked; macaroni raw in a pot is a FOON object."""
+    d = need_shared("foon", "course-2021-10")
+    rc, out, err = run(capsys, "retrieve", "--data", d, "--goal", "macaroni", "--state", "raw",
+                       "--container", "pot", "--method", "h2")
+    assert rc == 0 and "goal      macaroni (raw; in [pot])" in out, err
+    rc, _, err = run(capsys, "retrieve", "--data", d, "--goal", "tea", "--method", "h2")
+    assert rc == 2 and "names 2 objects of the FOON (the goals file has none with it); pick one with " \
+                       "--state/--container" in err and "--goals FILE" not in err
 
 
 def test_a_label_of_the_foon_missing_from_the_goals_file_is_read_among_the_foons_objects(capsys):

@@ -1,6 +1,8 @@
 """The menu: which dishes can be made, the best M within a unit budget, against brute force."""
 from __future__ import annotations
 
+import re
+
 import pytest
 from brute import DISHES, reached, small_foons, subsets
 from cases import c, k, p, q
@@ -214,3 +216,17 @@ def test_cli_menu_falls_back_under_a_stopped_selection(capsys, monkeypatch):
     assert d["tree"]["validity"]["course"]["valid"] and "best_bound" in d["stats"] and "gap" in d["stats"]
     sizes = sorted((x["alone_units"], x["number"]) for x in d["dishes"] if x["alone_units"] is not None)
     assert sorted(x["number"] for x in d["dishes"] if x["chosen"]) == sorted(n for _, n in sizes[:2])
+
+
+@pytest.mark.parametrize("kwargs, phrase", [
+    ({"dishes": "tea cup"}, "the dishes to choose from go to goals=[...]"),
+    ({"dishes": True}, "dishes must be a whole number"),
+    ({"max_units": "x"}, "max_units must be a whole number"),
+])
+def test_menu_mistakes_in_the_api_are_foon_errors(kwargs, phrase):
+    """ws.menu("tea cup") passed the goal as the number of dishes: int() raised a bare ValueError."""
+    from foon_opt.errors import FoonError
+    from foon_opt.workspace import load
+
+    with pytest.raises(FoonError, match=re.escape(phrase)):
+        load("models").menu(**kwargs)

@@ -120,12 +120,15 @@ class AmbiguousGoalError(FoonError):
     ['bowl (empty)', 'bowl (contains egg)']
     """
 
-    def __init__(self, label: str, candidates: list[str], in_goal_file: bool = False):
+    def __init__(self, label: str, candidates: list[str], in_goal_file: bool = False, goals_given: bool = False):
         shown = "\n  ".join(candidates[:20])
         more = f"\n  ... and {len(candidates) - 20} more" if len(candidates) > 20 else ""
         one = "object" if len(candidates) == 1 else "objects"
         if in_goal_file:
             what = f"goal label {label!r}: the goal file holds {len(candidates)} {one} with it; add --state/--container"
+        elif goals_given:      # a goals file is already given, and lacks this label: only narrowing helps
+            what = (f"goal label {label!r} names {len(candidates)} {one} of the FOON (the goals file has none "
+                    "with it); pick one with --state/--container")
         else:
             what = (f"goal label {label!r} names {len(candidates)} {one}; pick one with --goals FILE (a goal_nodes.json "
                     "or goal_nodes.txt) or add --state/--container")

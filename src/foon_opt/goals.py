@@ -16,7 +16,7 @@ def resolve_goal(foon: Foon, label: str, goals: list[ObjectNode] | None = None,
     """The one goal object meant by ``label``.
 
     With ``goals`` (a goal_nodes file) the full object comes from there; otherwise (no file, or a
-    label the file lacks but the FOON has) the label must identify one object of the FOON,
+    label or states the file does not match) the label must identify one object of the FOON,
     possibly narrowed by states and container.
     Among several objects with the label, the one a subgraph marks as its goal is meant.
 
@@ -59,15 +59,22 @@ def resolve_goal(foon: Foon, label: str, goals: list[ObjectNode] | None = None,
       bowl (contains egg)
     """
     label = label.strip().lower()
-    # a label the goal file lacks but the FOON has is read among the FOON's objects, as without a
-    # file: the file names the dishes, it does not forbid the rest of the FOON (tea on course-2021-10)
-    if goals is not None and not (label in foon.by_label and not any(g.label == label for g in goals)):
-        goal = goal_from_file(goals, label, states, container, source).with_identity(foon.identity)
-        if goal not in foon.object_id:
-            same = labelled(foon, label)
-            raise UnknownGoalError(goal.describe(), [] if same else foon.by_label,
-                                   "The goal file names an object this FOON does not hold", objects=same, label=label)
-        return goal
+    if goals is not None:
+        try:
+            goal = goal_from_file(goals, label, states, container, source)
+        except UnknownGoalError:
+            # the file names the dishes, it does not hide the rest of the FOON: a label it lacks
+            # (tea on course-2021-10), or states it does not match (macaroni raw in a pot), is read
+            # among the FOON's objects, as without a file
+            goal = None
+        if goal is not None:
+            goal = goal.with_identity(foon.identity)
+            if goal not in foon.object_id:
+                same = labelled(foon, label)
+                raise UnknownGoalError(goal.describe(), [] if same else foon.by_label,
+                                       "The goal file names an object this FOON does not hold", objects=same,
+                                       label=label)
+            return goal
     ids = foon.by_label.get(label)
     if not ids:
         raise UnknownGoalError(label, foon.by_label)
@@ -83,7 +90,7 @@ def resolve_goal(foon: Foon, label: str, goals: list[ObjectNode] | None = None,
         # list the made ones when that narrows to a choice; one made object alone would read
         # "names 1 object; pick one", so then every object of the label is listed
         shown = marked or (made if len(made) > 1 else hits)
-        raise AmbiguousGoalError(label, [h.describe() for h in shown])
+        raise AmbiguousGoalError(label, [h.describe() for h in shown], goals_given=goals is not None)
     return hits[0]
 
 

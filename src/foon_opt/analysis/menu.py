@@ -56,7 +56,7 @@ from ..retrieval.meal import MealResult, meal_finish
 from ..retrieval.result import Result
 from ..retrieval.unreachable import is_reachable
 from ..validate import validate
-from ..wording import counted
+from ..wording import counted, ordinal
 
 __all__ = ["Dish", "MenuResult", "menu", "menu_text"]
 
@@ -206,26 +206,35 @@ def _own_trees(ctx: Context, table: list[Dish], m: int, budget: int | None, c1, 
     steps = [ctx.foon.units[u] for u in units]
     if not all(validate(steps, ctx.kitchen, d.goal, ctx.semantics, ctx.utensils).valid for d in own):
         return None
-    lows = sorted(_lower(d, c1) for d in table if d.makeable)
+    lows = sorted(_lower(ctx, d, c1) for d in table if d.makeable)
     best = max(lows[m - 1], bound if bound is not None else 0.0)
     value = plan_cost(c1, units)
     if exactly and closes(value, best, is_integral(c1)):
         sol = Solution(Status.OPTIMAL, units, objective=value, best_bound=best, gap=0.0,
                        source="the dishes' own trees")
-        sol.proof = f"the {m}-th least of the dishes' own lower bounds meets the union of their trees"
+        sol.proof = (f"the {ordinal(m)} least of the dishes' own lower bounds" if m > 1 else
+                     "the least of the dishes' own lower bounds") + " meets the union of their trees"
         return sol, units, [d.goal_id for d in sorted(own, key=lambda d: d.number)]
     sol = Solution(Status.TIME_LIMIT, units, objective=value, best_bound=best, gap=gap(value, best),
                    source="the dishes' own trees")
     return sol, units, [d.goal_id for d in sorted(own, key=lambda d: d.number)]
 
 
-def _lower(d: Dish, c1) -> float:
-    """A proved lower bound on one dish's own cost: its optimum, else its search's bound, else 0."""
+def _whole(n) -> bool:
+    """A whole number (an int, or a float without a fraction), not a bool or a string."""
+    return isinstance(n, (int, float, np.integer, np.floating)) and not isinstance(n, bool) and int(n) == n
+
+
+def _lower(ctx: Context, d: Dish, c1) -> float:
+    """A proved lower bound on one dish's own cost: its optimum, else its search's bound, and at
+    least the cheapest unit that makes it when the kitchen lacks it (a tree runs one of them)."""
     a = d.alone
     if a is not None and a.status is Status.OPTIMAL:
         return plan_cost(c1, a.unit_ids)
     found = a.stats.get("best_bound") if a is not None else None
-    return max(float(found), 0.0) if found is not None else 0.0
+    makers = [] if d.goal in ctx.kitchen else ctx.foon.producers[d.goal_id]
+    least = min((float(c1[u]) for u in makers), default=0.0)
+    return max(float(found) if found is not None else 0.0, least, 0.0)
 
 
 def menu(ctx: Context, goal_ids: Sequence[int], dishes: int | None = None, max_units: int | None = None, *,
@@ -265,9 +274,10 @@ def menu(ctx: Context, goal_ids: Sequence[int], dishes: int | None = None, max_u
     if dishes is None and max_units is None:
         raise InputError("a menu needs how many dishes (dishes=M, --dishes M) or a unit budget "
                          "(max_units=B, --max-units B), or both")
-    if dishes is not None and (int(dishes) != dishes or dishes < 1):
-        raise InputError(f"dishes must be a whole number of at least 1, got {dishes!r}")
-    if max_units is not None and (int(max_units) != max_units or max_units < 0):
+    if dishes is not None and (not _whole(dishes) or dishes < 1):
+        raise InputError(f"dishes must be a whole number of at least 1, got {dishes!r}"
+                         + (" (the dishes to choose from go to goals=[...])" if isinstance(dishes, str) else ""))
+    if max_units is not None and (not _whole(max_units) or max_units < 0):
         raise InputError(f"max_units must be a whole number >= 0, got {max_units!r}")
     ids = list(dict.fromkeys(int(g) for g in goal_ids))
     if not ids:

@@ -150,7 +150,8 @@ def cmd_menu(args, console: Console) -> int:
     if args.max_units is not None and args.max_units < 0:
         args.parser.error("--max-units must be at least 0")
     ws = load(args, console)
-    goals = every_goal(ws, "menu", empty="menu: no dishes: give --goals FILE (or a data folder with goal_nodes.json)")
+    goals = every_goal(ws, "menu", empty="menu: no dishes: give --goals FILE (or a data folder with goal_nodes.json)",
+                       fix="fix the goals file: each dish an object of this FOON")
     ctx = ws.context()
     res = menu(ctx, goals, args.dishes, args.max_units, objective=args.objective, costs=_costs(args),
                limits=limits(args))

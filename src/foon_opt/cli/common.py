@@ -365,7 +365,7 @@ def chosen_goals(args, ws) -> list[int]:
 FIX_GOALS = "fix the goals file (each goal an object of this FOON), or name one goal with --goal LABEL"
 
 
-def every_goal(ws, option: str, *, empty: str = "") -> list[int]:
+def every_goal(ws, option: str, *, empty: str = "", fix: str = FIX_GOALS) -> list[int]:
     """The ids of every goal of the goals file (else the FOON's goal-marked objects) for ``option``.
 
     A goals file with a goal this FOON lacks is refused before any work, every such goal named
@@ -373,7 +373,7 @@ def every_goal(ws, option: str, *, empty: str = "") -> list[int]:
     message when there are no goals at all."""
     problem = ws.goals_problem()
     if problem:
-        raise InputError(f"{option}: {problem}\n{FIX_GOALS}")
+        raise InputError(f"{option}: {problem}\n{fix}")
     goals = [ws.foon.object_id[g] for g in ws.all_goals()]
     if not goals:
         raise InputError(empty or f"{option}: no goals file given (--goals FILE) and the FOON marks no goal objects")
