@@ -348,7 +348,8 @@ def test_unknown_goal_in_the_goal_file(embedded):
     goals = read_goals(default_paths()["goals"])
     with pytest.raises(UnknownGoalError) as ei:
         resolve_goal(embedded, "macaron", goals)
-    assert "closest labels: 'macaroni'" in str(ei.value) and "Pick a label from the goal file" in str(ei.value)
+    # any label of the FOON is a goal with a goals file too: the closest labels are the FOON's
+    assert "closest labels: 'macaroni'" in str(ei.value) and "Pick a label" not in str(ei.value)
 
 
 def test_goal_states_that_match_nothing(embedded):

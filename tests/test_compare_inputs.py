@@ -129,7 +129,7 @@ def test_api_a_string_is_one_method_or_one_state(ws):
     assert [r.method for r in ws.compare("tea cup", methods="h1")] == ["h1"]
     one = ws.retrieve("tea cup", method="h1", states="sweetened tea")
     assert one.goal.states == ws.retrieve("tea cup", method="h1", states=["sweetened tea"]).goal.states
-    with pytest.raises(FoonError, match="No goal with that label has those states"):
+    with pytest.raises(FoonError, match="No object with that label has those states"):
         ws.retrieve("tea cup", method="h1", states="cooked")
     with pytest.raises(FoonError, match="states: expected strings"):
         ws.retrieve("tea cup", method="h1", states=[3])
