@@ -188,3 +188,18 @@ def test_sivaa_outputs_on_course_2021_09():
         units = read_parsed(root / f"{name}.txt").units
         got = tuple(validate(units, kitchen, goals[n], s, utensils).valid for s in ("course", "strict"))
         assert got == (want_course, want_strict), name
+
+
+def test_a_unit_the_file_lists_twice_is_a_remark_and_counts_twice():
+    """sivaa-s's sweet potato tree lists two pick-and-place units twice: scored as written (7
+    units), each repeat named, and compare's row says so."""
+    d = need_shared("foon", "course-2021-09")
+    kitchen, goals = read_kitchen(d / "kitchen.txt"), read_goals(d / "goal_nodes.txt")
+    units = read_parsed(need_shared("peer-outputs", "sivaa-s+AI-Recipe_Detector", "solutionfile2.txt")).units
+    rep = validate(units, kitchen, goals[2], "course")
+    repeats = [(r.units, r.message) for r in rep.remarks if r.kind.value == "repeated"]
+    assert rep.valid and rep.n_units == len(units) == 7
+    assert [u for u, _ in repeats] == [(0, 1), (4, 5)]
+    assert repeats[0][1] == "unit 2 (pick-and-place) repeats unit 1: the tree lists it twice, and counts it twice"
+    once = list(dict.fromkeys(units))
+    assert not [r for r in validate(once, kitchen, goals[2], "course").remarks if r.kind.value == "repeated"]

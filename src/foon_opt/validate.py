@@ -19,13 +19,14 @@ from .semantics import Rules, Semantics
 
 
 class IssueKind(str, Enum):
-    """Why a tree cannot run (``NO_OP`` is a remark, not a problem)."""
+    """Why a tree cannot run (``NO_OP`` and ``REPEATED`` are remarks, not problems)."""
 
     MISSING = "missing"                     # neither in the kitchen nor made by another unit of the tree
     NEEDS_OWN_OUTPUT = "needs_own_output"   # only the unit itself makes what it needs
     CYCLE = "cycle"                         # units wait on each other
     GOAL_NOT_MADE = "goal_not_made"
     NO_OP = "no_op"                         # gives back exactly its inputs
+    REPEATED = "repeated"                   # the tree lists the same unit again (it runs twice)
 
     def __str__(self) -> str:
         return self.value
@@ -95,6 +96,13 @@ def judge(units: Sequence[FunctionalUnit], needs: Sequence[Sequence[int]], outpu
             for u in units] if no_op is None else no_op
     remarks = [Issue(IssueKind.NO_OP, f"unit {i + 1} ({units[i].motion}) gives back exactly its inputs: it changes "
                      "nothing", (i,)) for i in positions if same[i]] if True in same else []
+    # a file may list a unit twice (a peer's macaroni tree does): it is scored as written, and said
+    first: dict[FunctionalUnit, int] = {}
+    for i, u in enumerate(units):
+        j = first.setdefault(u, i)
+        if j != i:
+            remarks.append(Issue(IssueKind.REPEATED, f"unit {i + 1} ({u.motion}) repeats unit {j + 1}: the tree "
+                                 "lists it twice, and counts it twice", (j, i)))
     # The lowest position that can run goes first, so the file's own order runs exactly when
     # that order is 0, 1, ..., n-1 (by induction: unit i is then the lowest that can run). A
     # retriever's tree comes in an execution order: the plain pass in file order (no heap, no
@@ -170,9 +178,9 @@ def judge_tree(tree: Sequence[int], units: Sequence[FunctionalUnit], needs: Sequ
     [1, 0]
     """
     n = len(tree)
-    # a repeated id runs again where it recurs, as judge() runs each position
+    # a repeated id runs again where it recurs, as judge() runs each position (and judge remarks on it)
     fired, made = run(initial, needs, outputs, tree, in_order=True, once=False)
-    if len(fired) == n and (initial[goal] or goal in made):
+    if len(fired) == n and (initial[goal] or goal in made) and len(set(tree)) == n:
         if no_op is not None and True not in map(no_op.__getitem__, tree):
             return ValidationReport(semantics, True, n, list(range(n)), True, True, [], [])
     return judge([units[u] for u in tree], [needs[u] for u in tree], [outputs[u] for u in tree], initial,

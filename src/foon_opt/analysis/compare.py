@@ -21,7 +21,7 @@ from ..retrieval.context import Context
 from ..retrieval.result import Status
 from ..semantics import Semantics
 from ..timing import visible
-from ..validate import validate
+from ..validate import IssueKind, validate
 
 DEFAULT_METHODS = ("iddfs", "iddfs-full", "h1", "h2", "ilp:units", "ilp:reliability")
 
@@ -52,6 +52,9 @@ def _score(ctx: Context, goal: ObjectNode, units: list[FunctionalUnit]) -> tuple
     why = "" if main.valid else main.reason
     if main.valid and not reps[Semantics.STRICT].valid:
         why = "strict: " + reps[Semantics.STRICT].reason
+    # a unit listed twice counts twice (scored as written); the row says so beside any reason
+    repeats = [r.message for r in main.remarks if r.kind is IssueKind.REPEATED]
+    why = "; ".join(x for x in (why, *repeats) if x)
     return reps[Semantics.COURSE].valid, reps[Semantics.STRICT].valid, rel, why
 
 
