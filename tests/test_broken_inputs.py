@@ -72,6 +72,8 @@ FOON_CASES = [
     ("lowercase-tag", UNIT + UNIT + f"o{T}pan\n", 13, "expected a line starting with O, S, M"),
     ("spaces-not-tabs", "O pot\nS hot\nM boil\nO pot\n//\n", 1, "fields must be separated by TAB"),
     ("spaces-on-m-line", f"O{T}pot\nM boil\nO{T}pot\n//\n", 2, "fields must be separated by TAB"),
+    ("spaces-before-a-tag", f"O{T}pot\n  S{T}hot\nM{T}boil\nO{T}pot\n//\n", 2, "starts with spaces before its S tag"),
+    ("tab-before-a-tag", f"{T}O{T}pot\nM{T}boil\nO{T}pot\n//\n", 1, "expected a line starting with O, S, M"),
     ("bad-relation", f"O{T}pot\nS{T}in{T}stove\nM{T}boil\nO{T}pot\n//\n", 2, "expected {ingredients} or [related object]"),
     ("empty-file", "", None, "empty file; expected a FOON text file"),
     ("whitespace-only", "  \n\t\n   \r\n", None, "empty file; expected a FOON text file"),

@@ -23,6 +23,11 @@ _BRACKET = re.compile(r"[{}\[\]]")
 def split_record(raw: str, path: str, no: int) -> tuple[str, str, list[str]]:
     fields = raw.split("\t")
     head = fields[0].strip()
+    if head and fields[0][0] in " \t":
+        # the FOON's own programs read a tag only at the start of a line: such a line means
+        # nothing to them, so it is not quietly read here either (a leading TAB fails below)
+        raise ParseError(path, no, f"the line starts with spaces before its {head[0]} tag, which the FOON "
+                                   f"programs do not read: remove them (got {raw[:40]!r})")
     m = _TAG.match(head)
     if not m and _TAG.match(head.split(" ")[0]):
         raise ParseError(path, no, f"fields must be separated by TAB, got {raw[:40]!r}")
