@@ -190,3 +190,17 @@ def test_validate_without_data_says_it_used_the_embedded_models(capsys, tmp_path
 def test_validate_of_a_missing_tree_is_one_error_line_without_the_note(capsys, tmp_path):
     rc, out, err = run_cli(capsys, "validate", tmp_path / "none.txt")
     assert rc == 2 and out == "" and err.startswith("error: ") and err.count("\n") == 1, err
+
+
+def test_export_of_a_tree_in_the_official_format_marks_its_goal_alone(capsys, tmp_path):
+    """foon-111 marks two macaroni and cheese objects; an exported tree marks only its own, so
+    validate FILE without --goal checks that one, as retrieve's tree files do."""
+    d, out = need_shared("foon", "foon-111"), tmp_path / "mac.txt"
+    rc, _, err = run_cli(capsys, "export", "--data", d, "--goal", "macaroni and cheese", "--container", "plate",
+                         "--method", "ilp", "--semantics", "strict", "--format", "official", "-o", out)
+    assert rc == 0, err
+    tree = read_parsed(out)
+    assert [g.describe() for g in tree.goals] == [
+        "macaroni and cheese (contains black pepper, cheese, egg white and yolk, macaroni, milk, salt; on [plate])"]
+    rc, text, err = run_cli(capsys, "validate", out, "--data", d, "--semantics", "strict")
+    assert rc == 0 and "*strict   CAN RUN" in text and "on [plate]" in text.splitlines()[1], err

@@ -16,6 +16,7 @@ from ..errors import InputError
 from ..foon import Foon
 from ..io.files import make_folder, write_atomic
 from ..io.jsonfmt import format_foon_api_json
+from ..io.foonfile import mark_goals
 from ..io.text import format_official
 from ..present.render import available_objects, foon_legend, tree_graph
 from .graph import foon_graph, format_graphml
@@ -64,6 +65,10 @@ def export_texts(fmt: str, foon: Foon, unit_ids: Sequence[int] | None = None, ct
     units = [foon.units[u] for u in (range(foon.n_units) if unit_ids is None else unit_ids)]
     who = list(who) if who is not None and unit_ids is not None else None
     if fmt == "official":
+        if tree and goal is not None:
+            # a tree marks its own goal and no other recipe's, as retrieve's tree files do, so that
+            # validate FILE picks the same object
+            units = mark_goals(units, [foon.objects[goal]])
         return {"": (who_header(who, units) if who else "") + format_official(units)}
     if fmt == "foon-json":
         return {"": format_foon_api_json(units, foon.sources if unit_ids is None else ())}
