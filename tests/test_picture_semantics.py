@@ -108,3 +108,15 @@ def test_pruned_foon_dot_one_node_per_object_coloured_by_the_kitchen(course10_ct
     assert all(re.match(r"<b>#\d+ ", t) for t in titles) and not any(re.match(r"<b>\d+\. ", t) for t in titles)
     assert f"<b>#{ids[0] + 1} {ctx.foon.units[ids[0]].motion}</b>" in titles[0]
     assert "green: in the kitchen" in dot and "step" not in dot.split("\n", 2)[1]
+
+
+def test_a_picture_writes_relation_words_as_read(capsys, tmp_path):
+    """foon-111's macaroni and cheese is 'on [plate]': the picture said 'in [plate]'."""
+    from conftest import need_shared, run_cli
+
+    d, out = need_shared("foon", "foon-111"), tmp_path / "mac.dot"
+    rc, _, err = run_cli(capsys, "render", "--data", d, "--goal", "macaroni and cheese", "--container", "plate",
+                         "--method", "ilp", "--semantics", "strict", "-o", out)
+    assert rc == 0, err
+    text = out.read_text()
+    assert "on [plate]" in text and "in [plate]" not in text

@@ -204,3 +204,16 @@ def test_export_of_a_tree_in_the_official_format_marks_its_goal_alone(capsys, tm
         "macaroni and cheese (contains black pepper, cheese, egg white and yolk, macaroni, milk, salt; on [plate])"]
     rc, text, err = run_cli(capsys, "validate", out, "--data", d, "--semantics", "strict")
     assert rc == 0 and "*strict   CAN RUN" in text and "on [plate]" in text.splitlines()[1], err
+
+
+def test_render_of_a_marked_tree_file_takes_its_goal_without_goal(capsys, tmp_path):
+    d, tree = need_shared("foon", "foon-111"), tmp_path / "mac.txt"
+    assert run_cli(capsys, "export", "--data", d, "--goal", "macaroni and cheese", "--container", "plate",
+                   "--method", "ilp", "--semantics", "strict", "--format", "official", "-o", tree)[0] == 0
+    pictures = []
+    for extra in ([], ["--goal", "macaroni and cheese"]):
+        out = tmp_path / f"p{len(pictures)}.dot"
+        rc, _, err = run_cli(capsys, "render", "--tree", tree, "--data", d, "--semantics", "strict", "-o", out, *extra)
+        assert rc == 0, err
+        pictures.append(out.read_text())
+    assert pictures[0] == pictures[1] and "peripheries=2" in pictures[0]

@@ -172,19 +172,17 @@ def _render_all(args, console: Console) -> int:
 
 
 def _render_tree(args, console: Console) -> int:
-    from ..foon import Foon
-    from ..goals import goal_from_file, resolve_goal
     from ..io.foonfile import read_parsed
     from ..present.render import available_objects, tree_graph
+    from .inspect import tree_goal
     from ..semantics import Rules
     from ..validate import validate
 
     ws = load(args, console, need_foon=False)
-    units = read_parsed(args.tree).units
-    goal = None
-    if args.goal:
-        goal = (goal_from_file(ws.goals, args.goal, args.state, args.container, ws.goals_source)
-                if ws.goals is not None else resolve_goal(Foon.from_units(units), args.goal, None, args.state, args.container))
+    tree = read_parsed(args.tree)
+    units = tree.units
+    # the goal as validate names it: --goal (the tree's mark first), else the one object the file marks
+    goal = tree_goal(args, ws, tree) if args.goal or len(set(tree.goals)) == 1 else None
     note, rep = "", None
     if goal is not None:
         rep = validate(units, ws.kitchen, goal, args.semantics, ws.utensils)

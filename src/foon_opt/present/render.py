@@ -183,9 +183,13 @@ def object_detail(o: ObjectNode, max_lines: int = 2) -> list[str]:
 
     >>> object_detail(ObjectNode.make("bowl", ["mixed"], list("abcdefghijklmnopqrstuvwxyz"), "fridge"))
     ['mixed; in [fridge]', '{a, b, c, d, e, f, g, h, +18 more}']
+    >>> object_detail(ObjectNode.make("macaroni", relations=[("on", "plate")]).with_identity("official"))
+    ['on [plate]']
     """
-    # visible first: wrapping would turn a newline or tab inside a state into a space
-    head = [visible(s) for s in o.states] + ([f"in [{visible(o.container)}]"] if o.container else [])
+    # visible first: wrapping would turn a newline or tab inside a state into a space; the
+    # relations as describe() gives them (their own words: foon-111's "on [plate]", not "in")
+    rels = o.relations[-1:] if o.identity == "course" else sorted(set(o.relations))
+    head = [visible(s) for s in o.states] + [f"{w} [{visible(t)}]" for w, t in rels]
     lines = textwrap.wrap("; ".join(head), WRAP, break_long_words=False) if head else []
     lines = lines[:max_lines]
     if o.ingredients:
