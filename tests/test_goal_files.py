@@ -122,6 +122,18 @@ def test_states_the_goals_file_does_not_match_are_read_among_the_foons_objects(c
     rc, _, err = run(capsys, "retrieve", "--data", d, "--goal", "tea", "--method", "h2")
     assert rc == 2 and "names 2 objects of the FOON (the goals file has none with it); pick one with " \
                        "--state/--container" in err and "--goals FILE" not in err
+    # the file has macaroni, but not uncooked: the note says which
+    rc, _, err = run(capsys, "retrieve", "--data", d, "--goal", "macaroni", "--state", "uncooked")
+    assert rc == 2 and "(the goals file has none with these states/container)" in err
+
+
+def test_validate_without_a_foon_reads_the_goal_as_retrieve_does(capsys):
+    """No FOON: the tree's objects, with the goals file's rule (a label it lacks is the tree's)."""
+    d = need_shared("foon", "course-2021-09")
+    tree = need_shared("peer-outputs", "sivaa-s+AI-Recipe_Detector", "solutionfile2.txt")
+    rc, out, err = run(capsys, "validate", "--kitchen", d / "kitchen.txt", "--goals", d / "goal_nodes.txt", tree,
+                       "--goal", "tarragon", "--state", "chopped")
+    assert rc in (0, 1) and "goal      tarragon (chopped; on [cutting board])" in out, err
 
 
 def test_a_label_of_the_foon_missing_from_the_goals_file_is_read_among_the_foons_objects(capsys):

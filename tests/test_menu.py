@@ -222,6 +222,8 @@ def test_cli_menu_falls_back_under_a_stopped_selection(capsys, monkeypatch):
     ({"dishes": "tea cup"}, "the dishes to choose from go to goals=[...]"),
     ({"dishes": True}, "dishes must be a whole number"),
     ({"max_units": "x"}, "max_units must be a whole number"),
+    ({"dishes": float("nan")}, "dishes must be a whole number"),
+    ({"max_units": float("inf")}, "max_units must be a whole number"),
 ])
 def test_menu_mistakes_in_the_api_are_foon_errors(kwargs, phrase):
     """ws.menu("tea cup") passed the goal as the number of dishes: int() raised a bare ValueError."""

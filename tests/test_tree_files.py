@@ -217,3 +217,14 @@ def test_render_of_a_marked_tree_file_takes_its_goal_without_goal(capsys, tmp_pa
         assert rc == 0, err
         pictures.append(out.read_text())
     assert pictures[0] == pictures[1] and "peripheries=2" in pictures[0]
+
+
+def test_a_label_with_a_comma_and_a_space_is_a_label_not_a_csv(tmp_path):
+    from foon_opt.io.kitchen import read_objects
+
+    path = tmp_path / "k.txt"
+    path.write_text("salt, kosher\npepper\n")
+    assert [o.label for o in read_objects(path)] == ["salt, kosher", "pepper"]
+    path.write_text("label,state\ntea bag,dry\n")
+    with pytest.raises(ParseError, match="a CSV file"):
+        read_objects(path)

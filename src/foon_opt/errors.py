@@ -9,6 +9,8 @@ from __future__ import annotations
 import difflib
 from collections.abc import Iterable
 
+from .wording import counted
+
 
 class FoonError(ValueError):
     """Base class of every error foon_opt raises for bad input.
@@ -102,8 +104,8 @@ class UnknownGoalError(FoonError):
         if hint:
             msg += f". {hint}"
         if objects:
-            one = "object" if len(objects) == 1 else "objects"
-            msg += (f"; the {len(objects)} {one} labelled {(label or wanted)!r}:\n  " + "\n  ".join(objects[:20])
+            msg += (f"; the {counted(len(objects), 'object')} labelled {(label or wanted)!r}:\n  "
+                    + "\n  ".join(objects[:20])
                     + (f"\n  ... and {len(objects) - 20} more" if len(objects) > 20 else ""))
         super().__init__(msg)
         self.close_matches = close
@@ -120,15 +122,15 @@ class AmbiguousGoalError(FoonError):
     ['bowl (empty)', 'bowl (contains egg)']
     """
 
-    def __init__(self, label: str, candidates: list[str], in_goal_file: bool = False, goals_given: bool = False):
+    def __init__(self, label: str, candidates: list[str], in_goal_file: bool = False, goals_note: str = ""):
         shown = "\n  ".join(candidates[:20])
         more = f"\n  ... and {len(candidates) - 20} more" if len(candidates) > 20 else ""
         one = "object" if len(candidates) == 1 else "objects"
         if in_goal_file:
             what = f"goal label {label!r}: the goal file holds {len(candidates)} {one} with it; add --state/--container"
-        elif goals_given:      # a goals file is already given, and lacks this label: only narrowing helps
-            what = (f"goal label {label!r} names {len(candidates)} {one} of the FOON (the goals file has none "
-                    "with it); pick one with --state/--container")
+        elif goals_note:       # a goals file is already given and does not settle it: only narrowing helps
+            what = (f"goal label {label!r} names {len(candidates)} {one} of the FOON ({goals_note}); "
+                    "pick one with --state/--container")
         else:
             what = (f"goal label {label!r} names {len(candidates)} {one}; pick one with --goals FILE (a goal_nodes.json "
                     "or goal_nodes.txt) or add --state/--container")

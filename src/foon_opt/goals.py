@@ -8,6 +8,7 @@ from dataclasses import dataclass
 from .errors import AmbiguousGoalError, InputError, UnknownGoalError
 from .foon import Foon
 from .model import ObjectNode
+from .wording import counted
 
 
 def resolve_goal(foon: Foon, label: str, goals: list[ObjectNode] | None = None,
@@ -90,7 +91,9 @@ def resolve_goal(foon: Foon, label: str, goals: list[ObjectNode] | None = None,
         # list the made ones when that narrows to a choice; one made object alone would read
         # "names 1 object; pick one", so then every object of the label is listed
         shown = marked or (made if len(made) > 1 else hits)
-        raise AmbiguousGoalError(label, [h.describe() for h in shown], goals_given=goals is not None)
+        note = "" if goals is None else ("the goals file has none with these states/container"
+                                         if any(g.label == label for g in goals) else "the goals file has none with it")
+        raise AmbiguousGoalError(label, [h.describe() for h in shown], goals_note=note)
     return hits[0]
 
 
@@ -151,8 +154,7 @@ def why_not_held(foon: Foon, goal: ObjectNode, n: int = 3) -> str:
     """
     same = labelled(foon, goal.label)
     if same:
-        one = "object" if len(same) == 1 else "objects"
-        return (f"the FOON's {len(same)} {one} labelled {goal.label!r}: " + "; ".join(same[:n])
+        return (f"the FOON's {counted(len(same), 'object')} labelled {goal.label!r}: " + "; ".join(same[:n])
                 + (f"; ... and {len(same) - n} more" if len(same) > n else ""))
     close = close_labels(foon, goal.label)
     return f"closest labels: {', '.join(map(repr, close))}" if close else "no label of this FOON is close"

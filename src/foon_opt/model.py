@@ -263,9 +263,14 @@ class ObjectNode(_NodeSlots):
             parts.append(word)
         if self.ingredients:
             parts.append("contains " + ", ".join(self.ingredients))
-        rel = self.relations[-1:] if self.identity == "course" else sorted(set(self.relations))
-        parts += [f"{w} [{t}]" for w, t in rel]
+        parts += [f"{w} [{t}]" for w, t in self.compared_relations]
         return f"{self.label} ({'; '.join(parts)})" if parts else self.label
+
+    @property
+    def compared_relations(self) -> list[tuple[str, str]]:
+        """The relations the identity rule compares, with their own words: the course rule keeps
+        the last (one container), the official one the set, sorted."""
+        return list(self.relations[-1:]) if self.identity == "course" else sorted(set(self.relations))
 
     __str__ = describe
 

@@ -33,6 +33,7 @@ its dishes), whichever is higher.
 """
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -175,9 +176,9 @@ def _select(ctx: Context, dishes: list[int], m: int, budget: int | None, c1, c2,
     sol = meal.solve(meal.vector(c1), meal.vector(c2) if c2 is not None else None, deadline.share(), backend=backend,
                      rows=rows)
     units, _ = meal.split(sol.units)
-    # the meal's bound holds for the chosen set only: for every set when phase 1 proved that set the best
-    chosen_bound = sol.best_bound if outcome is Outcome.OPTIMAL else None
-    sol.best_bound = max((v for v in (bound, chosen_bound) if v is not None), default=None)
+    # the meal's bound holds for the chosen set only, and phase 1's "optimal" may be within a MIP
+    # gap (--mip-gap): only phase 1's own bound holds for every set
+    sol.best_bound = bound
     if not sol.status.has_tree:
         return sol, [], []
     value = plan_cost(c1, units)
@@ -222,7 +223,8 @@ def _own_trees(ctx: Context, table: list[Dish], m: int, budget: int | None, c1, 
 
 def _whole(n) -> bool:
     """A whole number (an int, or a float without a fraction), not a bool or a string."""
-    return isinstance(n, (int, float, np.integer, np.floating)) and not isinstance(n, bool) and int(n) == n
+    return (isinstance(n, (int, float, np.integer, np.floating)) and not isinstance(n, bool)
+            and math.isfinite(n) and int(n) == n)
 
 
 def _lower(ctx: Context, d: Dish, c1) -> float:
@@ -232,7 +234,8 @@ def _lower(ctx: Context, d: Dish, c1) -> float:
     if a is not None and a.status is Status.OPTIMAL:
         return plan_cost(c1, a.unit_ids)
     found = a.stats.get("best_bound") if a is not None else None
-    makers = [] if d.goal in ctx.kitchen else ctx.foon.producers[d.goal_id]
+    # a dish on hand, or free under the semantics (a bare tool in course), may cost nothing
+    makers = [] if ctx.available[d.goal_id] else ctx.foon.producers[d.goal_id]
     least = min((float(c1[u]) for u in makers), default=0.0)
     return max(float(found) if found is not None else 0.0, least, 0.0)
 
@@ -393,5 +396,11 @@ def menu_text(res: MenuResult) -> str:
     if res.tree is not None:
         lines.append(f"chosen    {', '.join(d.goal.label for d in res.chosen)}: "
                      f"{counted(res.tree.n_units, 'unit')} together "
-                     f"(alone {sum(d.alone.n_units for d in res.chosen)}), reliability {res.tree.reliability:.4g}")
+                     f"(alone {_alone_total(res.chosen)}), reliability {res.tree.reliability:.4g}")
     return "\n".join(lines)
+
+
+def _alone_total(chosen: list[Dish]) -> str:
+    """The chosen dishes' own tree sizes added up; "?" when one of them has no tree of its own."""
+    sizes = [d.alone.n_units if d.alone is not None else None for d in chosen]
+    return "?" if None in sizes else str(sum(sizes))

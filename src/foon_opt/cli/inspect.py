@@ -86,7 +86,7 @@ def tree_goal(args, ws, tree):
     tree file marks; without ``--goal``, the one object the file marks."""
     from ..errors import InputError
     from ..foon import Foon
-    from ..goals import goal_from_file, narrow, resolve_goal
+    from ..goals import narrow, resolve_goal
 
     marked = list(dict.fromkeys(tree.goals))
     if args.goal is None:
@@ -96,8 +96,6 @@ def tree_goal(args, ws, tree):
                 if marked else "the tree file marks no goal object (of the tree formats, only the official "
                                "one carries goal marks)"))
         goal = marked[0]
-    elif ws.goals is not None and not ws.foon.n_units:
-        goal = goal_from_file(ws.goals, args.goal, args.state, args.container, ws.goals_source)
     elif ws.foon.n_units:
         # the goal the tree file marks, when it names one object of the FOON with this label (a
         # merged FOON may mark several: foon-111 has two macaroni and cheese); else the goal as
@@ -107,7 +105,9 @@ def tree_goal(args, ws, tree):
         goal = ours[0] if len(ours) == 1 else \
             ws.goal(args.goal, states=args.state, container=args.container).with_identity(tree.identity)
     else:
-        goal = resolve_goal(Foon.from_units(tree.units, goals=marked), args.goal, None, args.state, args.container)
+        # no FOON: the tree's own objects, with the goals file as retrieve reads it (one rule)
+        goal = resolve_goal(Foon.from_units(tree.units, goals=marked), args.goal, ws.goals, args.state,
+                            args.container, ws.goals_source)
     return goal
 
 

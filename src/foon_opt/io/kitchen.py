@@ -112,8 +112,9 @@ def _refuse_other_format(raw: str, path: str, no: int) -> None:
             raise ParseError(path, no, f"an M line (a motion): {NOT_OBJECTS}")
         raise ParseError(path, no, f"an {head[0]} line among lines of the one-object-a-line layout; write the "
                                    f"whole file as O/S lines or as {PLAIN}")
-    if "," in head.split("\t", 1)[0]:
-        # no label of the real data holds a comma: this is a CSV (or a header row of one)
+    if re.search(r",\S", head.split("\t", 1)[0]):
+        # a comma with no space after it is a CSV's (or its header row's): a label written for
+        # people ("salt, kosher") has a space there, and no label of the real data has a comma
         raise ParseError(path, no, f"comma-separated fields {head.rstrip()[:60]!r} (a CSV file?); CSV is not "
                                    f"read: write {PLAIN}, or a JSON list like kitchen.json")
 

@@ -188,8 +188,7 @@ def object_detail(o: ObjectNode, max_lines: int = 2) -> list[str]:
     """
     # visible first: wrapping would turn a newline or tab inside a state into a space; the
     # relations as describe() gives them (their own words: foon-111's "on [plate]", not "in")
-    rels = o.relations[-1:] if o.identity == "course" else sorted(set(o.relations))
-    head = [visible(s) for s in o.states] + [f"{w} [{visible(t)}]" for w, t in rels]
+    head = [visible(s) for s in o.states] + [f"{w} [{visible(t)}]" for w, t in o.compared_relations]
     lines = textwrap.wrap("; ".join(head), WRAP, break_long_words=False) if head else []
     lines = lines[:max_lines]
     if o.ingredients:

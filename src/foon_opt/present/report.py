@@ -87,7 +87,7 @@ def blocker_lines(shop, foon) -> list[str]:
                  if u not in still.self_loop_units]
     n_missing = sum(o not in missing for o in shop.missing)
     n_cycle = sum(o not in cycle for o in shop.cycle_objects)
-    got_round += [f"{n} object{'s' if n != 1 else ''} {what}" for n, what in
+    got_round += [f"{counted(n, 'object')} {what}" for n, what in
                   ((n_missing, "no unit makes"), (n_cycle, "that can only be made from each other")) if n]
     if got_round:
         lines.append("buying gets round the rest of what blocks from the kitchen alone: " + "; ".join(got_round))
