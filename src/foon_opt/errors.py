@@ -63,6 +63,16 @@ class ParseError(FoonError):
         super().__init__(f"{where}: {message}")
 
 
+def closest(word: str, known: Iterable[str], n: int = 5) -> list[str]:
+    """The ``known`` words closest to ``word`` (difflib, cutoff 0.5, best first): the one rule for
+    the "closest labels" of an unknown goal, wherever it is named.
+
+    >>> closest("macaron", ["macaroni", "salad", "tea cup"])
+    ['macaroni']
+    """
+    return difflib.get_close_matches(word, sorted(set(known)), n=n, cutoff=0.5)
+
+
 class UnknownGoalError(FoonError):
     """A goal label or object that matches nothing in the FOON.
 
@@ -97,7 +107,7 @@ class UnknownGoalError(FoonError):
 
     def __init__(self, wanted: str, known: Iterable[str], hint: str = "", *, objects: list[str] | None = None,
                  label: str | None = None, what: str | None = None):
-        close = difflib.get_close_matches(label or wanted, sorted(set(known)), n=5, cutoff=0.5)
+        close = closest(label or wanted, known)
         msg = what or f"goal {wanted!r} is not an object of this FOON"
         if close:
             msg += "; closest labels: " + ", ".join(repr(c) for c in close)

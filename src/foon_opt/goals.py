@@ -5,7 +5,7 @@ from __future__ import annotations
 import difflib
 from dataclasses import dataclass
 
-from .errors import AmbiguousGoalError, InputError, UnknownGoalError
+from .errors import AmbiguousGoalError, InputError, UnknownGoalError, closest
 from .foon import Foon
 from .model import ObjectNode
 from .wording import counted
@@ -128,7 +128,7 @@ def labelled(foon: Foon, label: str) -> list[str]:
 
 def close_labels(foon: Foon, label: str, n: int = 5) -> list[str]:
     """The labels of ``foon`` closest to ``label`` (as :class:`~foon_opt.errors.UnknownGoalError` names them)."""
-    return difflib.get_close_matches(label, sorted(foon.by_label), n=n, cutoff=0.5)
+    return closest(label, foon.by_label, n)
 
 
 def missing_goals(foon: Foon, goals: list[ObjectNode]) -> list[ObjectNode]:
@@ -311,7 +311,7 @@ class GoalPattern:
         too much, and the wanted ingredients no object of the label contains at all."""
         ids = foon.by_label.get(self.label)
         if not ids:
-            close = difflib.get_close_matches(self.label, sorted(foon.by_label), n=n, cutoff=0.5)
+            close = close_labels(foon, self.label, n)
             return (f"no object is labelled {self.label!r}"
                     + (f"; closest labels: {', '.join(map(repr, close))}" if close else ""))
         objs = [foon.objects[i] for i in ids]
