@@ -21,7 +21,7 @@ LAYERS = [
     {"retrieval"},
     {"analysis"},
     {"present", "export", "lab"},
-    {"workspace"},
+    {"workspace", "arguments"},
     {"cli"},
     {"__init__"},
 ]

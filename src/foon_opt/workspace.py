@@ -18,6 +18,7 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from .arguments import goal_list, sequence_of, tree_files_argument, words
 from .errors import InputError
 from .foon import Foon
 from .goals import GoalPattern, goals_file_problem, resolve_goal
@@ -76,7 +77,7 @@ class Workspace:
         if not isinstance(goal, str):
             raise InputError(f"a goal is a label (str), an object (ObjectNode) or an object id (int), got "
                              f"{type(goal).__name__} {goal!r:.60}")
-        return self.foon.object_id[resolve_goal(self.foon, goal, self.goals, list(_words(states, "states")) or None,
+        return self.foon.object_id[resolve_goal(self.foon, goal, self.goals, list(words(states, "states")) or None,
                                                 container, self.goals_source)]
 
     @property
@@ -143,8 +144,8 @@ class Workspace:
                 raise InputError("give the pattern either as a GoalPattern or as a label with with_/without, not both")
             return goal
         if (with_ or without) and isinstance(goal, str):
-            return GoalPattern(goal, _words(with_, "with_"), _words(without, "without"), (),
-                               _words(states, "states"), container)
+            return GoalPattern(goal, words(with_, "with_"), words(without, "without"), (),
+                               words(states, "states"), container)
         if with_ or without:
             raise InputError("with_/without make a pattern of a goal label; give the goal as a label")
         return self.goal_id(goal, states, container)
@@ -158,7 +159,7 @@ class Workspace:
         from .retrieval.avoid import Avoidance
 
         return compare_variants(self._context, self.variant_goal(goal, states, container, with_, without),
-                                Avoidance(motions=avoid_motions or ()), _words(methods, "methods") or DEFAULT_METHODS,
+                                Avoidance(motions=avoid_motions or ()), words(methods, "methods") or DEFAULT_METHODS,
                                 time_limit)
 
     # -- beyond the paper: meals, menus, a human sharing the work, substitutes ---------------------
@@ -173,7 +174,7 @@ class Workspace:
         """
         from .retrieval.meal import retrieve_meal
 
-        return retrieve_meal(self._context, [self.goal_id(g) for g in _goal_list(goals)], method, **options)
+        return retrieve_meal(self._context, [self.goal_id(g) for g in goal_list(goals)], method, **options)
 
     def menu(self, dishes: int | None = None, max_units: int | None = None, goals: Iterable | None = None,
              **options):
@@ -181,7 +182,7 @@ class Workspace:
         ``max_units`` units: a :class:`~foon_opt.analysis.menu.MenuResult`."""
         from .analysis.menu import menu
 
-        ids = [self.goal_id(g) for g in _goal_list(goals)] if goals is not None else \
+        ids = [self.goal_id(g) for g in goal_list(goals)] if goals is not None else \
             [self.foon.object_id[g] for g in self.all_goals()]
         return menu(self._context, ids, dishes, max_units, **options)
 
@@ -232,7 +233,7 @@ class Workspace:
             from .io.foonfile import read_parsed
             units = read_parsed(tree).units
         else:
-            units = _sequence_of(tree, FunctionalUnit, "tree", "a Result, a tree file's path or functional units")
+            units = sequence_of(tree, FunctionalUnit, "tree", "a Result, a tree file's path or functional units")
         if goal is None:
             raise InputError("give the goal the tree should make")
         return validate(units, self.kitchen, self.goal(goal), semantics or self.semantics, self.utensils)
@@ -253,40 +254,11 @@ class Workspace:
         """
         from .analysis.compare import DEFAULT_METHODS, check_tree_names, compare
 
-        if isinstance(goals, (str, ObjectNode, int)):
-            goals = [goals]                  # one goal (a string is not a list of one-letter goals)
-        chosen = [self.goal(g) for g in goals] if goals is not None else self.all_goals()
-        methods = _words(methods, "methods") or DEFAULT_METHODS
+        chosen = [self.goal(g) for g in goal_list(goals)] if goals is not None else self.all_goals()
+        methods = words(methods, "methods") or DEFAULT_METHODS
         if isinstance(trees, Mapping):      # before looking for the files: the name is the mistake
             check_tree_names(trees, methods, "trees:")
-        return compare(self._context, chosen, methods, self._tree_files(trees, chosen), time_limit)
-
-    @staticmethod
-    def _tree_files(trees, goals: list[ObjectNode]) -> dict[str, dict[str, Path]] | None:
-        """``compare``'s ``trees`` as a file per goal label for each name."""
-        from .analysis.compare import files_for_pattern
-
-        if trees is None:
-            return None
-        expected = ("a dict from a row name to a tree file's path (str or Path; {goal} stands for the goal's "
-                    "label) or to a dict from goal label to path")
-        if not isinstance(trees, Mapping):
-            raise InputError(f"trees: expected {expected}, got {type(trees).__name__}")
-        out: dict[str, dict[str, Path]] = {}
-        for name, spec in trees.items():
-            if not isinstance(name, str) or not name:
-                raise InputError(f"trees: a row name is a non-empty string, got {name!r:.60}")
-            what = f"trees[{name!r}]"
-            if isinstance(spec, (str, Path)):
-                out[name] = files_for_pattern(spec, goals, what, "foon_opt.analysis.compare.tree_files(folder, "
-                                              "goals) reads a folder")
-            elif isinstance(spec, Mapping) and all(isinstance(k, str) and isinstance(v, (str, Path))
-                                                   for k, v in spec.items()):
-                out[name] = {k: Path(v) for k, v in spec.items()}
-            else:
-                raise InputError(f"{what}: expected a path (str or Path; {{goal}} stands for the goal's label) or a "
-                                 f"dict from goal label to path, got {type(spec).__name__}")
-        return out
+        return compare(self._context, chosen, methods, tree_files_argument(trees, chosen), time_limit)
 
     def picture(self, what: Result | Sequence[FunctionalUnit], goal=None, *, title: str = "",
                 layout: str = "auto", rankdir: str = "TB"):
@@ -322,7 +294,7 @@ class Workspace:
                 notes = [shared.get(u, "robot") for u in what.unit_ids]
                 return result_graph(what, ctx, title or None, rankdir, layout, rates=rates, notes=notes)
             return result_graph(what, ctx, title or None, rankdir, layout)
-        units = _sequence_of(what, FunctionalUnit, "what", "a Result or functional units")
+        units = sequence_of(what, FunctionalUnit, "what", "a Result or functional units")
         goal_obj = self.goal(goal) if goal is not None else None
         report = None
         if goal_obj is not None:
@@ -339,41 +311,9 @@ class Workspace:
         from .export.graph import foon_graph
 
         ids = what.unit_ids if isinstance(what, Result) else (
-            None if what is None else _sequence_of(what, int, "what", "a Result or unit ids (ints)"))
+            None if what is None else sequence_of(what, int, "what", "a Result or unit ids (ints)"))
         goal = self.foon.object_id[what.goal] if isinstance(what, Result) else None
         return foon_graph(self.foon, ids, self._context, goal)
-
-
-def _goal_list(goals) -> list:
-    """Goals as a list: one label, object or id alone is one goal (not a label's letters)."""
-    return [goals] if isinstance(goals, (str, ObjectNode, int)) else list(goals)
-
-
-def _words(items, name: str) -> tuple[str, ...]:
-    """States, methods or ingredients as a tuple of strings: a string is one of them (not its
-    letters), None none; anything else not strings is an :class:`InputError`."""
-    if items is None:
-        return ()
-    if isinstance(items, str):
-        return (items,)
-    if isinstance(items, bytes) or not hasattr(items, "__iter__"):
-        raise InputError(f"{name}: expected a string or a list of strings, got {type(items).__name__}")
-    out = tuple(items)
-    bad = next((x for x in out if not isinstance(x, str)), None)
-    if bad is not None:
-        raise InputError(f"{name}: expected strings, got an item of type {type(bad).__name__}")
-    return out
-
-
-def _sequence_of(items, kind: type, name: str, expected: str) -> list:
-    """``items`` as a list, each a ``kind``; else an :class:`InputError` saying what was expected."""
-    if isinstance(items, (str, bytes)) or not hasattr(items, "__iter__"):
-        raise InputError(f"{name}: expected {expected}, got {type(items).__name__}")
-    out = list(items)
-    bad = next((x for x in out if not isinstance(x, kind) or isinstance(x, bool)), None)
-    if bad is not None:
-        raise InputError(f"{name}: expected {expected}, got an item of type {type(bad).__name__}")
-    return out
 
 
 def load(data: str | Path | None = None, *, foon=None, kitchen=None, goals=None, profile=None, utensils=None,

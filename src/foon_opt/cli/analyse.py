@@ -7,8 +7,9 @@ from pathlib import Path
 
 from ..errors import InputError
 from ..wording import counted
-from .common import EXIT_NO_TREE, FIX_GOALS, Console, add_data, add_limits, chosen_goals, dump, exit_code, load
-from .common import add_variants, asks_variants, chosen_variants
+from .asked import asks_variants, chosen_variants
+from .common import EXIT_NO_TREE, FIX_GOALS, Console, add_data, add_limits, add_variants, chosen_goals, dump
+from .common import exit_code, load
 
 EXAMPLES = {
     "compare": "example: foon-opt compare --data ../shared/foon/course-2021-10 "
@@ -131,7 +132,7 @@ def cmd_compare_meal(args, console: Console) -> int:
     """``compare --goal A --goal B`` (or ``--all-of``): every method's tree for the whole meal."""
     from ..analysis.compare import format_csv
     from ..analysis.meals import DEFAULT_MEAL_METHODS, MEAL_COLUMNS, compare_meal, format_meal
-    from .common import meal_goals
+    from .asked import meal_goals
 
     if args.tree or args.trees:
         raise InputError("--tree/--trees score files for single goals; they do not combine with a meal")
@@ -170,7 +171,8 @@ def cmd_pareto(args, console: Console) -> int:
 def print_human_front(args, ctx, gid: int) -> int:
     """``pareto --human FILE``: human cost against reliability, each point proved."""
     from ..analysis.assignment import assignment_text, human_pareto
-    from .common import human_costs, limits
+    from .asked import human_costs
+    from .common import limits
 
     points = human_pareto(ctx, gid, human_costs(args, ctx), limits=limits(args))
     title = "Pareto front: human cost against reliability (tree and assignment chosen together)"

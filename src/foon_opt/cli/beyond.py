@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from ..errors import InputError
 from ..wording import counted
+from .asked import human_costs, meal_goals
 from .common import (
     Console,
     add_data,
@@ -13,10 +14,8 @@ from .common import (
     dump,
     every_goal,
     exit_code,
-    human_costs,
     limits,
     load,
-    meal_goals,
     positive_int,
     warn_uniform,
 )

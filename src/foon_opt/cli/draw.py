@@ -8,6 +8,7 @@ from pathlib import Path
 from ..errors import InputError
 from ..io.files import make_folder
 from ..wording import counted
+from .asked import retrieve_one, step_rates
 from .common import (
     EXIT_NO_GRAPHVIZ,
     EXIT_OK,
@@ -21,8 +22,6 @@ from .common import (
     load,
     method_options,
     positive_int,
-    retrieve_one,
-    step_rates,
     worst_exit,
 )
 

@@ -7,6 +7,7 @@ from pathlib import Path
 
 from ..errors import InputError
 from ..wording import counted
+from .asked import asks_human, asks_variants, chosen_variants
 from .common import (
     TREE_FORMATS,
     Console,
@@ -14,11 +15,8 @@ from .common import (
     add_data,
     add_method,
     add_variants,
-    asks_human,
-    asks_variants,
     check_tree_output,
     chosen_goals,
-    chosen_variants,
     dump,
     exit_code,
     load,
