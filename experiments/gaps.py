@@ -22,6 +22,7 @@ from pathlib import Path
 from _common import (COLOURS, COURSE, FOON111, FOON111_QUIRKS, METHOD_NAMES, add_grid_arguments, add_out_argument,
                      dataset, goals_of, legend_outside, markdown, markdown_table, provenance, pyplot, start)
 from foon_opt import Status
+from foon_opt.analysis.compare import reliability_ratio
 from foon_opt.lab.grid import run_grid
 
 HEURISTICS = ("iddfs", "iddfs-full", "h1", "h2")
@@ -51,8 +52,7 @@ def run_task(task: dict) -> dict:
         row[f"{m}_units"] = res.n_units if res.status.has_tree else None
         row[f"{m}_valid"] = ok
         row[f"{m}_gap_units"] = (res.n_units - row["opt_units"]) if ok and row["opt_units"] is not None else None
-        row[f"{m}_rel_ratio"] = (row["opt_reliability"] / res.reliability
-                                 if ok and row["opt_reliability"] is not None else None)
+        row[f"{m}_rel_ratio"] = reliability_ratio(row["opt_reliability"], res.reliability) if ok else None
     return row
 
 

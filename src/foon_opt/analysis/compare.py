@@ -58,17 +58,25 @@ def _score(ctx: Context, goal: ObjectNode, units: list[FunctionalUnit]) -> tuple
     return reps[Semantics.COURSE].valid, reps[Semantics.STRICT].valid, rel, why
 
 
+def reliability_ratio(best: float | None, rel: float | None) -> float | None:
+    """Best reliability over this tree's (1 = as reliable as the best); None without both.
+
+    >>> reliability_ratio(0.5, 0.25), reliability_ratio(0.3 * 0.7, 0.7 * 0.3), reliability_ratio(None, 0.5)
+    (2.0, 1.0, None)
+    """
+    if best is None or not rel:
+        return None
+    ratio = best / rel
+    # the same product taken in another order differs in its last bits (0.9999999999999996):
+    # an equally reliable tree is at ratio 1, and never reads as beating the proved optimum
+    return 1.0 if abs(ratio - 1.0) <= 1e-9 else ratio
+
+
 def _gaps(n: int, rel: float, valid: bool, opt_units: int | None, opt_rel: float | None):
     """Extra units over the fewest, and best reliability / this one; None for a tree that cannot run."""
     if not valid:
         return None, None
-    gu = n - opt_units if opt_units is not None else None
-    gr = (opt_rel / rel) if (opt_rel is not None and rel) else None
-    if gr is not None and abs(gr - 1.0) <= 1e-9:
-        # the same product taken in another order differs in its last bits (0.9999999999999996):
-        # an equally reliable tree is at ratio 1, and never reads as beating the proved optimum
-        gr = 1.0
-    return gu, gr
+    return (n - opt_units if opt_units is not None else None), reliability_ratio(opt_rel, rel)
 
 
 def _result_row(goal: str, method: str, res, opt_units: int | None, opt_rel: float | None,
