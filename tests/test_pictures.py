@@ -507,3 +507,18 @@ def test_a_tree_of_no_units_for_a_goal_not_on_hand_shows_it_missing(models_ws):
     assert node.kind == "missing" and node.title == "whipped cream" and "not in the kitchen" in node.alert
     assert "cannot run under course: the goal whipped cream" in g.caption and "on hand" not in g.to_dot()
     assert tree_graph([], goal=node.obj).nodes[0].note == "no steps"          # on hand or not: not known
+
+
+def test_every_picture_format_is_the_same_bytes_twice(models_ws, tmp_path, monkeypatch):
+    # cairo stamps a PDF with the time of drawing: two drawings a second apart must still match
+    need_graphviz()
+    import foon_opt.present.picture as picture
+    g = models_ws.picture(models_ws.retrieve("whipped cream", method="ilp"))
+    for fmt in ("svg", "png", "pdf"):
+        first = g.write(tmp_path / f"a.{fmt}").path.read_bytes()
+        real = picture.pipe_dot
+        monkeypatch.setattr(picture, "pipe_dot", lambda *a: re.sub(rb"D:\d{14}", b"D:20991231235959", real(*a)))
+        second = g.write(tmp_path / f"b.{fmt}").path.read_bytes()
+        monkeypatch.setattr(picture, "pipe_dot", real)
+        assert first == second, fmt
+    assert b"/CreationDate (D:19700101000000" in first

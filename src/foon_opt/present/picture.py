@@ -12,6 +12,7 @@ and nothing is written.
 from __future__ import annotations
 
 import json
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -20,6 +21,9 @@ from ..io.files import write_atomic
 from .dottext import clip
 
 PICTURE_FORMATS = ("svg", "png", "pdf")
+
+#: A PDF's dates as cairo writes them (``/CreationDate (D:20261224114609Z)``).
+_PDF_DATE = re.compile(rb"(/(?:CreationDate|ModDate) \(D:)\d{14}")
 
 
 class GraphvizError(OutputError):
@@ -89,8 +93,20 @@ def write_picture(dot: str, path: str | Path) -> RenderOutcome:
                              f"Graphviz's 'dot' program was not found on PATH, so {path} was not drawn; wrote the "
                              f"DOT text to {fallback} instead. Install Graphviz (apt-get install graphviz, brew install "
                              f"graphviz) and run: dot -T{fmt} {fallback} -o {path}")
-    write_atomic(path, data)
+    write_atomic(path, fixed_dates(data) if fmt == "pdf" else data)
     return RenderOutcome(path, fmt, True)
+
+
+def fixed_dates(pdf: bytes) -> bytes:
+    """``pdf`` with its creation date set to 1970-01-01, so that one input gives one file.
+
+    cairo stamps the time of drawing and does not read ``SOURCE_DATE_EPOCH`` (Graphviz 2.43);
+    the date keeps its length, so the cross-reference offsets stay right.
+
+    >>> fixed_dates(b"<< /CreationDate (D:20261224114609Z) >>")
+    b'<< /CreationDate (D:19700101000000Z) >>'
+    """
+    return _PDF_DATE.sub(rb"\g<1>19700101000000", pdf)
 
 
 def graphviz_json(dot: str) -> dict | None:
