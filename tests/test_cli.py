@@ -486,6 +486,13 @@ def test_k_best_with_o_writes_every_tree_numbered(capsys, tmp_path):
         assert rc == 0, vout + verr
 
 
+def test_k_best_says_when_no_tree_exists(capsys):
+    # the title says why the list is short (a time limit ending it: the shortfall doctest)
+    d = need_shared("foon", "course-2021-10")
+    rc, out, _ = run(capsys, "retrieve", "--data", d, "--goal", "whipped cream", "--method", "ilp", "--k", "3")
+    assert rc == 1 and out.startswith("the 3 best distinct trees for 'units' (none: the goal is unreachable)")
+
+
 def test_a_time_limit_for_a_heuristic_gets_a_note(capsys):
     rc, out, err = run(capsys, "retrieve", "--goal", "tea cup", "--method", "h2", "--time-limit", "0.01")
     assert rc == 0 and "--time-limit and --mip-gap apply to --method ilp; h2 runs to its end" in err

@@ -6,6 +6,7 @@ import re
 from pathlib import Path
 
 from ..errors import InputError
+from ..retrieval.result import Status
 from ..wording import counted
 from .asked import asks_human, asks_variants, chosen_variants
 from .common import (
@@ -178,9 +179,7 @@ def print_alternatives(args, ctx, gid: int, console: Console) -> int:
         results = k_best(ctx, gid, args.k, args.objective, limits=limits(args),
                          costs=read_costs(args.costs) if args.costs else None)
         title = f"the {args.k} best distinct trees for '{args.objective}'"
-        if len(results) < args.k and all(r.status.value == "optimal" for r in results):
-            # k_best stopped on the solver's infeasibility proof: no other minimal tree exists
-            title += f" (only {len(results)} exist: no other minimal tree makes the goal)"
+        title += shortfall(results, args.k)
     if getattr(args, "output", None):
         write_numbered(args, ctx.foon, results, console)
     if args.json:
@@ -188,6 +187,27 @@ def print_alternatives(args, ctx, gid: int, console: Console) -> int:
     else:
         print(alternatives_text(title, results))
     return exit_code(results[0].status) if results else 1
+
+
+def shortfall(results, k: int) -> str:
+    """Why ``--k`` lists fewer than ``k`` trees ('' when it lists them all).
+
+    >>> from types import SimpleNamespace as Listed
+    >>> shortfall([Listed(status=Status.OPTIMAL), Listed(status=Status.TIME_LIMIT)], 3)
+    ' (the time limit ended the list after 2)'
+    """
+    trees = sum(r.status.has_tree for r in results)
+    if len(results) >= k or not results:
+        return ""
+    last = results[-1].status
+    if last is Status.UNREACHABLE:
+        return " (none: the goal is unreachable)"
+    if all(r.status is Status.OPTIMAL for r in results):
+        # k_best stopped on the solver's infeasibility proof: no other minimal tree exists
+        return f" (only {trees} exist: no other minimal tree makes the goal)"
+    if last in (Status.TIME_LIMIT, Status.TIME_LIMIT_NO_TREE):
+        return f" (the time limit ended the list after {trees})"
+    return f" ({last.value} ended the list after {trees})"
 
 
 def write_numbered(args, foon, results, console: Console) -> None:
