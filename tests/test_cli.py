@@ -323,6 +323,16 @@ def test_usage_errors_exit_2(capsys, argv):
     assert rc == 2 and "usage: foon-opt" in err and "error:" in err and "Traceback" not in err and out == ""
 
 
+def test_a_usage_error_is_two_lines_with_the_positionals_kept(capsys):
+    # retrieve's full usage is 19 lines: the error line was lost below it
+    rc, out, err = run(capsys, "retrieve", "--goal", "tea cup", "--time-limit", "0")
+    assert rc == 2 and err.splitlines() == [
+        "usage: foon-opt retrieve [options] (all of them: foon-opt retrieve --help)",
+        "foon-opt retrieve: error: argument --time-limit: expected a positive number of seconds, got 0"]
+    rc, out, err = run(capsys, "validate", "--bogus")
+    assert rc == 2 and err.startswith("usage: foon-opt validate TREE [options]")
+
+
 # -- help ---------------------------------------------------------------------------------------------
 
 @pytest.mark.parametrize("command", ["info", "validate", "retrieve"])
@@ -496,6 +506,8 @@ def test_k_best_says_when_no_tree_exists(capsys):
 def test_a_time_limit_for_a_heuristic_gets_a_note(capsys):
     rc, out, err = run(capsys, "retrieve", "--goal", "tea cup", "--method", "h2", "--time-limit", "0.01")
     assert rc == 0 and "--time-limit and --mip-gap apply to --method ilp; h2 runs to its end" in err
+    rc, out, err = run(capsys, "retrieve", "--goal", "tea cup", "--method", "h2", "--ilp-backend", "milp")
+    assert rc == 0 and "--ilp-backend applies to --method ilp; h2 has no backend to choose" in err
 
 
 def test_no_tree_has_no_size_in_json(capsys):

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import re
 import sys
 
 from .. import timing
@@ -26,15 +27,30 @@ def _version() -> str:
         return "unknown"
 
 
+class Parser(argparse.ArgumentParser):
+    """argparse with a one-line usage before an error: the full usage of ``retrieve`` is 19
+    lines, which pushed the one line that says what went wrong out of sight."""
+
+    def error(self, message: str):
+        usage = self.format_usage()
+        if usage.count("\n") > 3:
+            # the usage without its optional parts ([...], nested too) keeps the positionals
+            bare, short = "", usage
+            while bare != short:
+                bare, short = short, re.sub(r"\s*\[[^\[\]]*\]", "", short)
+            usage = f"{' '.join(short.split())} [options] (all of them: {self.prog} --help)\n"
+        self.exit(EXIT_BAD_INPUT, f"{usage}{self.prog}: error: {message}\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog="foon-opt", description="Task-tree retrieval from FOON knowledge graphs: "
+    ap = Parser(prog="foon-opt", description="Task-tree retrieval from FOON knowledge graphs: "
                                  "the paper's searches, a validator, and provably optimal trees.")
     ap.add_argument("--version", action="version", version=f"foon-opt {_version()}")
     # -q and --times also before the subcommand (their own dests: a subcommand's defaults would
     # overwrite a value set here)
     ap.add_argument("-q", "--quiet", dest="quiet_first", action="store_true", help="nothing on stderr but errors")
     ap.add_argument("--times", dest="times_first", action="store_true", help="print measured times")
-    quiet = argparse.ArgumentParser(add_help=False)
+    quiet = Parser(add_help=False)
     quiet.add_argument("-q", "--quiet", action="store_true", help="nothing on stderr but errors")
     quiet.add_argument("--times", action="store_true", help="print measured times (search ms, seconds in JSON "
                        "and summaries); without it the same input gives the same output, byte for byte")

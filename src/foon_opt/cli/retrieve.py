@@ -94,6 +94,8 @@ def cmd_retrieve(args, console: Console) -> int:
     warn_uniform(args, ws, console)
     if args.method != "ilp" and (args.time_limit or args.mip_gap is not None):
         console.note(f"note: --time-limit and --mip-gap apply to --method ilp; {args.method} runs to its end")
+    if args.method != "ilp" and args.ilp_backend != "auto":
+        console.note(f"note: --ilp-backend applies to --method ilp; {args.method} has no backend to choose")
     if args.method != "ilp" and (args.objective != "units" or args.costs):
         console.note(f"note: --objective and --costs apply to --method ilp (and rank a pattern's matches); "
                      f"{args.method} follows its own rule")
