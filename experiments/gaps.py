@@ -91,6 +91,8 @@ def facts(names) -> list[dict]:
 
 
 def plot(plt, rows, table):
+    from matplotlib.ticker import MaxNLocator
+
     names = [d for d in DATASETS if any(r["dataset"] == d for r in rows)]
     fig, axes = plt.subplots(2, len(names), figsize=(4.6 * len(names), 7.4), squeeze=False)
     for col, ds in enumerate(names):
@@ -117,6 +119,7 @@ def plot(plt, rows, table):
         ax.set_xticks(range(len(HEURISTICS)), [METHOD_NAMES[m] for m in HEURISTICS])
         ax.set_xlim(-0.6, len(HEURISTICS) - 0.4)
         ax.set_ylabel("extra units over the proved fewest")
+        ax.yaxis.set_major_locator(MaxNLocator(integer=True))        # units and goals are counted
         ax.set_title(f"{ds} ({sub[0]['semantics']} semantics)\nHow much longer than the optimum? "
                      "(valid trees only)", pad=26)
         ax = axes[1][col]
@@ -140,6 +143,7 @@ def plot(plt, rows, table):
         reach = summ[HEURISTICS[0]]["reachable"]
         ax.set_xticks(range(len(HEURISTICS)), [METHOD_NAMES[m] for m in HEURISTICS])
         ax.set_ylabel(f"reachable goals ({reach} of {summ[HEURISTICS[0]]['goals']})")
+        ax.yaxis.set_major_locator(MaxNLocator(integer=True))
         ax.set_title("What does each heuristic return?")
     from matplotlib.patches import Patch
     handles = [Patch(color="#555555"), Patch(color="#555555", alpha=0.55),
@@ -148,10 +152,12 @@ def plot(plt, rows, table):
                plt.Line2D([], [], color="k", lw=1.2), plt.Line2D([], [], marker="o", ls="", color="#555555", ms=4)]
     labels = ["optimal tree (bottom: solid)", "valid, longer than optimal (light)",
               "tree that cannot run (hatched)", "no tree returned", "mean extra units", "one goal"]
-    legend_outside(fig, handles, labels, ncol=6, y=0.0)
-    fig.suptitle("Optimality gaps of the paper's heuristics against the ILP's proved optimum "
-                 "(bar colour = method)", y=1.0)
-    fig.tight_layout(rect=(0, 0.03, 1, 0.98))
+    # one data set is a narrow figure: the legend and the title wrap instead of widening it
+    wide = len(names) > 1
+    legend_outside(fig, handles, labels, ncol=6 if wide else 2, y=0.0)
+    fig.suptitle("Optimality gaps of the paper's heuristics against the ILP's proved optimum"
+                 + (" " if wide else "\n") + "(bar colour = method)", y=1.0)
+    fig.tight_layout(rect=(0, 0.03 if wide else 0.0, 1, 0.98 if wide else 1.0))
     return fig
 
 

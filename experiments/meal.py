@@ -81,9 +81,11 @@ def main(argv=None) -> int:
 
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.4))
     ax = axes[0]
-    ax.bar([f"{k:g}" for k in hist], list(hist.values()), color="#4c72b0")
-    for i, v in enumerate(hist.values()):
-        ax.text(i, v, str(v), ha="center", va="bottom", fontsize=8)
+    # a numeric axis with every whole saving ticked, so that a saving no pair has shows as a gap
+    ax.bar(list(hist), list(hist.values()), width=0.8, color="#4c72b0")
+    for k, v in hist.items():
+        ax.text(k, v, str(v), ha="center", va="bottom", fontsize=8)
+    ax.set_xticks(range(int(min(hist)), int(max(hist)) + 1))
     ax.set_xlabel("units saved by one tree for both (separate optima - meal optimum)")
     ax.set_ylabel("pairs of goals")
     ax.set_title(f"{len(rows)} pairs of course goals: the saving, proved")
