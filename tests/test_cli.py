@@ -166,6 +166,24 @@ def test_retrieve_output_validates_under_course_too(capsys, tmp_path):
     assert rep["valid"] is True and rep["semantics"] == "course" and rep["goal"]["label"] == "macaroni"
 
 
+def test_hundreds_of_blocking_objects_are_cut_to_twenty(capsys, tmp_path):
+    # a small kitchen on the merged foon-111: 638 missing leaves, the report names 20 and says where the rest are
+    kitchen = tmp_path / "k.json"
+    items = [("mixing bowl", ["empty"], [], None), ("mixer", ["off"], [], None), ("carton", [], ["heavy cream"], None),
+             ("heavy cream", [], [], "carton"), ("bowl", ["empty"], [], None)]
+    kitchen.write_text(json.dumps([{"label": a, "states": b, "ingredients": c, "container": d} for a, b, c, d in items]))
+    rc, out, err = run(capsys, "-q", "retrieve", "--data", need_shared("foon", "foon-111"), "--kitchen", kitchen,
+                       "--goal", "whipped cream", "--method", "ilp", "--semantics", "strict")
+    listed = out.split("blocking objects:\n", 1)[1].splitlines()
+    assert rc == 1 and sum(line.startswith("  - ") for line in listed) == 20, out
+    more = re.search(r"^  \.\.\. and (\d+) more \(--json lists them all; foon-opt explain finds the fewest to buy\)$",
+                     out, re.M)
+    assert more and int(more.group(1)) > 100 and "foon-opt explain finds the fewest to buy." in out
+    rc, out, err = run(capsys, "-q", "retrieve", "--data", need_shared("foon", "foon-111"), "--kitchen", kitchen,
+                       "--goal", "whipped cream", "--method", "ilp", "--semantics", "strict", "--json")
+    assert len(json.loads(out)["blockers"]) == 20 + int(more.group(1))
+
+
 def test_retrieve_bare_kitchen_names_the_blocker(capsys, tmp_path):
     tree = tmp_path / "never.txt"
     bare = MODELS / "kitchen-bare.json"

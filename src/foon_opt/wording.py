@@ -23,3 +23,20 @@ def ordinal(n: int) -> str:
     """
     last = "th" if 10 <= n % 100 <= 20 else {1: "st", 2: "nd", 3: "rd"}.get(n % 10, "th")
     return f"{n}{last}"
+
+
+def bulleted(items: list[str], most: int, indent: str = "  ", rest: str = "") -> list[str]:
+    """One ``- item`` line each for the first ``most`` items, then one line for the rest.
+
+    A list that runs to hundreds of lines (an unreachable goal in a merged FOON can have 638
+    missing objects) hides what comes after it; ``rest`` says where the whole list is.
+
+    >>> bulleted(["a", "b", "c"], 2, rest="--json lists them all")
+    ['  - a', '  - b', '  ... and 1 more (--json lists them all)']
+    >>> bulleted(["a"], 2)
+    ['  - a']
+    """
+    lines = [f"{indent}- {item}" for item in items[:most]]
+    if len(items) > most:
+        lines.append(f"{indent}... and {len(items) - most} more" + (f" ({rest})" if rest else ""))
+    return lines

@@ -8,7 +8,7 @@ from collections.abc import Sequence
 
 from ..retrieval.result import Result, result_text
 from ..timing import shown
-from ..wording import counted
+from ..wording import bulleted, counted
 
 __all__ = ["result_text", "validation_text", "info_text", "shopping_line", "blocker_lines", "alternatives_text",
            "batch_text"]
@@ -50,14 +50,14 @@ def _blocking(missing, loops, cycle, units) -> list[str]:
     lines = []
     if missing:
         lines.append("  objects no unit makes and the kitchen lacks:")
-        lines += [f"    - {o.describe()}" for o in missing[:20]]
+        lines += bulleted([o.describe() for o in missing], 20, "    ", "--json lists them all")
     if loops:
         lines.append("  units that need their own output: " + ", ".join(f"{u + 1} ({units[u].motion})"
                                                                        for u in loops[:10]))
     if cycle:
         lines.append(f"  {counted(len(cycle), 'object')} can only be made from "
                      f"{'each other' if len(cycle) > 1 else 'itself'} (cyclic support), e.g.:")
-        lines += [f"    - {o.describe()}" for o in cycle[:5]]
+        lines += bulleted([o.describe() for o in cycle], 5, "    ")
     return lines
 
 

@@ -32,7 +32,7 @@ from ..semantics import Semantics
 from .context import Context
 from .extend import Extension
 from .ilp import claim, objective_costs, retrieve_ilp, solution_stats
-from .result import Result, Validity, finish
+from .result import Result, Validity, blocking_lines, finish
 from .unreachable import is_reachable, unreachable_message
 
 __all__ = ["MealResult", "retrieve_meal", "meal_text", "serving", "tree_lines"]
@@ -295,7 +295,7 @@ def tree_lines(res: Result, recipe, head: str, tag, runs: str = "yes") -> list[s
     semantics, then the recipe or one line a step (``[tag(unit id)] motion: inputs -> outputs``), or,
     without a tree, the blocking objects."""
     if not res.status.has_tree:
-        return (["blocking objects:"] + [f"  - {b.describe()}" for b in res.blockers]) if res.blockers else []
+        return blocking_lines(res.blockers)
     lines = [head] + [f"valid     {name:<7} " + (runs if rep.valid else f"NO: {rep.reason}")
                       for name, rep in res.validity.items()] + [""]
     if recipe is not None:

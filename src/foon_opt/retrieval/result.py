@@ -10,6 +10,7 @@ from ..planning.status import Status
 from ..semantics import Semantics
 from ..timing import shown
 from ..validate import ValidationReport, judge_tree
+from ..wording import bulleted
 
 __all__ = ["Result", "Status", "Validity", "finish", "result_text", "stood_in", "instead_text"]
 
@@ -205,9 +206,20 @@ def result_text(res: Result, recipe=None, stand_ins: Mapping[ObjectNode, ObjectN
             outs = ", ".join(o.describe() for o in u.outputs)
             lines.append(f"  {step:>3}. {u.motion}: {ins} -> {outs}")
     elif res.blockers:
-        lines.append("blocking objects:")
-        lines += [f"  - {b.describe()}" for b in res.blockers]
+        lines += blocking_lines(res.blockers)
     stats = ", ".join(f"{k} {v:.6g}" if isinstance(v, float) else f"{k} {v}" for k, v in res.stats.items())
     if stats:
         lines.append(f"search    {stats}")
     return "\n".join(lines)
+
+
+#: How many blocking objects a report names; the JSON result has them all.
+BLOCKERS_SHOWN = 20
+
+
+def blocking_lines(blockers: Sequence[ObjectNode]) -> list[str]:
+    """A report's ``blocking objects:`` lines, the first :data:`BLOCKERS_SHOWN` of them."""
+    if not blockers:
+        return []
+    return ["blocking objects:"] + bulleted([b.describe() for b in blockers], BLOCKERS_SHOWN,
+                                            rest="--json lists them all; foon-opt explain finds the fewest to buy")

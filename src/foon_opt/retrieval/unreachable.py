@@ -25,8 +25,9 @@ def unreachable_message(ctx: Context, goal: int) -> tuple[list[int], str]:
     if why.blockers:
         names = "; ".join(ctx.foon.objects[b].describe() for b in why.blockers[:10])
         more = f" and {len(why.blockers) - 10} more" if len(why.blockers) > 10 else ""
+        # adding every one is enough; past a few, explain's fewest purchases is the useful answer
         msg += (f" Blocking objects (no unit makes them and the kitchen lacks them): {names}{more}. "
-                "Add them to the kitchen.")
+                + ("Add them to the kitchen." if not more else "foon-opt explain finds the fewest to buy."))
     if why.cycle_objects:
         n = len(why.cycle_objects)
         msg += (f" {counted(n, 'object')} on the way can only be made from "
