@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import csv
+import json
 import io
 
 from conftest import need_shared
@@ -72,3 +73,13 @@ def test_compare_command_with_peer_folders(capsys):
     sr = next(r for r in rows if r["method"] == "output_Greedy_BFS_SuccessRate")
     assert sr["valid_course"] == "False" and "cycle" in sr["why_not"]
     assert main(argv[:-1] + ["--tree", f"mine={d}/nonexistent_{{goal}}.txt"]) == 2
+
+
+def test_goals_that_share_a_label_get_rows_that_tell_them_apart(capsys):
+    # foon-111 marks five omelettes and four garlic breads: each row names its recipe file
+    from conftest import run_cli
+    d = need_shared("foon", "foon-111")
+    rc, out, err = run_cli(capsys, "-q", "compare", "--data", d, "--semantics", "strict", "--method", "h2", "--json")
+    goals = [r["goal"] for r in json.loads(out)["rows"]]
+    assert len(goals) == len(set(goals)) == 111
+    assert "omelette [0063-plain_omelette_mahalo.txt]" in goals and "whipped cream" in goals

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 import re
+from collections import Counter
 from collections.abc import Callable, Iterable
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -188,21 +189,42 @@ def check_tree_names(names: Iterable[str], methods: Iterable[str], what: str = "
         seen.add(name)
 
 
-def _file_row(ctx: Context, goal: ObjectNode, name: str, path: Path, opt_units, opt_rel,
+def _file_row(ctx: Context, goal: ObjectNode, shown: str, name: str, path: Path, opt_units, opt_rel,
               warn: Callable[[str], None] | None) -> Row:
     """A tree file's row, scored as a retriever's tree is; a file that cannot be read gets a row
     that says why (the reader's message, file:line), and a warning."""
     try:
         units = read_parsed(path).units
     except FoonError as e:
-        (warn or reader_warning)(f"{e} (tree file of {name} for {goal.label!r}: its row says it could not be read)")
-        return Row(goal.label, name, UNREADABLE, None, None, None, False, False,
+        (warn or reader_warning)(f"{e} (tree file of {name} for {shown!r}: its row says it could not be read)")
+        return Row(shown, name, UNREADABLE, None, None, None, False, False,
                    f"could not read the file: {e}", None, None, None)
     vc, vs, rel, why = _score(ctx, goal, units)
     valid = vc if ctx.semantics is Semantics.COURSE else vs
     gu, gr = _gaps(len(units), rel, valid, opt_units, opt_rel)
-    return Row(goal.label, name, "file", len(units), rel, sum(len(u.inputs) for u in units), vc, vs, why, gu, gr,
+    return Row(shown, name, "file", len(units), rel, sum(len(u.inputs) for u in units), vc, vs, why, gu, gr,
                None)
+
+
+def goal_names(ctx: Context, goals: list[ObjectNode]) -> list[str]:
+    """A name per goal for the rows: its label, unless another goal has it too.
+
+    Goals that share a label (foon-111 marks five omelettes) are named by their source file
+    (``omelette [0063-plain_omelette_mahalo.txt]``), else by the whole object, else by the
+    whole object and its id, whichever first tells them apart.
+    """
+    def source(g: ObjectNode) -> str | None:
+        path = ctx.foon.goal_files.get(g)
+        return Path(path).name if path else None
+
+    share = Counter(g.label for g in goals)
+    names = [g.label if share[g.label] == 1 else None for g in goals]
+    for rule in (lambda g: source(g) and f"{g.label} [{source(g)}]", lambda g: g.describe(),
+                 lambda g: f"{g.describe()} #{ctx.foon.object_id[g]}"):
+        asked = [rule(g) if n is None else None for g, n in zip(goals, names)]
+        count = Counter(a for a in asked if a)
+        names = [n if n is not None else (a if a and count[a] == 1 else None) for n, a in zip(names, asked)]
+    return names
 
 
 #: The status of a tree file's row when the file could not be read.
@@ -221,7 +243,7 @@ def compare(ctx: Context, goals: list[ObjectNode], methods=DEFAULT_METHODS,
     methods = (methods,) if isinstance(methods, str) else tuple(methods)
     check_tree_names(trees or (), methods, "trees:")
     rows: list[Row] = []
-    for goal in goals:
+    for goal, shown in zip(goals, goal_names(ctx, goals)):
         gid = ctx.foon.object_id[goal]
         best_units = retrieve(ctx, gid, "ilp", objective="units", time_limit=time_limit)
         best_rel = retrieve(ctx, gid, "ilp", objective="reliability", time_limit=time_limit)
@@ -236,11 +258,11 @@ def compare(ctx: Context, goals: list[ObjectNode], methods=DEFAULT_METHODS,
                     retrieve(ctx, gid, "ilp", objective=objective, time_limit=time_limit))
             else:
                 res = retrieve(ctx, gid, name)
-            rows.append(_result_row(goal.label, m, res, opt_units, opt_rel, ctx.semantics))
+            rows.append(_result_row(shown, m, res, opt_units, opt_rel, ctx.semantics))
         for name, files in (trees or {}).items():
             path = files.get(goal.label)
             if path is not None:
-                rows.append(_file_row(ctx, goal, name, Path(path), opt_units, opt_rel, warn))
+                rows.append(_file_row(ctx, goal, shown, name, Path(path), opt_units, opt_rel, warn))
     return rows
 
 
