@@ -368,11 +368,13 @@ def test_recipe_lists_the_kitchen_first_and_numbers_the_steps(models):
     assert "  - macaroni (uncooked; in [box])" in items and "  - pot (empty)" in items
     steps = lines[lines.index("Steps:") + 1:-1]
     assert [int(s.split(".")[0]) for s in steps] == list(range(1, 10))
-    assert "  4. pour water from measuring cup into pot; success 0.90" in steps
+    # the stove is turned on once the pot is on it (pick-and-place takes the stove off)
+    assert steps[2:5] == ["  3. pour water from measuring cup into pot; success 0.90",
+                          "  4. pick-and-place pot onto stove; success 0.80", "  5. turn on stove; success 0.95"]
     assert "  8. pour macaroni from box into pot; success 0.90" in steps
     assert lines[-1] == f"All steps succeed with probability {res.reliability:.3g}."
     d = rec.to_dict()
-    assert d["steps"][3] == {"step": 4, "text": "pour water from measuring cup into pot", "success": 0.9}
+    assert d["steps"][2] == {"step": 3, "text": "pour water from measuring cup into pot", "success": 0.9}
 
 
 def test_recipe_names_what_is_missing():
@@ -411,3 +413,16 @@ def test_greek_salad_steps(course10_ctx, course10):
     assert not rec.missing                                    # course semantics: the tree runs
     strict = result_recipe(res, ctx.with_semantics("strict"))
     assert "bottle (contains olive oil)" in [m.describe() for m in strict.missing]
+
+
+def test_a_recipe_turns_the_mixer_off_after_the_mixing(capsys):
+    # foon-111's whipped cream: the search's order turned the mixer off a step before the mix
+    from conftest import need_shared, run_cli
+    d = need_shared("foon", "foon-111")
+    for method in ("ilp", "iddfs"):
+        rc, out, err = run_cli(capsys, "-q", "retrieve", "--data", d, "--goal", "whipped cream", "--method", method,
+                               "--steps")
+        steps = [line.split(". ", 1)[1].split(";")[0] for line in out.splitlines() if re.match(r"  \d+\. ", line)]
+        assert rc == 0 and steps.index("mix mixer in mixing bowl") < steps.index("turn off mixer in mixing bowl")
+        assert steps.index("turn on mixer in mixing bowl") < steps.index("pour heavy cream from measuring cup into "
+                                                                         "mixing bowl"), steps

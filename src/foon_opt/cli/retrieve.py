@@ -6,7 +6,7 @@ import re
 from pathlib import Path
 
 from ..errors import InputError
-from ..retrieval.result import Status
+from ..planning.status import Status
 from ..wording import counted
 from .asked import asks_human, asks_variants, chosen_variants
 from .common import (

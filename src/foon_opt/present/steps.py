@@ -21,8 +21,10 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 
 from ..model import INGREDIENTS, RELATION, FunctionalUnit, ObjectNode
+from ..retrieval.order import recipe_order
 from ..retrieval.result import stood_in
 from ..semantics import Rules, Semantics
+from ..validate import validate
 from ..wording import counted
 
 # Destinations one puts things *onto* rather than *into* (matched on the label's last word).
@@ -329,6 +331,21 @@ def recipe(units: Sequence[FunctionalUnit], kitchen: Iterable[ObjectNode], goal:
     return rec
 
 
+def steps_order(res, ctx, kitchen) -> tuple[list[int], list[FunctionalUnit]]:
+    """The result's unit ids and units in a cook's order (:func:`~foon_opt.retrieval.order.recipe_order`),
+    when the validator runs them in that order from ``kitchen``; else as the result has them.
+
+    A retrieval keeps the order its search gave (a recipe's order costs a second validation,
+    more than judging the tree did); only a recipe, which a person follows, pays for it.
+    """
+    steps = recipe_order(ctx.foon, res.unit_ids, ctx.missing_needs, ctx.available_list)
+    if steps is not None:
+        units = [res.units[i] for i in steps]
+        if validate(units, kitchen, res.goal, ctx.semantics, ctx.utensils).file_order_ok:
+            return [res.unit_ids[i] for i in steps], units
+    return list(res.unit_ids), list(res.units)
+
+
 def result_recipe(res, ctx) -> Recipe:
     """The recipe of a retrieval :class:`~foon_opt.retrieval.result.Result` (its units are in execution order).
 
@@ -336,17 +353,18 @@ def result_recipe(res, ctx) -> Recipe:
     says who does each step, with that one's success rate; one with stand-ins (``used``
     substitutions) lists the kitchen object that stands in and names it in the steps; a meal
     (``goals``) names every dish."""
-    assignment = getattr(res, "assignment", None)
-    if assignment:
-        rates = [res.rates[u] for u in res.unit_ids]
-    else:
-        rates = [ctx.rates[u] for u in res.unit_ids]
     used = getattr(res, "used", None) or []
     kitchen = set(ctx.kitchen) | {s.missing for s in used}
-    rec = recipe(res.units, kitchen, res.goal, ctx.semantics, ctx.utensils, rates,
+    ids, units = steps_order(res, ctx, kitchen)
+    assignment = getattr(res, "assignment", None)
+    if assignment:
+        rates = [res.rates[u] for u in ids]
+    else:
+        rates = [ctx.rates[u] for u in ids]
+    rec = recipe(units, kitchen, res.goal, ctx.semantics, ctx.utensils, rates,
                  {s.missing: s.have for s in used})
     if assignment:
-        rec.who = [assignment.get(u, "robot") for u in res.unit_ids]
+        rec.who = [assignment.get(u, "robot") for u in ids]
     goals = getattr(res, "goals", None) or []
     if len(goals) > 1:
         rec.title = _join([g.label for g in goals])
