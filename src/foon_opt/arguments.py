@@ -3,11 +3,68 @@
 (a string is one state, method or goal, never its letters)."""
 from __future__ import annotations
 
+import inspect
 from collections.abc import Mapping
 from pathlib import Path
 
 from .errors import InputError
 from .model import ObjectNode
+
+
+def options_of(fn, extra: tuple[str, ...] = ()) -> tuple[str, ...]:
+    """The options an API method passes on to ``fn``: its keyword-only parameters, and ``extra``."""
+    return tuple(p.name for p in inspect.signature(fn).parameters.values() if p.kind is p.KEYWORD_ONLY) + extra
+
+
+def checked_options(options: dict, takes: tuple[str, ...] | None, what: str) -> dict:
+    """``options`` for ``what`` (which takes ``takes``; None: any), checked at the call: an unknown
+    one, a bad ``limits``/``time_limit``/``mip_gap`` or ``costs`` is an :class:`InputError`. A
+    ``costs`` path is read as ``--costs FILE`` is (:func:`~foon_opt.io.profile.read_costs`)."""
+    from .retrieval.registry import check_limits, refuse_unknown
+
+    refuse_unknown(options, takes, what)
+    check_limits(options)
+    return with_costs(options)
+
+
+def with_costs(options: dict) -> dict:
+    """``options`` with a ``costs`` file read (a dict by motion is kept); anything else is refused."""
+    costs = options.get("costs")
+    if isinstance(costs, (str, Path)):
+        from .io.profile import read_costs
+        return {**options, "costs": read_costs(costs)}
+    if costs is not None and not isinstance(costs, Mapping):
+        raise InputError(f"costs: expected a dict {{motion: cost}} ('*' the default) or the path of a "
+                         f"motion<TAB>cost file, got {type(costs).__name__} {costs!r:.60}")
+    return options
+
+
+def object_id(value, n: int, what: str = "object") -> int:
+    """An object or unit id: an int (not a bool) in ``[0, n)``, else an :class:`InputError`."""
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise InputError(f"{what} id: expected an int, got {type(value).__name__} {value!r:.60}")
+    if not 0 <= value < n:
+        raise InputError(f"{what} id {value} is not in [0, {n})")
+    return value
+
+
+def unit_ids(items, n: int, name: str, expected: str) -> list[int]:
+    """Unit ids as a list, each an int in ``[0, n)`` (a negative one would count from the end)."""
+    return [object_id(u, n, "unit") for u in sequence_of(items, int, name, expected)]
+
+
+def optional_word(value, name: str) -> str | None:
+    """A string option (``container``) or None; anything else is an :class:`InputError`."""
+    if value is not None and not isinstance(value, str):
+        raise InputError(f"{name}: expected a string, got {type(value).__name__} {value!r:.60}")
+    return value
+
+
+def flag(value, name: str) -> bool:
+    """A yes/no option: a bool (``"yes"`` or 1 is not one: a typo would read as true)."""
+    if not isinstance(value, bool):
+        raise InputError(f"{name}: expected True or False, got {type(value).__name__} {value!r:.60}")
+    return value
 
 
 def goal_list(goals) -> list:

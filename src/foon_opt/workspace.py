@@ -18,15 +18,17 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .arguments import goal_list, sequence_of, tree_files_argument, words
+from .arguments import (checked_options, flag, goal_list, object_id, optional_word, options_of, sequence_of,
+                        tree_files_argument, unit_ids, with_costs, words)
 from .errors import InputError
 from .foon import Foon
 from .goals import GoalPattern, goals_file_problem, resolve_goal
 from .io.datafolder import OFFICIAL, DataFiles
 from .model import FunctionalUnit, ObjectNode
 from .profile import Profile, uniform_profile
-from .retrieval import RETRIEVERS, retrieve
+from .retrieval import retrieve
 from .retrieval.context import Context
+from .retrieval.registry import OPTIONS, check_limits, check_method, check_method_options
 from .retrieval.result import Result
 from .semantics import Semantics
 from .validate import ValidationReport, validate
@@ -65,10 +67,8 @@ class Workspace:
     def goal_id(self, goal: str | ObjectNode | int, states: Sequence[str] | None = None,
                 container: str | None = None) -> int:
         """The object id of a goal given as a label, an object or an id."""
-        if isinstance(goal, int):
-            if not 0 <= goal < self.foon.n_objects:
-                raise InputError(f"object id {goal} is not in [0, {self.foon.n_objects})")
-            return goal
+        if isinstance(goal, int) and not isinstance(goal, bool):     # True is not object 1
+            return object_id(goal, self.foon.n_objects)
         if isinstance(goal, ObjectNode):
             gid = self.foon.object_id.get(goal.with_identity(self.foon.identity))
             if gid is None:
@@ -78,7 +78,7 @@ class Workspace:
             raise InputError(f"a goal is a label (str), an object (ObjectNode) or an object id (int), got "
                              f"{type(goal).__name__} {goal!r:.60}")
         return self.foon.object_id[resolve_goal(self.foon, goal, self.goals, list(words(states, "states")) or None,
-                                                container, self.goals_source)]
+                                                optional_word(container, "container"), self.goals_source)]
 
     @property
     def goals_source(self) -> str | None:
@@ -126,15 +126,15 @@ class Workspace:
         >>> r.status.value
         'unreachable'
         """
-        if method not in RETRIEVERS:
-            raise InputError(f"unknown method {method!r}; choose from {', '.join(RETRIEVERS)}")
+        check_method(method)
+        check_method_options(method, options)
+        options = with_costs(options)
         ctx = self.context(semantics)
         if isinstance(goal, GoalPattern) or with_ or without or avoid_motions:
-            from .retrieval.avoid import Avoidance
             from .retrieval.variants import retrieve_variants
 
             return retrieve_variants(ctx, self.variant_goal(goal, states, container, with_, without), method,
-                                     avoid=Avoidance(motions=avoid_motions or ()), **options)
+                                     avoid=self.avoidance(avoid_motions), **options)
         return retrieve(ctx, self.goal_id(goal, states, container), method, **options)
 
     def variant_goal(self, goal, states=None, container=None, with_=None, without=None) -> GoalPattern | int:
@@ -145,10 +145,19 @@ class Workspace:
             return goal
         if (with_ or without) and isinstance(goal, str):
             return GoalPattern(goal, words(with_, "with_"), words(without, "without"), (),
-                               words(states, "states"), container)
+                               words(states, "states"), optional_word(container, "container"))
         if with_ or without:
             raise InputError("with_/without make a pattern of a goal label; give the goal as a label")
         return self.goal_id(goal, states, container)
+
+    def avoidance(self, motions):
+        """The motions to avoid, each one a motion of this FOON (a typo would forbid nothing), as
+        ``--avoid-motion`` checks them (:func:`~foon_opt.retrieval.avoid.check_motions`)."""
+        from .retrieval.avoid import Avoidance, check_motions
+
+        avoid = Avoidance(motions=words(motions, "avoid_motions"))
+        check_motions(avoid, self.foon)
+        return avoid
 
     def compare_variants(self, goal, *, with_=None, without=None, avoid_motions=None,
                          states: Sequence[str] | None = None, container: str | None = None,
@@ -156,10 +165,10 @@ class Workspace:
         """Every method on every variant of a pattern, side by side: rows of
         :func:`foon_opt.analysis.compare.compare_variants` (``format_variants(rows)`` prints them)."""
         from .analysis.compare import DEFAULT_METHODS, compare_variants
-        from .retrieval.avoid import Avoidance
 
+        check_limits({"time_limit": time_limit})
         return compare_variants(self._context, self.variant_goal(goal, states, container, with_, without),
-                                Avoidance(motions=avoid_motions or ()), words(methods, "methods") or DEFAULT_METHODS,
+                                self.avoidance(avoid_motions), words(methods, "methods") or DEFAULT_METHODS,
                                 time_limit)
 
     # -- beyond the paper: meals, menus, a human sharing the work, substitutes ---------------------
@@ -174,6 +183,10 @@ class Workspace:
         """
         from .retrieval.meal import retrieve_meal
 
+        check_method(method)
+        # the ILP solves each dish alone by ``ilp_backend``; a heuristic takes its own options
+        extra = ("ilp_backend",) if method == "ilp" else OPTIONS[method] or ()
+        options = checked_options(options, options_of(retrieve_meal, extra), "meal()")
         return retrieve_meal(self._context, [self.goal_id(g) for g in goal_list(goals)], method, **options)
 
     def menu(self, dishes: int | None = None, max_units: int | None = None, goals: Iterable | None = None,
@@ -182,6 +195,7 @@ class Workspace:
         ``max_units`` units: a :class:`~foon_opt.analysis.menu.MenuResult`."""
         from .analysis.menu import menu
 
+        options = checked_options(options, options_of(menu), "menu()")
         ids = [self.goal_id(g) for g in goal_list(goals)] if goals is not None else \
             [self.foon.object_id[g] for g in self.all_goals()]
         return menu(self._context, ids, dishes, max_units, **options)
@@ -206,6 +220,8 @@ class Workspace:
         """
         from .analysis.assignment import assign
 
+        options = checked_options(options, tuple(k for k in options_of(assign) if k not in ("max_human",
+                                  "min_reliability")), "assign()")
         return assign(self._context, self.goal_id(goal), self.human_costs(human_costs), max_human=max_human,
                       min_reliability=min_reliability, **options)
 
@@ -213,6 +229,7 @@ class Workspace:
         """The Pareto front of human cost against reliability (each point proved)."""
         from .analysis.assignment import human_pareto
 
+        options = checked_options(options, options_of(human_pareto), "human_pareto()")
         return human_pareto(self._context, self.goal_id(goal), self.human_costs(human_costs), **options)
 
     def with_substitutes(self, goal, substitutes, **options):
@@ -221,22 +238,57 @@ class Workspace:
         triples): a :class:`~foon_opt.analysis.substitutes.SubstituteResult`."""
         from .analysis.substitutes import read_substitutes, retrieve_with_substitutes
 
+        options = checked_options(options, options_of(retrieve_with_substitutes), "with_substitutes()")
         rules = read_substitutes(substitutes) if isinstance(substitutes, (str, Path)) else substitutes
         return retrieve_with_substitutes(self._context, self.goal_id(goal), rules, **options)
 
     def validate(self, tree: Result | Sequence[FunctionalUnit] | str | Path, goal=None, *,
                  semantics: Semantics | str | None = None) -> ValidationReport:
-        """Can ``tree`` (a result, units, or a tree file) run from the kitchen and make ``goal``?"""
+        """Can ``tree`` (a result, units, or a tree file) run from the kitchen and make ``goal``?
+
+        For a tree file ``goal`` may be left out when the file marks one goal (an official tree
+        file does), and a label prefers the object the file marks, as ``foon-opt validate`` reads it."""
+        if isinstance(tree, (str, Path)):
+            from .io.foonfile import read_parsed
+            parsed = read_parsed(tree)
+            # a label or no goal: as ``foon-opt validate`` reads the file (its goal mark first)
+            target = self.tree_goal(parsed, goal, ask="give the goal the tree should make (goal=LABEL)") \
+                if goal is None or isinstance(goal, str) else self.goal(goal)
+            return validate(parsed.units, self.kitchen, target, semantics or self.semantics, self.utensils)
         if isinstance(tree, Result):
             units, goal = tree.units, tree.goal if goal is None else goal
-        elif isinstance(tree, (str, Path)):
-            from .io.foonfile import read_parsed
-            units = read_parsed(tree).units
         else:
             units = sequence_of(tree, FunctionalUnit, "tree", "a Result, a tree file's path or functional units")
         if goal is None:
             raise InputError("give the goal the tree should make")
         return validate(units, self.kitchen, self.goal(goal), semantics or self.semantics, self.utensils)
+
+    def tree_goal(self, tree, goal: str | None = None, states: Sequence[str] | None = None,
+                  container: str | None = None, ask: str = "give --goal LABEL") -> ObjectNode:
+        """The goal a read tree file (:func:`~foon_opt.io.foonfile.read_parsed`) is checked for: the
+        label ``goal`` (narrowed), preferring an object the file marks; without it, the one object
+        the file marks (else an :class:`InputError` starting with ``ask``)."""
+        from .goals import narrow
+
+        marked = list(dict.fromkeys(tree.goals))
+        if goal is None:
+            if len(marked) != 1:
+                raise InputError(f"{ask}: " + (
+                    f"the tree file marks {len(marked)} goal objects ({'; '.join(g.describe() for g in marked)})"
+                    if marked else "the tree file marks no goal object (of the tree formats, only the official "
+                                   "one carries goal marks)"))
+            return marked[0]
+        if self.foon.n_units:
+            # the goal the tree file marks, when it names one object of the FOON with this label (a
+            # merged FOON may mark several: foon-111 has two macaroni and cheese); else the goal as
+            # retrieve names it (a goal-marked object first), so its tree files check as written
+            ours = [g for g in narrow([g for g in marked if g.label == goal.strip().lower()], states, container)
+                    if g.with_identity(self.foon.identity) in self.foon.object_id]
+            return ours[0] if len(ours) == 1 else \
+                self.goal(goal, states=states, container=container).with_identity(tree.identity)
+        # no FOON: the tree's own objects, with the goals file as retrieve reads it (one rule)
+        return resolve_goal(Foon.from_units(tree.units, goals=marked), goal, self.goals, states, container,
+                            self.goals_source)
 
     def compare(self, goals: Iterable | None = None, methods: Sequence[str] | str | None = None,
                 trees: Mapping[str, str | Path | Mapping[str, str | Path]] | None = None,
@@ -255,6 +307,10 @@ class Workspace:
         from .analysis.compare import DEFAULT_METHODS, check_tree_names, compare
 
         chosen = [self.goal(g) for g in goal_list(goals)] if goals is not None else self.all_goals()
+        if not chosen:      # as ``foon-opt compare`` refuses it: an empty table would answer nothing
+            problem = self.goals_problem() if goals is None else None
+            raise InputError(problem or "compare needs goals: give goals=LABEL or a list of them, load a goals "
+                             "file (load(goals=FILE)) or a FOON that marks its goals")
         methods = words(methods, "methods") or DEFAULT_METHODS
         if isinstance(trees, Mapping):      # before looking for the files: the name is the mistake
             check_tree_names(trees, methods, "trees:")
@@ -311,7 +367,7 @@ class Workspace:
         from .export.graph import foon_graph
 
         ids = what.unit_ids if isinstance(what, Result) else (
-            None if what is None else sequence_of(what, int, "what", "a Result or unit ids (ints)"))
+            None if what is None else unit_ids(what, self.foon.n_units, "what", "a Result or unit ids (ints)"))
         goal = self.foon.object_id[what.goal] if isinstance(what, Result) else None
         return foon_graph(self.foon, ids, self._context, goal)
 
@@ -349,7 +405,7 @@ def load(data: str | Path | None = None, *, foon=None, kitchen=None, goals=None,
             raise InputError(f"load({name}=...): expected a path (str or Path), got {type(v).__name__}")
     return load_files(DataFiles.choose(data, foon=foon, kitchen=kitchen, goals=goals, profile=profile,
                                        utensils=utensils), semantics=semantics, identity=identity,
-                      quirks=quirks, warn=warn, cache=cache)
+                      quirks=flag(quirks, "load(quirks=...)"), warn=warn, cache=cache)
 
 
 def load_files(files: DataFiles, *, semantics: Semantics | str = Semantics.COURSE, identity: str | None = None,

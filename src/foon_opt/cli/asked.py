@@ -79,15 +79,13 @@ def chosen_variants(args, ws) -> list | None:
     no pattern option is given (a plain goal). ``--avoid-motion`` alone keeps the goal as named
     (one object) and only restricts the tree."""
     from ..goals import GoalPattern
-    from ..retrieval.avoid import Avoidance, check_motions
     from ..io.patterns import read_patterns
 
     if not asks_variants(args):
         return None
     with_, without = args.with_, args.without
     motions, file = args.avoid_motions or [], args.patterns
-    avoid = Avoidance(motions=motions)
-    check_motions(avoid, ws.foon)
+    avoid = ws.avoidance(motions)
     if file:
         if with_ or without or args.state or args.container:
             raise InputError("give the pattern either in --patterns FILE or with --with/--without/--state/"

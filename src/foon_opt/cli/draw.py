@@ -7,6 +7,7 @@ from pathlib import Path
 
 from ..errors import InputError
 from ..io.files import make_folder
+from ..present.layout import LAYOUTS, RANKDIRS
 from ..wording import counted
 from .asked import retrieve_one, step_rates
 from .common import (
@@ -64,10 +65,10 @@ def add_parsers(sub, fmt) -> None:
     p.add_argument("--max-units", type=positive_int, default=12, metavar="N",
                    help="at most N units around --around (12: about a screen); what is left out is said in the "
                         "picture and on stderr")
-    p.add_argument("--rankdir", choices=["TB", "LR", "BT", "RL"],
+    p.add_argument("--rankdir", choices=RANKDIRS,
                    help="layout direction (default: TB for trees, LR for --around, whose parts are drawn "
                         "TB as panels when the LR picture is wider than 1600 px)")
-    p.add_argument("--layout", choices=["auto", "plain", "panels"], default="auto",
+    p.add_argument("--layout", choices=LAYOUTS, default="auto",
                    help="trees: 'panels' frames each sub-dish and packs the frames in rows that fit a 1600 px "
                         "screen; 'plain' draws one graph; 'auto' (default) uses panels when the plain picture would be "
                         "wider than 1600 px; --around: the same for its connected parts")

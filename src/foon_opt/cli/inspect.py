@@ -83,32 +83,9 @@ def cmd_validate(args, console: Console) -> int:
 
 def tree_goal(args, ws, tree):
     """The goal a tree file is checked for: ``--goal`` (narrowed), preferring the object the
-    tree file marks; without ``--goal``, the one object the file marks."""
-    from ..errors import InputError
-    from ..foon import Foon
-    from ..goals import narrow, resolve_goal
-
-    marked = list(dict.fromkeys(tree.goals))
-    if args.goal is None:
-        if len(marked) != 1:
-            raise InputError("give --goal LABEL: " + (
-                f"the tree file marks {len(marked)} goal objects ({'; '.join(g.describe() for g in marked)})"
-                if marked else "the tree file marks no goal object (of the tree formats, only the official "
-                               "one carries goal marks)"))
-        goal = marked[0]
-    elif ws.foon.n_units:
-        # the goal the tree file marks, when it names one object of the FOON with this label (a
-        # merged FOON may mark several: foon-111 has two macaroni and cheese); else the goal as
-        # retrieve names it (a goal-marked object first), so its tree files check as written
-        ours = [g for g in narrow([g for g in marked if g.label == args.goal.strip().lower()], args.state,
-                                  args.container) if g.with_identity(ws.foon.identity) in ws.foon.object_id]
-        goal = ours[0] if len(ours) == 1 else \
-            ws.goal(args.goal, states=args.state, container=args.container).with_identity(tree.identity)
-    else:
-        # no FOON: the tree's own objects, with the goals file as retrieve reads it (one rule)
-        goal = resolve_goal(Foon.from_units(tree.units, goals=marked), args.goal, ws.goals, args.state,
-                            args.container, ws.goals_source)
-    return goal
+    tree file marks; without ``--goal``, the one object the file marks (the API's rule:
+    :meth:`~foon_opt.workspace.Workspace.tree_goal`)."""
+    return ws.tree_goal(tree, args.goal, args.state, args.container)
 
 
 def load_world_for_tree(args, console: Console):

@@ -51,6 +51,7 @@ SMALL = 1                # a branch of this many units stays in the panel it fee
 NEAR = 2                 # an input made at most this many levels up the same panel keeps its edge
 BOXED = 4                # panels: more kitchen inputs (or outputs for later panels) of one unit go in one box
 LAYOUTS = ("auto", "plain", "panels")
+RANKDIRS = ("TB", "LR", "BT", "RL")
 HORIZONTAL = ("LR", "RL")   # directions whose ranks run across: rows of panels are built otherwise
 BOXES = ("link", "kitchen", "onward")   # nodes that list several objects, one a row
 SIDE = ("tool", "paired")               # small nodes beside their one unit (and their edges)

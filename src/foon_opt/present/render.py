@@ -45,6 +45,7 @@ from .layout import (
     COLOURS,
     LAYOUTS,
     PANEL_UNITS,
+    RANKDIRS,
     ROW_WIDTH,
     SMALL,
     TRUNK_UNITS,
@@ -103,8 +104,7 @@ class Graph:
     def panels(self, measure: bool = False) -> list[Panel]:
         """The panels this drawing is laid out in (empty: the plain layout). ``measure``: size
         them with Graphviz (when installed) instead of estimating from the label lengths."""
-        if self.layout not in LAYOUTS:
-            raise InputError(f"unknown layout {self.layout!r}; choose from {', '.join(LAYOUTS)}")
+        check_drawing(self.layout, self.rankdir)
         if self.layout == "plain":
             return []
         if not self.numbered:
@@ -361,6 +361,15 @@ def mark_problems(g: Graph, report) -> str:
     return f"cannot run under {report.semantics.value}: {first}" + (f" (and {more} more)" if more > 0 else "")
 
 
+def check_drawing(layout: str, rankdir: str) -> None:
+    """``layout`` and ``rankdir`` are ones a picture is drawn with, else an :class:`InputError` naming them
+    (checked when a picture is asked for, not when it is first shown)."""
+    if layout not in LAYOUTS:
+        raise InputError(f"unknown layout {layout!r}; choose from {', '.join(LAYOUTS)}")
+    if rankdir not in RANKDIRS:
+        raise InputError(f"unknown rankdir {rankdir!r}; choose from {', '.join(RANKDIRS)}")
+
+
 def tree_graph(units: Sequence[FunctionalUnit], goal: ObjectNode | None = None,
                rates: Sequence[float] | None = None, title: str = "", rankdir: str = "TB",
                numbered: bool = True, available: frozenset[ObjectNode] | set[ObjectNode] | None = None,
@@ -373,6 +382,7 @@ def tree_graph(units: Sequence[FunctionalUnit], goal: ObjectNode | None = None,
     ``layout``: ``auto`` (panels when the plain picture would be wider than 1600 px), ``plain`` or
     ``panels``. ``notes``: a word per unit shown after its motion (who does the step). ``rules``: the
     semantics (and utensils) the validator reads the units with; its unneeded inputs are drawn apart."""
+    check_drawing(layout, rankdir)
     units = list(units)
     highlight = {goal: "goal"} if goal is not None else {}
     steps = list(range(1, len(units) + 1)) if numbered else [None] * len(units)

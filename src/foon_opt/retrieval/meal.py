@@ -171,10 +171,9 @@ def retrieve_meal(ctx: Context, goal_ids: Sequence[int], method: str = "ilp", *,
     >>> m.status.value, m.n_units, m.separate_total, m.saving, m.saving_proved
     ('optimal', 2, 3.0, 1.0, True)
     """
-    from . import RETRIEVERS
+    from .registry import RETRIEVERS, check_method
 
-    if method not in RETRIEVERS:
-        raise InputError(f"unknown method {method!r}; choose from {', '.join(RETRIEVERS)}")
+    check_method(method)
     ids = _goal_ids(goal_ids)
     c1, c2 = objective_costs(ctx, objective, costs)
     ctx.prepare()

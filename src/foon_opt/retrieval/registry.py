@@ -40,11 +40,11 @@ def _search(name: str, fn, claim: str) -> Retriever:
 
     run.__name__ = f"retrieve_{name.replace('-', '_')}"
     run.__doc__ = fn.__doc__
-    run.options = _keywords(fn)
+    run.options = keywords(fn)
     return run
 
 
-def _keywords(fn) -> tuple[str, ...] | None:
+def keywords(fn) -> tuple[str, ...] | None:
     """The options a retriever or search takes (its parameters after ``ctx`` and ``goal``);
     None when it takes any (``**options``)."""
     params = list(inspect.signature(fn).parameters.values())[2:]
@@ -61,26 +61,51 @@ RETRIEVERS: dict[str, Retriever] = {
     "ilp": retrieve_ilp,
 }
 #: The keyword options of each retriever, checked before a call (a typo would be a TypeError deep inside).
-OPTIONS: dict[str, tuple[str, ...] | None] = {name: fn.options if hasattr(fn, "options") else _keywords(fn)
+OPTIONS: dict[str, tuple[str, ...] | None] = {name: fn.options if hasattr(fn, "options") else keywords(fn)
                                               for name, fn in RETRIEVERS.items()}
+
+
+def refuse_unknown(options, takes: tuple[str, ...] | None, what: str, hint: str = "") -> None:
+    """An :class:`InputError` for the first of ``options`` that ``what`` does not take (``takes``
+    None: it takes any), naming the options it does take: a typo is never silently ignored."""
+    odd = None if takes is None else next((k for k in options if k not in takes), None)
+    if odd is not None:
+        which = f"its options: {', '.join(takes)}" if takes else "it takes no options"
+        raise InputError(f"{what} takes no option {odd!r} ({which}{hint})")
+
+
+def check_limits(options) -> None:
+    """The ``limits``, ``time_limit`` and ``mip_gap`` of ``options`` as a caller may give them: an
+    :class:`InputError` (not the integer core's ``ValueError``) for a bad one."""
+    given = options.get("limits")
+    if given is not None and not isinstance(given, Limits):
+        raise InputError(f"limits: expected a foon_opt.planning.limits.Limits, got {type(given).__name__} "
+                         f"{given!r:.60} (or give time_limit=SECONDS and mip_gap=GAP)")
+    if options.get("time_limit") is not None or options.get("mip_gap") is not None:
+        try:                               # the integer core says ValueError; a caller's mistake here
+            Limits(options.get("time_limit"), options.get("mip_gap"))
+        except ValueError as e:
+            raise InputError(str(e)) from None
+
+
+def check_method_options(method: str, options) -> None:
+    """The options of a ``method`` query: each one the retriever takes, the limits sound."""
+    takes = OPTIONS[method] if method in OPTIONS else keywords(RETRIEVERS[method])   # one registered later too
+    hint = "; objective, costs, time_limit and mip_gap are options of method 'ilp'" if method != "ilp" else ""
+    refuse_unknown(options, takes, f"method {method!r}", hint)
+    check_limits(options)
+
+
+def check_method(method: str) -> None:
+    """``method`` is a registered retriever, else an :class:`InputError` naming them."""
+    if method not in RETRIEVERS:
+        raise InputError(f"unknown method {method!r}; choose from {', '.join(RETRIEVERS)}")
 
 
 def retrieve(ctx: Context, goal: int, method: str = "iddfs", **options) -> Result:
     """Run one registered retriever; the result is already checked by the validator."""
-    try:
-        fn = RETRIEVERS[method]
-    except KeyError:
-        raise InputError(f"unknown method {method!r}; choose from {', '.join(RETRIEVERS)}") from None
+    check_method(method)
+    fn = RETRIEVERS[method]
     if options:
-        takes = OPTIONS[method] if method in OPTIONS else _keywords(fn)     # one registered later too
-        odd = None if takes is None else next((k for k in options if k not in takes), None)
-        if odd is not None:
-            which = f"its options: {', '.join(takes)}" if takes else "it takes no options"
-            hint = "; objective, costs, time_limit and mip_gap are options of method 'ilp'" if method != "ilp" else ""
-            raise InputError(f"method {method!r} takes no option {odd!r} ({which}{hint})")
-        if options.get("time_limit") is not None or options.get("mip_gap") is not None:
-            try:                               # the integer core says ValueError; a caller's mistake here
-                Limits(options.get("time_limit"), options.get("mip_gap"))
-            except ValueError as e:
-                raise InputError(str(e)) from None
+        check_method_options(method, options)
     return fn(ctx, goal, **options)

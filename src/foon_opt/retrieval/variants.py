@@ -190,10 +190,9 @@ def retrieve_variants(ctx: Context, what: GoalPattern | int | Sequence[int], met
     >>> r.status.value, r.n_units, r.goal.describe()
     ('optimal', 1, 'bowl (contains egg)')
     """
-    from . import RETRIEVERS
+    from .registry import RETRIEVERS, check_method
 
-    if method not in RETRIEVERS:
-        raise InputError(f"unknown method {method!r}; choose from {', '.join(RETRIEVERS)}")
+    check_method(method)
     pattern, matches = _matches(ctx, what)
     avoid = Avoidance.of(pattern, avoid.motions if avoid else (), avoid.ingredients if avoid else ())
     objective_costs(ctx, objective, costs)          # a bad objective is bad input, whatever the method
