@@ -206,9 +206,9 @@ KITCHEN_CASES = [
     ("json-wrapped-not-list", "kitchen.json", '{"kitchen": {"label": "pot"}}', 1, "a JSON object, not a list"),
     ("json-item-without-label", "kitchen.json",
      '[\n  {"label": "pot", "states": ["empty"]},\n  {"label": "pan"},\n  {"states": ["clean"]}\n]\n', 4,
-     'item 2: expected an object {"label": ...'),
-    ("json-item-number", "kitchen.json", '[\n  "pot",\n  7\n]\n', 3, "item 1: expected an object"),
-    ("json-label-not-string", "kitchen.json", '[{"label": 3}]', 1, "item 0: expected an object"),
+     'item 3: expected an object {"label": ...'),
+    ("json-item-number", "kitchen.json", '[\n  "pot",\n  7\n]\n', 3, "item 2: expected an object"),
+    ("json-label-not-string", "kitchen.json", '[{"label": 3}]', 1, "item 1: expected 'label' to be a string, got 3"),
     ("json-states-not-strings", "kitchen.json", '[\n  {"label": "pot", "states": [1, 2]}\n]', 2,
      "expected 'states' to be a list of strings"),
     ("os-text-m-line", "kitchen.txt", f"O{T}pot\nS{T}empty\nM{T}boil\n", 3, "an M line (a motion): this is a FOON file of units"),
@@ -233,7 +233,7 @@ def test_broken_goal_file_is_reported_like_a_kitchen(tmp_path):
     path = _write(tmp_path, "goal_nodes.json", '[\n  {"label": "macaroni"},\n  {"label": ["ice"]}\n]\n')
     with pytest.raises(ParseError) as ei:
         read_goals(path)
-    _check(ei.value, path, 3, "item 1: expected an object")
+    _check(ei.value, path, 3, "item 2: expected 'label' to be a string, got a list of 1 item")
 
 
 def test_missing_kitchen(tmp_path):

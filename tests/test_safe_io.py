@@ -237,16 +237,16 @@ def test_deep_json_is_an_error_naming_the_file_not_a_recursion_error(tmp_path):
     ({"label": "onion", "states": "whole"}, "expected 'states' to be a list of strings, got 'whole'"),
     ({"label": "onion", "states": True}, "expected 'states' to be a list of strings, got true"),
     ({"label": "onion", "ingredients": {"a": 1}}, "expected 'ingredients' to be a list of strings, got an object"),
-    ({"label": "onion", "container": ["bowl"]}, "expected 'container' (a string), got a list of 1 item"),
+    ({"label": "onion", "container": ["bowl"]}, "expected 'container' to be a string, got a list of 1 item"),
     ({"label": "onion", "relations": [["in"]]}, "expected 'relations' to be a list of [word, object] pairs"),
-    ({"label": 7}, 'expected an object {"label"'),
+    ({"label": 7}, "expected 'label' to be a string, got 7"),
 ])
 def test_json_values_of_the_wrong_type_name_the_file_and_the_item(tmp_path, node, phrase):
     path = tmp_path / "kitchen.json"
     path.write_text(json.dumps(["pot", node], indent=2))
     with pytest.raises(ParseError) as e:
         read_kitchen(path)
-    assert str(e.value).startswith(f"{path}:3: item 1: ") and phrase in str(e.value), str(e.value)
+    assert str(e.value).startswith(f"{path}:3: item 2: ") and phrase in str(e.value), str(e.value)
 
 
 def test_a_5000_digit_number_names_the_file_and_line(tmp_path):

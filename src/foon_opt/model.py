@@ -23,6 +23,7 @@ motion flags, times, goal marks, source file).
 """
 from __future__ import annotations
 
+import re
 from collections.abc import Iterable
 from typing import NamedTuple
 
@@ -31,6 +32,7 @@ from .errors import InputError
 IDENTITIES = ("course", "official")
 PLAIN, RELATION, INGREDIENTS = "", "[", "{"
 _INGREDIENT_WORDS = frozenset({"contains", "ingredients", "ingredient"})
+_LOOKS_BRACKETED = re.compile(r"[{}\[\]]").search
 
 
 class StateLine(NamedTuple):
@@ -257,12 +259,17 @@ class ObjectNode(_NodeSlots):
     def describe(self) -> str:
         """One line for people: ``bowl (mixed; contains egg, milk; in [fridge])``; it shows what
         the identity rule compares, so distinct objects read differently."""
-        parts = list(self.states)
+        # a plain state that looks like a relation or a list ("under [cooking pan]" in the course
+        # files) is quoted, so that it does not read as the relation ``under [cooking pan]``
+        parts = [f'"{s}"' if _LOOKS_BRACKETED(s) else s for s in self.states]
         word = self.ingredient_word
         if word is not None and word not in _INGREDIENT_WORDS and self.identity == "official":
             parts.append(word)
-        if self.ingredients:
-            parts.append("contains " + ", ".join(self.ingredients))
+        items = self.ingredients
+        # an empty item (a trailing comma: "{a,b,}") counts under both rules, so it is shown
+        empty = next((sum(not s.strip() for s in l.value) for l in reversed(self.lines) if l.kind == INGREDIENTS), 0)
+        if items or empty:
+            parts.append("contains " + ", ".join(items + ("(empty)",) * empty))
         parts += [f"{w} [{t}]" for w, t in self.compared_relations]
         return f"{self.label} ({'; '.join(parts)})" if parts else self.label
 

@@ -12,8 +12,12 @@
 The layout is detected from the top-level value (a list or an object). Relations follow the
 text reader: a state with a relative object sets the container (the last one wins) and its
 relation word is dropped; a ``contains``/``ingredients`` state marks the ``ingredients`` list
-and is dropped; any other state is kept. Labels, states and motions are lower-cased.
+and is dropped; any other state is kept. In the FOON_API layout a ``contains`` state without
+a relative object is the bare ``S<TAB>contains`` of foon-111 when ``ingredients`` is ``[]``
+(``contains {}`` is written ``[""]``). Labels, states and motions are lower-cased.
 Structural mistakes raise :class:`~foon_opt.errors.ParseError` naming the unit and the field.
+Messages count units, nodes and states from 1 (``unit 9`` is the ninth unit of the file), as
+every other message of foon_opt counts units.
 """
 from __future__ import annotations
 
@@ -83,9 +87,10 @@ def _string(container: dict, key: str, where: str, required: bool = True) -> str
     value = container.get(key)
     if value is None and not required:
         return None
+    if key not in container:
+        raise ShapeError(f"{where}expected {key!r} (a string), got nothing")
     if not isinstance(value, str):
-        got = "nothing" if key not in container else _describe(value)
-        raise ShapeError(f"{where}expected {key!r} (a string), got {got}")
+        raise ShapeError(f"{where}expected {key!r} to be a string, got {_describe(value)}")
     return value
 
 
@@ -120,9 +125,11 @@ def node_from_dict(node: dict, where: str = "") -> ObjectNode:
     goal_nodes.json, json-subgraphs), with the optional ``relations`` (a list of
     ``[word, object]``) and ``ingredient_state`` that :meth:`ObjectNode.to_dict` writes.
     Raises :class:`ShapeError` naming the field."""
-    if not isinstance(node, dict) or not isinstance(node.get("label"), str):
+    if not isinstance(node, dict) or "label" not in node:
         raise ShapeError(f"{where}expected an object {{\"label\": ..., \"states\": [...], "
                          f"\"ingredients\": [...], \"container\": ...}}, got {_describe(node)}")
+    if not isinstance(node["label"], str):
+        raise ShapeError(f"{where}expected 'label' to be a string, got {_describe(node['label'])}")
     odd = unknown_key(node, NODE_KEYS)
     if odd is not None:      # a typo ("state") would otherwise drop a field silently
         raise ShapeError(f"{where}unknown key {odd}; expected the keys {', '.join(NODE_KEYS[:4])} "
@@ -162,8 +169,9 @@ def _api_node(node: dict, where: str, odd: list[str]) -> tuple[ObjectNode, bool 
     ingredients = tuple(_ingredient_list(node, where))
     lines: list[StateLine] = []
     placed = False
+    bare: list[int] = []        # the "contains" states without a relative object
     for j, st in enumerate(raw_states):
-        at = f"{where}object_states[{j}]: "
+        at = f"{where}state {j + 1}: "
         if isinstance(st, str):          # tolerated: a bare state label
             st = {"state_label": st}
         if not isinstance(st, dict):
@@ -180,6 +188,7 @@ def _api_node(node: dict, where: str, odd: list[str]) -> tuple[ObjectNode, bool 
             placed = True
         elif word in _INGREDIENT_WORDS and not rel:
             lines.append(StateLine(word, INGREDIENTS, ingredients, sid))
+            bare.append(len(lines) - 1)
             placed = True
         elif rel:
             if rel.startswith("[") and rel.endswith("]"):
@@ -187,6 +196,7 @@ def _api_node(node: dict, where: str, odd: list[str]) -> tuple[ObjectNode, bool 
             lines.append(StateLine(word, RELATION, rel.lower(), sid))
         else:
             lines.append(StateLine(word, PLAIN, "", sid))
+    _bare_contains(lines, bare, ingredients)
     if ingredients and not placed:
         # The official JSON writer puts a {..} state's items in "ingredients" without saying which
         # state carried them (Fig. 3's "unsweetened tea {tea, sugar}"): the last plain state
@@ -210,6 +220,21 @@ def _api_node(node: dict, where: str, odd: list[str]) -> tuple[ObjectNode, bool 
     else:
         flag = _FLAGS.get(str(moving).strip().lower())
     return obj, flag
+
+
+def _bare_contains(lines: list[StateLine], at: list[int], ingredients: tuple[str, ...]) -> None:
+    """Give back the bare ``contains`` lines (no ``{..}``, foon-111's ``S23<TAB>contains``) among the
+    ``contains`` states without a relative object, at the indices ``at``. The writer puts only
+    the last ingredient list in ``ingredients`` (every other list on a ``{..}`` state), and
+    writes ``contains {}`` as ``[""]``: so every such state but the last is bare, and the last
+    one too when a ``{..}`` state follows it or ``ingredients`` is ``[]``."""
+    if not at:
+        return
+    last = at[-1]
+    after = any(l.kind == INGREDIENTS for l in lines[last + 1:])
+    for i in at if not ingredients or after else at[:-1]:
+        w = lines[i]
+        lines[i] = StateLine(w.word, PLAIN, "", w.sid)
 
 
 def _note_unknown(d: dict, known: Sequence[str], where: str, odd: list[str]) -> None:
@@ -241,6 +266,7 @@ def _motion(unit: dict, where: str, odd: list[str]) -> tuple[str, tuple[str, ...
 
 
 def _unit(unit: object, i: int, name: str, warnings: list[str], path: str) -> FunctionalUnit:
+    """The ``i``-th unit of the file (counted from 1)."""
     where = f"unit {i}: "
     if not isinstance(unit, dict):
         raise ShapeError(f"{where}expected a unit {{\"input_nodes\", \"motion_node\", "
@@ -258,7 +284,7 @@ def _unit(unit: object, i: int, name: str, warnings: list[str], path: str) -> Fu
             raise ShapeError(f"{where}expected {side!r} (a list of objects), got {got}")
         objs, flags = [], []
         for j, node in enumerate(nodes):
-            at = f"{where}{side}[{j}]: "
+            at = f"{where}{side[:-6]} node {j + 1}: "
             if not isinstance(node, dict):
                 raise ShapeError(f"{at}expected an object node, got {_describe(node)}")
             if "object_label" in node or "object_states" in node:
@@ -315,7 +341,7 @@ def parse_foon_json(text: str, path: str, identity: str | None = None) -> Parsed
     warnings: list[str] = []
     name = Path(path).name
     units = []
-    for i, raw in enumerate(raw_units):
+    for i, raw in enumerate(raw_units, 1):
         try:
             units.append(_unit(raw, i, name, warnings, path))
         except ShapeError as e:

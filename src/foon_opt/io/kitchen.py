@@ -6,15 +6,18 @@ import re
 from pathlib import Path
 
 from ..errors import ParseError
-from ..model import ObjectNode
+from ..model import INGREDIENTS, RELATION, ObjectNode, StateLine
 from .files import parse_json, read_text, source_name
 from .jsonfmt import ShapeError, node_from_dict
 from .text import NOT_OBJECTS, parse_lines
+from .textlines import related_value
 
 _SPACED = re.compile(r" {2,}|\s*[{\[]|^[OS]\d* ")
 _RECORD = re.compile(r"[OSM]\d*\t")
 OBJECTS = "a list of objects (JSON like kitchen.json, O/S lines like kitchen.txt, or one label a line)"
 PLAIN = "one object a line, label<TAB>states<TAB>{ingredients}<TAB>[container]"
+_BRACKETS = ("write a relation as word [object] (e.g. on [stove]), the ingredients as {a,b} and the container "
+             "as [x] in their own fields after a TAB")
 
 
 def _object_from_json(item, path: str, line: int | None) -> ObjectNode:
@@ -67,12 +70,14 @@ def _json_objects(text: str, path: str) -> list[ObjectNode]:
                     line = _item_lines(text)[i]
                 except (ValueError, IndexError, RecursionError):
                     line = None
-            raise ParseError(path, line, f"item {i}: {e.message}") from None
+            # (counted from 1, as units are)
+            raise ParseError(path, line, f"item {i + 1}: {e.message}") from None
     return out
 
 
 def _plain_objects(text: str, path: str) -> list[ObjectNode]:
-    """``label`` or ``label<TAB>state, state<TAB>{ingredients}<TAB>[container]`` per line."""
+    """``label`` or ``label<TAB>state, state<TAB>{ingredients}<TAB>[container]`` per line; a
+    state may be ``word [x]`` (a relation) or ``word {a,b}`` (its ingredient list)."""
     out = []
     for no, raw in enumerate(text.split("\n"), 1):
         line = raw.strip()
@@ -84,23 +89,71 @@ def _plain_objects(text: str, path: str) -> list[ObjectNode]:
             # real labels never hold "  ", "{" or "[": an editor turned the TABs into spaces
             raise ParseError(path, no, f"fields must be separated by TAB, got {line[:60]!r} (spaces where TABs "
                                        "belong?); expected label<TAB>states<TAB>{ingredients}<TAB>[container]")
-        states, ingredients, container = [], [], None
+        states: list[str] = []
+        relations: list[StateLine] = []
+        container = None
+        ingredients: tuple[str, ...] = ()
+        word = "contains"
         for f in rest:
-            if f.startswith("{") or f.startswith("["):
-                close = "}" if f[0] == "{" else "]"
-                if not f.endswith(close):
-                    raise ParseError(path, no, f"unclosed {f[0]!r} in {f!r}")
-                if f[0] == "{":
-                    ingredients = f[1:-1].split(",")
-                else:
-                    container = f[1:-1]
+            if f.startswith("{"):
+                _one_list(ingredients, f, path, no)
+                ingredients = related_value("contains", f, None, path, no).value
+            elif f.startswith("["):
+                container = related_value("in", f, None, path, no).value
             elif f:
-                states += f.split(",")
-        out.append(ObjectNode.make(label.lower(), [s.lower() for s in states],
-                                   [s.lower() for s in ingredients], container.lower() if container else None))
+                for state in _split_states(f):
+                    st = _state(state, path, no)
+                    if st.kind == INGREDIENTS:
+                        _one_list(ingredients, state, path, no)
+                        ingredients, word = st.value, st.word
+                    elif st.kind == RELATION:
+                        relations.append(st)
+                    else:
+                        states.append(st.word)
+        lines = list(ObjectNode.make(label, states, ingredients, ingredient_word=word).lines) + relations
+        if container and container.strip():
+            lines.append(StateLine("in", RELATION, container.strip()))
+        # (built from the lines: make() would drop a relation to nothing, foon-111's "on []")
+        out.append(ObjectNode(label.lower(), lines))
     if not out:
         raise ParseError(path, None, f"no objects found; expected {OBJECTS}")
     return out
+
+
+def _one_list(before: tuple[str, ...], field: str, path: str, no: int) -> None:
+    """An object of this layout holds one ingredient list (a second would be dropped)."""
+    if before:
+        raise ParseError(path, no, f"a second ingredient list {field[:60]!r}; an object of this layout holds "
+                                   "one (write the object as O/S lines to give it several)")
+
+
+def _split_states(field: str) -> list[str]:
+    """The comma-separated states of a states field; a comma inside ``{..}`` or ``[..]`` is
+    the bracket's (``seasoned {salt,pepper}`` is one state)."""
+    out, depth, start = [], 0, 0
+    for i, c in enumerate(field):
+        if c in "{[":
+            depth += 1
+        elif c in "}]":
+            depth -= 1
+        elif c == "," and depth == 0:
+            out.append(field[start:i])
+            start = i + 1
+    out.append(field[start:])
+    return [s.strip() for s in out if s.strip()]
+
+
+def _state(text: str, path: str, no: int) -> StateLine:
+    """One state of a states field: ``word``, or ``word [x]`` / ``word {a,b}`` read by the rule
+    of an S line's bracketed field (``on [stove]`` is the relation, as ``S<TAB>on<TAB>[stove]``)."""
+    at = min((i for i in (text.find("["), text.find("{"), text.find("]"), text.find("}")) if i >= 0), default=-1)
+    if at < 0:
+        return StateLine(text.lower())
+    word = text[:at].strip()
+    if not word or text[at] in "]}":
+        what = f"a stray {text[at]!r}" if text[at] in "]}" else f"no state word before its {text[at]!r}"
+        raise ParseError(path, no, f"the state {text[:60]!r} has {what}; {_BRACKETS}")
+    return related_value(word.lower(), text[at:], None, path, no)
 
 
 def _refuse_other_format(raw: str, path: str, no: int) -> None:
@@ -125,7 +178,9 @@ def read_objects(path: str | Path) -> list[ObjectNode]:
     The layouts: a JSON list of objects (``kitchen.json``, ``goal_nodes.json``; a label alone
     is an object without states), O/S lines (``kitchen.txt``), or one object a line
     (``label<TAB>states<TAB>{ingredients}<TAB>[container]``). ``read_kitchen`` and
-    ``read_goals`` are this function.
+    ``read_goals`` are this function. In the last layout a state ``word [x]`` (``on [stove]``)
+    is the relation, as the S line ``S<TAB>on<TAB>[stove]`` is (the same rule reads both), and
+    ``word {a,b}`` an ingredient list on ``word``; a comma inside brackets is the bracket's.
 
     Raises
     ------
@@ -137,6 +192,9 @@ def read_objects(path: str | Path) -> list[ObjectNode]:
     >>> _ = f.write_text("egg\\traw\\nbowl\\t\\t{egg, milk}\\n")
     >>> [o.describe() for o in read_objects(f)]
     ['egg (raw)', 'bowl (contains egg, milk)']
+    >>> _ = f.write_text("cooking pan\\tempty,on [stove]\\n")
+    >>> read_objects(f)[0].relations
+    (('on', 'stove'),)
     """
     text = read_text(path, OBJECTS)
     p = source_name(path)

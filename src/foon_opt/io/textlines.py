@@ -14,7 +14,8 @@ from contextlib import contextmanager
 from ..errors import ParseError
 from ..model import INGREDIENTS, PLAIN, RELATION, ObjectNode, StateLine
 
-__all__ = ["Block", "split_record", "check_brackets", "check_field", "state_line", "dialect_of", "no_gc"]
+__all__ = ["Block", "split_record", "check_brackets", "check_field", "related_value", "state_line", "dialect_of",
+           "no_gc"]
 
 _TAG = re.compile(r"^([OSM])(\d*)$")
 _BRACKET = re.compile(r"[{}\[\]]")
@@ -54,6 +55,33 @@ def check_field(text: str, what: str, marks: str, path: str, no: int) -> None:
                                    "[x] go in their own field after a TAB; expected a TAB before it")
 
 
+def related_value(word: str, field: str, sid: int | None, path: str, no: int) -> StateLine:
+    """The state line ``word`` with its ``{a,b}`` (ingredients) or ``[x]`` (related object)
+    ``field``: the one rule for a bracketed field, in O/S lines and one-object-a-line files.
+    The field must close with its own bracket and hold no other bracket: ``{heavy cream}}``
+    would otherwise give an item ``heavy cream}``."""
+    open_, close = field[0], "}" if field[0] == "{" else "]"
+    shape = "{a,b,...}" if open_ == "{" else "[label]"
+    end = field.find(close)
+    if end < 0:
+        raise ParseError(path, no, f"unclosed {open_!r} in {field!r}; expected {shape}")
+    inner, rest = field[1:end], field[end + 1:].strip()
+    stray = next((c for c in inner if c in "{}[]"), None)
+    if stray is not None:
+        raise ParseError(path, no, f"{stray!r} inside {field[:end + 1][:60]!r}; expected {shape} with no other "
+                                   "bracket inside")
+    if rest:
+        if rest[0] in "{}[]":
+            raise ParseError(path, no, f"stray {rest[0]!r} after {field[:end + 1][:40]!r} in {field[:60]!r}; "
+                                       f"expected {shape} closed once")
+        raise ParseError(path, no, f"unexpected field {rest[:40]!r} after {field[:end + 1][:40]!r} (separated "
+                                   "from it by a space; fields are separated by TAB); nothing may follow the "
+                                   f"closing {close!r} of a field")
+    if open_ == "{":
+        return StateLine(word, INGREDIENTS, tuple(s.lower() for s in inner.split(",")), sid)
+    return StateLine(word, RELATION, inner.strip().lower(), sid)
+
+
 def state_line(fields: list[str], sid: str, path: str, no: int) -> StateLine:
     if not fields or not fields[0]:
         raise ParseError(path, no, "expected S<TAB>state")
@@ -64,20 +92,13 @@ def state_line(fields: list[str], sid: str, path: str, no: int) -> StateLine:
     if not given:
         return StateLine(word, PLAIN, "", sid_)
     rel = given[0]
-    if rel.startswith("{"):
-        if not rel.endswith("}"):
-            raise ParseError(path, no, f"unclosed '{{' in {rel!r}; expected {{a,b,...}}")
-        line = StateLine(word, INGREDIENTS, tuple(s.lower() for s in rel[1:-1].split(",")), sid_)
-    elif rel.startswith("["):
-        if not rel.endswith("]"):
-            raise ParseError(path, no, f"unclosed '[' in {rel!r}; expected [label]")
-        line = StateLine(word, RELATION, rel[1:-1].strip().lower(), sid_)
-    else:
+    if rel[0] not in "{[":
         raise ParseError(path, no, f"expected {{ingredients}} or [related object] after the state, got {rel!r}")
     if len(given) > 1:
+        related_value(word, rel, sid_, path, no)        # a mistake inside the field first
         raise ParseError(path, no, f"unexpected field {given[1][:40]!r} after {rel[:40]!r}; an S line is "
                                    "S<TAB>state, then at most one {ingredients} or [related object] field")
-    return line
+    return related_value(word, rel, sid_, path, no)
 
 
 def dialect_of(tag_id: str, fields: list[str]) -> str:

@@ -22,7 +22,8 @@ _FLAGS = ("0", "1", "00", "01")
 # one word: not empty, no blank at either end (``\s`` is the whitespace ``str.strip`` strips:
 # both test Py_UNICODE_ISSPACE), no TAB and no bracket inside
 _WORD = r"[^\s{}\[\]](?:[^\t{}\[\]]*[^\s{}\[\]])?"
-_SIMPLE = re.compile(rf"([OM])\t({_WORD})|S\t({_WORD})(?:\t(?:\[([^\t]*)\]|\{{([^\t]*)\}}))?").fullmatch
+# (no bracket inside a field's own brackets: "{heavy cream}}" is left to the general code's error)
+_SIMPLE = re.compile(rf"([OM])\t({_WORD})|S\t({_WORD})(?:\t(?:\[([^\t{{}}\[\]]*)\]|\{{([^\t{{}}\[\]]*)\}}))?").fullmatch
 # a state line made as the tuple it is (a NamedTuple's own __new__ costs twice as much)
 _line = tuple.__new__
 
