@@ -557,3 +557,60 @@ def test_batch_counts_one_tree_file_in_the_singular(capsys, tmp_path):
     rc, _, err = run(capsys, "retrieve", "--foon", models / "foon.txt", "--kitchen", models / "kitchen.json",
                      "--goals", one, "--all-goals", "--method", "ilp", "--out-dir", tmp_path / "out")
     assert rc == 0 and f"wrote 1 tree file (course), summary.json and summary.csv to {tmp_path / 'out'}" in err
+
+
+# -- the kitchen a FOON gets, info --foon (fresh-eyes report, 2026-12-24, second round) ------------------
+
+def test_kitchen_official_without_a_foon_is_an_error(capsys, tmp_path):
+    """The official rule picks objects by the units that make them: without a FOON it is empty."""
+    f = need_shared("foon", "foon-111", "0001-whipped_cream.txt")
+    tree = tmp_path / "t.txt"
+    rc, _, err = run(capsys, "-q", "export", "--foon", f, "--goal", "whipped cream", "--method", "ilp",
+                     "--format", "official", "-o", tree)
+    assert rc == 0 and tree.is_file(), err
+    rc, out, err = run(capsys, "validate", tree, "--kitchen", "official")
+    assert rc == 2 and out == "" and err.startswith("error: --kitchen official is the official default rule applied "
+                                                    "to a FOON's units") and "give the FOON too, --data DIR or --foon FILE" in err
+    assert "0 objects" not in err
+    rc, out, err = run(capsys, "validate", tree, "--kitchen", "official", "--foon", f)
+    assert rc == 0 and "CAN RUN" in out and "note: kitchen: the official default rule (" in err, err
+
+
+def test_foon_and_data_give_subgraph_files_the_same_kitchen(capsys):
+    """One rule (io.datafolder.default_kitchen): subgraph files, one or a folder, given to --data or --foon,
+    get the official rule with the same note; a universal FOON.txt without a kitchen is an error."""
+    js = need_shared("foon", "json-subgraphs")
+    note = "note: no kitchen given: the official default rule on these subgraph files (945 objects"
+    for option in ("--data", "--foon"):
+        rc, _, err = run(capsys, "retrieve", option, js, "--goal", "whipped cream", "--container", "bowl")
+        assert note in err and "no kitchen given: give" not in err, (option, err)
+    # one subgraph file, JSON or official text: the same rule
+    for f in (js / "0001-whipped_cream.json", need_shared("foon", "foon-111", "0001-whipped_cream.txt")):
+        rc, _, err = run(capsys, "retrieve", "--foon", f, "--goal", "whipped cream", "--method", "ilp")
+        assert "note: no kitchen given: the official default rule on these subgraph files" in err, (f, err)
+    # a universal FOON file is not a subgraph: its kitchen must be given, whatever its format
+    for d in ("course-2021-10", "course-2021-09"):
+        rc, _, err = run(capsys, "retrieve", "--foon", need_shared("foon", d, "FOON.txt"), "--goal", "tea")
+        assert rc == 2 and "error: no kitchen given: give --kitchen FILE" in err and "not a FOON.txt" in err, d
+    from foon_opt.io.datafolder import OFFICIAL, DataFiles
+    from foon_opt.workspace import load
+    assert DataFiles.choose(foon=js).kitchen == DataFiles.in_folder(js).kitchen == OFFICIAL
+    assert DataFiles.choose(foon=need_shared("foon", "course-2021-10", "FOON.txt")).kitchen is None
+    # a folder's kitchen file still wins over the rule when --foon replaces the folder's FOON
+    d10 = need_shared("foon", "course-2021-10")
+    assert DataFiles.choose(d10, foon=js).kitchen == d10 / "kitchen.json"
+    assert len(load(foon=js / "0001-whipped_cream.json", warn=lambda m: None).kitchen) == 10
+
+
+def test_info_takes_foon_as_every_command_does(capsys):
+    a = need_shared("foon", "foon-111", "0001-whipped_cream.txt")
+    b = a.parent / "0002-bacon_macaroni_and_cheese.txt"
+    by_option = run(capsys, "info", "--foon", a, b, "--json")
+    by_files = run(capsys, "info", a, b, "--json")
+    assert by_option[0] == by_files[0] == 0 and by_option[1] == by_files[1] and json.loads(by_option[1])["files"] == 2
+    # --foon replaces the folder's FOON, as elsewhere
+    rc, out, _ = run(capsys, "info", "--data", "models", "--foon", a, "--json")
+    assert rc == 0 and json.loads(out)["files"] == 1 and json.loads(out)["units"] == json.loads(run(
+        capsys, "info", a, "--json")[1])["units"]
+    rc, _, err = run(capsys, "info", a, "--foon", b)
+    assert rc == 2 and "not both FILE and those options" in err

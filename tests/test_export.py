@@ -275,3 +275,26 @@ def test_pddl_action_names_and_comments_give_the_same_unit(models):
     assert len(actions) == dom.count("(:action ") > 0
     assert all(int(name) == int(uid) == int(number) - 1 for name, uid, number in actions)
     assert "; 39 FOON units as a delete-free" in dom and "unit id N is their unit N+1" in dom
+
+
+def test_a_whole_foon_export_needs_no_kitchen(capsys, tmp_path):
+    """Converting a whole FOON to another format does not use the kitchen; a tree, a goal's relevant
+    part and PDDL start from it, so they still need one (fresh-eyes report, 2026-12-24)."""
+    from conftest import need_shared
+
+    c10 = need_shared("foon", "course-2021-10", "FOON.txt")
+    rc, _, err = run(capsys, "-q", "export", "--foon", c10, "--format", "official", "-o", tmp_path / "c10.txt")
+    assert rc == 0 and err == "" and read_foon(tmp_path / "c10.txt").n_units == read_foon(c10).n_units == 2376
+    rc, _, err = run(capsys, "export", "--foon", c10, "--format", "graphml", "-o", tmp_path / "c10.graphml")
+    assert rc == 0 and "no kitchen given, which a whole-FOON export does not need" in err, err
+    # no kitchen is not an empty one: no object is said to be missing from it
+    g = nx.read_graphml(tmp_path / "c10.graphml")
+    assert not any("available" in attrs for _, attrs in g.nodes(data=True))
+    for argv in (["--foon", need_shared("foon", "json-subgraphs")],
+                 ["--foon", need_shared("foon", "foon-111", "0063-plain_omelette_mahalo.txt"), "--identity", "course"]):
+        rc, _, err = run(capsys, "-q", "export", *argv, "--format", "official", "-o", tmp_path / "x.txt")
+        assert rc == 0 and "error" not in err, (argv, err)
+    for extra in (["--goal", "tea", "--prune"], ["--goal", "tea", "--method", "h2"], ["--goal", "tea"]):
+        fmt = "pddl" if extra == ["--goal", "tea"] else "official"
+        rc, _, err = run(capsys, "-q", "export", "--foon", c10, "--format", fmt, *extra, "-o", tmp_path / "y.txt")
+        assert rc == 2 and "error: no kitchen given: give --kitchen FILE" in err, (extra, err)

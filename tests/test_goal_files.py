@@ -120,8 +120,9 @@ def test_states_the_goals_file_does_not_match_are_read_among_the_foons_objects(c
                        "--container", "pot", "--method", "h2")
     assert rc == 0 and "goal      macaroni (raw; in [pot])" in out, err
     rc, _, err = run(capsys, "retrieve", "--data", d, "--goal", "tea", "--method", "h2")
+    # both teas are liquid, so only --container tells them apart
     assert rc == 2 and "names 2 objects of the FOON (the goals file has none with it); pick one with " \
-                       "--state/--container" in err and "--goals FILE" not in err
+                       "--container:" in err and "--goals FILE" not in err
     # the file has macaroni, but not uncooked: the note says which
     rc, _, err = run(capsys, "retrieve", "--data", d, "--goal", "macaroni", "--state", "uncooked")
     assert rc == 2 and "(the goals file has none with these states/container)" in err
@@ -179,3 +180,48 @@ def test_course_2021_10_the_testers_batch(capsys, tmp_path):
     assert rc == 2 and out == "" and not (tmp_path / "OUT").exists()
     assert "greek salat (mixed; contains black olive" in err and "closest labels: 'greek salad'" in err
     assert "nothing: closest labels:" in err
+
+
+# -- the ambiguity hint names only what tells the objects apart (fresh-eyes report, 2026-12-24) ----
+
+def test_objects_alike_in_states_and_container_are_not_told_to_add_state(capsys, tmp_path):
+    """foon-111's 5 marked omelettes are all 'cooked ... on [plate]': --state cooked repeats the error,
+    so the hint names what differs (the ingredients, the file each is the goal of) and a goals file."""
+    d = need_shared("foon", "foon-111")
+    rc, _, err = run(capsys, "-q", "retrieve", "--data", d, "--goal", "omelette")
+    first = err.splitlines()[0]
+    assert rc == 2 and "names 5 objects, the same in states and container: they differ only in their " \
+                       "ingredients, which --state/--container cannot tell apart" in first, err
+    assert "pick one with --goals FILE holding it (its O and S lines" in first and "add --state" not in first
+    assert "(the goal of 0063-plain_omelette_mahalo.txt)" in err
+    # the hint it gave before, --state cooked, still names all five
+    rc, _, err = run(capsys, "-q", "retrieve", "--data", d, "--goal", "omelette", "--state", "cooked")
+    assert rc == 2 and "names 5 objects" in err
+
+
+def test_a_repeated_ingredient_is_named_and_a_goals_file_with_the_object_picks_it(capsys, tmp_path):
+    f = need_shared("foon", "foon-111", "ACT-0054-lentil_kofta-2.txt")
+    rc, _, err = run(capsys, "-q", "retrieve", "--foon", f, "--goal", "lentil kofta")
+    assert rc == 2 and "they differ only in how often an ingredient is listed" in err and "add --state" not in err
+    # what the hint points to works: a goals file holding the object's O and S lines, as the FOON has them
+    goals = tmp_path / "goals.txt"
+    goals.write_text("O252\tlentil kofta\t0\nS23\tcontains\t{lentil,bulgur,onion,salt,paprika,scallion,paprika}\n"
+                     "S65\tin\t[glass tray]\n")
+    rc, out, err = run(capsys, "-q", "retrieve", "--foon", f, "--goal", "lentil kofta", "--goals", goals,
+                       "--method", "h2")
+    assert rc in (0, 1) and "goal      lentil kofta (contains bulgur, lentil, onion, paprika, paprika, salt" in out, err
+
+
+def test_the_hint_names_only_the_option_on_which_the_objects_differ():
+    from foon_opt.goals import separating
+    from foon_opt.model import ObjectNode
+
+    a = ObjectNode.make("tea", ["liquid"], container="cup")
+    assert separating([a, ObjectNode.make("tea", ["liquid"], container="glass")])["narrowing"] == ("--container",)
+    assert separating([a, ObjectNode.make("tea", ["hot"], container="cup")])["narrowing"] == ("--state",)
+    both = separating([a, ObjectNode.make("tea", ["hot"], container="glass")])["narrowing"]
+    assert both == ("--state", "--container")
+    e = AmbiguousGoalError("tea", ["tea (liquid; in [cup])", "tea (liquid; in [glass])"], narrowing=("--container",))
+    assert str(e).splitlines()[0].endswith("or add --container:")
+    e = AmbiguousGoalError("tea", ["a", "b"], in_goal_file=True, narrowing=(), differ="their ingredients")
+    assert "differ only in their ingredients" in str(e) and "keep only the one you mean in the goal file" in str(e)

@@ -132,17 +132,30 @@ class AmbiguousGoalError(FoonError):
     ['bowl (empty)', 'bowl (contains egg)']
     """
 
-    def __init__(self, label: str, candidates: list[str], in_goal_file: bool = False, goals_note: str = ""):
-        shown = "\n  ".join(candidates[:20])
+    def __init__(self, label: str, candidates: list[str], in_goal_file: bool = False, goals_note: str = "",
+                 narrowing: tuple[str, ...] = ("--state", "--container"), differ: str = "",
+                 sources: list[str] | None = None):
+        # narrowing: the options that can tell the candidates apart (goals.separating); none of
+        # them: ``differ`` says what does, and the hint points to a goals file holding the object
+        lines = [c + (f"   (the goal of {s})" if s else "") for c, s in zip(candidates, sources or [""] * len(candidates))]
+        shown = "\n  ".join(lines[:20])
         more = f"\n  ... and {len(candidates) - 20} more" if len(candidates) > 20 else ""
         one = "object" if len(candidates) == 1 else "objects"
+        opts = "/".join(narrowing)
+        alike = (f", the same in states and container: they differ only in {differ or 'their state lines'}, which "
+                 "--state/--container cannot tell apart")
+        exact = "(its O and S lines as the FOON file has them, or a goal_nodes.json entry)"
         if in_goal_file:
-            what = f"goal label {label!r}: the goal file holds {len(candidates)} {one} with it; add --state/--container"
+            what = f"goal label {label!r}: the goal file holds {len(candidates)} {one} with it" + (
+                f"; add {opts}" if narrowing else f"{alike}; keep only the one you mean in the goal file")
         elif goals_note:       # a goals file is already given and does not settle it: only narrowing helps
-            what = (f"goal label {label!r} names {len(candidates)} {one} of the FOON ({goals_note}); "
-                    "pick one with --state/--container")
-        else:
+            what = f"goal label {label!r} names {len(candidates)} {one} of the FOON ({goals_note})" + (
+                f"; pick one with {opts}" if narrowing else f"{alike}; add the one you mean to the goals file {exact}")
+        elif narrowing:
             what = (f"goal label {label!r} names {len(candidates)} {one}; pick one with --goals FILE (a goal_nodes.json "
-                    "or goal_nodes.txt) or add --state/--container")
+                    f"or goal_nodes.txt) or add {opts}")
+        else:
+            what = (f"goal label {label!r} names {len(candidates)} {one}{alike}; pick one with --goals FILE holding "
+                    f"it {exact}")
         super().__init__(f"{what}:\n  {shown}{more}")
         self.candidates = candidates

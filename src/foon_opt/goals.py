@@ -55,7 +55,7 @@ def resolve_goal(foon: Foon, label: str, goals: list[ObjectNode] | None = None,
     >>> resolve_goal(foon, "bowl")
     Traceback (most recent call last):
     ...
-    foon_opt.errors.AmbiguousGoalError: goal label 'bowl' names 2 objects; pick one with --goals FILE (a goal_nodes.json or goal_nodes.txt) or add --state/--container:
+    foon_opt.errors.AmbiguousGoalError: goal label 'bowl' names 2 objects; pick one with --goals FILE (a goal_nodes.json or goal_nodes.txt) or add --state:
       bowl (empty)
       bowl (contains egg)
     """
@@ -93,8 +93,34 @@ def resolve_goal(foon: Foon, label: str, goals: list[ObjectNode] | None = None,
         shown = marked or (made if len(made) > 1 else hits)
         note = "" if goals is None else ("the goals file has none with these states/container"
                                          if any(g.label == label for g in goals) else "the goals file has none with it")
-        raise AmbiguousGoalError(label, [h.describe() for h in shown], goals_note=note)
+        raise AmbiguousGoalError(label, [h.describe() for h in shown], goals_note=note, **separating(shown),
+                                 sources=[foon.goal_files.get(h, "") for h in shown])
     return hits[0]
+
+
+def separating(objs: list[ObjectNode]) -> dict:
+    """What tells ``objs`` (objects of one label) apart, for :class:`~foon_opt.errors.AmbiguousGoalError`:
+    ``narrowing``, the options among ``--state`` and ``--container`` on which they differ, and
+    when there are none, ``differ``, what they differ in instead (so the hint never names an
+    option that repeats the error).
+
+    >>> a = ObjectNode.make("kofta", ["cooked"], ["lentil", "paprika"])
+    >>> separating([a, ObjectNode.make("kofta", ["cooked"], ["lentil", "paprika", "paprika"])])
+    {'narrowing': (), 'differ': 'how often an ingredient is listed'}
+    >>> separating([a, ObjectNode.make("kofta", ["raw"], ["lentil"])])["narrowing"]
+    ('--state',)
+    """
+    narrowing = tuple(opt for opt, key in (("--state", lambda o: set(o.states)), ("--container", lambda o: o.container))
+                      if any(key(o) != key(objs[0]) for o in objs))
+    if narrowing:
+        return {"narrowing": narrowing, "differ": ""}
+    differ = []
+    if any(o.ingredients != objs[0].ingredients for o in objs):
+        same_set = all(set(o.ingredients) == set(objs[0].ingredients) for o in objs)
+        differ.append("how often an ingredient is listed" if same_set else "their ingredients")
+    if any(set(o.relations) != set(objs[0].relations) for o in objs):
+        differ.append("their relations (on [x], from [x], ...)")
+    return {"narrowing": (), "differ": " and ".join(differ)}
 
 
 def goal_from_file(goals: list[ObjectNode], label: str, states: list[str] | None = None,
@@ -117,7 +143,7 @@ def goal_from_file(goals: list[ObjectNode], label: str, states: list[str] | None
         raise UnknownGoalError(label, [], "No goal with that label has those states/container",
                                objects=sorted(g.describe() for g in named))
     if len(hits) > 1:
-        raise AmbiguousGoalError(label, [g.describe() for g in hits], in_goal_file=True)
+        raise AmbiguousGoalError(label, [g.describe() for g in hits], in_goal_file=True, **separating(hits))
     return hits[0]
 
 

@@ -428,20 +428,21 @@ def load_files(files: DataFiles, *, semantics: Semantics | str = Semantics.COURS
     notes: list[str] = []
     if files.kitchen == OFFICIAL:
         kitchen = foon.official_kitchen()
-        notes.append(f"kitchen: the official default rule ({len(kitchen)} objects no unit makes or in raw states)")
+        on = "kitchen: the official default rule" if "kitchen" in files.given else \
+            "no kitchen given: the official default rule on these subgraph files"
+        notes.append(f"{on} ({len(kitchen)} objects no unit makes or in raw states)")
     elif files.kitchen is not None:
         kitchen = frozenset(read_kitchen(files.kitchen))
         typos, unused = kitchen_mismatches(foon, kitchen, source_name(files.kitchen))
         for w in typos:
             (warn or reader_warning)(w)
         notes += unused
-    elif foon.identity == "official" and foon.n_units and need_kitchen:
-        kitchen = foon.official_kitchen()
-        notes.append(f"no kitchen given: the official default rule on this official FOON ({len(kitchen)} objects)")
     elif need_kitchen:
+        # subgraph files got the official rule already (DataFiles: default_kitchen); a universal FOON has none
         raise InputError("no kitchen given: give --kitchen FILE (a kitchen.json or kitchen.txt), "
                          "or --kitchen official for the official FOON code's default kitchen"
-                         + ("" if foon.n_units else " (which needs --foon or --data)"))
+                         + (" (only subgraph files get it by default, not a FOON.txt)" if foon.n_units
+                            else " (which needs --foon or --data)"))
     else:
         kitchen = frozenset()
     profile = read_profile(files.profile) if files.profile is not None else None

@@ -243,8 +243,16 @@ def cmd_export(args, console: Console) -> int:
         raise InputError("--prune keeps the units of the whole FOON relevant to --goal: give --goal, not --method")
     if args.all_goals and (not args.method or not args.output):
         raise InputError("export --all-goals writes one tree per goal: give --method M and -o FOLDER/")
-    ws = load(args, console)
+    # a tree, a goal's relevant part and PDDL's :init start from the kitchen; converting the whole
+    # FOON to another format does not, so it needs none
+    ws = load(args, console, need_kitchen=bool(args.method or args.prune or args.all_goals or args.to == "pddl"))
     foon, ctx = ws.foon, ws.context()
+    if ws.files.kitchen is None and args.to in ("graphml", "dot"):
+        # no kitchen is not an empty one: say nothing about what is on hand rather than "nothing"
+        ctx = None
+        console.note(f"note: no kitchen given, which a whole-FOON export does not need: the {args.to} export "
+                     "says nothing about which objects are on hand" + (
+                         " (nor success rates, nor which inputs a unit needs)" if args.to == "graphml" else ""))
     if args.all_goals:
         from .retrieve import tree_names
 
@@ -279,7 +287,7 @@ def cmd_export(args, console: Console) -> int:
         unit_ids = relevant_unit_ids(ctx, goal)
         what = f"the {counted(len(unit_ids), 'unit')} relevant to the goal"
     if who is None:
-        rates = [ctx.rates[u] for u in (unit_ids if unit_ids is not None else range(foon.n_units))]
+        rates = [ws.context().rates[u] for u in (unit_ids if unit_ids is not None else range(foon.n_units))]
     texts = export_texts(args.to, foon, unit_ids, ctx, goal, rates, who, tree=bool(args.method))
     if not args.output:
         for part, text in texts.items():

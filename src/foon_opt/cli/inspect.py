@@ -5,7 +5,9 @@ from .common import EXIT_NO_TREE, EXIT_OK, Console, add_data, dump
 
 EXAMPLES = {
     "info": "example: foon-opt info ../shared/foon/course-2021-10/FOON.txt --json\n"
-            "         foon-opt info ../shared/foon/foon-111",
+            "         foon-opt info ../shared/foon/foon-111\n"
+            "         foon-opt info --foon ../shared/foon/foon-111/0001-whipped_cream.txt "
+            "../shared/foon/foon-111/0002-bacon_macaroni_and_cheese.txt",
     "validate": "example: foon-opt validate macaroni.txt --goal macaroni       (a tree for the embedded models/)\n"
                 "         foon-opt validate greek.txt --data ../shared/foon/course-2021-10 --goal 'greek salad' "
                 "--semantics strict",
@@ -20,6 +22,8 @@ def add_parsers(sub, fmt) -> None:
                    "of subgraphs")
     p.add_argument("--data", metavar="DIR", help="a data folder, as every command takes it (its FOON.txt, or its "
                    "subgraph files); 'models' is the embedded demo data")
+    p.add_argument("--foon", nargs="+", metavar="FILE", help="FOON file(s) or folder(s) of subgraphs, as every "
+                   "command takes them (with --data: instead of the folder's FOON)")
     p.add_argument("--format", default="auto", choices=FOON_FORMATS)
     p.add_argument("--identity", choices=IDENTITIES, help="how objects are compared (default: the files' rule)")
     p.add_argument("--official-loader-quirks", action="store_true", dest="quirks",
@@ -41,9 +45,10 @@ def cmd_info(args, console: Console) -> int:
     from ..io.foonfile import read_foon
     from ..present.report import info_text
 
-    if bool(args.files) == bool(args.data):
-        args.parser.error("give the FOON to describe: FILE (a FOON file or folder) or --data DIR, one of the two")
-    files = list(args.files) or list(DataFiles.in_folder(args.data).foon)
+    if bool(args.files) == bool(args.data or args.foon):
+        args.parser.error("give the FOON to describe: FILE (a FOON file or folder), or --data DIR and/or --foon "
+                          "FILE as every command takes them; not both FILE and those options")
+    files = list(args.files) or list(DataFiles.choose(args.data, foon=args.foon).foon)
     try:
         foon = read_foon(files, args.format, warn=console.quirk, identity=args.identity, quirks=args.quirks,
                          cache=not args.no_cache)

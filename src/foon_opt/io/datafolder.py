@@ -15,7 +15,7 @@ from pathlib import Path
 from ..defaults import models_dir
 from ..errors import InputError
 
-__all__ = ["DataFiles", "foon_files_in", "OFFICIAL", "FOON_NAMES", "KITCHEN_NAMES", "GOAL_NAMES", "PROFILE_NAMES", "UTENSIL_NAMES"]
+__all__ = ["DataFiles", "foon_files_in", "default_kitchen", "OFFICIAL", "FOON_NAMES", "KITCHEN_NAMES", "GOAL_NAMES", "PROFILE_NAMES", "UTENSIL_NAMES"]
 
 #: ``kitchen=OFFICIAL``: the official FOON code's default kitchen rule on the FOON read.
 OFFICIAL = "official"
@@ -27,6 +27,25 @@ UTENSIL_NAMES = ("utensils.txt",)
 _PARTS = KITCHEN_NAMES + GOAL_NAMES + PROFILE_NAMES + UTENSIL_NAMES
 #: The suffixes of subgraph files in a folder of subgraphs.
 SUBGRAPH_SUFFIXES = (".txt", ".foon", ".json")
+
+
+def default_kitchen(foon_files: Sequence[str | Path]) -> str | None:
+    """The kitchen of a FOON given without one, the one rule for ``--data`` and ``--foon``:
+
+    A FOON read only from subgraph files (files not named FOON.txt, foon.txt, FOON.json or
+    foon.json, one or a folder of them) gets the official default kitchen rule, with a note;
+    a universal FOON file (FOON.txt, or a folder holding one) without a kitchen is an error.
+
+    :data:`OFFICIAL` for the first, None for the second (an error where a kitchen is needed).
+    Decided by the files' names, as a data folder is read, so that ``--data DIR`` and
+    ``--foon DIR`` agree and a user can tell the outcome without opening the files (a FOON
+    file's format or identity rule does not change it).
+
+    >>> default_kitchen(["foon-111/0001-whipped_cream.txt"]), default_kitchen(["course-2021-10/FOON.txt"])
+    ('official', None)
+    """
+    names = [f.name for p in map(Path, foon_files) for f in (foon_files_in(p) if p.is_dir() else [p])]
+    return OFFICIAL if names and not any(n in FOON_NAMES for n in names) else None
 
 
 def _first(folder: Path, names: Sequence[str]) -> Path | None:
@@ -78,11 +97,10 @@ class DataFiles:
         if not folder.is_dir():
             raise InputError(f"--data {folder}: not a folder; give a folder holding FOON.txt (and kitchen.json, "
                              "goal_nodes.json, motion.txt, utensils.txt) or a folder of subgraph files")
-        foon = _first(folder, FOON_NAMES)
         parts = tuple(foon_files_in(folder))
         if not parts:
             raise InputError(f"--data {folder}: no FOON.txt and no subgraph files (*.txt, *.foon, *.json) in it")
-        kitchen = _first(folder, KITCHEN_NAMES) or (OFFICIAL if foon is None else None)
+        kitchen = _first(folder, KITCHEN_NAMES) or default_kitchen(parts)
         return cls(parts, kitchen, _first(folder, GOAL_NAMES), _first(folder, PROFILE_NAMES),
                    _first(folder, UTENSIL_NAMES), str(folder))
 
@@ -101,6 +119,10 @@ class DataFiles:
         embedded models are used only when nothing at all is given: a user's data never gets
         an embedded kitchen, profile, goals or utensils."""
         given = {"kitchen": kitchen, "goals": goals, "profile": profile, "utensils": utensils}
+        if kitchen == OFFICIAL and data is None and foon is None:
+            # the rule picks objects by the units that make them: without a FOON it holds nothing
+            raise InputError("--kitchen official is the official default rule applied to a FOON's units (every "
+                             "object no unit makes, and the raw ones): give the FOON too, --data DIR or --foon FILE")
         if data is not None:
             base = cls.in_folder(data)
             folder = Path(base.origin)
@@ -120,5 +142,7 @@ class DataFiles:
         if foon is not None:
             paths = [foon] if isinstance(foon, (str, Path)) else list(foon)
             base = replace(base, foon=tuple(Path(where(p)) for p in paths))
+            if base.kitchen in (None, OFFICIAL):      # no kitchen file in the folder: the FOON read decides
+                base = replace(base, kitchen=default_kitchen(base.foon))
         return replace(base, given=tuple(k for k, v in given.items() if v is not None),
                        **{k: where(v) for k, v in given.items() if v is not None})
