@@ -168,3 +168,16 @@ def test_compare_without_goals_is_refused(tmp_path, capsys):
 def test_quirks_is_a_bool(value):
     with pytest.raises(InputError, match="load\\(quirks=...\\): expected True or False"):
         load("models", quirks=value)
+
+
+def test_a_pattern_ranks_a_heuristic_by_objective_and_a_later_retriever_joins_a_meal():
+    # the command line takes --objective with a pattern for every method; so does the API
+    from foon_opt.retrieval import RETRIEVERS
+    ws = load("models")
+    r = ws.retrieve("tea cup", method="iddfs", avoid_motions=["stir"], objective="reliability")
+    assert r.status.value == "unreachable"
+    RETRIEVERS["h1-again"] = RETRIEVERS["h1"]
+    try:
+        assert ws.meal(["tea cup", "whipped cream"], method="h1-again").status.has_tree
+    finally:
+        del RETRIEVERS["h1-again"]

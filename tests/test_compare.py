@@ -83,3 +83,9 @@ def test_goals_that_share_a_label_get_rows_that_tell_them_apart(capsys):
     goals = [r["goal"] for r in json.loads(out)["rows"]]
     assert len(goals) == len(set(goals)) == 111
     assert "omelette [0063-plain_omelette_mahalo.txt]" in goals and "whipped cream" in goals
+
+
+def test_a_goal_given_twice_keeps_its_label():
+    from foon_opt import load
+    rows = load("models").compare(["tea cup", "tea cup"], methods=["h1"])
+    assert [r.goal for r in rows] == ["tea cup", "tea cup"]

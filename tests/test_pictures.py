@@ -513,6 +513,7 @@ def test_every_picture_format_is_the_same_bytes_twice(models_ws, tmp_path, monke
     # cairo stamps a PDF with the time of drawing: two drawings a second apart must still match
     need_graphviz()
     import foon_opt.present.picture as picture
+    monkeypatch.setenv("TZ", "America/New_York")     # cairo writes the local offset (-05'00) outside UTC
     g = models_ws.picture(models_ws.retrieve("whipped cream", method="ilp"))
     for fmt in ("svg", "png", "pdf"):
         first = g.write(tmp_path / f"a.{fmt}").path.read_bytes()
@@ -521,4 +522,4 @@ def test_every_picture_format_is_the_same_bytes_twice(models_ws, tmp_path, monke
         second = g.write(tmp_path / f"b.{fmt}").path.read_bytes()
         monkeypatch.setattr(picture, "pipe_dot", real)
         assert first == second, fmt
-    assert b"/CreationDate (D:19700101000000" in first
+    assert b"/CreationDate (D:19700101000000Z)" in first

@@ -374,7 +374,8 @@ def test_recipe_lists_the_kitchen_first_and_numbers_the_steps(models):
     assert "  8. pour macaroni from box into pot; success 0.90" in steps
     assert lines[-1] == f"All steps succeed with probability {res.reliability:.3g}."
     d = rec.to_dict()
-    assert d["steps"][2] == {"step": 3, "text": "pour water from measuring cup into pot", "success": 0.9}
+    assert d["steps"][2] == {"step": 3, "text": "pour water from measuring cup into pot", "success": 0.9,
+                             "unit_id": rec.unit_ids[2]}
 
 
 def test_recipe_names_what_is_missing():
@@ -426,3 +427,12 @@ def test_a_recipe_turns_the_mixer_off_after_the_mixing(capsys):
         assert rc == 0 and steps.index("mix mixer in mixing bowl") < steps.index("turn off mixer in mixing bowl")
         assert steps.index("turn on mixer in mixing bowl") < steps.index("pour heavy cream from measuring cup into "
                                                                          "mixing bowl"), steps
+
+
+def test_a_json_recipe_names_the_unit_of_each_step(capsys):
+    from conftest import need_shared, run_cli
+    rc, out, _ = run_cli(capsys, "-q", "retrieve", "--data", need_shared("foon", "foon-111"), "--goal", "whipped cream",
+                         "--method", "ilp", "--steps", "--json")
+    res = json.loads(out)
+    steps = [s["unit_id"] for s in res["recipe"]["steps"]]
+    assert rc == 0 and sorted(steps) == sorted(res["unit_ids"]) and steps != res["unit_ids"]   # reordered, same units

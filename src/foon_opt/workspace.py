@@ -28,7 +28,7 @@ from .model import FunctionalUnit, ObjectNode
 from .profile import Profile, uniform_profile
 from .retrieval import retrieve
 from .retrieval.context import Context
-from .retrieval.registry import OPTIONS, check_limits, check_method, check_method_options
+from .retrieval.registry import check_limits, check_method, check_method_options, method_options
 from .retrieval.result import Result
 from .semantics import Semantics
 from .validate import ValidationReport, validate
@@ -127,10 +127,13 @@ class Workspace:
         'unreachable'
         """
         check_method(method)
-        check_method_options(method, options)
+        pattern = isinstance(goal, GoalPattern) or with_ or without or avoid_motions
+        # a pattern's matches are ranked by objective and costs, whatever the method (as on the command line)
+        check_method_options(method, {k: v for k, v in options.items()
+                                      if not (pattern and k in ("objective", "costs"))})
         options = with_costs(options)
         ctx = self.context(semantics)
-        if isinstance(goal, GoalPattern) or with_ or without or avoid_motions:
+        if pattern:
             from .retrieval.variants import retrieve_variants
 
             return retrieve_variants(ctx, self.variant_goal(goal, states, container, with_, without), method,
@@ -185,8 +188,8 @@ class Workspace:
 
         check_method(method)
         # the ILP solves each dish alone by ``ilp_backend``; a heuristic takes its own options
-        extra = ("ilp_backend",) if method == "ilp" else OPTIONS[method] or ()
-        options = checked_options(options, options_of(retrieve_meal, extra), "meal()")
+        takes = ("ilp_backend",) if method == "ilp" else method_options(method)
+        options = checked_options(options, None if takes is None else options_of(retrieve_meal, takes), "meal()")
         return retrieve_meal(self._context, [self.goal_id(g) for g in goal_list(goals)], method, **options)
 
     def menu(self, dishes: int | None = None, max_units: int | None = None, goals: Iterable | None = None,

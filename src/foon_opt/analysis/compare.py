@@ -224,7 +224,7 @@ def goal_names(ctx: Context, goals: list[ObjectNode]) -> list[str]:
         asked = [rule(g) if n is None else None for g, n in zip(goals, names)]
         count = Counter(a for a in asked if a)
         names = [n if n is not None else (a if a and count[a] == 1 else None) for n, a in zip(names, asked)]
-    return names
+    return [n or g.label for n, g in zip(names, goals)]     # the same goal given twice: its label
 
 
 #: The status of a tree file's row when the file could not be read.

@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import argparse
 import os
-import re
 import sys
 
 from .. import timing
@@ -27,6 +26,27 @@ def _version() -> str:
         return "unknown"
 
 
+def positionals(usage: str) -> str:
+    """``usage`` without its options: every top-level ``[-...]`` group goes, with what it nests;
+    the positionals stay, optional ones (``[FILE ...]``) too.
+
+    >>> positionals("usage: foon-opt info [-h] [--foon FILE [FILE ...]] [FILE ...]")
+    'usage: foon-opt info [FILE ...]'
+    """
+    kept, depth, group = [], 0, ""
+    for ch in " ".join(usage.split()):
+        if depth:
+            group += ch
+            depth += (ch == "[") - (ch == "]")
+            if not depth and not group.startswith("[-"):
+                kept.append(group)
+        elif ch == "[":
+            depth, group = 1, ch
+        else:
+            kept.append(ch)
+    return " ".join("".join(kept).split())
+
+
 class Parser(argparse.ArgumentParser):
     """argparse with a one-line usage before an error: the full usage of ``retrieve`` is 19
     lines, which pushed the one line that says what went wrong out of sight."""
@@ -34,11 +54,7 @@ class Parser(argparse.ArgumentParser):
     def error(self, message: str):
         usage = self.format_usage()
         if usage.count("\n") > 3:
-            # the usage without its optional parts ([...], nested too) keeps the positionals
-            bare, short = "", usage
-            while bare != short:
-                bare, short = short, re.sub(r"\s*\[[^\[\]]*\]", "", short)
-            usage = f"{' '.join(short.split())} [options] (all of them: {self.prog} --help)\n"
+            usage = f"{positionals(usage)} [options] (all of them: {self.prog} --help)\n"
         self.exit(EXIT_BAD_INPUT, f"{usage}{self.prog}: error: {message}\n")
 
 

@@ -43,7 +43,11 @@ def default_kitchen(foon_files: Sequence[str | Path]) -> str | None:
 
     >>> default_kitchen(["foon-111/0001-whipped_cream.txt"]), default_kitchen(["course-2021-10/FOON.txt"])
     ('official', None)
+    >>> default_kitchen(["-"]) is None            # standard input
+    True
     """
+    if any(str(p) == "-" for p in foon_files):    # standard input has no name to go by: ask for a kitchen
+        return None
     names = [f.name for p in map(Path, foon_files) for f in (foon_files_in(p) if p.is_dir() else [p])]
     return OFFICIAL if names and not any(n in FOON_NAMES for n in names) else None
 

@@ -12,7 +12,9 @@ and nothing is written.
 from __future__ import annotations
 
 import json
+import os
 import re
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -52,7 +54,8 @@ def pipe_dot(dot: str, fmt: str, what: str) -> bytes:
     import graphviz
 
     try:
-        data = graphviz.Source(dot).pipe(format=fmt, quiet=True)
+        with utc_clock():
+            data = graphviz.Source(dot).pipe(format=fmt, quiet=True)
     except graphviz.CalledProcessError as e:
         said = (e.stderr or b"").decode("utf-8", "replace") if isinstance(e.stderr, bytes) else str(e.stderr or "")
         said = " | ".join(line.strip() for line in said.splitlines() if line.strip())
@@ -95,6 +98,21 @@ def write_picture(dot: str, path: str | Path) -> RenderOutcome:
                              f"graphviz) and run: dot -T{fmt} {fallback} -o {path}")
     write_atomic(path, fixed_dates(data) if fmt == "pdf" else data)
     return RenderOutcome(path, fmt, True)
+
+
+@contextmanager
+def utc_clock():
+    """``dot`` run on UTC: cairo writes a PDF's date with the local offset (``-05'00``), which
+    :func:`fixed_dates` cannot replace in place (``Z`` is shorter); under UTC it is ``Z``."""
+    old = os.environ.get("TZ")
+    os.environ["TZ"] = "UTC"
+    try:
+        yield
+    finally:
+        if old is None:
+            del os.environ["TZ"]
+        else:
+            os.environ["TZ"] = old
 
 
 def fixed_dates(pdf: bytes) -> bytes:

@@ -233,6 +233,7 @@ class Recipe:
     steps: list[tuple[str, float | None]] = field(default_factory=list)
     reliability: float | None = None
     who: list[str] = field(default_factory=list)                     # per step: robot or human (when shared)
+    unit_ids: list[int] = field(default_factory=list)                # per step: its FOON unit id (a retrieval's)
     stand_ins: dict[ObjectNode, ObjectNode] = field(default_factory=dict)   # missing object -> kitchen item for it
     replaced: list[list[ObjectNode]] = field(default_factory=list)   # per step: the inputs a stand-in replaces
     title: str = ""                                                  # instead of "To make <goal>" (a meal)
@@ -277,6 +278,7 @@ class Recipe:
                 "kitchen": [o.to_dict() for o in self.kitchen_items], "tools": [o.to_dict() for o in self.tools],
                 "missing": [o.to_dict() for o in self.missing],
                 "steps": [{"step": i, "text": t, "success": r, **({"who": self.who[i - 1]} if self.who else {}),
+                           **({"unit_id": self.unit_ids[i - 1]} if self.unit_ids else {}),
                            **({"stand_ins": [{"uses": self.stand_ins[o].to_dict(), "for": o.to_dict()}
                                              for o in self.replaced[i - 1]]}
                               if self.replaced and self.replaced[i - 1] else {})}
@@ -363,6 +365,7 @@ def result_recipe(res, ctx) -> Recipe:
         rates = [ctx.rates[u] for u in ids]
     rec = recipe(units, kitchen, res.goal, ctx.semantics, ctx.utensils, rates,
                  {s.missing: s.have for s in used})
+    rec.unit_ids = ids                        # the recipe's order may differ from the result's
     if assignment:
         rec.who = [assignment.get(u, "robot") for u in ids]
     goals = getattr(res, "goals", None) or []

@@ -88,9 +88,14 @@ def check_limits(options) -> None:
             raise InputError(str(e)) from None
 
 
+def method_options(method: str) -> tuple[str, ...] | None:
+    """The options the retriever ``method`` takes (None: any), one registered after import too."""
+    return OPTIONS[method] if method in OPTIONS else keywords(RETRIEVERS[method])
+
+
 def check_method_options(method: str, options) -> None:
     """The options of a ``method`` query: each one the retriever takes, the limits sound."""
-    takes = OPTIONS[method] if method in OPTIONS else keywords(RETRIEVERS[method])   # one registered later too
+    takes = method_options(method)
     hint = "; objective, costs, time_limit and mip_gap are options of method 'ilp'" if method != "ilp" else ""
     refuse_unknown(options, takes, f"method {method!r}", hint)
     check_limits(options)
