@@ -176,7 +176,8 @@ def test_course_greek_salad_without_olive_oil_uses_vegetable_oil():
     from foon_opt.present.steps import result_recipe
     (sub,) = r.used
     rec = result_recipe(r, cx)
-    using = [i for i, u in enumerate(r.units) if sub.missing in u.inputs]
+    in_recipe = [r.units[r.unit_ids.index(i)] for i in rec.unit_ids]     # a cook's order may differ
+    using = [i for i, u in enumerate(in_recipe) if sub.missing in u.inputs]
     assert using and [i for i, here in enumerate(rec.replaced) if here] == using
     for i in using:
         text = rec.steps[i][0]
@@ -205,7 +206,8 @@ def test_the_45_one_item_missing_kitchens_never_ask_for_the_missing_item(monkeyp
             continue
         makeable += 1
         rec, text = result_recipe(r, cx), substitute_text(r)
-        for u, here, (step, _) in zip(r.units, rec.replaced, rec.steps):
+        in_recipe = [r.units[r.unit_ids.index(i)] for i in rec.unit_ids]     # a cook's order may differ
+        for u, here, (step, _) in zip(in_recipe, rec.replaced, rec.steps):
             assert set(here) == {m for m in r.stand_ins if m in u.inputs}   # none of these is made by a unit
             for m in here:
                 have = r.stand_ins[m]

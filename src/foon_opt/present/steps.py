@@ -340,7 +340,13 @@ def steps_order(res, ctx, kitchen) -> tuple[list[int], list[FunctionalUnit]]:
     A retrieval keeps the order its search gave (a recipe's order costs a second validation,
     more than judging the tree did); only a recipe, which a person follows, pays for it.
     """
-    steps = recipe_order(ctx.foon, res.unit_ids, ctx.missing_needs, ctx.available_list)
+    at_hand = ctx.available_list
+    extra = [ctx.foon.object_id[o] for o in kitchen if o in ctx.foon.object_id and not at_hand[ctx.foon.object_id[o]]]
+    if extra:                                 # a stand-in's missing object counts as on hand
+        at_hand = list(at_hand)
+        for o in extra:
+            at_hand[o] = True
+    steps = recipe_order(ctx.foon, res.unit_ids, ctx.missing_needs, at_hand)
     if steps is not None:
         units = [res.units[i] for i in steps]
         if validate(units, kitchen, res.goal, ctx.semantics, ctx.utensils).file_order_ok:
