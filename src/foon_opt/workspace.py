@@ -431,9 +431,11 @@ def load_files(files: DataFiles, *, semantics: Semantics | str = Semantics.COURS
     notes: list[str] = []
     if files.kitchen == OFFICIAL:
         kitchen = foon.official_kitchen()
-        on = "kitchen: the official default rule" if "kitchen" in files.given else \
+        given = "kitchen" in files.given
+        on = "kitchen: the official default rule" if given else \
             "no kitchen given: the official default rule on these subgraph files"
-        notes.append(f"{on} ({len(kitchen)} objects no unit makes or in raw states)")
+        notes.append(f"{on} ({len(kitchen)} objects no unit makes or in raw states)"
+                     + ("" if given else "; give --kitchen FILE to use a kitchen of your own"))
     elif files.kitchen is not None:
         kitchen = frozenset(read_kitchen(files.kitchen))
         typos, unused = kitchen_mismatches(foon, kitchen, source_name(files.kitchen))
