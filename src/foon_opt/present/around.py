@@ -101,7 +101,7 @@ def neighbourhood_graph(foon, centres: Iterable[int], levels: int = 1, rates: Se
         names += f" and {len(hood.centres) - 3} more"
     title = f"around {names}: {counted(len(units), 'unit')}, {counted(levels, 'level')}"
     legend = ("yellow: centre · red: motion (FOON unit number, success rate) · blue: made by a drawn unit · "
-              "green: made by none · dashed: tool · pale: used by none")
+              "green: made by no drawn unit · dashed: tool · pale: used by no drawn unit")
     caption = "\n".join(filter(None, [title, hood.summary(foon), legend]))
     g = draw_units(units, steps=[None] * len(units),
                    rates=[rates[u] for u in hood.unit_ids] if rates is not None else [None] * len(units),
