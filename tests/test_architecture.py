@@ -21,7 +21,7 @@ LAYERS = [
     {"retrieval"},
     {"analysis"},
     {"present", "export", "lab"},
-    {"workspace", "arguments"},
+    {"workspace", "arguments", "parts"},
     {"cli"},
     {"__init__"},
 ]

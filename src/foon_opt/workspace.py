@@ -23,7 +23,7 @@ from .arguments import (checked_options, flag, goal_list, object_id, optional_wo
 from .errors import InputError
 from .foon import Foon
 from .goals import GoalPattern, goals_file_problem, resolve_goal
-from .io.datafolder import OFFICIAL, DataFiles
+from .io.datafolder import DataFiles
 from .model import FunctionalUnit, ObjectNode
 from .profile import Profile, uniform_profile
 from .retrieval import retrieve
@@ -417,46 +417,9 @@ def load_files(files: DataFiles, *, semantics: Semantics | str = Semantics.COURS
     """Read the parts :class:`DataFiles` names into a :class:`Workspace` (``fmt`` forces the FOON
     format; without ``need_kitchen`` a missing kitchen is an empty one; without ``need_foon`` a
     missing FOON is an empty one, for judging a tree file on its own; ``cache``: see :func:`load`)."""
-    from .datachecks import kitchen_mismatches, unrated_motions
-    from .io.files import reader_warning, source_name
-    from .io.foonfile import read_foon
-    from .io.kitchen import read_goals, read_kitchen
-    from .io.profile import read_profile, read_utensils
+    from .parts import read_parts
 
-    if not files.foon and need_foon:
-        raise InputError("no FOON given: give --data DIR, or --foon FILE (a FOON file or a folder of subgraphs); "
-                         "with none of the data options the embedded models/ are used")
-    foon = read_foon(list(files.foon), fmt, warn=warn, identity=identity, quirks=quirks, cache=cache) if files.foon \
-        else Foon.from_units([], identity=identity or "course")
-    notes: list[str] = []
-    if files.kitchen == OFFICIAL:
-        kitchen = foon.official_kitchen()
-        given = "kitchen" in files.given
-        on = "kitchen: the official default rule" if given else \
-            "no kitchen given: the official default rule on these subgraph files"
-        notes.append(f"{on} ({len(kitchen)} objects no unit makes or in raw states)"
-                     + ("" if given else "; give --kitchen FILE to use a kitchen of your own"))
-    elif files.kitchen is not None:
-        kitchen = frozenset(read_kitchen(files.kitchen))
-        typos, unused = kitchen_mismatches(foon, kitchen, source_name(files.kitchen))
-        for w in typos:
-            (warn or reader_warning)(w)
-        notes += unused
-    elif need_kitchen:
-        # subgraph files got the official rule already (DataFiles: default_kitchen); a universal FOON has none
-        raise InputError("no kitchen given: give --kitchen FILE (a kitchen.json or kitchen.txt), "
-                         "or --kitchen official for the official FOON code's default kitchen"
-                         + (" (only subgraph files get it by default, not a FOON.txt)" if foon.n_units
-                            else " (which needs --foon or --data)"))
-    else:
-        kitchen = frozenset()
-    profile = read_profile(files.profile) if files.profile is not None else None
-    if profile is None and need_foon:
-        notes.append("no robot profile: every success rate is 1 (give --profile motion.txt)")
-    elif profile is not None and (unrated := unrated_motions(foon, profile)):
-        (warn or reader_warning)(unrated)
-    utensils = read_utensils(files.utensils) if files.utensils is not None else frozenset()
-    if files.utensils is None and Semantics.parse(semantics) is Semantics.COURSE and files.origin != "models":
-        notes.append("no utensils list: the course utensil convention pairs no objects (give --utensils utensils.txt)")
-    goals = read_goals(files.goals) if files.goals is not None else None
-    return Workspace(foon, kitchen, goals, profile or uniform_profile(), utensils, semantics, notes, files)
+    got = read_parts(files, semantics=semantics, identity=identity, quirks=quirks, warn=warn,
+                     need_kitchen=need_kitchen, need_foon=need_foon, fmt=fmt, cache=cache)
+    return Workspace(got.foon, got.kitchen, got.goals, got.profile or uniform_profile(), got.utensils, semantics,
+                     got.notes, files)

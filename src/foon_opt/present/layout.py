@@ -23,6 +23,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
+from ..errors import InputError
 from .dottext import CAPTION_CHARS, dot_string, html_text
 
 # The paper's colours: green input objects, red motion nodes, blue output objects.
@@ -55,6 +56,15 @@ RANKDIRS = ("TB", "LR", "BT", "RL")
 HORIZONTAL = ("LR", "RL")   # directions whose ranks run across: rows of panels are built otherwise
 BOXES = ("link", "kitchen", "onward")   # nodes that list several objects, one a row
 SIDE = ("tool", "paired")               # small nodes beside their one unit (and their edges)
+
+
+def check_drawing(layout: str, rankdir: str) -> None:
+    """``layout`` and ``rankdir`` are ones a picture is drawn with, else an :class:`InputError` naming them
+    (checked when a picture is asked for, not when it is first shown)."""
+    if layout not in LAYOUTS:
+        raise InputError(f"unknown layout {layout!r}; choose from {', '.join(LAYOUTS)}")
+    if rankdir not in RANKDIRS:
+        raise InputError(f"unknown rankdir {rankdir!r}; choose from {', '.join(RANKDIRS)}")
 
 
 @dataclass

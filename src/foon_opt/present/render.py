@@ -36,22 +36,21 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..errors import InputError
 from ..model import FunctionalUnit, ObjectNode
 from ..semantics import Rules
 from ..wording import counted
 from .dottext import clip, visible
 from .layout import (
     COLOURS,
-    LAYOUTS,
     PANEL_UNITS,
-    RANKDIRS,
     ROW_WIDTH,
     SMALL,
     TRUNK_UNITS,
     Node,
+    check_drawing,
     plain_dot,
 )
+from .alerts import mark_problems
 from .panels import Panel, component_panels, cut_panels, drawn_width, panel_dot, tree_width
 from .panels import measure as measure_panels
 from .picture import (
@@ -320,54 +319,6 @@ def foon_legend(g: Graph, kitchen: bool) -> str:
     if any(n.kind == "goal" for n in g.nodes):
         parts.append("double border: goal")
     return " · ".join(parts)
-
-
-def mark_problems(g: Graph, report) -> str:
-    """Draw the validator's problems (``report``: a ValidationReport of the units in the order drawn)
-    into ``g``: units in a cycle, waiting on their own output or missing an input dark red with the
-    reason, a missing input as a red dashed node. Returns the caption line (empty: it runs)."""
-    if report is None or report.valid:
-        return ""
-    motions = [n for n in g.nodes if n.kind == "motion"]
-    by_id = {n.id: n for n in g.nodes}
-
-    def add(n: Node, text: str) -> None:
-        n.alert = f"{n.alert}; {text}" if n.alert and text not in n.alert else (n.alert or text)
-
-    for p in report.problems:
-        kind = getattr(p.kind, "value", p.kind)
-        units = [i for i in p.units if 0 <= i < len(motions)]
-        if kind == "cycle":
-            ring = " -> ".join(str(i + 1) for i in units + units[:1])
-            for i in units:
-                add(motions[i], f"cycle: steps {ring}")
-        elif kind in ("needs_own_output", "missing"):
-            for i in units:
-                for obj in p.objects:
-                    what = obj.label if len(obj.describe()) > 40 else obj.describe()
-                    add(motions[i], f"needs {what}, which only it makes" if kind == "needs_own_output"
-                        else f"needs {what}: missing")
-                    for tail, head, _ in g.edges:
-                        n = by_id[tail]
-                        if head == motions[i].id and n.obj == obj:
-                            if kind == "missing":
-                                n.kind, n.alert = "missing", "not in the kitchen, made by no unit"
-                            else:
-                                # not in the kitchen either: not green
-                                n.kind = "missing" if n.kind == "start" else n.kind
-                                n.alert = "only the unit taking it makes it"
-    first = report.problems[0].message if report.problems else "the goal is never made"
-    more = len(report.problems) - 1
-    return f"cannot run under {report.semantics.value}: {first}" + (f" (and {more} more)" if more > 0 else "")
-
-
-def check_drawing(layout: str, rankdir: str) -> None:
-    """``layout`` and ``rankdir`` are ones a picture is drawn with, else an :class:`InputError` naming them
-    (checked when a picture is asked for, not when it is first shown)."""
-    if layout not in LAYOUTS:
-        raise InputError(f"unknown layout {layout!r}; choose from {', '.join(LAYOUTS)}")
-    if rankdir not in RANKDIRS:
-        raise InputError(f"unknown rankdir {rankdir!r}; choose from {', '.join(RANKDIRS)}")
 
 
 def tree_graph(units: Sequence[FunctionalUnit], goal: ObjectNode | None = None,
