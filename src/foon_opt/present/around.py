@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 
 from ..errors import InputError
 from ..wording import counted
-from .render import Graph, draw_units
+from .render import Graph, draw_units, foon_legend
 
 MAX_UNITS = 12           # units drawn around an object by default (about a screen's worth)
 
@@ -100,12 +100,12 @@ def neighbourhood_graph(foon, centres: Iterable[int], levels: int = 1, rates: Se
     if len(hood.centres) > 3:
         names += f" and {len(hood.centres) - 3} more"
     title = f"around {names}: {counted(len(units), 'unit')}, {counted(levels, 'level')}"
-    legend = ("yellow: centre · red: motion (FOON unit number, success rate) · blue: made by a drawn unit · "
-              "green: made by no drawn unit · dashed: tool · pale: used by no drawn unit")
-    caption = "\n".join(filter(None, [title, hood.summary(foon), legend]))
     g = draw_units(units, steps=[None] * len(units),
                    rates=[rates[u] for u in hood.unit_ids] if rates is not None else [None] * len(units),
-                   highlight=highlight, caption=caption, rankdir=rankdir or "LR")
+                   highlight=highlight, caption="", rankdir=rankdir or "LR")
+    # the legend of any drawing of FOON units in no order, the centre first
+    legend = "yellow: centre · " + foon_legend(g, kitchen=False)
+    g.caption = "\n".join(filter(None, [title, hood.summary(foon), legend]))
     g.compact, g.layout, g.panel_rankdir = True, layout, "" if rankdir else "TB"
     for node, u in zip((n for n in g.nodes if n.kind == "motion"), hood.unit_ids):
         node.title = f"#{u + 1} {node.title}"
