@@ -60,8 +60,9 @@ def choose_backend(problem: PlanningProblem) -> str:
 
 
 def solve_with(backend: str, problem: PlanningProblem, costs, secondary=None,
-               limits: Limits | Deadline | None = None) -> Solution:
-    """Solve one query with the named algorithm (``auto``, ``milp``, ``ihs`` or ``reach``).
+               limits: Limits | Deadline | None = None, *, ties: bool = False) -> Solution:
+    """Solve one query with the named algorithm (``auto``, ``milp``, ``ihs`` or ``reach``);
+    with ``ties``, ``secondary`` only breaks ties among the primary's optima.
 
     Examples
     --------
@@ -81,7 +82,7 @@ def solve_with(backend: str, problem: PlanningProblem, costs, secondary=None,
     if backend == "auto":
         backend = choose_backend(problem)
     if backend == "ihs":
-        return solve_ihs(problem, costs, secondary, deadline)
+        return solve_ihs(problem, costs, secondary, deadline, ties=ties)
     if backend == "reach":
-        return solve_reach_ip(problem, costs, secondary, deadline)
-    return Query(problem, deadline).solve(costs, secondary)
+        return solve_reach_ip(problem, costs, secondary, deadline, ties=ties)
+    return Query(problem, deadline).solve(costs, secondary, ties=ties)

@@ -38,7 +38,7 @@ from .model import MilpModel, build_model
 from .plans import is_valid_plan, plan_cost
 from .problem import PlanningProblem
 from .proof import PROOF_TOL, closes, gap, is_integral, primary_cap
-from .solution import Solution, lexicographic
+from .solution import Solution, lexicographic, second_stage_runs
 from .solvers import Outcome, solve_lp, solve_mip
 from .status import Status
 
@@ -212,7 +212,7 @@ class Query:
 
     # -- the query -------------------------------------------------------------------------------
     def solve(self, costs, secondary=None, *, rows: list[Row] = (), use_bounds: bool = True,
-              lp: str = "auto", backend: str = "highs") -> Solution:
+              lp: str = "auto", backend: str = "highs", ties: bool = False) -> Solution:
         """Cheapest plan for ``costs`` (then ``secondary`` among those), under extra ``rows``.
 
         Parameters
@@ -229,6 +229,8 @@ class Query:
             ``lp_bound``), never.
         backend : {"highs", "scipy"}
             The MIP backend tried first.
+        ties : bool
+            ``secondary`` only breaks ties (see :func:`~.solution.lexicographic`).
         """
         if lp not in ("auto", "always", "never"):
             raise ValueError("lp must be 'auto', 'always' or 'never'")
@@ -253,7 +255,7 @@ class Query:
         st = self._stage(c, rows, [first], use_bounds, lp, backend)
         stages = [st]
         plan, status = st.plan, st.status
-        if c2 is not None and plan is not None and status in (Status.OPTIMAL, Status.TIME_LIMIT, Status.FEASIBLE):
+        if c2 is not None and plan is not None and second_stage_runs(status, ties):
             value = plan_cost(c, plan)
             cap = (m.cost_row(c), primary_cap(value, c[m.units]))
             st2 = self._stage(c2, rows + [cap], [plan, self.knuth(c2)], use_bounds,
@@ -261,7 +263,7 @@ class Query:
             stages.append(st2)
             if st2.plan is not None:
                 plan = st2.plan
-            status, proof = lexicographic(status, st.proof, st2.status, st2.proof)
+            status, proof = lexicographic(status, st.proof, st2.status, st2.proof, ties=ties)
             sol.secondary_objective = plan_cost(c2, plan) if plan is not None else None
         else:
             proof = st.proof

@@ -35,7 +35,7 @@ import numpy as np
 from .bounds import backward_relevant
 from .knuth import cheapest_tree, check_costs
 from .dominators import substitute_forced
-from .solution import Solution, lexicographic, settled_without_search, staged_solution
+from .solution import Solution, lexicographic, second_stage_runs, settled_without_search, staged_solution
 from .improve import improve_plan
 from .hitting_set import (Landmarks, exact_hitting_set, extend_hitting_set, greedy_hitting_set, minimal_landmark,
                           reach)
@@ -291,7 +291,7 @@ def _prepare(problem: PlanningProblem, units: np.ndarray, deadline: Deadline) ->
 
 
 def solve_ihs(problem: PlanningProblem, costs, secondary=None, limits: Limits | Deadline | None = None, *,
-              backend: str = IHS_MIP_BACKEND) -> Solution:
+              backend: str = IHS_MIP_BACKEND, ties: bool = False) -> Solution:
     """Cheapest plan for ``costs`` (then ``secondary`` among those) by implicit hitting sets.
 
     Parameters
@@ -304,6 +304,8 @@ def solve_ihs(problem: PlanningProblem, costs, secondary=None, limits: Limits | 
         The time limit of the whole query and the MIP gap of the hitting-set MIPs.
     backend : {"scipy", "highs"}
         The MIP backend tried first (see :data:`IHS_MIP_BACKEND`).
+    ties : bool
+        ``secondary`` only breaks ties (see :func:`~.solution.lexicographic`).
 
     Returns
     -------
@@ -353,13 +355,15 @@ def solve_ihs(problem: PlanningProblem, costs, secondary=None, limits: Limits | 
                                                                      lower_proof)
     runs = [run]
     plan, status, proof = run.plan, run.status, run.proof
-    if c2 is not None and plan is not None and status in (Status.OPTIMAL, Status.TIME_LIMIT, Status.FEASIBLE):
+    if c2 is not None and plan is not None and second_stage_runs(status, ties):
         value = plan_cost(c, plan)
         cap = primary_cap(value, c[units])
         second = cheapest_tree(problem, c2, allowed=units)
         if task.done:
             run2 = _Run(Status.OPTIMAL, plan, plan_cost(c2, task.fixed), run.proof, "landmarks")
         else:
+            # a tie-break starts from the first loop's landmarks alone (they hold for any costs;
+            # LM-cut on ids adds little and cost beef stroganoff's query as much as the first loop)
             seeds2, lower2, more = _lmcut(task, c2, deadline)
             lm_seconds += more
             run2 = _Search(task, c2, deadline, landmarks, [(c, cap)], backend).run(
@@ -367,7 +371,7 @@ def solve_ihs(problem: PlanningProblem, costs, secondary=None, limits: Limits | 
         runs.append(run2)
         if run2.plan is not None:
             plan = run2.plan
-        status, proof = lexicographic(status, proof, run2.status, run2.proof)
+        status, proof = lexicographic(status, proof, run2.status, run2.proof, ties=ties)
     return staged_solution(problem, runs, plan, status, proof, c, c2, first_plan,
                            n_vars=max(r.columns for r in runs), n_constraints=len(landmarks),
                            n_units_in_model=task.k + len(task.fixed), build_seconds=build,

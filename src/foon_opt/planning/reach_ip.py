@@ -47,7 +47,7 @@ import scipy.sparse as sp
 
 from .bounds import backward_relevant
 from .dominators import substitute_forced
-from .solution import Solution, lexicographic, settled_without_search, staged_solution
+from .solution import Solution, lexicographic, second_stage_runs, settled_without_search, staged_solution
 from .hitting_set import minimal_landmark
 from .improve import improve_plan
 from .knuth import cheapest_tree, check_costs
@@ -188,8 +188,8 @@ class _Loop:
         return self
 
 
-def solve_reach_ip(problem: PlanningProblem, costs, secondary=None, limits: Limits | Deadline | None = None
-                   ) -> Solution:
+def solve_reach_ip(problem: PlanningProblem, costs, secondary=None, limits: Limits | Deadline | None = None,
+                   ties: bool = False) -> Solution:
     """Cheapest plan for ``costs`` (then ``secondary`` among those) by the reachability IP.
 
     Parameters
@@ -200,6 +200,8 @@ def solve_reach_ip(problem: PlanningProblem, costs, secondary=None, limits: Limi
         under a cap on the primary cost).
     limits : Limits or Deadline, optional
         The time limit of the whole query and the MIP gap.
+    ties : bool
+        ``secondary`` only breaks ties (see :func:`~.solution.lexicographic`).
 
     Returns
     -------
@@ -238,7 +240,7 @@ def solve_reach_ip(problem: PlanningProblem, costs, secondary=None, limits: Limi
     loops = [_Loop(task, c, [], deadline).run([first_plan])]
     one = loops[0]
     plan, status, proof = one.best, one.status, one.proof
-    if c2 is not None and plan is not None and status in (Status.OPTIMAL, Status.TIME_LIMIT, Status.FEASIBLE):
+    if c2 is not None and plan is not None and second_stage_runs(status, ties):
         value = plan_cost(c, plan)
         cap = primary_cap(value, c[units])
         second = cheapest_tree(problem, c2, allowed=units)
@@ -246,7 +248,7 @@ def solve_reach_ip(problem: PlanningProblem, costs, secondary=None, limits: Limi
         loops.append(two)
         if two.best is not None:
             plan = two.best
-        status, proof = lexicographic(status, proof, two.status, two.proof)
+        status, proof = lexicographic(status, proof, two.status, two.proof, ties=ties)
     return staged_solution(problem, loops, plan, status, proof, c, c2, first_plan,
                            n_vars=task.k + task.m, n_constraints=max(lp.cuts for lp in loops),
                            n_units_in_model=task.k + len(task.fixed), build_seconds=build, backend="reach",

@@ -20,7 +20,7 @@ from .problem import PlanningProblem
 from .proof import gap
 from .status import Status
 
-__all__ = ["Solution", "settled_without_search", "lexicographic", "staged_solution"]
+__all__ = ["Solution", "settled_without_search", "second_stage_runs", "lexicographic", "staged_solution"]
 
 
 @dataclass
@@ -123,15 +123,36 @@ def settled_without_search(problem: PlanningProblem, secondary: bool, started: f
     return None, usable
 
 
-def lexicographic(first: Status, first_proof: str, second: Status, second_proof: str) -> tuple[Status, str]:
+def second_stage_runs(status: Status, ties: bool) -> bool:
+    """Whether a lexicographic query goes on to its second stage after a first that ended in ``status``.
+
+    A user's pair of objectives goes on from any tree (its answer is then not optimal either);
+    a tie-break (``ties``) only from a proved optimum: ties among unproved trees mean nothing.
+
+    >>> second_stage_runs(Status.TIME_LIMIT, ties=False), second_stage_runs(Status.TIME_LIMIT, ties=True)
+    (True, False)
+    """
+    return status is Status.OPTIMAL or (not ties and status in (Status.TIME_LIMIT, Status.FEASIBLE))
+
+
+def lexicographic(first: Status, first_proof: str, second: Status, second_proof: str, *,
+                  ties: bool = False) -> tuple[Status, str]:
     """The status and proof of a lexicographic query from its two stages.
 
     The primary optimum stands; when the tie-break among its trees is not proved, the query is
-    not optimal either (a solver error, a time limit, or feasible).
+    not optimal either (a solver error, a time limit, or feasible). With ``ties`` the second
+    stage only chose among equally good trees (the smallest unit ids): the primary's proof
+    stands, and the proof says the ties were left unsettled.
 
     >>> lexicographic(Status.OPTIMAL, "solver", Status.TIME_LIMIT, "")
     (<Status.TIME_LIMIT: 'time_limit'>, 'solver')
+    >>> lexicographic(Status.OPTIMAL, "solver", Status.TIME_LIMIT, "", ties=True)
+    (<Status.OPTIMAL: 'optimal'>, 'solver; ties among the optimal trees not settled (time_limit)')
     """
+    if ties:
+        if second is Status.OPTIMAL:
+            return first, first_proof
+        return first, f"{first_proof}; ties among the optimal trees not settled ({second.value})"
     status = first
     if first is Status.OPTIMAL and second is not Status.OPTIMAL:
         status = Status.SOLVER_ERROR if second is Status.SOLVER_ERROR else (

@@ -57,6 +57,17 @@ def objective_costs(ctx: Context, objective: str, costs: dict[str, float] | None
     return unit_costs(ctx, primary, costs), (unit_costs(ctx, secondary, costs) if secondary else None)
 
 
+def tie_break_costs(n_units: int) -> np.ndarray:
+    """The second stage of a single objective: among its optimal trees, the one whose unit ids
+    (counted from 1) sum least, so that every backend gives the same tree (without it, 9 of the
+    23 course-2021-10 optima and 41 of foon-111's 67 differed between backends at equal cost).
+
+    >>> tie_break_costs(3)
+    array([1., 2., 3.])
+    """
+    return np.arange(1, n_units + 1, dtype=float)
+
+
 def solution_stats(sol: Solution, objective: str) -> tuple[dict, dict]:
     """The facts a report shows about a solve (deterministic), and its timings (not)."""
     stats = {"objective": objective, "objective_value": sol.objective, "best_bound": sol.best_bound,
@@ -112,16 +123,22 @@ def retrieve_ilp(ctx: Context, goal: int, objective: str = "units", costs: dict[
     if backend not in MIP_ENGINES:
         raise InputError(f"unknown MIP engine {backend!r} (backend=); choose from {', '.join(MIP_ENGINES)}")
     c1, c2 = objective_costs(ctx, objective, costs)
+    ties = c2 is None
+    if ties:
+        c2 = tie_break_costs(len(c1))
     limits = limits or Limits(time_limit, mip_gap)
     ctx.prepare(heuristics=False)
     t0 = time.perf_counter()
     if backend == "scipy":
-        sol = Query(ctx.problem(goal), limits).solve(c1, c2, use_bounds=False, lp="never", backend="scipy")
+        sol = Query(ctx.problem(goal), limits).solve(c1, c2, use_bounds=False, lp="never", backend="scipy",
+                                                     ties=ties)
     elif backend != "highs" or ilp_backend == "milp":
-        sol = Query(ctx.problem(goal), limits).solve(c1, c2, backend=backend)
+        sol = Query(ctx.problem(goal), limits).solve(c1, c2, backend=backend, ties=ties)
     else:
-        sol = solve_with(ilp_backend, ctx.problem(goal), c1, c2, limits)
+        sol = solve_with(ilp_backend, ctx.problem(goal), c1, c2, limits, ties=ties)
     seconds = time.perf_counter() - t0
+    if ties:                      # a sum of unit ids means nothing to a reader
+        sol.secondary_objective = None
     stats, timings = solution_stats(sol, objective)
     blockers: list[int] = []
     message = claim(sol, objective)
