@@ -30,7 +30,9 @@ from foon_opt.planning.limits import Deadline, Limits
 from foon_opt.planning.lmcut import lmcut
 from foon_opt.planning.plans import is_valid_plan, plan_cost, run
 from foon_opt.planning.problem import PlanningProblem
+from foon_opt.planning.solution import lexicographic, second_stage_runs
 from foon_opt.planning.solvers import Answer, Outcome
+from foon_opt.retrieval.ilp import tie_break_costs
 from foon_opt.planning.dominators import goal_dominators
 from foon_opt.planning.task import landmark_facts, local_task, reduce, shorten_goal, sole_achievers
 
@@ -91,6 +93,46 @@ def test_every_backend_matches_brute_force_on_reliability_and_lexicographic_pair
             assert s.objective == pytest.approx(bf[0][0], abs=1e-9)
             if c2 is not None:
                 assert s.secondary_objective == pytest.approx(bf[0][1], abs=1e-9)
+
+
+@settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(small_problems(), st.lists(st.integers(0, 2), min_size=8, max_size=8))
+def test_every_backend_breaks_ties_by_the_smallest_sum_of_unit_ids(problem, ints):
+    # small whole costs, so that many plans tie; the tie-break's optimum is checked against brute
+    # force, and when one plan alone has it, every backend returns that plan
+    c = np.array(ints[: problem.n_units], dtype=float)
+    ids = tie_break_costs(problem.n_units)
+    bf = brute_force(problem, c, ids)
+    if bf is None:
+        return
+    best = [p for p in _plans(problem) if round(plan_cost(c, p), 9) == bf[0][0] and plan_cost(ids, p) == bf[0][1]]
+    for backend in ILP_BACKENDS:
+        s = solve_with(backend, problem, c, ids, ties=True)
+        assert s.status is Status.OPTIMAL and is_valid_plan(problem, s.units), (backend, s)
+        assert s.objective == pytest.approx(bf[0][0]) and plan_cost(ids, s.units) == bf[0][1], (backend, s)
+        if len(best) == 1:
+            assert set(s.units) == best[0], backend
+
+
+def test_a_tie_break_cut_by_the_time_limit_leaves_the_optimum_proved():
+    # the ids' stage only chooses among optimal trees: its time limit is no reason to doubt them
+    status, proof = lexicographic(Status.OPTIMAL, "solver", Status.TIME_LIMIT, "", ties=True)
+    assert status is Status.OPTIMAL and proof.endswith("ties among the optimal trees not settled (time_limit)")
+    assert lexicographic(Status.OPTIMAL, "solver", Status.TIME_LIMIT, "")[0] is Status.TIME_LIMIT
+    assert not second_stage_runs(Status.TIME_LIMIT, ties=True) and second_stage_runs(Status.TIME_LIMIT, ties=False)
+
+
+def test_every_backend_returns_the_same_course_trees():
+    need_shared("foon", "course-2021-10")
+    import foon_opt
+    from foon_opt.defaults import shared_dir
+
+    ws = foon_opt.load(shared_dir() / "foon" / "course-2021-10", warn=lambda m: None)
+    ctx = ws.context().prepare()
+    for goal in ws.all_goals():
+        gid = ctx.foon.object_id[goal]
+        trees = {b: retrieve(ctx, gid, "ilp", ilp_backend=b) for b in ILP_BACKENDS}
+        assert len({(r.status, tuple(sorted(r.unit_ids))) for r in trees.values()}) == 1, goal.label
 
 
 @settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
