@@ -31,6 +31,25 @@ def test_an_unknown_motion_to_avoid_is_refused_as_the_cli_refuses_it(capsys):
         _course().compare_variants("ice", with_=["water"], avoid_motions=["pourr"])
 
 
+
+def test_an_unknown_motion_in_a_pattern_is_refused_as_avoid_motion_refuses_it(capsys, tmp_path):
+    from foon_opt.goals import GoalPattern
+
+    data = need_shared("foon", "course-2021-10")
+    pattern = GoalPattern("salad bowl", with_=["avocado"], avoid_motions=["slicee"])
+    want = "pattern 'salad bowl': motion 'slicee' to avoid: no unit of this FOON has it; closest: 'slice', 'dice'"
+    with pytest.raises(InputError) as ei:
+        _course().retrieve(pattern, method="h2")
+    assert str(ei.value) == want
+    with pytest.raises(InputError, match="motion 'slicee' to avoid"):
+        _course().compare_variants(pattern)
+    f = tmp_path / "p.json"
+    f.write_text('[{"label": "salad bowl", "with": ["avocado"], "avoid_motions": ["slicee"]}]')
+    for command in ("retrieve", "compare"):
+        rc, out, err = run_cli(capsys, command, "--data", data, "--patterns", f, "--method", "h2")
+        assert rc == 2 and f"error: {f}: {want}" in err and "Traceback" not in err and not out
+
+
 _HUMAN = {"*": 1.0}
 _WITH_LIMIT = {
     "meal": lambda ws, **o: ws.meal(["tea cup"], **o),

@@ -145,13 +145,23 @@ class Workspace:
         if isinstance(goal, GoalPattern):
             if with_ or without or states or container:
                 raise InputError("give the pattern either as a GoalPattern or as a label with with_/without, not both")
-            return goal
+            return self.checked_pattern(goal)
         if (with_ or without) and isinstance(goal, str):
             return GoalPattern(goal, words(with_, "with_"), words(without, "without"), (),
                                words(states, "states"), optional_word(container, "container"))
         if with_ or without:
             raise InputError("with_/without make a pattern of a goal label; give the goal as a label")
         return self.goal_id(goal, states, container)
+
+    def checked_pattern(self, pattern: GoalPattern, source: str = "") -> GoalPattern:
+        """``pattern``, once every motion it avoids is a motion of this FOON (checked as
+        ``--avoid-motion`` is: a typo would forbid nothing); ``source`` (a patterns file) leads the
+        message."""
+        from .retrieval.avoid import Avoidance, check_motions
+
+        where = (f"{source}: " if source else "") + f"pattern {pattern.label!r}: "
+        check_motions(Avoidance(motions=pattern.avoid_motions), self.foon, where)
+        return pattern
 
     def avoidance(self, motions):
         """The motions to avoid, each one a motion of this FOON (a typo would forbid nothing), as

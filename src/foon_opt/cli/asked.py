@@ -98,7 +98,7 @@ def chosen_variants(args, ws) -> list | None:
                 raise InputError(f"--patterns {file} has no pattern for {args.goal!r}; its labels: "
                                  + ", ".join(dict.fromkeys(p.label for p in patterns)))
             patterns = picked
-        return [(p, avoid) for p in patterns]
+        return [(ws.checked_pattern(p, str(file)), avoid) for p in patterns]
     if not args.goal:
         args.parser.error("give --goal LABEL with --with/--without/--avoid-motion")
     if with_ or without:

@@ -140,11 +140,13 @@ def motion_names(unit: FunctionalUnit) -> set[str]:
     return {unit.motion.strip().lower(), unit.motion_name.lower()}
 
 
-def check_motions(avoid: Avoidance, foon: Foon) -> None:
+def check_motions(avoid: Avoidance, foon: Foon, where: str = "") -> None:
     """Every motion ``avoid`` names is a motion of ``foon``: a typo would forbid nothing and
-    answer another question. Raises :class:`~foon_opt.errors.InputError` with the closest motions.
-    The command line checks what a user typed; the library lets a pattern avoid a motion a FOON
-    does not have (it forbids nothing there).
+    answer another question. Raises :class:`~foon_opt.errors.InputError` with the closest motions,
+    the message led by ``where`` (which pattern named the motion).
+    The command line and the workspace check what a user gave (``--avoid-motion``, a pattern's
+    ``avoid_motions``); the retrievers let a pattern avoid a motion a FOON does not have (it
+    forbids nothing there).
 
     >>> from foon_opt.retrieval.examples import tiny_context
     >>> check_motions(Avoidance(motions={"crak"}), tiny_context()[0].foon)
@@ -158,7 +160,7 @@ def check_motions(avoid: Avoidance, foon: Foon) -> None:
     unknown = sorted(avoid.motions - known)
     if unknown:
         close = difflib.get_close_matches(unknown[0], sorted(known), n=3)
-        raise InputError(f"motion {unknown[0]!r} to avoid: no unit of this FOON has it"
+        raise InputError(f"{where}motion {unknown[0]!r} to avoid: no unit of this FOON has it"
                          + (f"; closest: {', '.join(map(repr, close))}" if close else ""))
 
 
