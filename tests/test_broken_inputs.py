@@ -373,8 +373,11 @@ def test_ambiguous_goal_lists_candidates(embedded):
     made = [o for o in embedded.objects if o.label == "tea cup" and embedded.producers[embedded.object_id[o]]]
     assert len(ei.value.candidates) == len(made) >= 2
     assert f"goal label 'tea cup' names {len(made)} objects" in msg
-    # no tea cup is in a container, so the hint names --state alone
-    assert "pick one with --goals FILE" in msg and "or add --state:" in msg and "--container" not in msg
+    # no tea cup is in a container, so the hint names --state alone; four have no states, so it
+    # says --state cannot tell those apart
+    assert "pick one with --goals FILE" in msg and "--container" not in msg
+    assert ("or add --state (it cannot tell apart those that differ only in states one has on top of another's "
+            "and their ingredients):") in msg
     for o in made:
         assert o.describe() in ei.value.candidates and f"\n  {o.describe()}" in msg
     # Narrowing by a state picks one of them.

@@ -190,7 +190,7 @@ def test_objects_alike_in_states_and_container_are_not_told_to_add_state(capsys,
     d = need_shared("foon", "foon-111")
     rc, _, err = run(capsys, "-q", "retrieve", "--data", d, "--goal", "omelette")
     first = err.splitlines()[0]
-    assert rc == 2 and "names 5 objects, the same in states and container: they differ only in their " \
+    assert rc == 2 and "names 5 objects: they differ only in their " \
                        "ingredients, which --state/--container cannot tell apart" in first, err
     assert "pick one with --goals FILE holding it (its O and S lines" in first and "add --state" not in first
     assert "(the goal of 0063-plain_omelette_mahalo.txt)" in err
@@ -225,3 +225,31 @@ def test_the_hint_names_only_the_option_on_which_the_objects_differ():
     assert str(e).splitlines()[0].endswith("or add --container:")
     e = AmbiguousGoalError("tea", ["a", "b"], in_goal_file=True, narrowing=(), differ="their ingredients")
     assert "differ only in their ingredients" in str(e) and "keep only the one you mean in the goal file" in str(e)
+
+
+def test_states_one_object_has_on_top_of_another_are_no_state_hint(capsys):
+    """--state S keeps every object whose states include S: 'salsa (mixed)' cannot be picked
+    against 'salsa (mixed; spicy)', so the hint does not name --state (it did: 2026-12-24)."""
+    from foon_opt.foon import Foon
+    from foon_opt.goals import resolve_goal
+    from foon_opt.model import FunctionalUnit as U
+    from foon_opt.model import ObjectNode as O
+
+    mild, spicy = O.make("salsa", ["mixed"], container="bowl"), O.make("salsa", ["mixed", "spicy"], container="bowl")
+    cooked = O.make("salsa", ["cooked"], container="bowl")
+    units = [U((O.make("tomato"),), "mix", (mild,)), U((mild, O.make("chili")), "stir", (spicy,))]
+    with pytest.raises(AmbiguousGoalError) as ei:
+        resolve_goal(Foon.from_units(units), "salsa")
+    first = str(ei.value).splitlines()[0]
+    assert "add --state" not in first and "pick one with --goals FILE holding it" in first
+    assert "they differ only in states one has on top of another's" in first
+    with pytest.raises(AmbiguousGoalError):           # what --state would have done: both again
+        resolve_goal(Foon.from_units(units), "salsa", states=["mixed"])
+    # a third, cooked salsa: --state picks it out, so it is named, with what it cannot separate
+    with pytest.raises(AmbiguousGoalError) as ei:
+        resolve_goal(Foon.from_units(units + [U((mild,), "cook", (cooked,))]), "salsa")
+    assert ("add --state (it cannot tell apart those that differ only in states one has on top of "
+            "another's):") in str(ei.value)
+    # foon-111: an empty bag's states are within an opened one's
+    rc, _, err = run(capsys, "-q", "retrieve", "--data", need_shared("foon", "foon-111"), "--goal", "bag")
+    assert rc == 2 and "add --state" not in err and "states one has on top of another's and their ingredients" in err

@@ -136,14 +136,16 @@ class AmbiguousGoalError(FoonError):
                  narrowing: tuple[str, ...] = ("--state", "--container"), differ: str = "",
                  sources: list[str] | None = None):
         # narrowing: the options that can tell the candidates apart (goals.separating); none of
-        # them: ``differ`` says what does, and the hint points to a goals file holding the object
+        # them: ``differ`` says what does, and the hint points to a goals file holding the object;
+        # both: the options tell only some apart, and ``differ`` says what the others differ in
         lines = [c + (f"   (the goal of {s})" if s else "") for c, s in zip(candidates, sources or [""] * len(candidates))]
         shown = "\n  ".join(lines[:20])
         more = f"\n  ... and {len(candidates) - 20} more" if len(candidates) > 20 else ""
         one = "object" if len(candidates) == 1 else "objects"
-        opts = "/".join(narrowing)
-        alike = (f", the same in states and container: they differ only in {differ or 'their state lines'}, which "
-                 "--state/--container cannot tell apart")
+        opts = "/".join(narrowing) + (f" (it cannot tell apart those that differ only in {differ})"
+                                      if narrowing and differ else "")
+        alike = (f": they differ only in {differ or 'their state lines'}, which --state/--container cannot "
+                 "tell apart")
         exact = "(its O and S lines as the FOON file has them, or a goal_nodes.json entry)"
         if in_goal_file:
             what = f"goal label {label!r}: the goal file holds {len(candidates)} {one} with it" + (

@@ -55,7 +55,7 @@ def resolve_goal(foon: Foon, label: str, goals: list[ObjectNode] | None = None,
     >>> resolve_goal(foon, "bowl")
     Traceback (most recent call last):
     ...
-    foon_opt.errors.AmbiguousGoalError: goal label 'bowl' names 2 objects; pick one with --goals FILE (a goal_nodes.json or goal_nodes.txt) or add --state:
+    foon_opt.errors.AmbiguousGoalError: goal label 'bowl' names 2 objects: they differ only in states one has on top of another's and their ingredients, which --state/--container cannot tell apart; pick one with --goals FILE holding it (its O and S lines as the FOON file has them, or a goal_nodes.json entry):
       bowl (empty)
       bowl (contains egg)
     """
@@ -100,27 +100,64 @@ def resolve_goal(foon: Foon, label: str, goals: list[ObjectNode] | None = None,
 
 def separating(objs: list[ObjectNode]) -> dict:
     """What tells ``objs`` (objects of one label) apart, for :class:`~foon_opt.errors.AmbiguousGoalError`:
-    ``narrowing``, the options among ``--state`` and ``--container`` on which they differ, and
-    when there are none, ``differ``, what they differ in instead (so the hint never names an
-    option that repeats the error).
+    ``narrowing``, the options among ``--state`` and ``--container`` that do, and ``differ``,
+    what the objects they cannot tell apart differ in (so the hint never names an option that
+    repeats the error).
+
+    ``--state S`` keeps every object whose states include S, so states one object has on top of
+    another's never pick out the other one: an option tells two objects apart only when each one's
+    own value of it leaves the other out (see :func:`narrow`). When the options, alone or together,
+    tell every pair apart, ``narrowing`` names them and ``differ`` is empty; when they tell only some
+    pairs apart, ``narrowing`` names those that tell any pair apart and ``differ`` what the others
+    differ in; when they tell none apart, ``narrowing`` is empty.
 
     >>> a = ObjectNode.make("kofta", ["cooked"], ["lentil", "paprika"])
     >>> separating([a, ObjectNode.make("kofta", ["cooked"], ["lentil", "paprika", "paprika"])])
     {'narrowing': (), 'differ': 'how often an ingredient is listed'}
     >>> separating([a, ObjectNode.make("kofta", ["raw"], ["lentil"])])["narrowing"]
     ('--state',)
+    >>> separating([a, ObjectNode.make("kofta", ["cooked", "fried"], ["lentil", "paprika"])])
+    {'narrowing': (), 'differ': "states one has on top of another's"}
     """
-    narrowing = tuple(opt for opt, key in (("--state", lambda o: set(o.states)), ("--container", lambda o: o.container))
-                      if any(key(o) != key(objs[0]) for o in objs))
-    if narrowing:
-        return {"narrowing": narrowing, "differ": ""}
+    options = [("--state",), ("--container",)]
+    narrowing = tuple(opt for (opt,) in options if _tells_apart(objs, (opt,)))
+    both = ("--state", "--container")
+    if narrowing or _tells_apart(objs, both):
+        return {"narrowing": narrowing or both, "differ": ""}
+    alike = [(o, p) for k, o in enumerate(objs) for p in objs[k + 1:] if not _apart(o, p, both)]
+    narrowing = tuple(opt for (opt,) in options
+                      if any(_apart(o, p, (opt,)) for k, o in enumerate(objs) for p in objs[k + 1:]))
+    return {"narrowing": narrowing, "differ": _difference(alike)}
+
+
+def _one_way(o: ObjectNode, p: ObjectNode, opts: tuple[str, ...]) -> bool:
+    """Does giving ``o``'s own states and container (those of ``opts``) leave ``p`` out?"""
+    return (("--state" in opts and not set(o.states) <= set(p.states))
+            or ("--container" in opts and o.container is not None and p.container != o.container))
+
+
+def _apart(o: ObjectNode, p: ObjectNode, opts: tuple[str, ...]) -> bool:
+    """Do ``opts`` tell ``o`` and ``p`` apart (each can be picked while the other is left out)?"""
+    return _one_way(o, p, opts) and _one_way(p, o, opts)
+
+
+def _tells_apart(objs: list[ObjectNode], opts: tuple[str, ...]) -> bool:
+    return all(_apart(o, p, opts) for k, o in enumerate(objs) for p in objs[k + 1:])
+
+
+def _difference(pairs: list[tuple[ObjectNode, ObjectNode]]) -> str:
+    """What the pairs of objects that ``--state``/``--container`` cannot tell apart differ in."""
     differ = []
-    if any(o.ingredients != objs[0].ingredients for o in objs):
-        same_set = all(set(o.ingredients) == set(objs[0].ingredients) for o in objs)
+    if any(set(o.states) != set(p.states) for o, p in pairs):
+        differ.append("states one has on top of another's")
+    if any(o.container != p.container for o, p in pairs):
+        differ.append("a container only one of them names")
+    if any(o.ingredients != p.ingredients for o, p in pairs):
+        same_set = all(set(o.ingredients) == set(p.ingredients) for o, p in pairs)
         differ.append("how often an ingredient is listed" if same_set else "their ingredients")
-    if any(set(o.relations) != set(objs[0].relations) for o in objs):
+    if any(set(o.relations) != set(p.relations) for o, p in pairs):
         differ.append("their relations (on [x], from [x], ...)")
-    return {"narrowing": (), "differ": " and ".join(differ)}
+    return ", ".join(differ[:-1]) + (" and " if len(differ) > 1 else "") + differ[-1] if differ else ""
 
 
 def goal_from_file(goals: list[ObjectNode], label: str, states: list[str] | None = None,
