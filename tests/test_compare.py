@@ -89,3 +89,18 @@ def test_a_goal_given_twice_keeps_its_label():
     from foon_opt import load
     rows = load("models").compare(["tea cup", "tea cup"], methods=["h1"])
     assert [r.goal for r in rows] == ["tea cup", "tea cup"]
+
+
+def test_a_valid_tree_that_lists_units_again_carries_one_note(course10, course10_ctx):
+    """sivaa-s's macaroni tree runs on course-2021-10 under both semantics but lists three units
+    twice: its why_not is one note naming the three repeats (it was three notes, 2026-12-24)."""
+    goal = next(g for g in course10[2] if g.label == "macaroni")
+    tree = need_shared("peer-outputs", "sivaa-s+AI-Recipe_Detector", "solutionfile3.txt")
+    row = compare(course10_ctx, [goal], methods=["h2"], trees={"sivaa": {"macaroni": tree}})[1]
+    assert row.valid_course and row.valid_strict and row.units == 14
+    assert row.why_not == ("the tree lists 3 units again, and counts each listing: unit 3 (turn on) repeats unit 2, "
+                           "unit 6 (fill) repeats unit 5, unit 13 (pour) repeats unit 12")
+    # a tree that runs and lists nothing twice has no note; one that cannot run, its first problem
+    rows = compare(course10_ctx, [goal], methods=["h2", "h1"])
+    assert rows[0].why_not == "" and rows[0].valid_course and rows[0].valid_strict
+    assert not rows[1].valid_course and rows[1].why_not.count("cycle") == 1

@@ -46,17 +46,36 @@ class Row:
         return asdict(self)
 
 
+def why_not(reports, semantics: Semantics, message: str = "") -> str:
+    """A row's ``why_not`` from its tree's validation ``reports`` (by semantics): why the tree
+    cannot run under ``semantics`` (its first problem, else ``message``), or, when it runs there
+    but not under strict semantics, why not under strict; and, beside it, one note for the units
+    the tree lists again. Empty for a tree that runs under both and lists no unit twice.
+
+    >>> from foon_opt.model import FunctionalUnit as U, ObjectNode as O
+    >>> a, b, c = O.make("a"), O.make("b", ["cut"]), O.make("c", ["cut"])
+    >>> cut, chop = U((a,), "cut", (b,)), U((a,), "chop", (c,))
+    >>> reps = {s: validate([cut, chop, cut, chop], [a], c, s) for s in Semantics}
+    >>> why_not(reps, Semantics.COURSE)
+    'the tree lists 2 units again, and counts each listing: unit 3 (cut) repeats unit 1, unit 4 (chop) repeats unit 2'
+    """
+    main, strict = reports[semantics], reports[Semantics.STRICT]
+    if not main.valid:
+        why = main.reason or message
+    else:
+        why = "" if strict.valid else "strict: " + strict.reason
+    # a unit listed twice counts twice (scored as written); the row says so, once, beside any reason
+    repeats = [r for r in main.remarks if r.kind is IssueKind.REPEATED]
+    again = repeats[0].message if len(repeats) == 1 else (
+        f"the tree lists {len(repeats)} units again, and counts each listing: "
+        + ", ".join(r.message.partition(": the tree lists")[0] for r in repeats) if repeats else "")
+    return "; ".join(x for x in (why, again) if x)
+
+
 def _score(ctx: Context, goal: ObjectNode, units: list[FunctionalUnit]) -> tuple:
     reps = {s: validate(units, ctx.kitchen, goal, s, ctx.utensils) for s in Semantics}
     rel = math.prod(ctx.profile.rate(u) for u in units) if units else 1.0
-    main = reps[ctx.semantics]
-    why = "" if main.valid else main.reason
-    if main.valid and not reps[Semantics.STRICT].valid:
-        why = "strict: " + reps[Semantics.STRICT].reason
-    # a unit listed twice counts twice (scored as written); the row says so beside any reason
-    repeats = [r.message for r in main.remarks if r.kind is IssueKind.REPEATED]
-    why = "; ".join(x for x in (why, *repeats) if x)
-    return reps[Semantics.COURSE].valid, reps[Semantics.STRICT].valid, rel, why
+    return reps[Semantics.COURSE].valid, reps[Semantics.STRICT].valid, rel, why_not(reps, ctx.semantics)
 
 
 def reliability_ratio(best: float | None, rel: float | None) -> float | None:
@@ -86,9 +105,7 @@ def _result_row(goal: str, method: str, res, opt_units: int | None, opt_rel: flo
     has = res.status.has_tree
     vc, vs = res.validity["course"].valid, res.validity["strict"].valid
     main = res.validity[semantics.value]
-    why = "" if main.valid else (main.reason or res.message)
-    if main.valid and not vs:
-        why = "strict: " + res.validity["strict"].reason
+    why = why_not(res.validity, semantics, res.message)
     gu, gr = _gaps(res.n_units, res.reliability, has and main.valid, opt_units, opt_rel)
     return Row(goal, method, res.status.value, res.n_units if has else None, res.reliability if has else None,
                res.total_inputs if has else None, vc and has, vs and has, why if has else res.message, gu, gr,
