@@ -50,6 +50,21 @@ def test_an_unknown_motion_in_a_pattern_is_refused_as_avoid_motion_refuses_it(ca
         assert rc == 2 and f"error: {f}: {want}" in err and "Traceback" not in err and not out
 
 
+
+def test_a_goal_pattern_checks_its_lists_as_the_workspace_does():
+    """One rule reads a list of names (goals.words): GoalPattern gave a TypeError for with_=5."""
+    from foon_opt.goals import GoalPattern
+
+    for bad, want in ((5, "with_: expected a string or a list of strings, got int"),
+                      (["salt", 1], "with_: expected strings, got an item of type int")):
+        with pytest.raises(InputError) as direct:
+            GoalPattern("salad bowl", with_=bad)
+        with pytest.raises(InputError) as via:
+            _course().retrieve("salad bowl", with_=bad, method="h2")
+        assert str(direct.value) == str(via.value) == want
+    assert GoalPattern("salad bowl", with_=" Black Pepper", avoid_motions="Slice").with_ == ("black pepper",)
+
+
 _HUMAN = {"*": 1.0}
 _WITH_LIMIT = {
     "meal": lambda ws, **o: ws.meal(["tea cup"], **o),

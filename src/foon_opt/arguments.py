@@ -3,17 +3,11 @@
 (a string is one state, method or goal, never its letters)."""
 from __future__ import annotations
 
-import inspect
 from collections.abc import Mapping
 from pathlib import Path
 
 from .errors import InputError
 from .model import ObjectNode
-
-
-def options_of(fn, extra: tuple[str, ...] = ()) -> tuple[str, ...]:
-    """The options an API method passes on to ``fn``: its keyword-only parameters, and ``extra``."""
-    return tuple(p.name for p in inspect.signature(fn).parameters.values() if p.kind is p.KEYWORD_ONLY) + extra
 
 
 def checked_options(options: dict, takes: tuple[str, ...] | None, what: str) -> dict:
@@ -70,22 +64,6 @@ def flag(value, name: str) -> bool:
 def goal_list(goals) -> list:
     """Goals as a list: one label, object or id alone is one goal (not a label's letters)."""
     return [goals] if isinstance(goals, (str, ObjectNode, int)) else list(goals)
-
-
-def words(items, name: str) -> tuple[str, ...]:
-    """States, methods or ingredients as a tuple of strings: a string is one of them (not its
-    letters), None none; anything else not strings is an :class:`InputError`."""
-    if items is None:
-        return ()
-    if isinstance(items, str):
-        return (items,)
-    if isinstance(items, bytes) or not hasattr(items, "__iter__"):
-        raise InputError(f"{name}: expected a string or a list of strings, got {type(items).__name__}")
-    out = tuple(items)
-    bad = next((x for x in out if not isinstance(x, str)), None)
-    if bad is not None:
-        raise InputError(f"{name}: expected strings, got an item of type {type(bad).__name__}")
-    return out
 
 
 def sequence_of(items, kind: type, name: str, expected: str) -> list:

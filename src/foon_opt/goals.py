@@ -268,11 +268,39 @@ def narrow(objs: list[ObjectNode], states, container) -> list[ObjectNode]:
 
 # -- patterns: a dish given by the ingredients it must and must not have ---------------------------
 
-def _words(items) -> tuple[str, ...]:
-    """Ingredient or motion names as compared: stripped, lower case, each once, in order."""
+def words(items, name: str) -> tuple[str, ...]:
+    """States, methods, ingredients or motions as given: a tuple of strings. A string is one of
+    them (not its letters), None none; anything else not strings is an
+    :class:`~foon_opt.errors.InputError` naming ``name``.
+
+    >>> words("black pepper", "without"), words(None, "with_")
+    (('black pepper',), ())
+    >>> words(5, "with_")
+    Traceback (most recent call last):
+    ...
+    foon_opt.errors.InputError: with_: expected a string or a list of strings, got int
+    """
+    if items is None:
+        return ()
     if isinstance(items, str):
-        items = [items]
-    return tuple(dict.fromkeys(w.strip().lower() for w in (items or ()) if w and w.strip()))
+        return (items,)
+    if isinstance(items, bytes) or not hasattr(items, "__iter__"):
+        raise InputError(f"{name}: expected a string or a list of strings, got {type(items).__name__}")
+    out = tuple(items)
+    bad = next((x for x in out if not isinstance(x, str)), None)
+    if bad is not None:
+        raise InputError(f"{name}: expected strings, got an item of type {type(bad).__name__}")
+    return out
+
+
+def names(items, name: str) -> tuple[str, ...]:
+    """Ingredient or motion names as compared: :func:`words`, each stripped and in lower case,
+    once, in order (a blank one dropped).
+
+    >>> names([" Salt", "salt", "", "Black Pepper"], "with_")
+    ('salt', 'black pepper')
+    """
+    return tuple(dict.fromkeys(w.strip().lower() for w in words(items, name) if w.strip()))
 
 
 @dataclass(frozen=True)
@@ -308,10 +336,12 @@ class GoalPattern:
         label = self.label.strip().lower() if isinstance(self.label, str) else ""
         if not label:
             raise InputError("a goal pattern needs a label (the dish's object label, e.g. 'salad bowl')")
-        for name, value in (("label", label), ("with_", _words(self.with_)), ("without", _words(self.without)),
-                            ("avoid_motions", _words(self.avoid_motions)), ("states", _words(self.states)),
-                            ("container", (self.container or "").strip().lower() or None)):
-            object.__setattr__(self, name, value)
+        if self.container is not None and not isinstance(self.container, str):
+            raise InputError(f"container: expected a string or None, got {type(self.container).__name__}")
+        for key, value in (("label", label), *((k, names(getattr(self, k), k)) for k in
+                                                 ("with_", "without", "avoid_motions", "states")),
+                           ("container", (self.container or "").strip().lower() or None)):
+            object.__setattr__(self, key, value)
         both = [w for w in self.with_ if w in self.without]
         if both:
             raise InputError(f"contradictory pattern for {label!r}: {', '.join(map(repr, both))} is both wanted "

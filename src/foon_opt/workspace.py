@@ -18,17 +18,17 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .arguments import (checked_options, flag, goal_list, object_id, optional_word, options_of, sequence_of,
-                        tree_files_argument, unit_ids, with_costs, words)
+from .arguments import (checked_options, flag, goal_list, object_id, optional_word, sequence_of, tree_files_argument,
+                        unit_ids, with_costs)
 from .errors import InputError
 from .foon import Foon
-from .goals import GoalPattern, goals_file_problem, resolve_goal
+from .goals import GoalPattern, goals_file_problem, resolve_goal, words
 from .io.datafolder import DataFiles
 from .model import FunctionalUnit, ObjectNode
 from .profile import Profile, uniform_profile
 from .retrieval import retrieve
 from .retrieval.context import Context
-from .retrieval.registry import check_limits, check_method, check_method_options, method_options
+from .retrieval.registry import check_limits, check_method, check_method_options, keywords, method_options
 from .retrieval.result import Result
 from .semantics import Semantics
 from .validate import ValidationReport, validate
@@ -199,7 +199,7 @@ class Workspace:
         check_method(method)
         # the ILP solves each dish alone by ``ilp_backend``; a heuristic takes its own options
         takes = ("ilp_backend",) if method == "ilp" else method_options(method)
-        options = checked_options(options, None if takes is None else options_of(retrieve_meal, takes), "meal()")
+        options = checked_options(options, None if takes is None else keywords(retrieve_meal, keyword_only=True) + takes, "meal()")
         return retrieve_meal(self._context, [self.goal_id(g) for g in goal_list(goals)], method, **options)
 
     def menu(self, dishes: int | None = None, max_units: int | None = None, goals: Iterable | None = None,
@@ -208,7 +208,7 @@ class Workspace:
         ``max_units`` units: a :class:`~foon_opt.analysis.menu.MenuResult`."""
         from .analysis.menu import menu
 
-        options = checked_options(options, options_of(menu), "menu()")
+        options = checked_options(options, keywords(menu, keyword_only=True), "menu()")
         ids = [self.goal_id(g) for g in goal_list(goals)] if goals is not None else \
             [self.foon.object_id[g] for g in self.all_goals()]
         return menu(self._context, ids, dishes, max_units, **options)
@@ -233,7 +233,7 @@ class Workspace:
         """
         from .analysis.assignment import assign
 
-        options = checked_options(options, tuple(k for k in options_of(assign) if k not in ("max_human",
+        options = checked_options(options, tuple(k for k in keywords(assign, keyword_only=True) if k not in ("max_human",
                                   "min_reliability")), "assign()")
         return assign(self._context, self.goal_id(goal), self.human_costs(human_costs), max_human=max_human,
                       min_reliability=min_reliability, **options)
@@ -242,7 +242,7 @@ class Workspace:
         """The Pareto front of human cost against reliability (each point proved)."""
         from .analysis.assignment import human_pareto
 
-        options = checked_options(options, options_of(human_pareto), "human_pareto()")
+        options = checked_options(options, keywords(human_pareto, keyword_only=True), "human_pareto()")
         return human_pareto(self._context, self.goal_id(goal), self.human_costs(human_costs), **options)
 
     def with_substitutes(self, goal, substitutes, **options):
@@ -251,7 +251,7 @@ class Workspace:
         triples): a :class:`~foon_opt.analysis.substitutes.SubstituteResult`."""
         from .analysis.substitutes import read_substitutes, retrieve_with_substitutes
 
-        options = checked_options(options, options_of(retrieve_with_substitutes), "with_substitutes()")
+        options = checked_options(options, keywords(retrieve_with_substitutes, keyword_only=True), "with_substitutes()")
         rules = read_substitutes(substitutes) if isinstance(substitutes, (str, Path)) else substitutes
         return retrieve_with_substitutes(self._context, self.goal_id(goal), rules, **options)
 

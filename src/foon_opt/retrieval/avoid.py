@@ -18,17 +18,11 @@ import numpy as np
 
 from ..errors import InputError
 from ..foon import Foon
-from ..goals import GoalPattern
+from ..goals import GoalPattern, names
 from ..model import FunctionalUnit
 from .context import Context
 
 __all__ = ["Avoidance", "View", "restricted_view"]
-
-
-def _names(items: Iterable[str] | str) -> frozenset[str]:
-    if isinstance(items, str):
-        items = [items]
-    return frozenset(w.strip().lower() for w in items if w and w.strip())
 
 
 @dataclass(frozen=True)
@@ -46,8 +40,8 @@ class Avoidance:
     motions: frozenset[str] = frozenset()
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "ingredients", _names(self.ingredients))
-        object.__setattr__(self, "motions", _names(self.motions))
+        object.__setattr__(self, "ingredients", frozenset(names(self.ingredients, "ingredients")))
+        object.__setattr__(self, "motions", frozenset(names(self.motions, "motions")))
 
     @classmethod
     def of(cls, pattern: GoalPattern | None = None, motions: Iterable[str] = (),
@@ -55,7 +49,7 @@ class Avoidance:
         """A pattern's ``without`` and ``avoid_motions``, plus any further motions and ingredients."""
         p_ing = pattern.without if pattern is not None else ()
         p_mot = pattern.avoid_motions if pattern is not None else ()
-        return cls(_names(p_ing) | _names(ingredients), _names(p_mot) | _names(motions))
+        return cls((*p_ing, *names(ingredients, "ingredients")), (*p_mot, *names(motions, "motions")))
 
     def __bool__(self) -> bool:
         return bool(self.ingredients or self.motions)

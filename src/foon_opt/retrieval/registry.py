@@ -44,10 +44,19 @@ def _search(name: str, fn, claim: str) -> Retriever:
     return run
 
 
-def keywords(fn) -> tuple[str, ...] | None:
-    """The options a retriever or search takes (its parameters after ``ctx`` and ``goal``);
-    None when it takes any (``**options``)."""
+def keywords(fn, keyword_only: bool = False) -> tuple[str, ...] | None:
+    """The options ``fn`` takes by name, read from its signature: a retriever's or search's
+    parameters after ``ctx`` and ``goal``, None when it takes any (``**options``); with
+    ``keyword_only``, an API function's options, its parameters after ``*`` (the workspace passes
+    those before it by position, and says itself what a ``**options`` passes on).
+
+    >>> def menu(ctx, goals, dishes=None, *, objective="units", **options): ...
+    >>> keywords(heuristic2), keywords(menu), keywords(menu, keyword_only=True)
+    (('count',), None, ('objective',))
+    """
     params = list(inspect.signature(fn).parameters.values())[2:]
+    if keyword_only:
+        return tuple(p.name for p in params if p.kind is p.KEYWORD_ONLY)
     if any(p.kind is p.VAR_KEYWORD for p in params):
         return None
     return tuple(p.name for p in params if p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY))
