@@ -18,17 +18,11 @@ import numpy as np
 
 from ..errors import InputError
 from ..foon import Foon
-from ..goals import GoalPattern
+from ..goals import GoalPattern, names
 from ..model import FunctionalUnit
 from .context import Context
 
 __all__ = ["Avoidance", "View", "restricted_view"]
-
-
-def _names(items: Iterable[str] | str) -> frozenset[str]:
-    if isinstance(items, str):
-        items = [items]
-    return frozenset(w.strip().lower() for w in items if w and w.strip())
 
 
 @dataclass(frozen=True)
@@ -46,8 +40,8 @@ class Avoidance:
     motions: frozenset[str] = frozenset()
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "ingredients", _names(self.ingredients))
-        object.__setattr__(self, "motions", _names(self.motions))
+        object.__setattr__(self, "ingredients", frozenset(names(self.ingredients, "ingredients")))
+        object.__setattr__(self, "motions", frozenset(names(self.motions, "motions")))
 
     @classmethod
     def of(cls, pattern: GoalPattern | None = None, motions: Iterable[str] = (),
@@ -55,7 +49,7 @@ class Avoidance:
         """A pattern's ``without`` and ``avoid_motions``, plus any further motions and ingredients."""
         p_ing = pattern.without if pattern is not None else ()
         p_mot = pattern.avoid_motions if pattern is not None else ()
-        return cls(_names(p_ing) | _names(ingredients), _names(p_mot) | _names(motions))
+        return cls((*p_ing, *names(ingredients, "ingredients")), (*p_mot, *names(motions, "motions")))
 
     def __bool__(self) -> bool:
         return bool(self.ingredients or self.motions)
@@ -140,11 +134,13 @@ def motion_names(unit: FunctionalUnit) -> set[str]:
     return {unit.motion.strip().lower(), unit.motion_name.lower()}
 
 
-def check_motions(avoid: Avoidance, foon: Foon) -> None:
+def check_motions(avoid: Avoidance, foon: Foon, where: str = "") -> None:
     """Every motion ``avoid`` names is a motion of ``foon``: a typo would forbid nothing and
-    answer another question. Raises :class:`~foon_opt.errors.InputError` with the closest motions.
-    The command line checks what a user typed; the library lets a pattern avoid a motion a FOON
-    does not have (it forbids nothing there).
+    answer another question. Raises :class:`~foon_opt.errors.InputError` with the closest motions,
+    the message led by ``where`` (which pattern named the motion).
+    The command line and the workspace check what a user gave (``--avoid-motion``, a pattern's
+    ``avoid_motions``); the retrievers let a pattern avoid a motion a FOON does not have (it
+    forbids nothing there).
 
     >>> from foon_opt.retrieval.examples import tiny_context
     >>> check_motions(Avoidance(motions={"crak"}), tiny_context()[0].foon)
@@ -158,7 +154,7 @@ def check_motions(avoid: Avoidance, foon: Foon) -> None:
     unknown = sorted(avoid.motions - known)
     if unknown:
         close = difflib.get_close_matches(unknown[0], sorted(known), n=3)
-        raise InputError(f"motion {unknown[0]!r} to avoid: no unit of this FOON has it"
+        raise InputError(f"{where}motion {unknown[0]!r} to avoid: no unit of this FOON has it"
                          + (f"; closest: {', '.join(map(repr, close))}" if close else ""))
 
 
