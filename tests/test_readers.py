@@ -141,7 +141,8 @@ def test_fig3_dialect_sweetened_tea():
     assert cup == ObjectNode.make("tea cup", ingredients=["sugar", "tea"], ingredient_word="unsweetened tea",
                                   identity="official")
     assert unit.input_moving == (False, True) and unit.times == ("Assumed",)
-    assert [o.describe() for o in unit.outputs][1] == "tea cup (sweetened tea; contains sugar, tea)"
+    # the list on its own word (the official rule keeps it), not a plain state beside "contains"
+    assert [o.describe() for o in unit.outputs][1] == "tea cup (sweetened tea {sugar, tea})"
 
 
 def test_identity_ignores_order_and_flag():

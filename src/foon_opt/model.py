@@ -31,7 +31,9 @@ from .errors import InputError
 
 IDENTITIES = ("course", "official")
 PLAIN, RELATION, INGREDIENTS = "", "[", "{"
-_INGREDIENT_WORDS = frozenset({"contains", "ingredients", "ingredient"})
+#: state words that only mark an ingredient list (``contains {a,b}``); any other word carries one
+#: too (``seasoned {salt}``, foon-111's ``in {packet}``) and the official rule keeps that word
+INGREDIENT_WORDS = frozenset({"contains", "ingredients", "ingredient"})
 _LOOKS_BRACKETED = re.compile(r"[{}\[\]]").search
 
 
@@ -237,6 +239,21 @@ class ObjectNode(_NodeSlots):
         return next((l.word for l in reversed(self.lines) if l.kind == INGREDIENTS), None)
 
     @property
+    def shown_ingredient_word(self) -> str | None:
+        """The word of the ingredient list when the identity rule tells it from ``contains``, so
+        that it is shown with the list (``in {packet}``, Fig. 3's ``unsweetened tea {sugar, tea}``),
+        else None: the official rule keeps the word, the course rule drops it.
+
+        >>> line = StateLine("in", INGREDIENTS, ("packet",))
+        >>> ObjectNode("carrot", [line], "official").shown_ingredient_word
+        'in'
+        >>> ObjectNode("carrot", [line], "course").shown_ingredient_word is None
+        True
+        """
+        word = self.ingredient_word
+        return word if self.identity == "official" and word is not None and word not in INGREDIENT_WORDS else None
+
+    @property
     def relations(self) -> tuple[tuple[str, str], ...]:
         """(relation word, related object) of every ``[x]`` line, in file order."""
         return tuple((l.word, l.value) for l in self.lines if l.kind == RELATION)
@@ -262,14 +279,17 @@ class ObjectNode(_NodeSlots):
         # a plain state that looks like a relation or a list ("under [cooking pan]" in the course
         # files) is quoted, so that it does not read as the relation ``under [cooking pan]``
         parts = [f'"{s}"' if _LOOKS_BRACKETED(s) else s for s in self.states]
-        word = self.ingredient_word
-        if word is not None and word not in _INGREDIENT_WORDS and self.identity == "official":
-            parts.append(word)
         items = self.ingredients
         # an empty item (a trailing comma: "{a,b,}") counts under both rules, so it is shown
         empty = next((sum(not s.strip() for s in l.value) for l in reversed(self.lines) if l.kind == INGREDIENTS), 0)
-        if items or empty:
-            parts.append("contains " + ", ".join(items + ("(empty)",) * empty))
+        shown = ", ".join(items + ("(empty)",) * empty)
+        word = self.shown_ingredient_word
+        if word is not None:
+            # the list on its own word, as written ("in {packet}"): not the plain state "in"
+            # beside a "contains" list, which is another object under this rule
+            parts.append(f"{word} {{{shown}}}")
+        elif items or empty:
+            parts.append("contains " + shown)
         parts += [f"{w} [{t}]" for w, t in self.compared_relations]
         return f"{self.label} ({'; '.join(parts)})" if parts else self.label
 
@@ -283,20 +303,33 @@ class ObjectNode(_NodeSlots):
 
     def to_dict(self) -> dict:
         """``label``, ``states``, ``ingredients``, ``container`` (states and ingredients as the
-        lines give them, repetitions kept, an empty item of a trailing comma left out); ``relations`` too when the object has a relation
-        other than one ``in [x]``, and ``ingredient_state`` when its list is not on
-        ``contains`` (kitchen files read both back)."""
+        lines give them, repetitions kept, an empty item of a trailing comma left out); ``relations``
+        (every ``[word, object]`` in file order) too when the object has a relation other than one
+        ``in [x]``, and ``ingredient_state`` when its list is not on ``contains`` (kitchen files
+        read both back). ``container`` is what the identity rule takes for one: under the course
+        rule the last related object whatever its word, under the official rule the last ``in [x]``.
+
+        >>> on = ObjectNode.make("pan", relations=[("on", "stove")])
+        >>> on.to_dict()["container"], on.with_identity("official").to_dict()["container"]
+        ('stove', None)
+        >>> on.with_identity("official").to_dict()["relations"]
+        [['on', 'stove']]
+        """
         items: list[str] = []
         word = None
         for line in self.lines:
             if line.kind == INGREDIENTS:
                 items, word = [s.strip() for s in line.value if s.strip()], line.word
-        d = {"label": self.label, "states": [l.word for l in self.lines if l.kind == PLAIN],
-             "ingredients": items, "container": self.container}
         rel = self.relations
+        # the container as the identity rule reads it: the course programs take any [x] (the
+        # last) and drop its word; the official rule keeps words, so only an "in [x]" is one
+        container = self.container if self.identity == "course" else next(
+            (t for w, t in reversed(rel) if w == "in"), None)
+        d = {"label": self.label, "states": [l.word for l in self.lines if l.kind == PLAIN],
+             "ingredients": items, "container": container}
         if len(rel) > 1 or (rel and rel[0][0] != "in"):
             d["relations"] = [list(r) for r in rel]
-        if word is not None and word not in _INGREDIENT_WORDS:
+        if word is not None and word not in INGREDIENT_WORDS:
             d["ingredient_state"] = word
         return d
 

@@ -28,6 +28,7 @@ from pathlib import Path
 from ..errors import InputError, ParseError
 from ..model import (
     IDENTITIES,
+    INGREDIENT_WORDS,
     INGREDIENTS,
     PLAIN,
     RELATION,
@@ -41,7 +42,6 @@ from .text import IdTable, ParsedFoon
 LAYOUTS = ("foon_api", "list")
 WHAT = ('FOON JSON: a list of units {"input_nodes", "motion_node", "output_nodes"} or '
         'the FOON_API object {"functional_units": [...], "source": [...]}')
-_INGREDIENT_WORDS = {"contains", "ingredients", "ingredient"}
 _FLAGS = {"0": False, "1": True, "00": False, "01": True, "false": False, "true": True}
 
 
@@ -186,7 +186,7 @@ def _api_node(node: dict, where: str, odd: list[str]) -> tuple[ObjectNode, bool 
         if rel.startswith("{") and rel.endswith("}"):
             lines.append(StateLine(word, INGREDIENTS, tuple(s.lower() for s in rel[1:-1].split(",")), sid))
             placed = True
-        elif word in _INGREDIENT_WORDS and not rel:
+        elif word in INGREDIENT_WORDS and not rel:
             lines.append(StateLine(word, INGREDIENTS, ingredients, sid))
             bare.append(len(lines) - 1)
             placed = True
@@ -227,12 +227,15 @@ def _bare_contains(lines: list[StateLine], at: list[int], ingredients: tuple[str
     ``contains`` states without a relative object, at the indices ``at``. The writer puts only
     the last ingredient list in ``ingredients`` (every other list on a ``{..}`` state), and
     writes ``contains {}`` as ``[""]``: so every such state but the last is bare, and the last
-    one too when a ``{..}`` state follows it or ``ingredients`` is ``[]``."""
+    one too when ``ingredients`` is ``[]`` or is the list of a ``{..}`` state after it (the last
+    such state: the writer's form). A hand-written node whose ``ingredients`` differ from that
+    state's list means them for the ``contains`` state: they stay there, not dropped."""
     if not at:
         return
     last = at[-1]
-    after = any(l.kind == INGREDIENTS for l in lines[last + 1:])
-    for i in at if not ingredients or after else at[:-1]:
+    after = [l.value for l in lines[last + 1:] if l.kind == INGREDIENTS]
+    written = bool(after) and tuple(s.strip() for s in after[-1]) == tuple(s.strip() for s in ingredients)
+    for i in at if not ingredients or written else at[:-1]:
         w = lines[i]
         lines[i] = StateLine(w.word, PLAIN, "", w.sid)
 
@@ -405,7 +408,7 @@ def format_foon_api_json(units: Iterable[FunctionalUnit], source: Sequence[str] 
             elif line.kind == INGREDIENTS:
                 if i == last:
                     ingredients = list(line.value)
-                if line.word not in _INGREDIENT_WORDS or i != last:
+                if line.word not in INGREDIENT_WORDS or i != last:
                     if any("," in item for item in line.value):
                         raise Unwritable(f"cannot write object {o.describe()[:80]!r} as FOON JSON: an ingredient "
                                          f"of its state {line.word!r} holds ',', which the '{{a,b}}' form of "

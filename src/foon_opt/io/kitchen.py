@@ -110,10 +110,15 @@ def _plain_objects(text: str, path: str) -> list[ObjectNode]:
                         relations.append(st)
                     else:
                         states.append(st.word)
-        lines = list(ObjectNode.make(label, states, ingredients, ingredient_word=word).lines) + relations
+        # the lines as an S line's bracketed field gives them (related_value: the one rule), laid
+        # out as make() lays out an object; not through make(), which would drop an empty item of
+        # "{a,b,}" (an S line keeps it) and a relation to nothing (foon-111's "on []")
+        lines = [StateLine(s) for s in states]
+        if ingredients:
+            lines.append(StateLine(word, INGREDIENTS, ingredients))
+        lines += relations
         if container and container.strip():
             lines.append(StateLine("in", RELATION, container.strip()))
-        # (built from the lines: make() would drop a relation to nothing, foon-111's "on []")
         out.append(ObjectNode(label.lower(), lines))
     if not out:
         raise ParseError(path, None, f"no objects found; expected {OBJECTS}")

@@ -120,10 +120,15 @@ def tree_of(nodes: Sequence[Node], edges) -> Tree:
 
 # -- nodes and edges --------------------------------------------------------------------------------
 
+def _row_lines(text: str) -> str:
+    """A box row of several lines (an object's ingredients under its states: ``panels.row_text``)."""
+    return "<br/>".join(html_text(line, 48) for line in text.split("\n"))
+
+
 def _label(n: Node, compact: bool) -> str:
     if n.kind in BOXES:
         head = f'<font point-size="8"><i>{html_text(n.title)}</i></font>'
-        rows = "".join(f'<tr><td align="left">{html_text(t, 48)}</td><td align="right">'
+        rows = "".join(f'<tr><td align="left">{_row_lines(t)}</td><td align="right">'
                        + (f"<b>{html_text(s)}</b>" if s else " ") + "</td></tr>" for t, s in n.rows)
         return (f'<<table border="0" cellborder="0" cellspacing="0" cellpadding="1"><tr><td colspan="2">{head}'
                 f'</td></tr>{rows}</table>>')

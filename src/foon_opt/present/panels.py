@@ -12,7 +12,7 @@ from collections import Counter
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 
-from .dottext import html_text
+from .dottext import html_text, visible
 from .layout import (
     BOXED,
     BOXES,
@@ -91,7 +91,7 @@ def _split(t: Tree, root: str, small: int, most: int = PANEL_UNITS, trunk_most: 
 def _width(n: Node) -> float:
     """A node's width in points, from its text (Helvetica: about 0.55 em a character)."""
     if n.kind in BOXES:
-        return 10 + max([55] + [5.0 * (min(len(a), 48) + len(b) + 2) for a, b in n.rows])
+        return 10 + max([55] + [5.0 * (min(max(map(len, a.split("\n"))), 48) + len(b) + 2) for a, b in n.rows])
     title = min(len(n.title), 60) * (6.0 if n.kind == "motion" else 5.5)
     small = max([min(len(d), 60) * 4.6 for d in n.detail + [n.note]] + [0])
     if n.alert:
@@ -204,8 +204,12 @@ def cut_panels(nodes: Sequence[Node], edges, goal_title: str = "", min_units: in
 
 
 def row_text(n: Node) -> str:
-    """An object as one row of a box: its label and the first line under it."""
-    return " · ".join([n.title] + n.detail[:1])
+    """An object as one row of a box, as its own node shows it: its label and the first line
+    under it, then each further line (the ingredients, often) on a line of the row of its own.
+
+    Lines are joined with a newline; the label is made :func:`~.dottext.visible` first (the
+    detail lines are already), so that a newline inside a label cannot split the row."""
+    return "\n".join([" · ".join([visible(n.title)] + n.detail[:1])] + n.detail[1:])
 
 
 def _boxes(panel: Panel) -> None:

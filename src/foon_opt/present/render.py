@@ -193,9 +193,12 @@ def object_detail(o: ObjectNode, max_lines: int = 2) -> list[str]:
     if o.ingredients:
         room = max(max_lines - len(lines), 1)
         items = [visible(i) for i in o.ingredients]
+        # the list's own word when the rule keeps it, as describe() shows it (foon-111's "in {packet}")
+        word = o.shown_ingredient_word
+        opening = f"{visible(word)} {{" if word is not None else "{"
         for n in range(len(items), 0, -1):
             more = f", +{len(items) - n} more" if n < len(items) else ""
-            wrapped = textwrap.wrap("{" + ", ".join(items[:n]) + more + "}", WRAP, break_long_words=False)
+            wrapped = textwrap.wrap(opening + ", ".join(items[:n]) + more + "}", WRAP, break_long_words=False)
             if len(wrapped) <= room:
                 break
         lines += wrapped[:room]

@@ -90,10 +90,11 @@ class Result:
         return result_text(self)
 
     def to_dict(self) -> dict:
-        # no tree: no size or reliability (null), as the tables show "-" (the properties give None)
+        # no tree: no size or reliability (null), as the tables show "-" (the properties give None);
+        # "identity": the rule the objects' "container" follows (ObjectNode.to_dict)
         return {
             "method": self.method, "goal": self.goal.to_dict(), "status": self.status.value,
-            "semantics": self.semantics.value, "n_units": self.n_units,
+            "semantics": self.semantics.value, "identity": self.goal.identity, "n_units": self.n_units,
             "reliability": self.reliability, "total_inputs": self.total_inputs,
             "seconds": self.seconds, "timings": self.timings, "unit_ids": self.unit_ids,
             "units": [{"motion": u.motion, "inputs": [o.to_dict() for o in u.inputs],
