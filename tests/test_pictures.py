@@ -343,6 +343,18 @@ def test_a_neighbourhood_is_cut_only_into_its_connected_parts():
     assert g.panels(measure=True) == []                          # narrow: plain
 
 
+def test_a_neighbourhood_box_of_inputs_says_what_green_means_there():
+    need_graphviz()
+    # a drawing around an object knows no kitchen: its green inputs are made by no drawn unit, and a
+    # box of many of them says so (it said "from the kitchen", listing objects no kitchen holds)
+    spices = tuple(o(f"spice {i}", ["ground"]) for i in range(6))
+    foon = Foon.from_units([U(spices, "mix", (o("blend"),)), U((o("x"),), "fry", (o("y"),))])
+    g, _ = neighbourhood_graph(foon, [foon.object_id[o("blend")], foon.object_id[o("y")]], layout="panels")
+    box, = (n for p in g.panels(measure=True) for n in p.nodes if n.kind == "kitchen")
+    assert box.title == "made by no drawn unit" and "green: made by no drawn unit" in g.caption
+    assert "from the kitchen" not in g.to_dot(measure=True)
+
+
 # -- hostile labels ---------------------------------------------------------------------------------------
 
 HOSTILE = ["egg\n#x", "a\rb", "\x00nul", "\x1besc", "f\x0cf", "v\x0bt", "tab\there", '"; rankdir=LR; x="',

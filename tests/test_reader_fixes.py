@@ -57,6 +57,12 @@ def test_the_rows_name_objects_of_foon_111(tmp_path):
     ("pan\ton [stove] hot", "unexpected field 'hot' after '[stove]'"),
     ("pan\t\t{a,b}}", "stray '}' after '{a,b}'"),
     ("pan\thot\t{a}\tseasoned {b}", "a second ingredient list 'seasoned {b}'"),
+    # a field the layout does not hold was read as one more state (then "a typo? other states?")
+    ("bread\tsliced\tjunk", "a second states field 'junk'; this layout is one object a line, "
+                             "label<TAB>states<TAB>{ingredients}<TAB>[container]"),
+    ("bread\tsliced\t{a}\t[b]\textra", "5 fields (the fifth: 'extra'); this layout is one object a line"),
+    ("bread\t[b]\textra", "states 'extra' after the container [..] field"),
+    ("bread\tsliced\t[a]\t[b]", "a second container [..] field '[b]'"),
 ])
 def test_a_row_that_cannot_be_read_faithfully_stops_at_its_line(tmp_path, row, phrase):
     with pytest.raises(ParseError) as e:

@@ -132,7 +132,7 @@ def separating(objs: list[ObjectNode]) -> dict:
 
 def _one_way(o: ObjectNode, p: ObjectNode, opts: tuple[str, ...]) -> bool:
     """Does giving ``o``'s own states and container (those of ``opts``) leave ``p`` out?"""
-    return (("--state" in opts and not set(o.states) <= set(p.states))
+    return (("--state" in opts and not set(o.named_states) <= set(p.named_states))
             or ("--container" in opts and o.container is not None and p.container != o.container))
 
 
@@ -148,7 +148,7 @@ def _tells_apart(objs: list[ObjectNode], opts: tuple[str, ...]) -> bool:
 def _difference(pairs: list[tuple[ObjectNode, ObjectNode]]) -> str:
     """What the pairs of objects that ``--state``/``--container`` cannot tell apart differ in."""
     differ = []
-    if any(set(o.states) != set(p.states) for o, p in pairs):
+    if any(set(o.named_states) != set(p.named_states) for o, p in pairs):
         differ.append("states one has on top of another's")
     if any(o.container != p.container for o, p in pairs):
         differ.append("a container only one of them names")
@@ -250,7 +250,9 @@ def goals_file_problem(foon: Foon, goals: list[ObjectNode], source: str, n: int 
 
 
 def narrow(objs: list[ObjectNode], states, container) -> list[ObjectNode]:
-    """The objects that have every state in ``states`` and the container ``container``.
+    """The objects that have every state in ``states`` (among their
+    :attr:`~foon_opt.model.ObjectNode.named_states`: under the official rule the word of an
+    ingredient list too, Fig. 3's ``sweetened tea {tea, sugar}``) and the container ``container``.
 
     A false ``states`` or ``container`` (None, empty) narrows nothing.
 
@@ -260,7 +262,7 @@ def narrow(objs: list[ObjectNode], states, container) -> list[ObjectNode]:
     """
     if states:
         want = {s.strip().lower() for s in states}
-        objs = [o for o in objs if want <= set(o.states)]
+        objs = [o for o in objs if want <= set(o.named_states)]
     if container:
         objs = [o for o in objs if o.container == container.strip().lower()]
     return objs

@@ -129,6 +129,36 @@ def identity_tails(identity: str, many: Iterable[tuple[StateLine, ...]],
     return [_course_tail(lines, sorted_items) for lines in many]
 
 
+#: what each rule leaves out that the other compares (said when a rule asked for merges objects
+#: that a file's own rule tells apart)
+RULE_DROPS = {
+    "course": "the course rule drops the word of an ingredient list (a {..} line) and of a relation, "
+              "and keeps only the last [x]",
+    "official": "the official rule counts a repeated state once",
+}
+
+
+def merged_objects(identity: str, native: str, instances: Iterable[tuple[str, tuple[StateLine, ...]]]
+                   ) -> list[list["ObjectNode"]]:
+    """The objects (label and state lines) that ``identity`` compares as one although ``native``
+    tells them apart: a list of groups, each of its objects under ``native`` in the order first met,
+    the groups in the order first met.
+
+    >>> cups = [("tea cup", (StateLine(w, INGREDIENTS, ("tea", "sugar")),))
+    ...         for w in ("unsweetened tea", "sweetened tea")]
+    >>> [[o.describe() for o in g] for g in merged_objects("course", "official", cups)]
+    [['tea cup (unsweetened tea {sugar, tea})', 'tea cup (sweetened tea {sugar, tea})']]
+    >>> merged_objects("official", "official", cups)
+    []
+    """
+    groups: dict[tuple, dict[tuple, tuple]] = {}
+    if identity != native:
+        for label, lines in instances:
+            groups.setdefault(identity_key(identity, label, lines), {}).setdefault(
+                identity_key(native, label, lines), (label, lines))
+    return [[ObjectNode(label, lines, native) for label, lines in g.values()] for g in groups.values() if len(g) > 1]
+
+
 class _NodeSlots:
     """The layout of an :class:`ObjectNode`."""
 
@@ -254,6 +284,24 @@ class ObjectNode(_NodeSlots):
         return word if self.identity == "official" and word is not None and word not in INGREDIENT_WORDS else None
 
     @property
+    def named_states(self) -> tuple[str, ...]:
+        """The states the identity rule compares by their word, and so a user can name
+        (``--state``), sorted, each once: the plain states, and under the official rule the word
+        of every ingredient list but ``contains`` (Fig. 3's ``sweetened tea {tea, sugar}``,
+        foon-111's ``covered {saran wrap}``); the course rule drops those words.
+
+        >>> line = StateLine("sweetened tea", INGREDIENTS, ("tea", "sugar"))
+        >>> ObjectNode("tea cup", [StateLine("hot"), line], "official").named_states
+        ('hot', 'sweetened tea')
+        >>> ObjectNode("tea cup", [StateLine("hot"), line], "course").named_states
+        ('hot',)
+        """
+        if self.identity != "official":
+            return self.states
+        return tuple(sorted({l.word for l in self.lines if l.kind == PLAIN
+                             or (l.kind == INGREDIENTS and l.word not in INGREDIENT_WORDS)}))
+
+    @property
     def relations(self) -> tuple[tuple[str, str], ...]:
         """(relation word, related object) of every ``[x]`` line, in file order."""
         return tuple((l.word, l.value) for l in self.lines if l.kind == RELATION)
@@ -278,12 +326,14 @@ class ObjectNode(_NodeSlots):
         the identity rule compares, so distinct objects read differently."""
         # a plain state that looks like a relation or a list ("under [cooking pan]" in the course
         # files) is quoted, so that it does not read as the relation ``under [cooking pan]``
-        parts = [f'"{s}"' if _LOOKS_BRACKETED(s) else s for s in self.states]
+        word = self.shown_ingredient_word
+        # the words the rule compares: under the official rule an earlier list's word too
+        # (foon-111's "covered {saran wrap}" before "contains {..}"), which is then shown as a state
+        parts = [f'"{s}"' if _LOOKS_BRACKETED(s) else s for s in self.named_states if s != word]
         items = self.ingredients
         # an empty item (a trailing comma: "{a,b,}") counts under both rules, so it is shown
         empty = next((sum(not s.strip() for s in l.value) for l in reversed(self.lines) if l.kind == INGREDIENTS), 0)
         shown = ", ".join(items + ("(empty)",) * empty)
-        word = self.shown_ingredient_word
         if word is not None:
             # the list on its own word, as written ("in {packet}"): not the plain state "in"
             # beside a "contains" list, which is another object under this rule

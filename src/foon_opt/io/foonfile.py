@@ -6,7 +6,7 @@ from pathlib import Path
 
 from ..errors import InputError, ParseError
 from ..foon import Foon
-from ..model import IDENTITIES, FunctionalUnit, ObjectNode
+from ..model import IDENTITIES, RULE_DROPS, FunctionalUnit, ObjectNode, merged_objects
 from .cache import cache_enabled, cache_key, lookup, store
 from .datafolder import foon_files_in
 from .files import STDIN, decode_text, read_binary, read_text, reader_warning, source_name, write_atomic
@@ -142,6 +142,11 @@ def _merge(files: list[Path], parsed: list[ParsedFoon], identity: str | None, wa
     for pf in parsed:
         for w in pf.warnings:
             warn(w)
+    if identity is not None:
+        for native in sorted({pf.native for pf in parsed if pf.native not in (None, identity)}):
+            said = merged_warning(identity, native, (i for pf in parsed if pf.native == native for i in pf.instances()))
+            if said:
+                warn(said)
     goal_files = {}
     for pf in parsed:
         for g in pf.goals:
@@ -157,6 +162,20 @@ def _merge(files: list[Path], parsed: list[ParsedFoon], identity: str | None, wa
     if all(pf.numbered is not None and pf.identity == rule for pf in parsed):
         return Foon.from_numbered([(pf.units, *pf.numbered) for pf in parsed], [str(f) for f in files], **common)
     return Foon.from_units((u for pf in parsed for u in pf.units), [str(f) for f in files], **common)
+
+
+def merged_warning(identity: str, native: str, instances, n: int = 3) -> str | None:
+    """What ``--identity identity`` merged of the objects (label, state lines) of files whose own rule
+    is ``native``, for people, or None when it merged none: how many, the first ``n`` groups, why
+    (:data:`~foon_opt.model.RULE_DROPS`), and the option that keeps them apart."""
+    groups = merged_objects(identity, native, instances)
+    if not groups:
+        return None
+    shown = "; ".join(" and ".join(o.describe() for o in g) + f" become {g[0].with_identity(identity).describe()}"
+                      for g in groups[:n]) + (f"; ... and {len(groups) - n} more" if len(groups) > n else "")
+    return (f"--identity {identity}: {sum(map(len, groups))} objects that the files' own rule ({native}) tells apart "
+            f"are compared as {len(groups)}, since {RULE_DROPS[identity]} ({shown}); a unit that turns one of them "
+            f"into another now reads as a self-loop; --identity {native} keeps them apart")
 
 
 TREE_FORMATS = ("course", "official", "json")

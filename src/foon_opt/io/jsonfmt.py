@@ -351,9 +351,12 @@ def parse_foon_json(text: str, path: str, identity: str | None = None) -> Parsed
             raise ParseError(path, None, str(e)) from None
     if not units:
         raise ParseError(path, None, f"no functional units found; expected {WHAT}")
-    identity = identity or ("course" if dialect == "json" else "official")
+    native = (data.get("identity") if isinstance(data, dict) and data.get("identity") in IDENTITIES
+              else "course" if dialect == "json" else "official")
+    identity = identity or native
     units = [u.with_identity(identity) for u in units]
-    return ParsedFoon(path, dialect, units, header=header, warnings=warnings, identity=identity)
+    return ParsedFoon(path, dialect, units, header=header, warnings=warnings, identity=identity,
+                      native=None if native == identity else native)
 
 
 def read_foon_json(path: str | Path, identity: str | None = None) -> ParsedFoon:

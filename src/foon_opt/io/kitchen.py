@@ -89,6 +89,7 @@ def _plain_objects(text: str, path: str) -> list[ObjectNode]:
             # real labels never hold "  ", "{" or "[": an editor turned the TABs into spaces
             raise ParseError(path, no, f"fields must be separated by TAB, got {line[:60]!r} (spaces where TABs "
                                        "belong?); expected label<TAB>states<TAB>{ingredients}<TAB>[container]")
+        _fields_held(rest, path, no)
         states: list[str] = []
         relations: list[StateLine] = []
         container = None
@@ -123,6 +124,29 @@ def _plain_objects(text: str, path: str) -> list[ObjectNode]:
     if not out:
         raise ParseError(path, None, f"no objects found; expected {OBJECTS}")
     return out
+
+
+def _fields_held(rest: list[str], path: str, no: int) -> None:
+    """The fields after the label are those the layout holds: at most three; the plain states in
+    one of them, before the ``{..}`` and ``[..]`` fields; one ``{..}`` and one ``[..]`` field (a
+    relation ``on [stove]`` may stand in any field). Another field would be read as something it
+    is not (``junk`` a state), so it stops at its line."""
+    what = f"{len(rest) + 1} fields (the fifth: {rest[3][:60]!r})" if len(rest) > 3 else None
+    seen: list[str] = []
+    for f in filter(None, rest if what is None else ()):
+        kind = ("ingredients {..}" if f[0] == "{" else "container [..]" if f[0] == "[" else
+                "states" if any(not re.search(r"[{\[]", st) for st in _split_states(f)) else "")
+        if kind and kind in seen:
+            what = f"a second {kind} field {f[:60]!r}"
+        elif kind == "states" and seen:
+            what = f"states {f[:60]!r} after the {seen[0]} field"
+        if what:
+            break
+        seen += [kind] if kind else []
+    if what:
+        raise ParseError(path, no, f"{what}; this layout is {PLAIN}: at most four fields, the states "
+                                   "comma-separated in the second (sliced, toasted); write the object as O/S "
+                                   "lines for more")
 
 
 def _one_list(before: tuple[str, ...], field: str, path: str, no: int) -> None:

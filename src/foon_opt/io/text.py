@@ -28,6 +28,7 @@ made on first use (:class:`ReadFoon`, :meth:`~foon_opt.foon.Foon.from_ids`).
 """
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
@@ -64,6 +65,13 @@ class ParsedFoon:
     #: object -> its id, in id order), and the ids of each unit's inputs and outputs; set by the
     #: text reader, so that :meth:`~foon_opt.foon.Foon.from_numbered` need not compare objects again.
     numbered: tuple[dict[ObjectNode, int], list[tuple[int, ...]], list[tuple[int, ...]]] | None = None
+    #: The file's own rule (its dialect's, or its ``# Identity:`` line's), which ``identity``
+    #: overrides when the caller asked for another; None: ``identity`` is the file's own.
+    native: str | None = None
+
+    def instances(self) -> Iterable[tuple[str, tuple]]:
+        """(label, state lines) of every object instance read (several may be one object)."""
+        return ((o.label, o.lines) for u in self.units for o in (*u.inputs, *u.outputs))
 
 
 class ReadFoon(ParsedFoon):
@@ -72,9 +80,13 @@ class ReadFoon(ParsedFoon):
     :meth:`~foon_opt.foon.Foon.from_ids` takes as they are."""
 
     def __init__(self, path: str, dialect: str, tables: ReadTables, goals: list[ObjectNode], header: list[str],
-                 warnings: list[str], identity: str):
+                 warnings: list[str], identity: str, native: str | None = None):
         self.path, self.dialect, self.tables, self.goals, self.objects = path, dialect, tables, goals, []
-        self.header, self.warnings, self.identity = header, warnings, identity
+        self.header, self.warnings, self.identity, self.native = header, warnings, identity, native
+
+    def instances(self) -> Iterable[tuple[str, tuple]]:
+        """(label, state lines) of every distinct object instance read (without making the units)."""
+        return ((label, lines) for label, lines, _, _ in self.tables.nodes)
 
     units = cached_property(lambda self: self.tables.units())
     numbered = cached_property(lambda self: self.tables.numbered())
@@ -101,6 +113,7 @@ class _Reader(UnitReader):
         self.no_motion: list[int] = []       # first lines of blocks skipped for lacking an M line
         self.seen_record = self.open_block = self.by_line = False
         self.ident = identity
+        self.header_ident: str | None = None
 
     # -- the text ---------------------------------------------------------------------------------
     def feed(self, text: str) -> None:
@@ -188,8 +201,10 @@ class _Reader(UnitReader):
             if not self.seen_record:
                 self.header.append(line)
                 m = IDENTITY_LINE.match(line)
-                if m and self.identity is None:      # written by foon_opt for objects of the other rule
-                    self.ident = m.group(1)
+                if m:                                # written by foon_opt for objects of the other rule
+                    self.header_ident = m.group(1)
+                    if self.identity is None:
+                        self.ident = m.group(1)
             return
         if line.startswith("//"):
             self.separator(no)
@@ -292,7 +307,9 @@ class _Reader(UnitReader):
             return ParsedFoon(path, self.dialect, [], self.goals, [o.node(self.ident) for o in self.loose],
                               self.header, self.warnings, self.ident)
         self.t.ident = self.ident
-        return ReadFoon(path, self.dialect, self.t, self.goals, self.header, self.warnings, self.ident)
+        native = self.header_ident or DEFAULT_IDENTITY[self.dialect]
+        return ReadFoon(path, self.dialect, self.t, self.goals, self.header, self.warnings, self.ident,
+                        None if native == self.ident else native)
 
 
 def parse_lines(text: str, path: str, dialect: str = "auto", objects_only: bool = False,

@@ -50,6 +50,8 @@ TRUNK_UNITS = 12         # the goal's panel holds at most this many units of its
 ROW_WIDTH = 1500         # pixels per row of panels (a 1600 px screen, with margins)
 SMALL = 1                # a branch of this many units stays in the panel it feeds
 NEAR = 2                 # an input made at most this many levels up the same panel keeps its edge
+#: what a green (start) node of a tree means, and the title of a box of many of them
+KITCHEN = "from the kitchen"
 BOXED = 4                # panels: more kitchen inputs (or outputs for later panels) of one unit go in one box
 LAYOUTS = ("auto", "plain", "panels")
 RANKDIRS = ("TB", "LR", "BT", "RL")

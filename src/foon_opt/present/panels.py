@@ -17,6 +17,7 @@ from .layout import (
     BOXED,
     BOXES,
     HORIZONTAL,
+    KITCHEN,
     NEAR,
     PANEL_UNITS,
     ROW_WIDTH,
@@ -212,9 +213,11 @@ def row_text(n: Node) -> str:
     return "\n".join([" · ".join([visible(n.title)] + n.detail[:1])] + n.detail[1:])
 
 
-def _boxes(panel: Panel) -> None:
-    """A unit with more than :data:`BOXED` kitchen inputs lists them in one green box, and one with
-    more than :data:`BOXED` outputs that no unit of the panel takes lists those in one blue box."""
+def _boxes(panel: Panel, start_title: str = KITCHEN) -> None:
+    """A unit with more than :data:`BOXED` start inputs lists them in one green box titled
+    ``start_title`` (what green means in the drawing: the kitchen in a tree, no drawn unit makes
+    them in a neighbourhood), and one with more than :data:`BOXED` outputs that no unit of the
+    panel takes lists those in one blue box."""
     node = {n.id: n for n in panel.nodes}
     out_deg = Counter(a for a, _, _ in panel.edges)
     in_deg = Counter(b for _, b, _ in panel.edges)
@@ -223,7 +226,7 @@ def _boxes(panel: Panel) -> None:
                and not node[a].alert and out_deg[a] == 1]
         later = [b for a, b, k in panel.edges if a == m and k == "out" and node[b].kind in ("made", "byproduct")
                  and not node[b].alert and not out_deg[b] and in_deg[b] == 1]
-        for ids, box in ((kit, Node(f"kit_{m}", "kitchen", "from the kitchen")),
+        for ids, box in ((kit, Node(f"kit_{m}", "kitchen", start_title)),
                          (later, Node(f"made_{m}", "onward", "made here for later steps"))):
             if len(ids) <= BOXED:
                 continue
@@ -284,10 +287,11 @@ def _top(panel: Panel) -> str:
     return inputs[0] if inputs else first
 
 
-def component_panels(nodes: Sequence[Node], edges, most_named: int = 10) -> list[Panel]:
+def component_panels(nodes: Sequence[Node], edges, most_named: int = 10,
+                     start_title: str = KITCHEN) -> list[Panel]:
     """One panel per connected part of a drawing that is not a tree (a neighbourhood), in the
     order of each part's first node, titled by its FOON unit numbers; many kitchen inputs of one
-    unit are listed in one box, as in a tree's panels.
+    unit are listed in one box, as in a tree's panels, titled ``start_title`` (what green means).
 
     >>> nodes = [Node("m0", "motion", "#3 cut"), Node("a", "start", "a"), Node("m1", "motion", "#9 fry"),
     ...          Node("b", "start", "b")]
@@ -316,7 +320,7 @@ def component_panels(nodes: Sequence[Node], edges, most_named: int = 10) -> list
         shown = ", ".join(numbers[:most_named]) + (f" and {len(numbers) - most_named} more"
                                                    if len(numbers) > most_named else "")
         panels.append(Panel(f"unit{'s' if len(numbers) != 1 else ''} {shown}", [], members, by_part.get(key, [])))
-        _boxes(panels[-1])
+        _boxes(panels[-1], start_title)
     return panels
 
 

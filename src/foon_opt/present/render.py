@@ -42,6 +42,7 @@ from ..wording import counted
 from .dottext import clip, visible
 from .layout import (
     COLOURS,
+    KITCHEN,
     PANEL_UNITS,
     ROW_WIDTH,
     SMALL,
@@ -66,8 +67,8 @@ __all__ = ["COLOURS", "Graph", "GraphvizError", "Node", "RenderOutcome", "availa
            "object_detail", "output_format", "result_graph", "tree_graph", "write_picture"]
 WRAP = 34          # characters per line of the small detail text
 SCREEN = 1600      # px: a plain picture wider than this is drawn as panels (layout "auto")
-ON_HAND = "the goal is on hand in the kitchen: no step to do · green: from the kitchen · double border: goal"
-LEGEND = ("green: from the kitchen · dashed: tool · red: motion (step, success rate) · blue: made · "
+ON_HAND = f"the goal is on hand in the kitchen: no step to do · green: {KITCHEN} · double border: goal"
+LEGEND = (f"green: {KITCHEN} · dashed: tool · red: motion (step, success rate) · blue: made · "
           "pale: by-product · double border: goal")
 PAIRED = "grey dotted: described by the paired input, not needed (course)"
 
@@ -89,6 +90,7 @@ class Graph:
     goal_title: str = ""
     compact: bool = False           # plain layout in the panels' style (boxes, smaller fonts): neighbourhoods
     panel_rankdir: str = ""         # the panels' direction when it is not ``rankdir`` (a neighbourhood's: TB)
+    start_meaning: str = KITCHEN    # what a green (start) node means here; titles a box of many of them
 
     def counts(self) -> dict[str, int]:
         kinds = [n.kind for n in self.nodes]
@@ -135,7 +137,7 @@ class Graph:
             width = drawn_width(plain_dot(self.nodes, self.edges, "", self.rankdir, False, True))
             if width is None or width <= SCREEN:
                 return []
-        found = component_panels(self.nodes, self.edges)
+        found = component_panels(self.nodes, self.edges, start_title=self.start_meaning)
         if len(found) < 2 and self.panel_rankdir in ("", self.rankdir):
             return []                   # one part in the same direction: nothing to gain
         measure_panels(found, self.panel_rankdir or self.rankdir)
@@ -312,10 +314,12 @@ def draw_units(units: Sequence[FunctionalUnit], *, steps: Sequence[int | None], 
 
 def foon_legend(g: Graph, kitchen: bool) -> str:
     """The caption of a drawing of FOON units in no order (a whole FOON, or its part relevant to a
-    goal): motions by FOON unit number; ``kitchen``: the colours say what the kitchen has."""
+    goal): motions by FOON unit number; ``kitchen``: the colours say what the kitchen has. What
+    green means is kept on ``g`` too (``start_meaning``), so that a box of many green inputs is
+    titled by it (without a kitchen, ``made by no drawn unit``: not *from the kitchen*)."""
     made = "blue: made by a drawn unit" + (", not in the kitchen" if kitchen else "")
-    start = "green: in the kitchen" if kitchen else "green: made by no drawn unit"
-    parts = [start, "red: motion (FOON unit number, success rate)", made, "pale: used by no drawn unit",
+    g.start_meaning = "in the kitchen" if kitchen else "made by no drawn unit"
+    parts = ["green: " + g.start_meaning, "red: motion (FOON unit number, success rate)", made, "pale: used by no drawn unit",
              "dashed: tool"]
     if any(n.kind == "absent" for n in g.nodes):
         parts.append("white: neither in the kitchen nor made by a drawn unit")
