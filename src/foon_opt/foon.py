@@ -275,6 +275,27 @@ class Foon:
     def id_of(self, obj: ObjectNode) -> int | None:
         return self.object_id.get(obj)
 
+    def unit_id(self, unit: FunctionalUnit) -> int | None:
+        """The id of this FOON's unit that ``unit`` is, or None: the same motion and the same
+        sets of input and output objects, compared under the FOON's identity (the rule that
+        drops duplicate units, so at most one unit matches).
+
+        >>> from foon_opt.model import ObjectNode as O, FunctionalUnit as U
+        >>> cup, tea = O.make("cup", ["empty"]), O.make("cup", ingredients=["tea"])
+        >>> f = Foon.from_units([U((cup,), "pour", (tea,))])
+        >>> f.unit_id(U((cup, cup), "pour", (tea,))), f.unit_id(U((cup,), "stir", (tea,)))
+        (0, None)
+        """
+        ids, identity = self.object_id, self.identity
+        ins = frozenset(ids.get(o.with_identity(identity), -1) for o in unit.inputs)
+        outs = frozenset(ids.get(o.with_identity(identity), -1) for o in unit.outputs)
+        if -1 in ins or -1 in outs:             # an object the FOON does not hold: no unit of it
+            return None
+        index = self.cached("unit_index", lambda: {
+            (u.motion, frozenset(i), frozenset(o)): k
+            for k, (u, i, o) in enumerate(zip(self.units, self.unit_inputs, self.unit_outputs))})
+        return index.get((unit.motion, ins, outs))
+
     @cached_property
     def leaves(self) -> list[int]:
         """Objects that no unit produces."""

@@ -11,6 +11,7 @@ from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from enum import Enum
 
+from .foon import Foon
 from .io.textlines import no_gc
 from .model import FunctionalUnit, ObjectNode
 from .planning.graphs import find_cycle
@@ -27,6 +28,7 @@ class IssueKind(str, Enum):
     GOAL_NOT_MADE = "goal_not_made"
     NO_OP = "no_op"                         # gives back exactly its inputs
     REPEATED = "repeated"                   # the tree lists the same unit again (it runs twice)
+    NOT_IN_FOON = "not_in_foon"             # a unit the FOON judged against does not have
 
     def __str__(self) -> str:
         return self.value
@@ -187,16 +189,68 @@ def judge_tree(tree: Sequence[int], units: Sequence[FunctionalUnit], needs: Sequ
                  goal, obj, semantics, None if no_op is None else [no_op[u] for u in tree])
 
 
+def _some(objects: Sequence[ObjectNode]) -> str:
+    """The first object described, and how many more (a message names one, not a recipe)."""
+    return objects[0].describe() + (f" and {len(objects) - 1} more" if len(objects) > 1 else "")
+
+
+def _closest(foon: Foon, unit: FunctionalUnit) -> str:
+    """How the FOON unit nearest to ``unit`` differs from it ("" when none shares an object):
+    among the units that make one of its outputs (else take one of its inputs), the fewest
+    objects and motion differing, ties to the lowest id. Only those few units are looked at."""
+    ids, identity = foon.object_id, foon.identity
+    ins = [o.with_identity(identity) for o in unit.inputs]
+    outs = [o.with_identity(identity) for o in unit.outputs]
+    near = sorted({k for o in outs if o in ids for k in foon.producers[ids[o]]}) or \
+        sorted({k for o in ins if o in ids for k in foon.consumers[ids[o]]})
+    if not near:
+        return ""
+
+    def cost(k: int) -> int:
+        u = foon.units[k]
+        return len(set(u.inputs) ^ set(ins)) + len(set(u.outputs) ^ set(outs)) + (u.motion != unit.motion)
+
+    k = min(near, key=cost)             # min keeps the first (lowest id) of equal costs
+    theirs = foon.units[k]
+    said = [f"its motion is {theirs.motion!r}"] if theirs.motion != unit.motion else []
+    for mine, them, verb in ((ins, theirs.inputs, "take"), (outs, theirs.outputs, "make")):
+        have, want = set(mine), set(them)
+        extra = [o for o in dict.fromkeys(them) if o not in have]
+        lacks = [o for o in dict.fromkeys(mine) if o not in want]
+        said += [f"it also {verb}s {_some(extra)}"] if extra else []
+        said += [f"it does not {verb} {_some(lacks)}"] if lacks else []
+    return f"; the closest is FOON unit #{k + 1} ({theirs.motion}): " + "; ".join(said)
+
+
+def foreign_units(units: Sequence[FunctionalUnit], foon: Foon) -> list[Issue]:
+    """A problem for each of ``units`` that is not a unit of ``foon`` (:meth:`Foon.unit_id`),
+    with the closest FOON unit and how it differs: such a tree is no task tree of that FOON.
+
+    >>> from foon_opt.model import ObjectNode as O, FunctionalUnit as U
+    >>> a, b = O.make("a"), O.make("b", ["cut"])
+    >>> [p.message for p in foreign_units([U((a,), "chop", (b,))], Foon.from_units([U((a,), "cut", (b,))]))]
+    ["unit 1 (chop) is not a unit of the FOON (no unit has its motion, inputs and outputs); the closest is \
+FOON unit #1 (cut): its motion is 'cut'"]
+    """
+    unit_id = foon.unit_id
+    return [Issue(IssueKind.NOT_IN_FOON, f"unit {i + 1} ({u.motion}) is not a unit of the FOON (no unit has its "
+                  "motion, inputs and outputs)" + _closest(foon, u), (i,))
+            for i, u in enumerate(units) if unit_id(u) is None]
+
+
 def validate(units: Sequence[FunctionalUnit], kitchen: Iterable[ObjectNode], goal: ObjectNode,
              semantics: Semantics | str = Semantics.STRICT,
-             utensils: frozenset[str] = frozenset()) -> ValidationReport:
+             utensils: frozenset[str] = frozenset(), foon: Foon | None = None) -> ValidationReport:
     """Simulate ``units`` from ``kitchen`` and say whether they make ``goal``.
 
     Returns an execution order (the file's own order when it works), or every reason the
     tree cannot run: an input that is neither in the kitchen nor made by another unit, a
     cycle of units waiting on each other, a unit that waits on its own output, or a goal
     that is never made. A unit's own output never satisfies its own input. Objects are
-    compared under the identity rule of the tree's objects.
+    compared under the identity rule of the tree's objects. With ``foon`` (one that holds
+    units: an empty FOON, none read, checks nothing), a unit that is not one of its units is
+    a problem too (:func:`foreign_units`): the tree is then no task tree of that FOON, and
+    not valid, whether or not it runs.
 
     >>> from foon_opt.model import ObjectNode as O, FunctionalUnit as U
     >>> k, q, g = O.make("k", ["raw"]), O.make("q", ["cut"]), O.make("g", ["done"])
@@ -231,4 +285,10 @@ def validate(units: Sequence[FunctionalUnit], kitchen: Iterable[ObjectNode], goa
         # with every input needed, ids compare as the objects do: the no-op test on ints
         same = [outs[0] in ins and set(ins) == set(outs) if outs else not ins
                 for ins, outs in zip(needs, outputs)] if every else None
-        return judge(units, needs, outputs, initial, g, objects.__getitem__, rules.semantics, same)
+        report = judge(units, needs, outputs, initial, g, objects.__getitem__, rules.semantics, same)
+    foreign = foreign_units(units, foon) if foon is not None and foon.n_units else []
+    if not foreign:
+        return report
+    # the simulation's own problems stay, after the units that make it no tree of this FOON
+    return ValidationReport(report.semantics, False, report.n_units, None, False, report.goal_made,
+                            foreign + report.problems, report.remarks)

@@ -250,21 +250,25 @@ class Workspace:
         """Can ``tree`` (a result, units, or a tree file) run from the kitchen and make ``goal``?
 
         For a tree file ``goal`` may be left out when the file marks one goal (an official tree
-        file does), and a label prefers the object the file marks, as ``foon-opt validate`` reads it."""
+        file does), and a label prefers the object the file marks, as ``foon-opt validate`` reads it.
+        A unit that is not one of this FOON's units (a hand-built one, say) makes the tree invalid,
+        with a problem of kind ``not_in_foon`` naming it."""
         if isinstance(tree, (str, Path)):
             from .io.foonfile import read_parsed
             parsed = read_parsed(tree)
             # a label or no goal: as ``foon-opt validate`` reads the file (its goal mark first)
             target = self.tree_goal(parsed, goal, ask="give the goal the tree should make (goal=LABEL)") \
                 if goal is None or isinstance(goal, str) else self.goal(goal)
-            return validate(parsed.units, self.kitchen, target, semantics or self.semantics, self.utensils)
+            return validate(parsed.units, self.kitchen, target, semantics or self.semantics, self.utensils,
+                            self.foon)
         if isinstance(tree, Result):
             units, goal = tree.units, tree.goal if goal is None else goal
         else:
             units = sequence_of(tree, FunctionalUnit, "tree", "a Result, a tree file's path or functional units")
         if goal is None:
             raise InputError("give the goal the tree should make")
-        return validate(units, self.kitchen, self.goal(goal), semantics or self.semantics, self.utensils)
+        return validate(units, self.kitchen, self.goal(goal), semantics or self.semantics, self.utensils,
+                        self.foon)
 
     def tree_goal(self, tree, goal: str | None = None, states: Sequence[str] | None = None,
                   container: str | None = None, ask: str = "give --goal LABEL") -> ObjectNode:

@@ -47,7 +47,7 @@ class Row:
 
 
 def _score(ctx: Context, goal: ObjectNode, units: list[FunctionalUnit]) -> tuple:
-    reps = {s: validate(units, ctx.kitchen, goal, s, ctx.utensils) for s in Semantics}
+    reps = {s: validate(units, ctx.kitchen, goal, s, ctx.utensils, ctx.foon) for s in Semantics}
     rel = math.prod(ctx.profile.rate(u) for u in units) if units else 1.0
     main = reps[ctx.semantics]
     why = "" if main.valid else main.reason

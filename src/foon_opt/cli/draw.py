@@ -185,7 +185,7 @@ def _render_tree(args, console: Console) -> int:
     goal = tree_goal(args, ws, tree) if args.goal or len(set(tree.goals)) == 1 else None
     note, rep = "", None
     if goal is not None:
-        rep = validate(units, ws.kitchen, goal, args.semantics, ws.utensils)
+        rep = validate(units, ws.kitchen, goal, args.semantics, ws.utensils, ws.foon)
         if rep.valid:
             units = [units[i] for i in rep.order]
             rep = None

@@ -76,7 +76,7 @@ def cmd_validate(args, console: Console) -> int:
                      "tree's own data")
     units = tree.units
     goal = tree_goal(args, ws, tree)
-    reports = {s: validate(units, ws.kitchen, goal, s, ws.utensils) for s in Semantics}
+    reports = {s: validate(units, ws.kitchen, goal, s, ws.utensils, ws.foon) for s in Semantics}
     main = reports[Semantics.parse(args.semantics)]
     if args.json:
         dump({"tree": args.tree, "goal": goal.to_dict(), "semantics": main.semantics.value,

@@ -37,6 +37,7 @@ from ..model import (
 )
 from .files import Unwritable, parse_json, read_text, source_name, write_atomic
 from .text import IdTable, ParsedFoon
+from .textwrite import EMPTY_TREE
 
 LAYOUTS = ("foon_api", "list")
 WHAT = ('FOON JSON: a list of units {"input_nodes", "motion_node", "output_nodes"} or '
@@ -346,7 +347,8 @@ def parse_foon_json(text: str, path: str, identity: str | None = None) -> Parsed
             units.append(_unit(raw, i, name, warnings, path))
         except ShapeError as e:
             raise ParseError(path, None, str(e)) from None
-    if not units:
+    # no units is a mistake, unless the file says it is an empty tree (as the writer marks one)
+    if not units and not (isinstance(data, dict) and data.get("tree") == EMPTY_TREE):
         raise ParseError(path, None, f"no functional units found; expected {WHAT}")
     identity = identity or ("course" if dialect == "json" else "official")
     units = [u.with_identity(identity) for u in units]
@@ -432,6 +434,8 @@ def format_foon_api_json(units: Iterable[FunctionalUnit], source: Sequence[str] 
     rule = next((o.identity for u in units for o in (*u.inputs, *u.outputs)), "official")
     if rule != "official":          # read back under the same rule (FOON_view ignores the key)
         doc["identity"] = rule
+    if not out:                     # read back as the empty tree it is, not as a file of no units
+        doc["tree"] = EMPTY_TREE
     return _dumps(doc)
 
 

@@ -39,7 +39,7 @@ from .files import read_text, source_name
 from .textlines import Block, dialect_of, no_gc, split_record, state_line
 from .texttables import ReadTables
 from .textunits import UnitReader
-from .textwrite import DEFAULT_IDENTITY, IDENTITY_LINE, IdTable, format_course, format_official
+from .textwrite import DEFAULT_IDENTITY, EMPTY_TREE_LINE, IDENTITY_LINE, IdTable, format_course, format_official
 
 __all__ = ["DEFAULT_IDENTITY", "DIALECTS", "IdTable", "ParsedFoon", "ReadFoon", "format_course", "format_official",
            "parse_lines", "read_foon_text", "read_objects_text"]
@@ -285,7 +285,8 @@ class _Reader(UnitReader):
                 raise ParseError(path, self.no_motion[0], "no functional units found: the block starting here has "
                                                           "no M line (motion); expected O/S lines, an M line and // "
                                                           "for each unit")
-            if not self.t.motions:
+            # a file of no units is a mistake, unless it says it is an empty tree (as we write one)
+            if not self.t.motions and EMPTY_TREE_LINE not in self.header:
                 raise ParseError(path, None, "no functional units found; expected O/S lines, an M line and // "
                                              "for each unit")
         if self.objects_only:

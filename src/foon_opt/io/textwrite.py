@@ -14,6 +14,11 @@ from .writable import TextChecker, check_header
 DEFAULT_IDENTITY = {"course": "course", "official": "official", "fig3": "official"}
 #: ``# Identity:<TAB>rule``: written when the objects compare under another rule than the dialect's.
 IDENTITY_LINE = re.compile(r"^# Identity:\t(course|official)\s*$")
+#: What a tree file of no units says it is (the goal is at hand): without it such a file would
+#: read as one that holds no units by mistake. The text formats write it as :data:`EMPTY_TREE_LINE`,
+#: the JSON layout as its ``"tree"`` field; a reader takes a file of no units only with it.
+EMPTY_TREE = "empty: no unit is needed, the goal is at hand"
+EMPTY_TREE_LINE = f"# Tree:\t{EMPTY_TREE}"
 
 
 def _state_text(line: StateLine) -> str:
@@ -27,12 +32,14 @@ def _state_text(line: StateLine) -> str:
 def _header(units: list[FunctionalUnit], header: list[str] | None, dialect: str) -> list[str]:
     """``header``, plus ``# Identity:<TAB>rule`` when the objects compare under another rule
     than the dialect's own, so that reading the file back gives the same objects (the course
-    and official programs skip ``#`` lines)."""
-    lines = [l for l in (header or []) if not IDENTITY_LINE.match(l)]
+    and official programs skip ``#`` lines), and :data:`EMPTY_TREE_LINE` when there are no units."""
+    lines = [l for l in (header or []) if not IDENTITY_LINE.match(l) and l != EMPTY_TREE_LINE]
     check_header(lines, dialect)
     rule = next((o.identity for u in units for o in (*u.inputs, *u.outputs)), None)
     if rule is not None and rule != DEFAULT_IDENTITY[dialect]:
         lines.append(f"# Identity:\t{rule}")
+    if not units:                   # so that the file reads back as the empty tree it is
+        lines.append(EMPTY_TREE_LINE)
     return lines
 
 

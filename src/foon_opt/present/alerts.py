@@ -1,7 +1,7 @@
 """A tree that cannot run, drawn so: the validator's problems marked on the picture's nodes.
 
-Units in a cycle, waiting on their own output or missing an input turn dark red with the
-validator's reason in their box; a missing input becomes a red dashed node. The problems are
+Units in a cycle, waiting on their own output, missing an input or not of the FOON turn dark
+red with the validator's reason in their box; a missing input becomes a red dashed node. The problems are
 the validator's own (:class:`~foon_opt.validate.ValidationReport`): nothing is judged here.
 """
 from __future__ import annotations
@@ -30,6 +30,9 @@ def mark_problems(g, report) -> str:
             ring = " -> ".join(str(i + 1) for i in units + units[:1])
             for i in units:
                 add(motions[i], f"cycle: steps {ring}")
+        elif kind == "not_in_foon":
+            for i in units:
+                add(motions[i], "not a unit of the FOON")
         elif kind in ("needs_own_output", "missing"):
             for i in units:
                 for obj in p.objects:
