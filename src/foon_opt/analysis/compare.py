@@ -73,7 +73,7 @@ def why_not(reports, semantics: Semantics, message: str = "") -> str:
 
 
 def _score(ctx: Context, goal: ObjectNode, units: list[FunctionalUnit]) -> tuple:
-    reps = {s: validate(units, ctx.kitchen, goal, s, ctx.utensils) for s in Semantics}
+    reps = {s: validate(units, ctx.kitchen, goal, s, ctx.utensils, ctx.foon) for s in Semantics}
     rel = math.prod(ctx.profile.rate(u) for u in units) if units else 1.0
     return reps[Semantics.COURSE].valid, reps[Semantics.STRICT].valid, rel, why_not(reps, ctx.semantics)
 
