@@ -59,7 +59,7 @@ def test_run_demo_compares_every_method(tmp_path):
 
 def test_cli_demo_prints_the_table_and_draws(capsys, tmp_path):
     rc, out, err = run(capsys, "demo", "--out", tmp_path)
-    assert rc == 0
+    assert rc == (0 if graphviz_ready() else 4)
     assert out.count("method           units reliability  strict course status") == 2
     for method in RETRIEVERS:
         assert f"\n  {method} " in out
@@ -79,8 +79,19 @@ def test_cli_demo_without_dot_says_so_and_writes_dot(capsys, tmp_path, monkeypat
     pytest.importorskip("graphviz")
     monkeypatch.setenv("PATH", str(tmp_path / "nothing-here"))
     rc, out, err = run(capsys, "demo", "--out", tmp_path / "d", "--picture", "png")
-    assert rc == 0 and out.count("'dot' program was not found") == 2
+    # the whole tour is printed; exit 4 as for render (README: 4 Graphviz is missing)
+    assert rc == 4 and out.count("'dot' program was not found") == 2 and "next: foon-opt retrieve" in out
     assert sorted(p.name for p in (tmp_path / "d").iterdir()) == ["sweetened-tea.dot", "whipped-cream.dot"]
+    for quiet in ([], ["-q"]):                 # the error is said on stderr, under -q too
+        rc, out, err = run(capsys, "demo", "--out", tmp_path / "d", "--picture", "png", "--json", *quiet)
+        assert rc == 4 and json.loads(out)["dishes"][0]["picture_complete"] is False
+        assert err.startswith("error: Graphviz's 'dot' program was not found") and "1 more picture" in err
+
+
+def test_cli_demo_with_dot_pictures_needs_no_graphviz(capsys, tmp_path, monkeypatch):
+    monkeypatch.setenv("PATH", str(tmp_path / "nothing-here"))
+    rc, out, err = run(capsys, "demo", "--out", tmp_path / "d", "--picture", "dot", "-q")
+    assert rc == 0 and err == ""
 
 
 def test_cli_demo_default_folder_is_the_same_temporary_one(capsys, monkeypatch, tmp_path):

@@ -315,11 +315,22 @@ def test_cli_render_tree_file_and_around(capsys, tmp_path):
     assert f'fillcolor="{COLOURS["centre"][0]}"' in (tmp_path / "bowl.dot").read_text()
 
 
-def test_cli_render_without_dot_exit_4(capsys, tmp_path, monkeypatch):
+@pytest.mark.parametrize("quiet", [[], ["-q"]])
+def test_cli_render_without_dot_exit_4(capsys, tmp_path, monkeypatch, quiet):
+    """The error that makes the command fail is said under -q too (-q silences notes, not errors)."""
     pytest.importorskip("graphviz")
     monkeypatch.setenv("PATH", str(tmp_path / "nothing-here"))
-    rc, out, err = run(capsys, "render", "--goal", "tea cup", "-o", tmp_path / "tea.svg")
-    assert rc == 4 and "warning:" in err and "'dot'" in err and (tmp_path / "tea.dot").is_file()
+    rc, out, err = run(capsys, "render", "--goal", "tea cup", "-o", tmp_path / "tea.svg", *quiet)
+    assert rc == 4 and "'dot'" in err and (tmp_path / "tea.dot").is_file()
+    assert err.startswith("error: Graphviz's 'dot' program was not found") and "Install Graphviz" in err
+    assert ("\nwrote " in err) != bool(quiet)          # the note on what was written is a note
+
+
+def test_cli_render_all_goals_without_dot_says_so_under_quiet(capsys, tmp_path, monkeypatch):
+    pytest.importorskip("graphviz")
+    monkeypatch.setenv("PATH", str(tmp_path / "nothing-here"))
+    rc, out, err = run(capsys, "render", "--all-goals", "-o", f"{tmp_path / 'pics'}/", "-q")
+    assert rc == 4 and err.startswith("error: Graphviz's 'dot' program was not found") and err.count("\n") == 1
 
 
 @pytest.mark.parametrize("argv, needle", [

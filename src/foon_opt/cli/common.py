@@ -61,6 +61,11 @@ class Console:
         if not self.quiet:
             print(message, file=sys.stderr)
 
+    def error(self, message: str) -> None:
+        """What makes the command fail (its exit status not 0) while it still finishes: printed
+        even under ``quiet``, which silences notes and progress, not errors."""
+        print(f"error: {message}", file=sys.stderr)
+
     def quirk(self, message: str) -> None:
         """A reader's warning: collected, and printed by :meth:`flush` grouped by file and kind."""
         m = self._LINE.match(message)

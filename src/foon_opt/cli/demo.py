@@ -7,10 +7,13 @@ import tempfile
 from pathlib import Path
 
 from ..errors import OutputError
-from .common import EXIT_OK, Console, dump
+from ..wording import counted
+from .common import EXIT_NO_GRAPHVIZ, EXIT_OK, Console, dump
 
 EXAMPLE = ("example: foon-opt demo            (pictures in foon-opt-demo-USER in the temporary folder)\n"
-           "         foon-opt demo --out demo/ --picture png")
+           "         foon-opt demo --out demo/ --picture png\n"
+           "Exit 4 when Graphviz is missing: the tour is printed all the same and each picture's DOT text\n"
+           "written instead (--picture dot needs no Graphviz).")
 
 
 def add_parsers(sub, fmt) -> None:
@@ -31,9 +34,10 @@ def cmd_demo(args, console: Console) -> int:
     if not args.out and hasattr(os, "getuid") and out.stat().st_uid != os.getuid():
         raise OutputError(f"{out} belongs to another user; give the pictures a folder: --out DIR")
     report = run_demo(out, args.picture)
+    code = _pictures_exit(report, console)
     if args.json:
         dump(report.to_dict())
-        return EXIT_OK
+        return code
     yes = {True: "yes", False: "no"}
     print(f"foon-opt demo: the embedded models/ FOON ({report.foon_units} units), a kitchen of "
           f"{report.kitchen_objects} objects, {report.semantics} semantics")
@@ -55,7 +59,19 @@ def cmd_demo(args, console: Console) -> int:
         pic = dish.picture
         print(f"  picture: {pic.path}" if pic.complete else f"  picture: {pic.message}")
     print("\nnext: foon-opt retrieve --goal 'whipped cream' --method ilp --objective reliability --steps")
-    return EXIT_OK
+    return code
+
+
+def _pictures_exit(report, console: Console) -> int:
+    """Exit 4, as for ``render``, when a picture was asked for and only its DOT text could be
+    written; the tables and recipes are printed all the same. The error is said on stderr even
+    under -q (stdout's ``picture:`` lines say it too, but a script may read only the status)."""
+    missed = [d.picture for d in report.dishes if d.picture is not None and not d.picture.complete]
+    if not missed:
+        return EXIT_OK
+    more = f" (and the same for {counted(len(missed) - 1, 'more picture')})" if len(missed) > 1 else ""
+    console.error(missed[0].message + more)
+    return EXIT_NO_GRAPHVIZ
 
 
 def default_folder() -> Path:

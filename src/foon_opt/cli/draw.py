@@ -99,8 +99,8 @@ def _picture(graph, path, console: Console) -> tuple[int, dict]:
         return EXIT_OK, {}
     outcome = write_picture(dot, path)
     c = graph.counts()
-    if outcome.message:
-        console.note(f"warning: {outcome.message}")
+    if not outcome.complete:                  # exit 4: said even under -q
+        console.error(outcome.message)
     tools = f", {counted(c['tools'], 'tool use')}" if c["tools"] else ""
     console.note(f"wrote {outcome.path} ({counted(c['motions'], 'motion')}, {counted(c['objects'], 'object')}{tools})")
     report = {"written": str(outcome.path), "format": outcome.format, "complete": outcome.complete,
@@ -165,7 +165,7 @@ def _render_all(args, console: Console) -> int:
         if res.status.has_tree:
             outcome = write_picture(_result_graph(res, ws.context(), args).to_dot(measure=True), out / name)
             if not outcome.complete:
-                console.note(f"warning: {outcome.message}")
+                console.error(outcome.message)
                 return EXIT_NO_GRAPHVIZ
     console.note(f"wrote {counted(sum(s.has_tree for s in statuses), 'picture')} to {out}")
     return worst_exit(statuses)
