@@ -21,6 +21,24 @@ def test_explain_buys_the_missing_macaroni(capsys):
     assert d["status"] == "optimal" and [p["label"] for p in d["purchases"]] == ["macaroni"]
 
 
+def test_explain_prices_file_speaks_of_prices_and_warns_of_unknown_objects(capsys, tmp_path):
+    bad = tmp_path / "nope.txt"
+    bad.write_text("caviar 1\n")                       # a space, not a TAB
+    rc, out, err = run(capsys, "explain", "--data", "models", "--goal", "macaroni", "--kitchen", BARE, "--prices", bad)
+    assert rc == 2 and out == "" and err == f"error: {bad}:1: expected 'object<TAB>price', got 'caviar 1'\n"
+    prices = tmp_path / "prices.txt"
+    prices.write_text("caviar\t1\nmacaron\t5\nmacaroni\t3\n")
+    rc, out, err = run(capsys, "explain", "--data", "models", "--goal", "macaroni", "--kitchen", BARE, "--prices",
+                       prices, "--json")
+    assert rc == 0 and json.loads(out)["total_cost"] == 3    # macaroni's own line is read
+    assert f"warning: {prices}: object 'caviar' is not an object of this FOON; its line applies to nothing" in err
+    assert f"warning: {prices}: object 'macaron' is not an object of this FOON (closest: 'macaroni')" in err
+    assert "macaroni'" not in err.replace("(closest: 'macaroni')", "")
+    rc, out, err = run(capsys, "explain", "--data", "models", "--goal", "macaroni", "--kitchen", BARE, "--prices",
+                       prices, "-q")
+    assert rc == 0 and err == ""                             # a warning, which -q silences
+
+
 def test_explain_on_a_reachable_goal_buys_nothing(capsys):
     rc, out, _ = run(capsys, "explain", "--goal", "tea cup")
     assert rc == 0 and "nothing to buy" in out

@@ -7,7 +7,7 @@ from pathlib import Path
 
 from ..errors import InputError
 from ..wording import counted
-from .asked import asks_variants, chosen_variants
+from .asked import asks_variants, chosen_variants, prices
 from .common import EXIT_NO_TREE, FIX_GOALS, Console, add_data, add_limits, add_variants, chosen_goals, dump
 from .common import exit_code, load
 
@@ -189,15 +189,13 @@ def print_human_front(args, ctx, gid: int) -> int:
 
 def cmd_explain(args, console: Console) -> int:
     from ..analysis import shopping_list
-    from ..io.profile import read_costs
     from ..present.report import blocker_lines, result_text
     from .common import limits
 
     ws = load(args, console)
     (gid,) = chosen_goals(args, ws)
     goal = ws.foon.objects[gid]
-    prices = read_costs(args.prices) if args.prices else None
-    shop = shopping_list(ws.context(), gid, prices, buyable=args.buyable, limits=limits(args))
+    shop = shopping_list(ws.context(), gid, prices(args, ws.foon), buyable=args.buyable, limits=limits(args))
     sub = None
     if args.substitutes:
         from ..analysis.substitutes import read_substitutes, retrieve_with_substitutes

@@ -37,9 +37,34 @@ def human_costs(args, ctx):
 
     table = HumanCosts.read(data_file(args, args.human_costs))
     for motion, close in table.unknown_motions(u.motion_name for u in ctx.foon.units):
-        reader_warning(f"{table.source}: motion {motion!r} is not a motion of this FOON"
-                       + (f" (closest: {', '.join(map(repr, close))})" if close else "") + "; its line applies to nothing")
+        reader_warning(unused_line(table.source, "motion", motion, close))
     return table
+
+
+def prices(args, foon) -> dict[str, float] | None:
+    """``--prices FILE`` (object<TAB>price lines), read; an object the FOON lacks gets a warning
+    as a human-cost table's unknown motion does (its price would apply to nothing)."""
+    from ..goals import close_labels
+    from ..io.files import reader_warning, source_name
+    from ..io.profile import read_costs
+
+    if not args.prices:
+        return None
+    table = read_costs(args.prices, "object", "price")
+    known = set(foon.by_label) | {o.describe() for o in foon.objects}
+    for name in sorted(set(table) - known - {"*"}):
+        reader_warning(unused_line(source_name(args.prices), "object", name, close_labels(foon, name, 3)))
+    return table
+
+
+def unused_line(source: str, kind: str, name: str, close: list[str]) -> str:
+    """The warning for a table line naming a ``kind`` (motion, object) the FOON lacks.
+
+    >>> unused_line("p.txt", "object", "caviar", [])
+    "p.txt: object 'caviar' is not an object of this FOON; its line applies to nothing"
+    """
+    return (f"{source}: {kind} {name!r} is not a{'n' if kind[0] in 'aeiou' else ''} {kind} of this FOON"
+            + (f" (closest: {', '.join(map(repr, close))})" if close else "") + "; its line applies to nothing")
 
 
 def step_rates(res, ctx) -> tuple[list[float], list[str] | None]:

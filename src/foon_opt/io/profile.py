@@ -127,28 +127,35 @@ def nonnegative(text: str, path: str, no: int, what: str = "cost") -> float:
     return value
 
 
-def read_costs(path: str | Path) -> dict[str, float]:
+def read_costs(path: str | Path, key: str = "motion", value: str = "cost") -> dict[str, float]:
     """Read a cost table: ``name<TAB>cost`` lines, ``*<TAB>cost`` as the default.
 
-    A cost is >= 0: a motion's cost, or an object's price for ``explain --prices``. A name
-    given two different costs is a ParseError naming both lines.
+    A cost is >= 0: a motion's cost, or an object's price for ``explain --prices``
+    (``key="object", value="price"``: the words the messages use). A name given two different
+    costs is a ParseError naming both lines.
 
     >>> import pathlib, tempfile
     >>> f = pathlib.Path(tempfile.mkdtemp()) / "costs.txt"
     >>> _ = f.write_text("slice\\t2\\n*\\t1\\n")
     >>> read_costs(f)
     {'slice': 2.0, '*': 1.0}
+    >>> _ = f.write_text("milk 2\\n")
+    >>> read_costs(f, "object", "price")
+    Traceback (most recent call last):
+    ...
+    foon_opt.errors.ParseError: ...costs.txt:1: expected 'object<TAB>price', got 'milk 2'
     """
     p = source_name(path)
+    shape = f"'{key}<TAB>{value}'"
     out: dict[str, tuple[float, int]] = {}
-    for no, fields, line in table_rows(path, "a cost table: 'motion<TAB>cost' lines"):
+    for no, fields, line in table_rows(path, f"a {value} table: {shape} lines"):
         if len(fields) != 2:
-            raise ParseError(p, no, f"expected 'motion<TAB>cost', got {line[:50]!r}")
-        motion = fields[0].lower().rstrip("*").strip() or "*"
-        _once(out, motion, nonnegative(fields[1], p, no), p, no,
-              "the default cost ('*')" if motion == "*" else repr(motion), "costs")
+            raise ParseError(p, no, f"expected {shape}, got {line[:50]!r}")
+        name = fields[0].lower().rstrip("*").strip() or "*"
+        _once(out, name, nonnegative(fields[1], p, no, value), p, no,
+              f"the default {value} ('*')" if name == "*" else repr(name), f"{value}s")
     if not out:
-        raise ParseError(p, None, "no costs found; expected 'motion<TAB>cost' lines")
+        raise ParseError(p, None, f"no {value}s found; expected {shape} lines")
     return {m: c for m, (c, _) in out.items()}
 
 HUMAN_WHAT = "a human-cost table: 'motion<TAB>cost' or 'motion<TAB>cost<TAB>rate' lines, '*' for the default"
