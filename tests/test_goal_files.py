@@ -253,3 +253,20 @@ def test_states_one_object_has_on_top_of_another_are_no_state_hint(capsys):
     # foon-111: an empty bag's states are within an opened one's
     rc, _, err = run(capsys, "-q", "retrieve", "--data", need_shared("foon", "foon-111"), "--goal", "bag")
     assert rc == 2 and "add --state" not in err and "states one has on top of another's and their ingredients" in err
+
+
+def test_an_unknown_goal_with_no_close_label_says_what_to_do(capsys):
+    """No close label: the goals file's labels are named (the file as given, else the data's), or
+    without any goals what a label is and how to name the dishes."""
+    goals = default_paths()["goals"]
+    rc, out, err = run(capsys, "retrieve", "--data", "models", "--goals", goals, "--goal", "zzqx")
+    assert rc == 2 and out == "" and err == (
+        f"error: goal 'zzqx' is not an object of this FOON. No label is close to it; the labels of the goals file "
+        f"{goals}: 'tea cup', 'macaroni', 'whipped cream', 'salad', 'scrambled egg'\n")
+    rc, _, err = run(capsys, "retrieve", "--goal", "zzqx")
+    assert rc == 2 and "the labels of the data's goals file: 'tea cup'," in err
+    rc, _, err = run(capsys, "retrieve", "--foon", default_paths()["foon"], "--kitchen", default_paths()["kitchen"],
+                     "--goal", "zzqx")
+    assert rc == 2 and "No label is close to it: check the spelling" in err and "--goals FILE" in err
+    rc, _, err = run(capsys, "retrieve", "--goal", "macaron")       # a close label is hint enough
+    assert rc == 2 and "closest labels: 'macaroni'" in err and "No label is close" not in err

@@ -78,7 +78,8 @@ def resolve_goal(foon: Foon, label: str, goals: list[ObjectNode] | None = None,
             return goal
     ids = foon.by_label.get(label)
     if not ids:
-        raise UnknownGoalError(label, foon.by_label)
+        raise UnknownGoalError(label, foon.by_label, "" if close_labels(foon, label) else
+                               no_close_hint(foon, goals, source))
     hits = narrow([foon.objects[i] for i in ids], states, container)
     if not hits:
         raise UnknownGoalError(label, [], "No object with that label has those states/container",
@@ -187,6 +188,24 @@ def goal_from_file(goals: list[ObjectNode], label: str, states: list[str] | None
 def labelled(foon: Foon, label: str) -> list[str]:
     """The objects of ``foon`` with this label, described and sorted (what an unknown goal lists)."""
     return sorted(foon.objects[i].describe() for i in foon.by_label.get(label, ()))
+
+
+def no_close_hint(foon: Foon, goals: list[ObjectNode] | None, source: str | None) -> str:
+    """What to do about a goal label no label of ``foon`` is close to: pick one of the goals
+    file's labels (else of the goals the FOON's files mark), or find the labels in the FOON.
+
+    >>> from foon_opt.retrieval.examples import tiny_context
+    >>> foon = tiny_context()[0].foon
+    >>> no_close_hint(foon, [ObjectNode.make("egg", ["scrambled"])], None)
+    "No label is close to it; the label of the data's goals file: 'egg'"
+    """
+    named = list(dict.fromkeys(g.label for g in goals or foon.goal_files))
+    if named:
+        where = source or ("the data's goals file" if goals else "the goals the FOON's files mark")
+        shown = ", ".join(map(repr, named[:10])) + (f" and {len(named) - 10} more" if len(named) > 10 else "")
+        return f"No label is close to it; the {'label' if len(named) == 1 else 'labels'} of {where}: {shown}"
+    return ("No label is close to it: check the spelling (a label is an object's name as the FOON file "
+            "writes it), or give --goals FILE (a goal_nodes.json) to name the dishes")
 
 
 def close_labels(foon: Foon, label: str, n: int = 5) -> list[str]:
