@@ -83,6 +83,22 @@ def test_most_reliable_without_a_profile_says_how_to_break_the_tie(capsys, tmp_p
     assert rc == 0 and "no rates to compare" in err and "breaks the tie" not in err
 
 
+def test_compare_without_a_profile_names_the_rows_with_no_rates_to_compare(capsys, tmp_path):
+    """compare says what retrieve --method h1 says, for its h1 and ilp:reliability rows."""
+    d = data(tmp_path, [item("onion", "whole")], profile=None)
+    args = ["compare", "--data", d, "--goal", "onion", "--state", "fried"]
+    rc, out, err = run(capsys, *args)
+    assert rc == 0 and "note: every success rate is 1 (no profile), so the h1 and ilp:reliability rows have no " \
+        "rates to compare\n" in err and "breaks the tie" not in err
+    rc, out, err = run(capsys, *args, "--method", "h1", "--method", "h2")
+    assert rc == 0 and "so the h1 row has no rates to compare" in err
+    rc, out, err = run(capsys, *args, "--method", "h2", "--method", "ilp:units")
+    assert rc == 0 and "no rates to compare" not in err
+    (d / "motion.txt").write_text("chop\t0.9\nfry\t0.8\n")
+    rc, out, err = run(capsys, *args)
+    assert rc == 0 and "no rates to compare" not in err
+
+
 def test_course_2021_10_motion_file_rates_every_motion(course10):
     foon, _, _, profile, _ = course10
     assert len(foon.motions) == 129 and profile.missing(foon.motions) == []

@@ -9,7 +9,7 @@ from ..errors import InputError
 from ..wording import counted
 from .asked import asks_variants, chosen_variants, prices
 from .common import EXIT_NO_TREE, FIX_GOALS, Console, add_data, add_limits, add_variants, chosen_goals, dump
-from .common import exit_code, load
+from .common import exit_code, load, warn_uniform
 
 EXAMPLES = {
     "compare": "example: foon-opt compare --data ../shared/foon/course-2021-10 "
@@ -83,6 +83,7 @@ def cmd_compare(args, console: Console) -> int:
         if not chosen:
             raise InputError("compare needs --goal LABEL, --goals FILE or a FOON that marks its goals")
     methods = tuple(args.method or DEFAULT_METHODS)
+    warn_uniform(args, ws, console, methods)
     trees = _tree_columns(args, chosen, ws.all_goals(), methods, console)
     rows = compare(ws.context(), chosen, methods, trees, args.time_limit)
     code = _emit_rows(args, rows, lambda: format_csv(rows), lambda: format_table(rows))
@@ -137,8 +138,9 @@ def cmd_compare_meal(args, console: Console) -> int:
     if args.tree or args.trees:
         raise InputError("--tree/--trees score files for single goals; they do not combine with a meal")
     ws = load(args, console)
-    rows = compare_meal(ws.context(), meal_goals(args, ws), tuple(args.method or DEFAULT_MEAL_METHODS),
-                        args.time_limit)
+    methods = tuple(args.method or DEFAULT_MEAL_METHODS)
+    warn_uniform(args, ws, console, methods)
+    rows = compare_meal(ws.context(), meal_goals(args, ws), methods, args.time_limit)
     return _emit_rows(args, rows, lambda: format_csv(rows, MEAL_COLUMNS), lambda: format_meal(rows))
 
 
@@ -149,7 +151,9 @@ def cmd_compare_variants(args, console: Console) -> int:
     if args.tree or args.trees:
         raise InputError("--tree/--trees score files for plain goals; they do not combine with a pattern")
     ws = load(args, console)
-    tables = [compare_variants(ws.context(), what, avoid, tuple(args.method or DEFAULT_METHODS), args.time_limit)
+    methods = tuple(args.method or DEFAULT_METHODS)
+    warn_uniform(args, ws, console, methods)
+    tables = [compare_variants(ws.context(), what, avoid, methods, args.time_limit)
               for what, avoid in chosen_variants(args, ws)]
     rows = [r for t in tables for r in t]
     return _emit_rows(args, rows, lambda: format_csv(rows, VARIANT_COLUMNS),

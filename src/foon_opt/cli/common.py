@@ -358,11 +358,23 @@ def method_options(args) -> dict:
     return {}
 
 
-def warn_uniform(args, ws, console: Console) -> None:
-    """Say so when a method compares success rates and there are none."""
-    wants_rates = args.method == "h1" or (args.method == "ilp" and "reliability" in args.objective)
-    if wants_rates and ws.profile.uniform:
-        pure = args.method == "ilp" and args.objective == "reliability"
-        console.note("note: every success rate is 1 (no profile), so this method has no rates to compare"
-                     + ("; every tree is equally reliable, so the one returned need not be small: "
-                        "--objective reliability-units breaks the tie by the fewest units" if pure else ""))
+def warn_uniform(args, ws, console: Console, rows: tuple[str, ...] | None = None) -> None:
+    """Say so when a method compares success rates and there are none. ``rows``: compare's
+    methods (``ilp:OBJECTIVE`` for the ILP), each row that compares rates named; else the one
+    of ``--method`` and ``--objective``."""
+    if not ws.profile.uniform:
+        return
+    asked = [(args.method, args.objective)] if rows is None else [
+        (m.partition(":")[0], m.partition(":")[2] or "units") for m in rows]
+    rated = [(m, o) for m, o in asked if m == "h1" or (m == "ilp" and "reliability" in o)]
+    if not rated:
+        return
+    if rows is not None:
+        names = [m if m == "h1" else f"ilp:{o}" for m, o in rated]
+        what = f"the {' and '.join(dict.fromkeys(names))} {'row has' if len(set(names)) == 1 else 'rows have'}"
+    else:
+        what = "this method has"
+    pure = rows is None and rated == [("ilp", "reliability")]
+    console.note(f"note: every success rate is 1 (no profile), so {what} no rates to compare"
+                 + ("; every tree is equally reliable, so the one returned need not be small: "
+                    "--objective reliability-units breaks the tie by the fewest units" if pure else ""))
