@@ -576,6 +576,13 @@ def test_kitchen_official_without_a_foon_is_an_error(capsys, tmp_path):
     assert rc == 0 and "CAN RUN" in out and "note: kitchen: the official default rule (" in err, err
 
 
+def test_official_kitchen_note_counts_in_the_right_number(capsys, tmp_path):
+    foon = tmp_path / "one.txt"
+    foon.write_text("//\nO\tegg\nS\twhole\nM\tcrack\nO\tegg\nS\tcracked\n//\n")
+    rc, out, err = run(capsys, "retrieve", "--foon", foon, "--kitchen", "official", "--goal", "egg", "--state", "cracked")
+    assert rc == 0 and "note: kitchen: the official default rule (1 object no unit makes or in raw states)\n" in err
+
+
 def test_foon_and_data_give_subgraph_files_the_same_kitchen(capsys):
     """One rule (io.datafolder.default_kitchen): subgraph files, one or a folder, given to --data or --foon,
     get the official rule with the same note; a universal FOON.txt without a kitchen is an error."""

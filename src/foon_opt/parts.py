@@ -21,6 +21,7 @@ from .io.profile import read_profile, read_utensils
 from .model import ObjectNode
 from .profile import Profile
 from .semantics import Semantics
+from .wording import counted
 
 __all__ = ["Parts", "read_parts"]
 
@@ -49,7 +50,7 @@ def read_parts(files: DataFiles, *, semantics: Semantics | str = Semantics.COURS
         given = "kitchen" in files.given
         on = "kitchen: the official default rule" if given else \
             "no kitchen given: the official default rule on these subgraph files"
-        notes.append(f"{on} ({len(kitchen)} objects no unit makes or in raw states)"
+        notes.append(f"{on} ({counted(len(kitchen), 'object')} no unit makes or in raw states)"
                      + ("" if given else "; give --kitchen FILE to use a kitchen of your own"))
     elif files.kitchen is not None:
         kitchen = frozenset(read_kitchen(files.kitchen))
