@@ -341,6 +341,26 @@ def test_usage_errors_exit_2(capsys, argv):
     assert rc == 2 and "usage: foon-opt" in err and "error:" in err and "Traceback" not in err and out == ""
 
 
+def test_an_unknown_option_before_the_command_is_named(capsys):
+    rc, out, err = run(capsys, "--bogus")
+    assert rc == 2 and out == "" and err.splitlines()[-1] == (
+        "foon-opt: error: unrecognized arguments: --bogus; give a command, its options after it "
+        "(foon-opt --help lists the commands)")
+    rc, out, err = run(capsys, "-q", "--bogus=3", "--times")
+    assert rc == 2 and "unrecognized arguments: --bogus=3;" in err and "-q" not in err.splitlines()[-1]
+    rc, out, err = run(capsys)                             # nothing unknown: the missing command is the error
+    assert rc == 2 and err.endswith("error: the following arguments are required: COMMAND\n")
+
+
+@pytest.mark.parametrize("argv", [["retrieve"], ["compare"], ["explain"], ["render"], ["validate", "t.txt"]])
+@pytest.mark.parametrize("blank", ["", "   "])
+def test_a_blank_goal_is_a_usage_error_like_an_empty_one(capsys, argv, blank):
+    """compare read --goal '' as no --goal (every goal compared); '   ' was looked up as a label."""
+    rc, out, err = run(capsys, *argv, "--goal", blank)
+    assert rc == 2 and out == "" and err.splitlines()[-1] == (
+        f"foon-opt {argv[0]}: error: argument --goal: expected an object's label (e.g. 'whipped cream'), got {blank!r}")
+
+
 def test_a_usage_error_is_two_lines_with_the_positionals_kept(capsys):
     # retrieve's full usage is 19 lines: the error line was lost below it
     rc, out, err = run(capsys, "retrieve", "--goal", "tea cup", "--time-limit", "0")

@@ -51,7 +51,16 @@ class Parser(argparse.ArgumentParser):
     """argparse with a one-line usage before an error: the full usage of ``retrieve`` is 19
     lines, which pushed the one line that says what went wrong out of sight."""
 
+    #: The command line being parsed (set by :func:`parse`), to name an option the error is about.
+    argv: list[str] = []
+
     def error(self, message: str):
+        if message.startswith("the following arguments are required: COMMAND"):
+            known = self._option_string_actions
+            unknown = [a for a in self.argv if a.startswith("-") and a.split("=", 1)[0] not in known]
+            if unknown:       # argparse keeps them for later, then complains only of the missing command
+                message = (f"unrecognized arguments: {' '.join(unknown)}; give a command, its options after it "
+                           "(foon-opt --help lists the commands)")
         usage = self.format_usage()
         if usage.count("\n") > 3:
             usage = f"{positionals(usage)} [options] (all of them: {self.prog} --help)\n"
@@ -157,6 +166,7 @@ def _occupy(fd: int, force: bool = False) -> bool:
 def parse(ap: argparse.ArgumentParser, argv: list[str] | None) -> argparse.Namespace:
     """The options; an option the subcommand does not know is refused with the subcommand's
     usage line (argparse's own check would print the top-level one)."""
+    ap.argv = list(sys.argv[1:] if argv is None else argv)
     args, extra = ap.parse_known_args(argv)
     if extra:
         args.parser.error(f"unrecognized arguments: {' '.join(extra)}")

@@ -117,6 +117,18 @@ nonnegative_int = _number(int, lambda v: v >= 0, "a whole number of at least 0")
 probability = _number(float, lambda v: math.isfinite(v) and 0 < v <= 1, "a number in (0, 1]")
 
 
+def label(text: str) -> str:
+    """An argparse type for an object's label: blank (``''``, ``'   '``) is refused alike, as a
+    usage error, not looked up as a label (compare read an empty --goal as no --goal at all).
+
+    >>> label("  whipped cream ")
+    'whipped cream'
+    """
+    if not text.strip():
+        raise argparse.ArgumentTypeError(f"expected an object's label (e.g. 'whipped cream'), got {text!r}")
+    return text.strip()
+
+
 # -- option groups ---------------------------------------------------------------------------------
 
 def add_data(p: argparse.ArgumentParser, *, foon: bool = True, goal: str = "one", semantics: str = "course",
@@ -145,10 +157,10 @@ def add_data(p: argparse.ArgumentParser, *, foon: bool = True, goal: str = "one"
     if profile:
         g.add_argument("--profile", metavar="FILE", help="robot success rates, motion<TAB>rate lines")
     if goal == "many":
-        g.add_argument("--goal", action=GoalAction, metavar="LABEL", help="the goal object's label (repeat it for "
+        g.add_argument("--goal", action=GoalAction, type=label, metavar="LABEL", help="the goal object's label (repeat it for "
                        "a meal: one tree that makes every goal)")
     elif goal != "none":
-        g.add_argument("--goal", required=goal == "one", metavar="LABEL", help="the goal object's label" + (
+        g.add_argument("--goal", required=goal == "one", type=label, metavar="LABEL", help="the goal object's label" + (
             "" if goal == "one" else " (default: the one object the tree file marks as its goal)"))
     if goal != "none":
         g.add_argument("--state", action="append", metavar="STATE", help="narrow the goal by a state (repeatable)")

@@ -20,6 +20,7 @@ from .common import (
     chosen_goals,
     dump,
     exit_code,
+    label,
     load,
     method_options,
     positive_int,
@@ -58,7 +59,7 @@ def add_parsers(sub, fmt) -> None:
     add_data(p, goal="many")
     add_method(p)
     p.add_argument("--tree", metavar="FILE", help="draw this task-tree file instead of retrieving one")
-    p.add_argument("--around", metavar="LABEL", help="draw the producers and consumers of the objects with this "
+    p.add_argument("--around", type=label, metavar="LABEL", help="draw the producers and consumers of the objects with this "
                    "label in the FOON (narrow with --state/--container)")
     p.add_argument("--levels", type=positive_int, default=1, metavar="N",
                    help="how many unit levels around --around (1)")
