@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import json
 
+from conftest import need_shared
 from conftest import run_cli as run
 
 from foon_opt.defaults import models_dir
@@ -37,6 +38,18 @@ def test_explain_prices_file_speaks_of_prices_and_warns_of_unknown_objects(capsy
     rc, out, err = run(capsys, "explain", "--data", "models", "--goal", "macaroni", "--kitchen", BARE, "--prices",
                        prices, "-q")
     assert rc == 0 and err == ""                             # a warning, which -q silences
+
+
+def test_explain_and_retrieve_name_the_buyable_option_in_cli_words(capsys):
+    """The library says buyable='unproduced'; the command line says the option that does it."""
+    d = need_shared("foon", "course-2021-10")
+    rc, out, err = run(capsys, "explain", "--data", d, "--goal", "whipped cream", "-q")
+    assert rc == 1 and "; --buyable unproduced also allows buying objects only self-loop units make." in out
+    assert "buyable='" not in out
+    rc, out, err = run(capsys, "explain", "--data", d, "--goal", "whipped cream", "-q", "--json")
+    assert "--buyable unproduced also allows" in json.loads(out)["message"]
+    rc, out, err = run(capsys, "retrieve", "--data", d, "--goal", "whipped cream", "--kitchen", BARE, "-q")
+    assert rc == 1 and "; foon-opt explain --buyable unproduced also allows" in out and "buyable='" not in out
 
 
 def test_explain_on_a_reachable_goal_buys_nothing(capsys):

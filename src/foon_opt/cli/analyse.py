@@ -9,7 +9,7 @@ from ..errors import InputError
 from ..wording import counted
 from .asked import asks_variants, chosen_variants, prices
 from .common import EXIT_NO_TREE, FIX_GOALS, Console, add_data, add_limits, add_variants, chosen_goals, dump
-from .common import exit_code, load, warn_uniform
+from .common import cli_words, exit_code, load, warn_uniform
 
 EXAMPLES = {
     "compare": "example: foon-opt compare --data ../shared/foon/course-2021-10 "
@@ -200,6 +200,7 @@ def cmd_explain(args, console: Console) -> int:
     (gid,) = chosen_goals(args, ws)
     goal = ws.foon.objects[gid]
     shop = shopping_list(ws.context(), gid, prices(args, ws.foon), buyable=args.buyable, limits=limits(args))
+    shop.message = cli_words(shop.message, "explain")
     sub = None
     if args.substitutes:
         from ..analysis.substitutes import read_substitutes, retrieve_with_substitutes

@@ -88,6 +88,25 @@ class Console:
         self.quirks.clear()
 
 
+#: The library's messages name its keywords (``buyable='unproduced'``); the command line names
+#: the option that does the same: (command, option) by keyword text.
+CLI_WORDS = {"buyable='unproduced'": ("explain", "--buyable unproduced")}
+
+
+def cli_words(message: str, here: str) -> str:
+    """``message`` in the command line's words, printed by the command ``here`` (an option of
+    another command is named with that command).
+
+    >>> cli_words("buyable='unproduced' also allows it", "explain")
+    '--buyable unproduced also allows it'
+    >>> cli_words("buyable='unproduced' also allows it", "retrieve")
+    'foon-opt explain --buyable unproduced also allows it'
+    """
+    for api, (command, option) in CLI_WORDS.items():
+        message = message.replace(api, option if command == here else f"foon-opt {command} {option}")
+    return message
+
+
 def dump(obj) -> None:
     """JSON on stdout (measured times only with ``--times``: :mod:`foon_opt.timing`)."""
     from ..timing import without_times

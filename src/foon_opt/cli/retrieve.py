@@ -18,6 +18,7 @@ from .common import (
     add_variants,
     check_tree_output,
     chosen_goals,
+    cli_words,
     dump,
     exit_code,
     load,
@@ -117,6 +118,7 @@ def cmd_retrieve(args, console: Console) -> int:
     if res.status.value == "unreachable":
         from ..analysis import shopping_list
         shopping = shopping_list(ctx, gid)
+        shopping.message = cli_words(shopping.message, "retrieve")
     if args.json:
         d = res.to_dict()
         if shopping is not None:
