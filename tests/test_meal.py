@@ -161,3 +161,13 @@ def test_one_time_limit_covers_the_separate_dishes_and_the_joint_model(monkeypat
     assert m.status is Status.OPTIMAL and m.valid
     assert len(ends) == 3 and ends[0][1] <= 1.5 + 1e-9           # the first of three: a third of half
     assert all(0 < t and at - t0 + t <= 4.5 + 0.2 for at, t in ends), (t0, ends)
+
+
+def test_compare_a_meal_with_tree_files_says_how_to_compare_the_goals_one_by_one(capsys):
+    rc, out, err = run_cli(capsys, "compare", "--goal", "macaroni", "--goal", "whipped cream", "--tree", "a=b.txt")
+    assert rc == 2 and out == "" and err == (
+        "error: --tree/--trees score files for single goals; they do not combine with a meal. Compare the goals one "
+        "by one (foon-opt compare --goal macaroni --tree ..., then --goal 'whipped cream'), or drop --tree/--trees "
+        "to compare the methods on the meal\n")
+    rc, out, err = run_cli(capsys, "compare", "--all-of", "--trees", ".")
+    assert rc == 2 and "(--all-goals instead of --all-of: a row for each goal)" in err

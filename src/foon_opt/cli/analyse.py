@@ -2,6 +2,7 @@
 (what to buy) and ``pareto`` (fewest units against highest reliability)."""
 from __future__ import annotations
 
+import shlex
 import sys
 from pathlib import Path
 
@@ -136,7 +137,11 @@ def cmd_compare_meal(args, console: Console) -> int:
     from .asked import meal_goals
 
     if args.tree or args.trees:
-        raise InputError("--tree/--trees score files for single goals; they do not combine with a meal")
+        labels = getattr(args, "goal_list", None) or []
+        one = (f"foon-opt compare --goal {shlex.quote(labels[0])} --tree ..., then --goal {shlex.quote(labels[1])}"
+               if len(labels) > 1 else "--all-goals instead of --all-of: a row for each goal")
+        raise InputError("--tree/--trees score files for single goals; they do not combine with a meal. Compare the "
+                         f"goals one by one ({one}), or drop --tree/--trees to compare the methods on the meal")
     ws = load(args, console)
     methods = tuple(args.method or DEFAULT_MEAL_METHODS)
     warn_uniform(args, ws, console, methods)
