@@ -97,6 +97,28 @@ def test_cli_menu(capsys):
     assert rc == 2 and "--dishes" in err
 
 
+def test_menu_cuts_long_dish_names_at_a_word_with_an_ellipsis(capsys):
+    d = need_shared("foon", "course-2021-10")
+    rc, out, _ = run_cli(capsys, "menu", "--data", d, "--dishes", "1", "-q")
+    dishes = [line for line in out.splitlines() if re.match(r"^  [ *][ \d]\d\. ", line)]
+    assert rc == 0 and len(dishes) == 25
+    cut = [line for line in dishes if "…" in line]
+    assert cut and ("    2. greek salad (mixed; contains black olive, cucumber, feta cheese, green pepper, lemon, olive oil"
+                    "…  makeable") in out
+    described = ws_dishes(d)
+    for line in cut:
+        name = line[7:].split("…")[0]
+        assert len(name) <= 99 and not name.endswith((",", " "))
+        whole = next(o for o in described if o.startswith(name))
+        assert whole[len(name)] in " ,;"                  # the cut is at a word's end
+
+
+def ws_dishes(d) -> list[str]:
+    import foon_opt
+
+    return [g.describe() for g in foon_opt.load(d, warn=lambda m: None).all_goals()]
+
+
 def test_one_time_limit_covers_the_whole_menu(monkeypatch):
     # the dishes alone share the first half of the limit; every solve ends by the one deadline
     import time

@@ -40,3 +40,20 @@ def bulleted(items: list[str], most: int, indent: str = "  ", rest: str = "") ->
     if len(items) > most:
         lines.append(f"{indent}... and {len(items) - most} more" + (f" ({rest})" if rest else ""))
     return lines
+
+
+def cut(text: str, limit: int) -> str:
+    """``text`` cut to at most ``limit`` characters at a word boundary, ``…`` marking the cut (a
+    cut mid-word, ``olive oil, oni``, reads as a label of its own); a list's comma goes with it.
+
+    >>> cut("greek salad (contains olive oil, onion)", 34)
+    'greek salad (contains olive oil…'
+    >>> cut("short", 10), cut("abcdefghij", 5)
+    ('short', 'abcd…')
+    """
+    if len(text) <= limit:
+        return text
+    head = text[:limit - 1]
+    if not text[limit - 1].isspace():          # the cut falls inside a word: drop that word
+        head = head.rsplit(" ", 1)[0] if " " in head else head
+    return head.rstrip(" ,;") + "…"

@@ -57,7 +57,7 @@ from ..retrieval.meal import MealResult, meal_finish
 from ..retrieval.result import Result
 from ..retrieval.unreachable import is_reachable
 from ..validate import validate
-from ..wording import counted, ordinal
+from ..wording import counted, cut, ordinal
 
 __all__ = ["Dish", "MenuResult", "menu", "menu_text"]
 
@@ -387,7 +387,7 @@ def menu_text(res: MenuResult) -> str:
                      + ("" if proved else f" (the best found: {d.alone.status.value}, not proved)"))
         else:
             alone = "makeable" if d.makeable else "cannot be made (proved)"
-        lines.append(f"  {'*' if d.chosen else ' '}{d.number:>2}. {d.goal.describe()[:100]}  {alone}")
+        lines.append(f"  {'*' if d.chosen else ' '}{d.number:>2}. {cut(d.goal.describe(), 100)}  {alone}")
     if len(res.curve) > 1:
         lines.append("joint optimum by number of dishes: " + ", ".join(
             f"{m}: {v:g}" if v is not None else f"{m}: none fits (proved)" if s == "unreachable" else f"{m}: {s}"
