@@ -80,3 +80,18 @@ def test_k_best_lists_distinct_trees(capsys):
     assert [r["n_units"] for r in results][:2] == [3, 5]
     rc, _, err = run(capsys, "retrieve", "--goal", "whipped cream", "--method", "h1", "--k", "3")
     assert rc == 2 and "--k needs --method ilp" in err
+
+
+def test_plain_pareto_prints_the_front_as_a_table_first_and_says_how_each_point_was_proved(capsys):
+    """As pareto --human does: a table of the points, then each tree; a point the MIP solver closed
+    says so in the words the bounds use (a bare 'proof solver' read as no proof)."""
+    d = need_shared("foon", "course-2021-10")
+    rc, out, _ = run(capsys, "pareto", "--data", d, "--goal", "macaroni", "-q")
+    head = out.split("\n\n#1 ")[0].splitlines()
+    assert rc == 0 and head[:2] == ["Pareto front: fewest units against highest reliability",
+                                    "  # units  reliability  status"]
+    points = out.count("\n#")
+    assert len(head) == 2 + points and all(line.endswith("  optimal") for line in head[2:])
+    proofs = [line.split("proof ", 1)[1].split(",")[0] for line in out.splitlines() if line.startswith("search ")]
+    assert len(proofs) == points and all(p.startswith("proved by ") for p in proofs), proofs
+    assert "proved by the MIP solver" in proofs

@@ -243,7 +243,7 @@ def test_forward_backward_pruning_on_a_small_foon():
 def test_model_reports_sizes_timings_and_versions():
     p = P(**TWO_ROUTES)
     s = M.solve(p, np.ones(3), use_bounds=False)
-    assert s.status == "optimal" and s.proof == "solver" and s.solver == "HiGHS"
+    assert s.status == "optimal" and s.proof == "proved by the MIP solver" and s.solver == "HiGHS"
     assert s.solver_version and s.solver_version != "unknown"
     assert s.n_units_in_model == 3 and s.n_vars > 0 and s.n_constraints > 0
     assert s.best_bound == pytest.approx(1.0) and s.gap == 0.0
@@ -422,7 +422,7 @@ def test_time_limit_never_claims_optimal_and_keeps_an_executable_tree():
     assert s.status in ("time_limit", "optimal")
     assert is_valid_plan(p, s.units)
     if s.status == "optimal":
-        assert s.proof == "solver"
+        assert s.proof == "proved by the MIP solver"
     else:
         assert s.proof == "" and s.source in ("milp", "cheapest_tree")
     model = build_model(p, units)

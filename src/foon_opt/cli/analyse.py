@@ -182,16 +182,16 @@ def print_human_front(args, ctx, gid: int) -> int:
     from ..analysis.assignment import assignment_text, human_pareto
     from .asked import human_costs
     from .common import limits
+    from .retrieve import front_table
 
     points = human_pareto(ctx, gid, human_costs(args, ctx), limits=limits(args))
     title = "Pareto front: human cost against reliability (tree and assignment chosen together)"
     if args.json:
         dump({"title": title, "results": [r.to_dict() for r in points]})
     else:
-        table = [f"{'#':>3} {'human cost':>10} {'reliability':>12} {'units':>5} {'human steps':>11}  status"]
-        table += [f"{i:>3} {r.human_cost:>10g} {r.reliability:>12.4g} {r.n_units:>5} {r.human_steps:>11}  "
-                  f"{r.status.value}" for i, r in enumerate(points, 1)]
-        print("\n".join([title] + table) + "\n")
+        print(front_table(title, [("human cost", 10), ("reliability", 12), ("units", 5), ("human steps", 11)],
+                          [(f"{r.human_cost:g}", f"{r.reliability:.4g}", r.n_units, r.human_steps, r.status.value)
+                           for r in points]) + "\n")
         print("\n\n".join(f"#{i} " + assignment_text(r) for i, r in enumerate(points, 1)))
     return exit_code(points[0].status) if points else 1
 

@@ -188,9 +188,29 @@ def print_alternatives(args, ctx, gid: int, console: Console) -> int:
         write_numbered(args, ctx.foon, results, console)
     if args.json:
         dump({"title": title, "results": [r.to_dict() for r in results]})
+    elif args.command == "pareto":          # the front at a glance first, as pareto --human prints it
+        table = front_table(title, [("units", 5), ("reliability", 12)],
+                            [(r.n_units, f"{r.reliability:.4g}", r.status.value) if r.status.has_tree else
+                             ("-", "-", r.status.value) for r in results])
+        print(alternatives_text(table, results))
     else:
         print(alternatives_text(title, results))
     return exit_code(results[0].status) if results else 1
+
+
+def front_table(title: str, columns: list[tuple[str, int]], rows) -> str:
+    """``title``, then one numbered line per point: ``columns`` (name, width) right-aligned, then
+    the status (each row: the columns' values, then the status).
+
+    >>> print(front_table("front", [("units", 5)], [(3, "optimal")]))
+    front
+      #  units  status
+      1      3  optimal
+    """
+    lines = [title, f"{'#':>3} " + " ".join(f"{name:>{w}}" for name, w in columns) + "  status"]
+    lines += [f"{i:>3} " + " ".join(f"{v:>{w}}" for v, (_, w) in zip(row, columns)) + f"  {row[-1]}"
+              for i, row in enumerate(rows, 1)]
+    return "\n".join(lines)
 
 
 def shortfall(results, k: int) -> str:

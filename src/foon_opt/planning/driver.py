@@ -37,7 +37,7 @@ from .limits import Deadline, Limits
 from .model import MilpModel, build_model
 from .plans import is_valid_plan, plan_cost
 from .problem import PlanningProblem
-from .proof import PROOF_TOL, closes, gap, is_integral, primary_cap
+from .proof import PROOF_TOL, SOLVER_PROOF, closes, gap, is_integral, primary_cap
 from .solution import Solution, lexicographic, second_stage_runs
 from .solvers import Outcome, solve_lp, solve_mip
 from .status import Status
@@ -207,7 +207,7 @@ class Query:
                 notes.append(f"{ans.solver} reported optimal {value:g} but the best bound is {bound:g}; "
                              "not claimed optimal")
         out.__dict__.update(status=status, plan=plan, bound=bound, source=source if plan else "",
-                            proof="solver" if status is Status.OPTIMAL else "", message="; ".join(notes))
+                            proof=SOLVER_PROOF if status is Status.OPTIMAL else "", message="; ".join(notes))
         return out
 
     # -- the query -------------------------------------------------------------------------------

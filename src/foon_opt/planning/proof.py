@@ -8,6 +8,10 @@ import numpy as np
 #: Relative tolerance when a tree's cost is compared with a (float) lower bound.
 PROOF_TOL = 1e-6
 
+#: The proof of a tree the MIP solver itself closed (the other proofs name their bound the same
+#: way: "proved by LP bound", "proved by hitting set"; a bare "solver" beside them read as no proof).
+SOLVER_PROOF = "proved by the MIP solver"
+
 
 def is_integral(costs) -> bool:
     """Every cost is a whole number, so an optimum is at least the ceiling of any bound.

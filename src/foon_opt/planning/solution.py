@@ -144,10 +144,10 @@ def lexicographic(first: Status, first_proof: str, second: Status, second_proof:
     stage only chose among equally good trees (the smallest unit ids): the primary's proof
     stands, and the proof says the ties were left unsettled.
 
-    >>> lexicographic(Status.OPTIMAL, "solver", Status.TIME_LIMIT, "")
-    (<Status.TIME_LIMIT: 'time_limit'>, 'solver')
-    >>> lexicographic(Status.OPTIMAL, "solver", Status.TIME_LIMIT, "", ties=True)
-    (<Status.OPTIMAL: 'optimal'>, 'solver; ties among the optimal trees not settled (time_limit)')
+    >>> lexicographic(Status.OPTIMAL, "proved by the MIP solver", Status.TIME_LIMIT, "")
+    (<Status.TIME_LIMIT: 'time_limit'>, 'proved by the MIP solver')
+    >>> lexicographic(Status.OPTIMAL, "proved by the MIP solver", Status.TIME_LIMIT, "", ties=True)
+    (<Status.OPTIMAL: 'optimal'>, 'proved by the MIP solver; ties among the optimal trees not settled (time_limit)')
     """
     if ties:
         if second is Status.OPTIMAL:
