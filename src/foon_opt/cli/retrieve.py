@@ -204,8 +204,8 @@ def front_table(title: str, columns: list[tuple[str, int]], rows) -> str:
 
     >>> print(front_table("front", [("units", 5)], [(3, "optimal")]))
     front
-      #  units  status
-      1      3  optimal
+      # units  status
+      1     3  optimal
     """
     lines = [title, f"{'#':>3} " + " ".join(f"{name:>{w}}" for name, w in columns) + "  status"]
     lines += [f"{i:>3} " + " ".join(f"{v:>{w}}" for v, (_, w) in zip(row, columns)) + f"  {row[-1]}"
