@@ -341,6 +341,26 @@ def test_usage_errors_exit_2(capsys, argv):
     assert rc == 2 and "usage: foon-opt" in err and "error:" in err and "Traceback" not in err and out == ""
 
 
+def test_an_unknown_option_before_the_command_is_named(capsys):
+    rc, out, err = run(capsys, "--bogus")
+    assert rc == 2 and out == "" and err.splitlines()[-1] == (
+        "foon-opt: error: unrecognized arguments: --bogus; give a command, its options after it "
+        "(foon-opt --help lists the commands)")
+    rc, out, err = run(capsys, "-q", "--bogus=3", "--times")
+    assert rc == 2 and "unrecognized arguments: --bogus=3;" in err and "-q" not in err.splitlines()[-1]
+    rc, out, err = run(capsys)                             # nothing unknown: the missing command is the error
+    assert rc == 2 and err.endswith("error: the following arguments are required: COMMAND\n")
+
+
+@pytest.mark.parametrize("argv", [["retrieve"], ["compare"], ["explain"], ["render"], ["validate", "t.txt"]])
+@pytest.mark.parametrize("blank", ["", "   "])
+def test_a_blank_goal_is_a_usage_error_like_an_empty_one(capsys, argv, blank):
+    """compare read --goal '' as no --goal (every goal compared); '   ' was looked up as a label."""
+    rc, out, err = run(capsys, *argv, "--goal", blank)
+    assert rc == 2 and out == "" and err.splitlines()[-1] == (
+        f"foon-opt {argv[0]}: error: argument --goal: expected an object's label (e.g. 'whipped cream'), got {blank!r}")
+
+
 def test_a_usage_error_is_two_lines_with_the_positionals_kept(capsys):
     # retrieve's full usage is 19 lines: the error line was lost below it
     rc, out, err = run(capsys, "retrieve", "--goal", "tea cup", "--time-limit", "0")
@@ -574,6 +594,13 @@ def test_kitchen_official_without_a_foon_is_an_error(capsys, tmp_path):
     assert "0 objects" not in err
     rc, out, err = run(capsys, "validate", tree, "--kitchen", "official", "--foon", f)
     assert rc == 0 and "CAN RUN" in out and "note: kitchen: the official default rule (" in err, err
+
+
+def test_official_kitchen_note_counts_in_the_right_number(capsys, tmp_path):
+    foon = tmp_path / "one.txt"
+    foon.write_text("//\nO\tegg\nS\twhole\nM\tcrack\nO\tegg\nS\tcracked\n//\n")
+    rc, out, err = run(capsys, "retrieve", "--foon", foon, "--kitchen", "official", "--goal", "egg", "--state", "cracked")
+    assert rc == 0 and "note: kitchen: the official default rule (1 object no unit makes or in raw states)\n" in err
 
 
 def test_foon_and_data_give_subgraph_files_the_same_kitchen(capsys):

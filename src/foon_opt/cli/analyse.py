@@ -2,14 +2,15 @@
 (what to buy) and ``pareto`` (fewest units against highest reliability)."""
 from __future__ import annotations
 
+import shlex
 import sys
 from pathlib import Path
 
 from ..errors import InputError
 from ..wording import counted
-from .asked import asks_variants, chosen_variants
+from .asked import asks_variants, chosen_variants, prices
 from .common import EXIT_NO_TREE, FIX_GOALS, Console, add_data, add_limits, add_variants, chosen_goals, dump
-from .common import exit_code, load
+from .common import cli_words, exit_code, load, warn_uniform
 
 EXAMPLES = {
     "compare": "example: foon-opt compare --data ../shared/foon/course-2021-10 "
@@ -83,6 +84,7 @@ def cmd_compare(args, console: Console) -> int:
         if not chosen:
             raise InputError("compare needs --goal LABEL, --goals FILE or a FOON that marks its goals")
     methods = tuple(args.method or DEFAULT_METHODS)
+    warn_uniform(args, ws, console, methods)
     trees = _tree_columns(args, chosen, ws.all_goals(), methods, console)
     rows = compare(ws.context(), chosen, methods, trees, args.time_limit)
     code = _emit_rows(args, rows, lambda: format_csv(rows), lambda: format_table(rows))
@@ -135,10 +137,15 @@ def cmd_compare_meal(args, console: Console) -> int:
     from .asked import meal_goals
 
     if args.tree or args.trees:
-        raise InputError("--tree/--trees score files for single goals; they do not combine with a meal")
+        labels = getattr(args, "goal_list", None) or []
+        one = (f"foon-opt compare --goal {shlex.quote(labels[0])} --tree ..., then --goal {shlex.quote(labels[1])}"
+               if len(labels) > 1 else "--all-goals instead of --all-of: a row for each goal")
+        raise InputError("--tree/--trees score files for single goals; they do not combine with a meal. Compare the "
+                         f"goals one by one ({one}), or drop --tree/--trees to compare the methods on the meal")
     ws = load(args, console)
-    rows = compare_meal(ws.context(), meal_goals(args, ws), tuple(args.method or DEFAULT_MEAL_METHODS),
-                        args.time_limit)
+    methods = tuple(args.method or DEFAULT_MEAL_METHODS)
+    warn_uniform(args, ws, console, methods)
+    rows = compare_meal(ws.context(), meal_goals(args, ws), methods, args.time_limit)
     return _emit_rows(args, rows, lambda: format_csv(rows, MEAL_COLUMNS), lambda: format_meal(rows))
 
 
@@ -149,7 +156,9 @@ def cmd_compare_variants(args, console: Console) -> int:
     if args.tree or args.trees:
         raise InputError("--tree/--trees score files for plain goals; they do not combine with a pattern")
     ws = load(args, console)
-    tables = [compare_variants(ws.context(), what, avoid, tuple(args.method or DEFAULT_METHODS), args.time_limit)
+    methods = tuple(args.method or DEFAULT_METHODS)
+    warn_uniform(args, ws, console, methods)
+    tables = [compare_variants(ws.context(), what, avoid, methods, args.time_limit)
               for what, avoid in chosen_variants(args, ws)]
     rows = [r for t in tables for r in t]
     return _emit_rows(args, rows, lambda: format_csv(rows, VARIANT_COLUMNS),
@@ -173,31 +182,30 @@ def print_human_front(args, ctx, gid: int) -> int:
     from ..analysis.assignment import assignment_text, human_pareto
     from .asked import human_costs
     from .common import limits
+    from .retrieve import front_table
 
     points = human_pareto(ctx, gid, human_costs(args, ctx), limits=limits(args))
     title = "Pareto front: human cost against reliability (tree and assignment chosen together)"
     if args.json:
         dump({"title": title, "results": [r.to_dict() for r in points]})
     else:
-        table = [f"{'#':>3} {'human cost':>10} {'reliability':>12} {'units':>5} {'human steps':>11}  status"]
-        table += [f"{i:>3} {r.human_cost:>10g} {r.reliability:>12.4g} {r.n_units:>5} {r.human_steps:>11}  "
-                  f"{r.status.value}" for i, r in enumerate(points, 1)]
-        print("\n".join([title] + table) + "\n")
+        print(front_table(title, [("human cost", 10), ("reliability", 12), ("units", 5), ("human steps", 11)],
+                          [(f"{r.human_cost:g}", f"{r.reliability:.4g}", r.n_units, r.human_steps, r.status.value)
+                           for r in points]) + "\n")
         print("\n\n".join(f"#{i} " + assignment_text(r) for i, r in enumerate(points, 1)))
     return exit_code(points[0].status) if points else 1
 
 
 def cmd_explain(args, console: Console) -> int:
     from ..analysis import shopping_list
-    from ..io.profile import read_costs
     from ..present.report import blocker_lines, result_text
     from .common import limits
 
     ws = load(args, console)
     (gid,) = chosen_goals(args, ws)
     goal = ws.foon.objects[gid]
-    prices = read_costs(args.prices) if args.prices else None
-    shop = shopping_list(ws.context(), gid, prices, buyable=args.buyable, limits=limits(args))
+    shop = shopping_list(ws.context(), gid, prices(args, ws.foon), buyable=args.buyable, limits=limits(args))
+    shop.message = cli_words(shop.message, "explain")
     sub = None
     if args.substitutes:
         from ..analysis.substitutes import read_substitutes, retrieve_with_substitutes

@@ -61,6 +61,11 @@ class Console:
         if not self.quiet:
             print(message, file=sys.stderr)
 
+    def error(self, message: str) -> None:
+        """What makes the command fail (its exit status not 0) while it still finishes: printed
+        even under ``quiet``, which silences notes and progress, not errors."""
+        print(f"error: {message}", file=sys.stderr)
+
     def quirk(self, message: str) -> None:
         """A reader's warning: collected, and printed by :meth:`flush` grouped by file and kind."""
         m = self._LINE.match(message)
@@ -81,6 +86,25 @@ class Console:
                 lines = ", ".join(h.split("|", 1)[0] for h in hits[:5]) + (", ..." if len(hits) > 5 else "")
                 self.note(f"warning: {file}: {len(hits)} times (lines {lines}): {hits[0].split('|', 1)[1]}")
         self.quirks.clear()
+
+
+#: The library's messages name its keywords (``buyable='unproduced'``); the command line names
+#: the option that does the same: (command, option) by keyword text.
+CLI_WORDS = {"buyable='unproduced'": ("explain", "--buyable unproduced")}
+
+
+def cli_words(message: str, here: str) -> str:
+    """``message`` in the command line's words, printed by the command ``here`` (an option of
+    another command is named with that command).
+
+    >>> cli_words("buyable='unproduced' also allows it", "explain")
+    '--buyable unproduced also allows it'
+    >>> cli_words("buyable='unproduced' also allows it", "retrieve")
+    'foon-opt explain --buyable unproduced also allows it'
+    """
+    for api, (command, option) in CLI_WORDS.items():
+        message = message.replace(api, option if command == here else f"foon-opt {command} {option}")
+    return message
 
 
 def dump(obj) -> None:
@@ -112,6 +136,18 @@ nonnegative_int = _number(int, lambda v: v >= 0, "a whole number of at least 0")
 probability = _number(float, lambda v: math.isfinite(v) and 0 < v <= 1, "a number in (0, 1]")
 
 
+def label(text: str) -> str:
+    """An argparse type for an object's label: blank (``''``, ``'   '``) is refused alike, as a
+    usage error, not looked up as a label (compare read an empty --goal as no --goal at all).
+
+    >>> label("  whipped cream ")
+    'whipped cream'
+    """
+    if not text.strip():
+        raise argparse.ArgumentTypeError(f"expected an object's label (e.g. 'whipped cream'), got {text!r}")
+    return text.strip()
+
+
 # -- option groups ---------------------------------------------------------------------------------
 
 def add_data(p: argparse.ArgumentParser, *, foon: bool = True, goal: str = "one", semantics: str = "course",
@@ -140,10 +176,10 @@ def add_data(p: argparse.ArgumentParser, *, foon: bool = True, goal: str = "one"
     if profile:
         g.add_argument("--profile", metavar="FILE", help="robot success rates, motion<TAB>rate lines")
     if goal == "many":
-        g.add_argument("--goal", action=GoalAction, metavar="LABEL", help="the goal object's label (repeat it for "
+        g.add_argument("--goal", action=GoalAction, type=label, metavar="LABEL", help="the goal object's label (repeat it for "
                        "a meal: one tree that makes every goal)")
     elif goal != "none":
-        g.add_argument("--goal", required=goal == "one", metavar="LABEL", help="the goal object's label" + (
+        g.add_argument("--goal", required=goal == "one", type=label, metavar="LABEL", help="the goal object's label" + (
             "" if goal == "one" else " (default: the one object the tree file marks as its goal)"))
     if goal != "none":
         g.add_argument("--state", action="append", metavar="STATE", help="narrow the goal by a state (repeatable)")
@@ -353,11 +389,23 @@ def method_options(args) -> dict:
     return {}
 
 
-def warn_uniform(args, ws, console: Console) -> None:
-    """Say so when a method compares success rates and there are none."""
-    wants_rates = args.method == "h1" or (args.method == "ilp" and "reliability" in args.objective)
-    if wants_rates and ws.profile.uniform:
-        pure = args.method == "ilp" and args.objective == "reliability"
-        console.note("note: every success rate is 1 (no profile), so this method has no rates to compare"
-                     + ("; every tree is equally reliable, so the one returned need not be small: "
-                        "--objective reliability-units breaks the tie by the fewest units" if pure else ""))
+def warn_uniform(args, ws, console: Console, rows: tuple[str, ...] | None = None) -> None:
+    """Say so when a method compares success rates and there are none. ``rows``: compare's
+    methods (``ilp:OBJECTIVE`` for the ILP), each row that compares rates named; else the one
+    of ``--method`` and ``--objective``."""
+    if not ws.profile.uniform:
+        return
+    asked = [(args.method, args.objective)] if rows is None else [
+        (m.partition(":")[0], m.partition(":")[2] or "units") for m in rows]
+    rated = [(m, o) for m, o in asked if m == "h1" or (m == "ilp" and "reliability" in o)]
+    if not rated:
+        return
+    if rows is not None:
+        names = [m if m == "h1" else f"ilp:{o}" for m, o in rated]
+        what = f"the {' and '.join(dict.fromkeys(names))} {'row has' if len(set(names)) == 1 else 'rows have'}"
+    else:
+        what = "this method has"
+    pure = rows is None and rated == [("ilp", "reliability")]
+    console.note(f"note: every success rate is 1 (no profile), so {what} no rates to compare"
+                 + ("; every tree is equally reliable, so the one returned need not be small: "
+                    "--objective reliability-units breaks the tie by the fewest units" if pure else ""))
