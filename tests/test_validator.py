@@ -203,3 +203,34 @@ def test_a_unit_the_file_lists_twice_is_a_remark_and_counts_twice():
     assert repeats[0][1] == "unit 2 (pick-and-place) repeats unit 1: the tree lists it twice, and counts it twice"
     once = list(dict.fromkeys(units))
     assert not [r for r in validate(once, kitchen, goals[2], "course").remarks if r.kind.value == "repeated"]
+
+
+def test_a_unit_listed_again_is_no_other_maker_of_what_it_needs():
+    """sivaa-s's solutionfile1 lists 'pour and blend', which needs its own output, twice: that read
+    as a cycle of the unit with its copy ('3 -> 8 -> 3'); it is one unit that needs its own output."""
+    loop = U((p, k), "blend", (p, g))
+    rep = validate([loop, loop], [k], g)
+    assert not rep.valid and {x.kind for x in rep.problems} == {"needs_own_output", "goal_not_made"}
+    assert "is not in the kitchen, and only it makes itself (the tree lists it again as unit 2)" in rep.reason
+
+
+def test_the_report_says_when_the_goal_is_made_and_how_many_problems_it_left_out():
+    from foon_opt.present.report import validation_text
+    from foon_opt.semantics import Semantics
+
+    # the goal is made by unit 1; units 2-8 each need an object nobody makes
+    units = [U((k,), "make", (g,))] + [U((k, a), f"n{i}", (c,)) for i in range(7)]
+    rep = validate(units, [k], g)
+    assert not rep.valid and rep.goal_made and len(rep.problems) == 7
+    text = validation_text("t.txt", units, g, {Semantics.COURSE: rep}, rep)
+    assert text.count("also:") == 5 and "... and 1 more (--json lists them all)" in text
+    assert "the goal is made all the same: the tree fails only by the units above" in text
+
+
+def test_compare_says_how_many_more_problems_validate_lists():
+    from foon_opt.analysis.compare import why_not
+    from foon_opt.semantics import Semantics
+
+    units = [U((k, a), "mix", (c,)), U((p,), "a", (q,)), U((q,), "b", (p,)), U((q, c), "c", (g,))]
+    reps = {s: validate(units, [k], g, s) for s in Semantics}
+    assert why_not(reps, Semantics.COURSE).endswith("(and 1 more problem; foon-opt validate lists them)")

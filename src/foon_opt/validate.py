@@ -134,7 +134,8 @@ def judge(units: Sequence[FunctionalUnit], needs: Sequence[Sequence[int]], outpu
                 if ready(o):
                     continue
                 makers = made_by.get(o, [])
-                others = [j for j in makers if j != i]
+                # a listing of the same unit again is no other maker: it waits as this one does
+                others = [j for j in makers if j != i and units[j] != units[i]]
                 if others:                  # (the common case on a long cycle: no message to write)
                     waits.setdefault(i, []).extend(others)
                     continue
@@ -143,13 +144,17 @@ def judge(units: Sequence[FunctionalUnit], needs: Sequence[Sequence[int]], outpu
                     problems.append(Issue(IssueKind.MISSING, what + "is neither in the kitchen nor made by "
                                           "another unit of the tree", (i,), (obj(o),)))
                 else:
-                    problems.append(Issue(IssueKind.NEEDS_OWN_OUTPUT, what + "only it makes itself", (i,),
-                                          (obj(o),)))
+                    # (a tool it takes and gives back, course-2021-09's knife, reads so too)
+                    again = ", ".join(str(j + 1) for j in makers if j != i)
+                    problems.append(Issue(IssueKind.NEEDS_OWN_OUTPUT, what + "is not in the kitchen, and only it "
+                                          "makes itself" + (f" (the tree lists it again as unit {again})"
+                                                            if again else ""), (i,), (obj(o),)))
         # a cycle is its own reason, also beside a missing item or a unit that needs its own output
         cycle = find_cycle(waits)
         if cycle:
             names = " -> ".join(f"{c + 1} ({units[c].motion})" for c in cycle + cycle[:1])
-            problems.append(Issue(IssueKind.CYCLE, f"units wait on each other in a cycle: {names}", tuple(cycle)))
+            problems.append(Issue(IssueKind.CYCLE, "units wait on each other in a cycle (each needs an object "
+                                  f"that the next one makes): {names}", tuple(cycle)))
     if not goal_made:
         problems.append(Issue(IssueKind.GOAL_NOT_MADE, f"the goal {obj(goal).describe()} is never made"
                               + (" (blocked by the problems above)" if problems else ""), (), (obj(goal),)))

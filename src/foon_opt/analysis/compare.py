@@ -23,6 +23,7 @@ from ..retrieval.result import Status
 from ..semantics import Semantics
 from ..timing import visible
 from ..validate import IssueKind, validate
+from ..wording import counted
 
 DEFAULT_METHODS = ("iddfs", "iddfs-full", "h1", "h2", "ilp:units", "ilp:reliability")
 
@@ -62,6 +63,10 @@ def why_not(reports, semantics: Semantics, message: str = "") -> str:
     main, strict = reports[semantics], reports[Semantics.STRICT]
     if not main.valid:
         why = main.reason or message
+        # the goal not made is the others' consequence: only the problems that stop units count
+        more = sum(p.kind is not IssueKind.GOAL_NOT_MADE for p in main.problems[1:])
+        if more:
+            why += f" (and {counted(more, 'more problem')}; foon-opt validate lists them)"
     else:
         why = "" if strict.valid else "strict: " + strict.reason
     # a unit listed twice counts twice (scored as written); the row says so, once, beside any reason

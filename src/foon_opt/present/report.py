@@ -23,6 +23,10 @@ def validation_text(tree: str, units, goal, reports: dict, main) -> str:
         extra = (" (file order works)" if r.file_order_ok else " (needs reordering)") if r.valid else f": {r.reason}"
         lines.append(f"{mark}{s.value:<8} {verdict}{extra}")
         lines += [f"          also: {p.message}" for p in r.problems[1:6]]
+        if len(r.problems) > 6:
+            lines.append(f"          ... and {len(r.problems) - 6} more (--json lists them all)")
+        if not r.valid and r.goal_made:
+            lines.append("          the goal is made all the same: the tree fails only by the units above")
     if main.valid:
         lines.append("\nexecution order (" + main.semantics.value + "):")
         lines += [f"  {step:>3}. unit {i + 1}: {units[i].describe()}" for step, i in enumerate(main.order, 1)]
