@@ -5,7 +5,7 @@ import csv
 import json
 import io
 
-from conftest import need_shared
+from conftest import need_shared, run_cli
 
 from foon_opt.analysis.compare import compare, format_csv, format_table, tree_files
 
@@ -104,3 +104,10 @@ def test_a_valid_tree_that_lists_units_again_carries_one_note(course10, course10
     rows = compare(course10_ctx, [goal], methods=["h2", "h1"])
     assert rows[0].why_not == "" and rows[0].valid_course and rows[0].valid_strict
     assert not rows[1].valid_course and rows[1].why_not.count("cycle") == 1
+
+
+def test_a_trees_folder_of_run_folders_points_to_them(capsys):
+    """sainikhil08's files sit in run1/ to run3/: the folder itself names no goal."""
+    peers = need_shared("peer-outputs", "sainikhil08+AI_MonteCarloTreeSearch")
+    rc, _, err = run_cli(capsys, "compare", "--data", need_shared("foon", "course-2021-10"), "--trees", peers)
+    assert rc == 2 and "its subfolders run1, run2, run3 have such files: give each with --trees" in err

@@ -107,7 +107,10 @@ def _tree_columns(args, chosen, known_goals, methods, console: Console) -> dict[
             raise InputError(f"--trees {folder}: not a folder")
         found = tree_files(folder, chosen)
         if not found:
-            raise InputError(f"--trees {folder}: no file named after a goal label (PREFIX<goal>.txt)")
+            subs = sorted(p.name for p in Path(folder).iterdir() if p.is_dir() and tree_files(p, chosen))
+            raise InputError(f"--trees {folder}: no file named after a goal label (PREFIX<goal>.txt)"
+                             + (f"; its subfolders {', '.join(subs)} have such files: give each with --trees"
+                                if subs else "; give a file of another name with --tree NAME=FILE"))
         for name, files in found.items():
             trees[name if name not in trees and name not in methods else f"{Path(folder).name}/{name}"] = files
         # files named after a goal not chosen (--goal) are expected; the others may be typos
