@@ -13,7 +13,7 @@ SRC = Path(__file__).resolve().parents[1] / "src" / "foon_opt"
 
 #: The layers, lowest first: a module may import its own layer and the layers below it.
 LAYERS = [
-    {"errors", "model", "defaults", "timing", "wording"},
+    {"errors", "identity", "model", "defaults", "timing", "wording"},
     {"semantics", "profile", "foon", "goals", "datachecks"},
     {"io"},
     {"planning"},

@@ -10,12 +10,13 @@ from conftest import need_shared
 from foon_opt.datachecks import kitchen_mismatches
 from foon_opt.errors import ParseError
 from foon_opt.foon import Foon
+from foon_opt.identity import StateLine
 from foon_opt.io.foonfile import read_foon, read_parsed
 from foon_opt.io.jsonfmt import format_foon_api_json, parse_foon_json, read_foon_json
 from foon_opt.io.kitchen import read_objects
 from foon_opt.io.text import parse_lines
 from foon_opt.io.textvalues import LineValues
-from foon_opt.model import FunctionalUnit, ObjectNode, StateLine
+from foon_opt.model import FunctionalUnit, ObjectNode
 
 
 def _objects(tmp_path, text: str, name: str = "kitchen.tsv") -> list[ObjectNode]:

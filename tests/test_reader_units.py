@@ -264,7 +264,14 @@ def test_a_summary_builds_only_the_units_it_looks_at(parts):
 
 # -- the pieces read at once: identity tails, shared nodes, sides that hold an object twice ------
 
-from foon_opt.model import INGREDIENTS, PLAIN, RELATION, StateLine, identity_tail, identity_tails  # noqa: E402
+from foon_opt.identity import (
+    INGREDIENTS,
+    PLAIN,
+    RELATION,
+    StateLine,
+    identity_tail,
+    identity_tails,  # noqa: E402
+)
 
 _LINE = st.builds(StateLine, st.sampled_from(["empty", "in", "on", "contains", "hot", "Cut"]),
                   st.sampled_from([PLAIN, RELATION, INGREDIENTS]), st.just(""))

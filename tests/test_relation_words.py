@@ -13,12 +13,13 @@ import json
 
 from conftest import need_shared
 
+from foon_opt.identity import INGREDIENTS, StateLine
 from foon_opt.io.foonfile import read_foon
 from foon_opt.io.jsonfmt import format_foon_api_json, node_from_dict, parse_foon_json
 from foon_opt.io.kitchen import read_objects
 from foon_opt.io.text import parse_lines
 from foon_opt.io.textwrite import format_official
-from foon_opt.model import INGREDIENTS, FunctionalUnit, ObjectNode, StateLine
+from foon_opt.model import FunctionalUnit, ObjectNode
 from foon_opt.present.layout import Node, node_line
 from foon_opt.present.panels import row_text
 from foon_opt.present.render import object_detail, tree_graph

@@ -36,8 +36,9 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError, ParseError
+from ..identity import INGREDIENTS, RELATION, StateLine
 from ..io.profile import nonnegative, table_rows
-from ..model import INGREDIENTS, RELATION, ObjectNode, StateLine
+from ..model import ObjectNode
 from ..planning.bounds import forward_reachable
 from ..planning.limits import Limits
 from ..planning.plans import plan_cost

@@ -15,9 +15,9 @@ import sys
 from collections import defaultdict
 
 from ..errors import InputError
+from ..identity import IDENTITIES
 from ..io.foonfile import FORMATS as FOON_FORMATS
 from ..io.foonfile import TREE_FORMATS
-from ..model import IDENTITIES
 from ..planning.status import Status
 from ..semantics import Semantics
 

@@ -15,7 +15,8 @@ import zlib
 from collections.abc import Sequence
 
 from ..foon import DeferredFoon, Foon, Later
-from ..model import FunctionalUnit, ObjectNode, StateLine
+from ..identity import StateLine
+from ..model import FunctionalUnit, ObjectNode
 from .textlines import no_gc
 
 __all__ = ["CACHE_VERSION", "dump_foon", "load_foon", "rows_of"]

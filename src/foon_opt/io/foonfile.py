@@ -6,10 +6,19 @@ from pathlib import Path
 
 from ..errors import InputError, ParseError
 from ..foon import Foon
-from ..model import IDENTITIES, RULE_DROPS, FunctionalUnit, ObjectNode, merged_objects
+from ..identity import IDENTITIES, RULE_DROPS
+from ..model import FunctionalUnit, ObjectNode, merged_objects
 from .cache import cache_enabled, cache_key, lookup, store
 from .datafolder import foon_files_in
-from .files import STDIN, decode_text, read_binary, read_text, reader_warning, source_name, write_atomic
+from .files import (
+    STDIN,
+    decode_text,
+    read_binary,
+    read_text,
+    reader_warning,
+    source_name,
+    write_atomic,
+)
 from .jsonfmt import WHAT as JSON_WHAT
 from .jsonfmt import format_foon_api_json, parse_foon_json
 from .text import WHAT as TEXT_WHAT

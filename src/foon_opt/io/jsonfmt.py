@@ -26,16 +26,8 @@ from collections.abc import Iterable, Sequence
 from pathlib import Path
 
 from ..errors import InputError, ParseError
-from ..model import (
-    IDENTITIES,
-    INGREDIENT_WORDS,
-    INGREDIENTS,
-    PLAIN,
-    RELATION,
-    FunctionalUnit,
-    ObjectNode,
-    StateLine,
-)
+from ..identity import IDENTITIES, INGREDIENT_WORDS, INGREDIENTS, PLAIN, RELATION, StateLine
+from ..model import FunctionalUnit, ObjectNode
 from .files import Unwritable, parse_json, read_text, source_name, write_atomic
 from .text import IdTable, ParsedFoon
 from .textwrite import EMPTY_TREE

@@ -6,7 +6,8 @@ import re
 from pathlib import Path
 
 from ..errors import ParseError
-from ..model import INGREDIENTS, RELATION, ObjectNode, StateLine
+from ..identity import INGREDIENTS, RELATION, StateLine
+from ..model import ObjectNode
 from .files import parse_json, read_text, source_name
 from .jsonfmt import ShapeError, node_from_dict
 from .text import NOT_OBJECTS, parse_lines

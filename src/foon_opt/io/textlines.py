@@ -12,7 +12,8 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 
 from ..errors import ParseError
-from ..model import INGREDIENTS, PLAIN, RELATION, ObjectNode, StateLine
+from ..identity import INGREDIENTS, PLAIN, RELATION, StateLine
+from ..model import ObjectNode
 
 __all__ = ["Block", "split_record", "check_brackets", "check_field", "related_value", "state_line", "dialect_of",
            "no_gc"]

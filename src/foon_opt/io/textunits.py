@@ -32,7 +32,8 @@ from bisect import bisect_right
 from itertools import accumulate, chain, compress, count, filterfalse, repeat
 from operator import is_, itemgetter, lt
 
-from ..model import ObjectNode, identity_tail, identity_tails
+from ..identity import identity_tail, identity_tails
+from ..model import ObjectNode
 from .textlines import Block
 from .texttables import ReadTables
 from .textvalues import LineValues

@@ -1,7 +1,7 @@
 """The value of one clean line of the FOON text formats, read with every check, alone or many at once.
 
 A line is *clean* when it reads without a warning or an error; its value (an ``O`` line's
-label, id, motion flag and goal mark; an ``S`` line's :class:`~foon_opt.model.StateLine`; an
+label, id, motion flag and goal mark; an ``S`` line's :class:`~foon_opt.identity.StateLine`; an
 ``M`` line's motion, fields and id) is what a line-by-line reading takes from it. The
 commonest lines (``O``, ``S`` or ``M`` without an id, one word without blanks around it nor
 any bracket, an S line's ``[x]`` or ``{a,b}`` field) are recognised by one regular expression,
@@ -13,7 +13,7 @@ from __future__ import annotations
 import re
 
 from ..errors import ParseError
-from ..model import INGREDIENTS, PLAIN, RELATION, StateLine
+from ..identity import INGREDIENTS, PLAIN, RELATION, StateLine
 from .textlines import check_field, split_record, state_line
 
 __all__ = ["LineValues"]

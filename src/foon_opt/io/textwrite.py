@@ -7,7 +7,8 @@ from __future__ import annotations
 
 import re
 
-from ..model import INGREDIENTS, RELATION, FunctionalUnit, ObjectNode, StateLine
+from ..identity import INGREDIENTS, RELATION, StateLine
+from ..model import FunctionalUnit, ObjectNode
 from .writable import TextChecker, check_header
 
 #: The identity rule each text dialect implies when the file does not say.

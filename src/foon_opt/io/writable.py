@@ -15,7 +15,8 @@ from __future__ import annotations
 
 import re
 
-from ..model import INGREDIENTS, RELATION, FunctionalUnit, ObjectNode
+from ..identity import INGREDIENTS, RELATION
+from ..model import FunctionalUnit, ObjectNode
 from .files import Unwritable
 
 # What the text reader cannot give back: line breaks and other control characters (TAB splits

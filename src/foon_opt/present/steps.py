@@ -20,7 +20,8 @@ from __future__ import annotations
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 
-from ..model import INGREDIENTS, RELATION, FunctionalUnit, ObjectNode
+from ..identity import INGREDIENTS, RELATION
+from ..model import FunctionalUnit, ObjectNode
 from ..retrieval.order import recipe_order
 from ..retrieval.result import stood_in
 from ..semantics import Rules, Semantics

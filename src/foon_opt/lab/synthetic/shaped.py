@@ -3,7 +3,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ...model import RELATION, ObjectNode, StateLine
+from ...identity import RELATION, StateLine
+from ...model import ObjectNode
 from .spec import (
     CONTAINERS,
     EXOTIC,

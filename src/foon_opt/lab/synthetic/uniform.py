@@ -3,7 +3,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ...model import ObjectNode, StateLine
+from ...identity import StateLine
+from ...model import ObjectNode
 from .spec import MOTIONS, Spec, Synthetic, SyntheticArrays, check_size, csr
 
 
