@@ -270,3 +270,12 @@ def test_an_unknown_goal_with_no_close_label_says_what_to_do(capsys):
     assert rc == 2 and "No label is close to it: check the spelling" in err and "--goals FILE" in err
     rc, _, err = run(capsys, "retrieve", "--goal", "macaron")       # a close label is hint enough
     assert rc == 2 and "closest labels: 'macaroni'" in err and "No label is close" not in err
+
+
+def test_objects_that_differ_in_their_ingredients_point_to_the_pattern_options():
+    e = AmbiguousGoalError("bread", ["bread (toasted)", "bread (toasted; contains butter)"], narrowing=(),
+                           differ="their ingredients")
+    assert "retrieve and compare also pick by ingredients: --with ING, --without ING" in str(e)
+    twice = AmbiguousGoalError("kofta", ["kofta (a)", "kofta (b)"], narrowing=(),
+                               differ="how often an ingredient is listed")
+    assert "--with" not in str(twice)            # a pattern cannot count an ingredient

@@ -159,5 +159,7 @@ class AmbiguousGoalError(FoonError):
         else:
             what = (f"goal label {label!r} names {len(candidates)} {one}{alike}; pick one with --goals FILE holding "
                     f"it {exact}")
+        if "their ingredients" in differ:      # (goals.separating's words) a pattern picks by them
+            what += "; retrieve and compare also pick by ingredients: --with ING, --without ING"
         super().__init__(f"{what}:\n  {shown}{more}")
         self.candidates = candidates
