@@ -535,3 +535,17 @@ def test_every_picture_format_is_the_same_bytes_twice(models_ws, tmp_path, monke
         monkeypatch.setattr(picture, "pipe_dot", real)
         assert first == second, fmt
     assert b"/CreationDate (D:19700101000000Z)" in first
+
+
+def test_a_tree_drawn_without_a_goal_ends_in_made_objects_not_by_products():
+    """A course tree file marks no goal: its last step's outputs are the tree's end."""
+    from foon_opt.model import FunctionalUnit as U
+    from foon_opt.model import ObjectNode as O
+    from foon_opt.present.render import tree_graph
+
+    bread, toast, knife = O.make("bread", ["sliced"]), O.make("bread", ["toasted"]), O.make("knife")
+    units = [U((bread, knife), "toast", (toast, knife))]
+    kinds = {n.obj: n.kind for n in tree_graph(units).nodes if n.obj is not None}
+    assert kinds[toast] == "made"
+    assert "no goal given: the last step's outputs are blue" in tree_graph(units).caption
+    assert {n.obj: n.kind for n in tree_graph(units, goal=toast).nodes if n.obj is not None}[toast] == "goal"

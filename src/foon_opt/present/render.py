@@ -348,8 +348,16 @@ def tree_graph(units: Sequence[FunctionalUnit], goal: ObjectNode | None = None,
                    highlight=highlight, caption="", rankdir=rankdir, available=available, sequential=numbered,
                    notes=notes, rules=rules)
     g.layout, g.goal_title = layout, goal.label if goal is not None else ""
+    legend = LEGEND
+    if goal is None and numbered and units:
+        # no goal named (a course tree file marks none): the last step's outputs are the tree's
+        # end, not by-products of a goal the picture does not know
+        for n in g.nodes:
+            if n.kind == "byproduct" and n.obj in units[-1].outputs:
+                n.kind = "made"
+        legend = legend.replace("double border: goal", "no goal given: the last step's outputs are blue")
     problem = mark_problems(g, report)
-    legend = LEGEND + (f" · {PAIRED}" if any(n.kind == "paired" for n in g.nodes) else "")
+    legend += f" · {PAIRED}" if any(n.kind == "paired" for n in g.nodes) else ""
     legend += " · dark red: cannot run (the reason in its box) · red dashed: missing" if problem else ""
     if not units and goal is not None:
         alone = goal_alone(goal, available)
