@@ -377,7 +377,7 @@ def test_ambiguous_goal_lists_candidates(embedded):
     # says --state cannot tell those apart
     assert "pick one with --goals FILE" in msg and "--container" not in msg
     assert ("or add --state (it cannot tell apart those that differ only in states one has on top of another's "
-            "and their ingredients):") in msg
+            "and their ingredients); retrieve and compare also pick by ingredients: --with ING, --without ING:") in msg
     for o in made:
         assert o.describe() in ei.value.candidates and f"\n  {o.describe()}" in msg
     # Narrowing by a state picks one of them.

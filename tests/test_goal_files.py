@@ -274,7 +274,7 @@ def test_an_unknown_goal_with_no_close_label_says_what_to_do(capsys):
 
 def test_objects_that_differ_in_their_ingredients_point_to_the_pattern_options():
     e = AmbiguousGoalError("bread", ["bread (toasted)", "bread (toasted; contains butter)"], narrowing=(),
-                           differ="their ingredients")
+                           differ="their ingredients", by_ingredients=True)
     assert "retrieve and compare also pick by ingredients: --with ING, --without ING" in str(e)
     twice = AmbiguousGoalError("kofta", ["kofta (a)", "kofta (b)"], narrowing=(),
                                differ="how often an ingredient is listed")

@@ -520,3 +520,25 @@ def test_a_tie_in_float_reliability_is_broken_by_the_secondary():
     for backend in ("milp", "ihs"):
         s = solve_with(backend, p, c1, c2)
         assert s.status is Status.OPTIMAL and s.secondary_objective == 0.0 and sorted(s.units) == [0, 1, 2]
+
+
+def test_a_tie_stage_whose_solver_fails_leaves_the_optimum_and_its_tree(monkeypatch):
+    # cilantro-lime rice: LM-cut proves the primary with no MIP, the ids' stage needs one, which fails
+    need_shared("foon", "course-2021-10")
+    import foon_opt
+    from foon_opt.defaults import shared_dir
+
+    ws = foon_opt.load(shared_dir() / "foon" / "course-2021-10", warn=lambda m: None)
+    ctx = ws.context().prepare()
+    goal = ctx.foon.object_id[ws.goal("cilantro-lime rice")]
+    best = {b: retrieve(ctx, goal, "ilp", ilp_backend=b) for b in ("ihs", "reach", "milp")}
+
+    def fail(*args, **kwargs):
+        return Answer(Outcome.ERROR, solver="test", message="made to fail by the test")
+    for name in list(solvers.BACKENDS):
+        monkeypatch.setitem(solvers.BACKENDS, name, fail)
+    for b, ok in best.items():
+        r = retrieve(ctx, goal, "ilp", ilp_backend=b)
+        assert r.status is Status.OPTIMAL and r.n_units == ok.n_units == 19, b
+        assert r.stats["proof"].endswith("ties among the optimal trees not settled (solver_error)"), b
+        assert r.validity["course"].valid and r.stats["best_bound"] == ok.stats["best_bound"], b

@@ -87,6 +87,8 @@ def test_the_api_refuses_a_hand_built_unit_and_takes_the_foons_own(course10):
     fake = [U((onion,), "magic", (ws.goal("ice"),))]
     rep = ws.validate(fake, "ice")
     assert not rep.valid and rep.problems[0].kind is IssueKind.NOT_IN_FOON and rep.problems[0].units == (0,)
+    # the picture of the same units marks it, as render --tree does (it drew a tree that runs)
+    assert "is not a unit of the FOON" in ws.picture(fake, "ice").to_dot()
 
 
 def test_every_unit_of_every_peer_tree_is_a_unit_of_its_foon():

@@ -134,7 +134,7 @@ class AmbiguousGoalError(FoonError):
 
     def __init__(self, label: str, candidates: list[str], in_goal_file: bool = False, goals_note: str = "",
                  narrowing: tuple[str, ...] = ("--state", "--container"), differ: str = "",
-                 sources: list[str] | None = None):
+                 sources: list[str] | None = None, by_ingredients: bool = False):
         # narrowing: the options that can tell the candidates apart (goals.separating); none of
         # them: ``differ`` says what does, and the hint points to a goals file holding the object;
         # both: the options tell only some apart, and ``differ`` says what the others differ in
@@ -159,7 +159,7 @@ class AmbiguousGoalError(FoonError):
         else:
             what = (f"goal label {label!r} names {len(candidates)} {one}{alike}; pick one with --goals FILE holding "
                     f"it {exact}")
-        if "their ingredients" in differ:      # (goals.separating's words) a pattern picks by them
+        if by_ingredients:      # some differ in which ingredients they hold: a pattern picks by them
             what += "; retrieve and compare also pick by ingredients: --with ING, --without ING"
         super().__init__(f"{what}:\n  {shown}{more}")
         self.candidates = candidates

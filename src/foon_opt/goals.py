@@ -55,7 +55,7 @@ def resolve_goal(foon: Foon, label: str, goals: list[ObjectNode] | None = None,
     >>> resolve_goal(foon, "bowl")
     Traceback (most recent call last):
     ...
-    foon_opt.errors.AmbiguousGoalError: goal label 'bowl' names 2 objects: they differ only in states one has on top of another's and their ingredients, which --state/--container cannot tell apart; pick one with --goals FILE holding it (its O and S lines as the FOON file has them, or a goal_nodes.json entry):
+    foon_opt.errors.AmbiguousGoalError: goal label 'bowl' names 2 objects: they differ only in states one has on top of another's and their ingredients, which --state/--container cannot tell apart; pick one with --goals FILE holding it (its O and S lines as the FOON file has them, or a goal_nodes.json entry); retrieve and compare also pick by ingredients: --with ING, --without ING:
       bowl (empty)
       bowl (contains egg)
     """
@@ -110,15 +110,16 @@ def separating(objs: list[ObjectNode]) -> dict:
     own value of it leaves the other out (see :func:`narrow`). When the options, alone or together,
     tell every pair apart, ``narrowing`` names them and ``differ`` is empty; when they tell only some
     pairs apart, ``narrowing`` names those that tell any pair apart and ``differ`` what the others
-    differ in; when they tell none apart, ``narrowing`` is empty.
+    differ in; when they tell none apart, ``narrowing`` is empty. Then ``by_ingredients`` says
+    whether some of those differ in which ingredients they hold (a pattern, ``--with``, picks them).
 
     >>> a = ObjectNode.make("kofta", ["cooked"], ["lentil", "paprika"])
     >>> separating([a, ObjectNode.make("kofta", ["cooked"], ["lentil", "paprika", "paprika"])])
-    {'narrowing': (), 'differ': 'how often an ingredient is listed'}
+    {'narrowing': (), 'differ': 'how often an ingredient is listed', 'by_ingredients': False}
     >>> separating([a, ObjectNode.make("kofta", ["raw"], ["lentil"])])["narrowing"]
     ('--state',)
     >>> separating([a, ObjectNode.make("kofta", ["cooked", "fried"], ["lentil", "paprika"])])
-    {'narrowing': (), 'differ': "states one has on top of another's"}
+    {'narrowing': (), 'differ': "states one has on top of another's", 'by_ingredients': False}
     """
     options = [("--state",), ("--container",)]
     narrowing = tuple(opt for (opt,) in options if _tells_apart(objs, (opt,)))
@@ -128,7 +129,8 @@ def separating(objs: list[ObjectNode]) -> dict:
     alike = [(o, p) for k, o in enumerate(objs) for p in objs[k + 1:] if not _apart(o, p, both)]
     narrowing = tuple(opt for (opt,) in options
                       if any(_apart(o, p, (opt,)) for k, o in enumerate(objs) for p in objs[k + 1:]))
-    return {"narrowing": narrowing, "differ": _difference(alike)}
+    return {"narrowing": narrowing, "differ": _difference(alike),
+            "by_ingredients": any(set(o.ingredients) != set(p.ingredients) for o, p in alike)}
 
 
 def _one_way(o: ObjectNode, p: ObjectNode, opts: tuple[str, ...]) -> bool:

@@ -371,7 +371,7 @@ class Workspace:
         goal_obj = self.goal(goal) if goal is not None else None
         report = None
         if goal_obj is not None:
-            report = validate(units, ctx.kitchen, goal_obj, ctx.semantics, ctx.utensils)
+            report = validate(units, ctx.kitchen, goal_obj, ctx.semantics, ctx.utensils, foon=ctx.foon)
             if report.valid:
                 units, report = [units[i] for i in report.order], None
         rates = None if self.profile.uniform else [self.profile.rate(u) for u in units]

@@ -176,7 +176,7 @@ def _merge(files: list[Path], parsed: list[ParsedFoon], identity: str | None, wa
 def merged_warning(identity: str, native: str, instances, n: int = 3) -> str | None:
     """What ``--identity identity`` merged of the objects (label, state lines) of files whose own rule
     is ``native``, for people, or None when it merged none: how many, the first ``n`` groups, why
-    (:data:`~foon_opt.model.RULE_DROPS`), and the option that keeps them apart."""
+    (:data:`~foon_opt.identity.RULE_DROPS`), and the option that keeps them apart."""
     groups = merged_objects(identity, native, instances)
     if not groups:
         return None

@@ -38,7 +38,7 @@ from .model import MilpModel, build_model
 from .plans import is_valid_plan, plan_cost
 from .problem import PlanningProblem
 from .proof import PROOF_TOL, SOLVER_PROOF, closes, gap, is_integral, primary_cap
-from .solution import Solution, lexicographic, second_stage_runs
+from .solution import Solution, lexicographic, second_stage_runs, tie_kept
 from .solvers import Outcome, solve_lp, solve_mip
 from .status import Status
 
@@ -261,7 +261,7 @@ class Query:
             st2 = self._stage(c2, rows + [cap], [plan, self.knuth(c2)], use_bounds,
                               "never" if lp == "never" else "auto", backend)
             stages.append(st2)
-            if st2.plan is not None:
+            if st2.plan is not None and (not ties or tie_kept(c, plan, st2.plan)):
                 plan = st2.plan
             status, proof = lexicographic(status, st.proof, st2.status, st2.proof, ties=ties)
             sol.secondary_objective = plan_cost(c2, plan) if plan is not None else None

@@ -35,7 +35,7 @@ import numpy as np
 from .bounds import backward_relevant
 from .knuth import cheapest_tree, check_costs
 from .dominators import substitute_forced
-from .solution import Solution, lexicographic, second_stage_runs, settled_without_search, staged_solution
+from .solution import Solution, lexicographic, second_stage_runs, settled_without_search, staged_solution, tie_kept
 from .improve import improve_plan
 from .hitting_set import (Landmarks, exact_hitting_set, extend_hitting_set, greedy_hitting_set, minimal_landmark,
                           reach)
@@ -369,7 +369,7 @@ def solve_ihs(problem: PlanningProblem, costs, secondary=None, limits: Limits | 
             run2 = _Search(task, c2, deadline, landmarks, [(c, cap)], backend).run(
                 landmark_seeds + seeds2, lower2, [plan, second[1] if second is not None else None])
         runs.append(run2)
-        if run2.plan is not None:
+        if run2.plan is not None and (not ties or tie_kept(c, plan, run2.plan)):
             plan = run2.plan
         status, proof = lexicographic(status, proof, run2.status, run2.proof, ties=ties)
     return staged_solution(problem, runs, plan, status, proof, c, c2, first_plan,

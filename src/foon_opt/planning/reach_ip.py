@@ -47,7 +47,7 @@ import scipy.sparse as sp
 
 from .bounds import backward_relevant
 from .dominators import substitute_forced
-from .solution import Solution, lexicographic, second_stage_runs, settled_without_search, staged_solution
+from .solution import Solution, lexicographic, second_stage_runs, settled_without_search, staged_solution, tie_kept
 from .hitting_set import minimal_landmark
 from .improve import improve_plan
 from .knuth import cheapest_tree, check_costs
@@ -246,7 +246,7 @@ def solve_reach_ip(problem: PlanningProblem, costs, secondary=None, limits: Limi
         second = cheapest_tree(problem, c2, allowed=units)
         two = _Loop(task, c2, [(c, cap)], deadline).run([plan, second[1] if second is not None else None])
         loops.append(two)
-        if two.best is not None:
+        if two.best is not None and (not ties or tie_kept(c, plan, two.best)):
             plan = two.best
         status, proof = lexicographic(status, proof, two.status, two.proof, ties=ties)
     return staged_solution(problem, loops, plan, status, proof, c, c2, first_plan,

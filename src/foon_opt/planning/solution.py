@@ -20,7 +20,8 @@ from .problem import PlanningProblem
 from .proof import gap
 from .status import Status
 
-__all__ = ["Solution", "settled_without_search", "second_stage_runs", "lexicographic", "staged_solution"]
+__all__ = ["Solution", "settled_without_search", "second_stage_runs", "tie_kept", "lexicographic",
+           "staged_solution"]
 
 
 @dataclass
@@ -133,6 +134,20 @@ def second_stage_runs(status: Status, ties: bool) -> bool:
     (True, False)
     """
     return status is Status.OPTIMAL or (not ties and status in (Status.TIME_LIMIT, Status.FEASIBLE))
+
+
+def tie_kept(costs, first: list[int], second: list[int] | None) -> bool:
+    """Whether a tie-break's tree may replace the first stage's: the tie stage is capped only to the
+    proof tolerance on fractional costs, and a tie-break must not trade the primary optimum, so its
+    tree is kept only when it costs no more than the first (to the last bits of a float sum).
+
+    >>> tie_kept([1.0, 1.0, 1.0 + 1e-7], [0], [1]), tie_kept([1.0, 1.0, 1.0 + 1e-7], [0], [2])
+    (True, False)
+    """
+    if second is None:
+        return False
+    first_cost = plan_cost(costs, first)
+    return plan_cost(costs, second) <= first_cost + 1e-12 * max(1.0, abs(first_cost))
 
 
 def lexicographic(first: Status, first_proof: str, second: Status, second_proof: str, *,
