@@ -350,6 +350,11 @@ def test_an_unknown_option_before_the_command_is_named(capsys):
     assert rc == 2 and "unrecognized arguments: --bogus=3;" in err and "-q" not in err.splitlines()[-1]
     rc, out, err = run(capsys)                             # nothing unknown: the missing command is the error
     assert rc == 2 and err.endswith("error: the following arguments are required: COMMAND\n")
+    # an unknown option with a value: argparse took the value for the command
+    rc, out, err = run(capsys, "--goal", "x", "retrieve")
+    assert rc == 2 and "error: unrecognized arguments: --goal; give a command, its options after it" in err
+    rc, out, err = run(capsys, "retriev", "--goal", "x")   # a mistyped command stays the error
+    assert rc == 2 and "invalid choice: 'retriev'" in err
 
 
 @pytest.mark.parametrize("argv", [["retrieve"], ["compare"], ["explain"], ["render"], ["validate", "t.txt"]])

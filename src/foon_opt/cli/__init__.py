@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import re
 import sys
 
 from .. import timing
@@ -55,12 +56,16 @@ class Parser(argparse.ArgumentParser):
     argv: list[str] = []
 
     def error(self, message: str):
-        if message.startswith("the following arguments are required: COMMAND"):
-            known = self._option_string_actions
-            unknown = [a for a in self.argv if a.startswith("-") and a.split("=", 1)[0] not in known]
-            if unknown:       # argparse keeps them for later, then complains only of the missing command
-                message = (f"unrecognized arguments: {' '.join(unknown)}; give a command, its options after it "
-                           "(foon-opt --help lists the commands)")
+        known = self._option_string_actions
+        unknown = [a for a in self.argv if a.startswith("-") and a.split("=", 1)[0] not in known]
+        missing = message.startswith("the following arguments are required: COMMAND")
+        # "foon-opt --goal x retrieve": argparse takes the option's value for the command
+        bad = re.match(r"argument COMMAND: invalid choice: '(.*?)'", message)
+        taken = bad is not None and unknown and bad.group(1) in self.argv and \
+            self.argv.index(unknown[0]) < self.argv.index(bad.group(1))
+        if unknown and (missing or taken):   # argparse kept them for later, then complained of the command
+            message = (f"unrecognized arguments: {' '.join(unknown)}; give a command, its options after it "
+                       "(foon-opt --help lists the commands)")
         usage = self.format_usage()
         if usage.count("\n") > 3:
             usage = f"{positionals(usage)} [options] (all of them: {self.prog} --help)\n"
