@@ -33,7 +33,7 @@ def test_an_unknown_motion_to_avoid_is_refused_as_the_cli_refuses_it(capsys):
 
 
 def test_an_unknown_motion_in_a_pattern_is_refused_as_avoid_motion_refuses_it(capsys, tmp_path):
-    from foon_opt.goals import GoalPattern
+    from foon_opt.goal_patterns import GoalPattern
 
     data = need_shared("foon", "course-2021-10")
     pattern = GoalPattern("salad bowl", with_=["avocado"], avoid_motions=["slicee"])
@@ -52,8 +52,8 @@ def test_an_unknown_motion_in_a_pattern_is_refused_as_avoid_motion_refuses_it(ca
 
 
 def test_a_goal_pattern_checks_its_lists_as_the_workspace_does():
-    """One rule reads a list of names (goals.words): GoalPattern gave a TypeError for with_=5."""
-    from foon_opt.goals import GoalPattern
+    """One rule reads a list of names (goal_patterns.words): GoalPattern gave a TypeError for with_=5."""
+    from foon_opt.goal_patterns import GoalPattern
 
     for bad, want in ((5, "with_: expected a string or a list of strings, got int"),
                       (["salt", 1], "with_: expected strings, got an item of type int")):

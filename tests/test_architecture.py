@@ -14,7 +14,7 @@ SRC = Path(__file__).resolve().parents[1] / "src" / "foon_opt"
 #: The layers, lowest first: a module may import its own layer and the layers below it.
 LAYERS = [
     {"errors", "identity", "model", "defaults", "timing", "wording"},
-    {"semantics", "profile", "foon", "goals", "datachecks"},
+    {"semantics", "profile", "foon", "goals", "goal_patterns", "datachecks"},
     {"io"},
     {"planning"},
     {"validate"},

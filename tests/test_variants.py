@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 
 from foon_opt import Context, Foon, Status, validate
 from foon_opt.errors import InputError
-from foon_opt.goals import GoalPattern
+from foon_opt.goal_patterns import GoalPattern
 from foon_opt.model import FunctionalUnit as U
 from foon_opt.model import ObjectNode
 from foon_opt.profile import Profile

@@ -22,7 +22,8 @@ from .arguments import (checked_options, flag, goal_list, object_id, optional_wo
                         unit_ids, with_costs)
 from .errors import InputError
 from .foon import Foon
-from .goals import GoalPattern, goals_file_problem, resolve_goal, words
+from .goal_patterns import GoalPattern, words
+from .goals import goals_file_problem, resolve_goal
 from .io.datafolder import DataFiles
 from .model import FunctionalUnit, ObjectNode
 from .profile import Profile, uniform_profile
@@ -114,7 +115,7 @@ class Workspace:
         """A task tree for ``goal`` by ``method`` (one of :data:`~foon_opt.retrieval.RETRIEVERS`),
         validated; ``options`` go to the retriever (``objective``, ``time_limit``, ...).
 
-        With ``with_`` or ``without`` (or ``goal`` a :class:`~foon_opt.goals.GoalPattern`) the
+        With ``with_`` or ``without`` (or ``goal`` a :class:`~foon_opt.goal_patterns.GoalPattern`) the
         goal is a pattern: the best tree over every object of the label that contains every
         ``with_`` and no ``without`` ingredient, and no unit of the tree uses or makes a
         ``without`` ingredient; ``avoid_motions`` forbids motions (with a plain goal too). The

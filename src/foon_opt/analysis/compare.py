@@ -353,7 +353,7 @@ def compare_variants(ctx: Context, what, avoid=None, methods=DEFAULT_METHODS,
     method the variant it picks and the gap to the pattern's optimum (one model over all
     matches). Heuristics pick by fewest units, the ILP by its objective.
 
-    >>> from foon_opt.goals import GoalPattern
+    >>> from foon_opt.goal_patterns import GoalPattern
     >>> from foon_opt.retrieval.examples import tiny_context
     >>> ctx, _ = tiny_context()
     >>> rows = compare_variants(ctx, GoalPattern("bowl", with_=["egg"]), methods=["h2", "ilp"])

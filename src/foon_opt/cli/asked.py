@@ -103,7 +103,7 @@ def chosen_variants(args, ws) -> list | None:
     """The pattern queries the options name, as (pattern or goal id, Avoidance) pairs; None when
     no pattern option is given (a plain goal). ``--avoid-motion`` alone keeps the goal as named
     (one object) and only restricts the tree."""
-    from ..goals import GoalPattern
+    from ..goal_patterns import GoalPattern
     from ..io.patterns import read_patterns
 
     if not asks_variants(args):

@@ -2,14 +2,14 @@
 from __future__ import annotations
 
 from ..errors import InputError
-from ..goals import GoalPattern
+from ..goal_patterns import GoalPattern
 from .files import parse_json, read_text, source_name
 
 
 def read_patterns(path) -> list[GoalPattern]:
     """A patterns file: a JSON list of patterns (or ``{"patterns": [...]}``), each
     ``{"label", "with", "without", "avoid_motions", "states", "container"}`` (only ``label``
-    is required; see :class:`~foon_opt.goals.GoalPattern`).
+    is required; see :class:`~foon_opt.goal_patterns.GoalPattern`).
 
     >>> import json, pathlib, tempfile
     >>> f = pathlib.Path(tempfile.mkdtemp()) / "patterns.json"

@@ -18,7 +18,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..foon import Foon
-from ..goals import GoalPattern, names
+from ..goal_patterns import GoalPattern, names
 from ..model import FunctionalUnit
 from .context import Context
 

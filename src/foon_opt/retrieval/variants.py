@@ -1,6 +1,6 @@
 """Recipe variants: the best tree over every object a pattern matches, avoiding what must be avoided.
 
-A :class:`~foon_opt.goals.GoalPattern` ("a salad bowl with avocado and salt, without black
+A :class:`~foon_opt.goal_patterns.GoalPattern` ("a salad bowl with avocado and salt, without black
 pepper") matches several objects of the FOON; an :class:`~foon_opt.retrieval.avoid.Avoidance`
 forbids units for the whole tree. :func:`retrieve_variants` answers with one
 :class:`VariantResult`:
@@ -24,7 +24,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field, fields, replace
 
 from ..errors import InputError
-from ..goals import GoalPattern
+from ..goal_patterns import GoalPattern
 from ..model import ObjectNode
 from ..planning.bounds import relevant_units
 from ..planning.limits import Limits
