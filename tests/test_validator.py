@@ -234,3 +234,16 @@ def test_compare_says_how_many_more_problems_validate_lists():
     units = [U((k, a), "mix", (c,)), U((p,), "a", (q,)), U((q,), "b", (p,)), U((q, c), "c", (g,))]
     reps = {s: validate(units, [k], g, s) for s in Semantics}
     assert why_not(reps, Semantics.COURSE).endswith("(and 1 more problem; foon-opt validate lists them)")
+
+
+def test_a_repeated_unit_that_cannot_run_is_reported_once():
+    """Each listing of a unit fails as the first does: the problem is said once, at the first
+    listing, which names the others; the remarks name each repeat."""
+    loop = U((p, k), "blend", (p, g))
+    rep = validate([loop, loop, loop], [k], g)
+    own = [x for x in rep.problems if x.kind.value == "needs_own_output"]
+    assert [x.units for x in own] == [(0,)] and own[0].message.endswith("(the tree lists it again as units 2, 3)")
+    lacking = U((k, a), "mix", (g,))
+    rep = validate([lacking, lacking], [k], g)
+    assert [(x.kind.value, x.units) for x in rep.problems] == [("missing", (0,)), ("goal_not_made", ())]
+    assert [x.units for x in rep.remarks if x.kind.value == "repeated"] == [(0, 1)]

@@ -103,8 +103,8 @@ def judge(units: Sequence[FunctionalUnit], needs: Sequence[Sequence[int]], outpu
     for i, u in enumerate(units):
         j = first.setdefault(u, i)
         if j != i:
-            remarks.append(Issue(IssueKind.REPEATED, f"unit {i + 1} ({u.motion}) repeats unit {j + 1}: the tree "
-                                 "lists it twice, and counts it twice", (j, i)))
+            remarks.append(Issue(IssueKind.REPEATED, f"unit {i + 1} ({u.motion}) repeats unit {j + 1}" + _REPEAT_TAIL,
+                                 (j, i)))
     # The lowest position that can run goes first, so the file's own order runs exactly when
     # that order is 0, 1, ..., n-1 (by induction: unit i is then the lowest that can run). A
     # retriever's tree comes in an execution order: the plain pass in file order (no heap, no
@@ -129,7 +129,11 @@ def judge(units: Sequence[FunctionalUnit], needs: Sequence[Sequence[int]], outpu
             for o in outputs[i]:
                 made_by.setdefault(o, []).append(i)
         waits: dict[int, list[int]] = {}
+        first_pending: dict[FunctionalUnit, int] = {}
         for i in pending:
+            # a listing of a unit again fails as its first listing does: it waits as that one
+            # does, but its problems are said once, at the first (the remarks name the repeats)
+            copy = first_pending.setdefault(units[i], i) != i
             for o in dict.fromkeys(needs[i]):
                 if ready(o):
                     continue
@@ -139,15 +143,18 @@ def judge(units: Sequence[FunctionalUnit], needs: Sequence[Sequence[int]], outpu
                 if others:                  # (the common case on a long cycle: no message to write)
                     waits.setdefault(i, []).extend(others)
                     continue
+                if copy:
+                    continue
                 what = f"unit {i + 1} ({units[i].motion}) needs {obj(o).describe()}, which "
                 if not makers:
                     problems.append(Issue(IssueKind.MISSING, what + "is neither in the kitchen nor made by "
                                           "another unit of the tree", (i,), (obj(o),)))
                 else:
                     # (a tool it takes and gives back, course-2021-09's knife, reads so too)
-                    again = ", ".join(str(j + 1) for j in makers if j != i)
+                    again = [str(j + 1) for j in makers if j != i]
+                    as_ = f"unit {again[0]}" if len(again) == 1 else "units " + ", ".join(again)
                     problems.append(Issue(IssueKind.NEEDS_OWN_OUTPUT, what + "is not in the kitchen, and only it "
-                                          "makes itself" + (f" (the tree lists it again as unit {again})"
+                                          "makes itself" + (f" (the tree lists it again as {as_})"
                                                             if again else ""), (i,), (obj(o),)))
         # a cycle is its own reason, also beside a missing item or a unit that needs its own output
         cycle = find_cycle(waits)
@@ -192,6 +199,28 @@ def judge_tree(tree: Sequence[int], units: Sequence[FunctionalUnit], needs: Sequ
             return ValidationReport(semantics, True, n, list(range(n)), True, True, [], [])
     return judge([units[u] for u in tree], [needs[u] for u in tree], [outputs[u] for u in tree], initial,
                  goal, obj, semantics, None if no_op is None else [no_op[u] for u in tree])
+
+
+_REPEAT_TAIL = ": the tree lists it twice, and counts it twice"
+
+
+def repeats_note(remarks: Sequence[Issue]) -> str:
+    """One note for the units that ``remarks`` (a report's) say the tree lists again; empty if none.
+
+    >>> from foon_opt.model import FunctionalUnit as U, ObjectNode as O
+    >>> a, b, c = O.make("a"), O.make("b", ["cut"]), O.make("c", ["cut"])
+    >>> cut, chop = U((a,), "cut", (b,)), U((a,), "chop", (c,))
+    >>> repeats_note(validate([cut, chop, cut], [a], c, Semantics.COURSE).remarks)
+    'unit 3 (cut) repeats unit 1: the tree lists it twice, and counts it twice'
+    >>> repeats_note(validate([cut, chop, cut, chop], [a], c, Semantics.COURSE).remarks)
+    'the tree lists 2 units again, and counts each listing: unit 3 (cut) repeats unit 1, unit 4 (chop) repeats unit 2'
+    """
+    repeats = [r.message for r in remarks if r.kind is IssueKind.REPEATED]
+    if len(repeats) < 2:
+        return "".join(repeats)
+    # each message is "unit I (motion) repeats unit J" and the tail this module gave it
+    return (f"the tree lists {len(repeats)} units again, and counts each listing: "
+            + ", ".join(m.removesuffix(_REPEAT_TAIL) for m in repeats))
 
 
 def _some(objects: Sequence[ObjectNode]) -> str:

@@ -22,7 +22,7 @@ from ..retrieval.context import Context
 from ..retrieval.result import Status
 from ..semantics import Semantics
 from ..timing import visible
-from ..validate import IssueKind, validate
+from ..validate import IssueKind, repeats_note, validate
 from ..wording import counted
 
 DEFAULT_METHODS = ("iddfs", "iddfs-full", "h1", "h2", "ilp:units", "ilp:reliability")
@@ -70,11 +70,7 @@ def why_not(reports, semantics: Semantics, message: str = "") -> str:
     else:
         why = "" if strict.valid else "strict: " + strict.reason
     # a unit listed twice counts twice (scored as written); the row says so, once, beside any reason
-    repeats = [r for r in main.remarks if r.kind is IssueKind.REPEATED]
-    again = repeats[0].message if len(repeats) == 1 else (
-        f"the tree lists {len(repeats)} units again, and counts each listing: "
-        + ", ".join(r.message.partition(": the tree lists")[0] for r in repeats) if repeats else "")
-    return "; ".join(x for x in (why, again) if x)
+    return "; ".join(x for x in (why, repeats_note(main.remarks)) if x)
 
 
 def _score(ctx: Context, goal: ObjectNode, units: list[FunctionalUnit]) -> tuple:
