@@ -39,7 +39,8 @@ COLOURS = {"iddfs": "#1f77b4", "iddfs-full": "#17becf", "h1": "#ff7f0e", "h2": "
 METHOD_NAMES = {"iddfs": "IDDFS", "iddfs-full": "IDDFS-full", "h1": "H1", "h2": "H2", "ilp": "ILP (proved)"}
 #: Status colours (bench_limits, scaling).
 STATUS_COLOURS = {"optimal": "#2ca02c", "time_limit": "#d62728", "time_limit_no_tree": "#8c564b",
-                  "unreachable": "#7f7f7f", "feasible": "#1f77b4", "solver_error": "#e377c2"}
+                  "unreachable": "#7f7f7f", "feasible": "#1f77b4", "cannot_run": "#bcbd22",
+                  "solver_error": "#e377c2"}
 
 
 def log(msg: str) -> None:

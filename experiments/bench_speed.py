@@ -180,8 +180,11 @@ def child(repeat: int, shared: Path) -> dict:
         for m in ("iddfs", "h1", "h2", "ilp"):
             r = ws.retrieve(gid, m)
             # no tree: None (the code before 2026-12-24 gave 0), so the two runs compare equal
-            row[m] = {"status": r.status.value, "units": r.n_units if r.status.has_tree else None, "ids": sorted(r.unit_ids) if m != "ilp" else None,
-                      "course": r.validity["course"].valid, "strict": r.validity["strict"].valid}
+            course = r.validity["course"].valid
+            # a tree that cannot run was 'feasible' before 2026-12-24 (it is 'cannot_run' now)
+            status = "cannot_run" if r.status.value == "feasible" and not course else r.status.value
+            row[m] = {"status": status, "units": r.n_units if r.status.has_tree else None, "ids": sorted(r.unit_ids) if m != "ilp" else None,
+                      "course": course, "strict": r.validity["strict"].valid}
         optima[g.label] = row
     out["optima"] = optima
     return out

@@ -41,7 +41,7 @@ def test_unreachable_goal_rows_say_so(course10, course10_ctx):
     _, _, goals, _, _ = course10
     rows = compare(course10_ctx, [g for g in goals if g.label == "whipped cream"], methods=("h1", "ilp:units"))
     h1, ilp = rows
-    assert h1.status == "feasible" and not h1.valid_course and h1.gap_units is None
+    assert h1.status == "cannot_run" and not h1.valid_course and h1.gap_units is None
     assert ilp.status == "unreachable" and ilp.units is None and "no task tree exists" in ilp.why_not
 
 

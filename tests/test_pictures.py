@@ -283,13 +283,14 @@ def test_course_trees_that_cannot_run(course10_ctx, course10):
 def test_cli_render_of_trees_that_cannot_run_warns_and_draws_red(capsys, tmp_path):
     d = need_shared("foon", "course-2021-10")
     rc, out, err = run(capsys, "render", "--data", d, "--goal", "macaroni", "--method", "h1", "-o", tmp_path / "m.dot")
-    assert rc == 0 and "warning: the tree cannot run under course: units wait on each other" in err
+    # drawn, and exit 1: the tree cannot run (cannot_run), as retrieve and validate exit
+    assert rc == 1 and "warning: the tree cannot run under course: units wait on each other" in err
     assert (tmp_path / "m.dot").read_text().count(f'fillcolor="{COLOURS["alert"][0]}"') == 3
     tree = tmp_path / "mac.txt"
     run(capsys, "retrieve", "--data", d, "--goal", "macaroni", "--method", "h1", "-o", tree, "--quiet")
     rc, out, err = run(capsys, "render", "--tree", tree, "--data", d, "--goal", "macaroni", "-o", tmp_path / "t.dot")
     dot = (tmp_path / "t.dot").read_text()
-    assert rc == 0 and "warning: the tree cannot run" in err and "drawn in file order" in dot
+    assert rc == 1 and "warning: the tree cannot run" in err and "drawn in file order" in dot
     assert dot.count(f'fillcolor="{COLOURS["alert"][0]}"') == 3 and "cycle: steps 1 -&gt; 4 -&gt; 3 -&gt; 1" in dot
 
 

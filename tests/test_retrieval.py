@@ -48,7 +48,8 @@ def test_which_paper_trees_cannot_run(course10, course10_ctx):
         for m in ("iddfs", "h1", "h2"):
             r = retrieve(course10_ctx, _goal(course10, label), m)
             verdicts[label, m] = (r.validity["course"].valid, r.validity["strict"].valid)
-            assert r.status is Status.FEASIBLE          # a heuristic never claims optimality
+            # a heuristic never claims optimality, and its tree that cannot run is never "feasible"
+            assert r.status is (Status.FEASIBLE if r.validity["course"].valid else Status.CANNOT_RUN)
     # whipped cream: every tree uses 'pour and blend', which waits on its own output
     assert all(verdicts["whipped cream", m] == (False, False) for m in ("iddfs", "h1", "h2"))
     # Heuristic 1's macaroni tree has a cycle (pot states wait on each other)
@@ -127,11 +128,11 @@ def test_paper_iddfs_accepts_cyclic_support_and_the_validator_catches_it():
     ctx = case.context()
     res = retrieve(ctx, case.goal_id(ctx), "iddfs")
     # The visited mark makes q look solved while it waits on p, which waits on q.
-    assert res.status is Status.FEASIBLE and res.n_units == 3 and not res.valid
+    assert res.status is Status.CANNOT_RUN and res.n_units == 3 and not res.valid
     assert res.validity["strict"].problems[0].kind == "cycle"
     assert retrieve(ctx, case.goal_id(ctx), "iddfs-full").status is Status.UNREACHABLE
     self_loop = next(c for c in CASES if c.name == "self_loop")
     ctx = self_loop.context()
     res = retrieve(ctx, self_loop.goal_id(ctx), "h1")
-    assert res.status is Status.FEASIBLE and not res.valid
+    assert res.status is Status.CANNOT_RUN and not res.valid
     assert res.validity["strict"].problems[0].kind == "needs_own_output"

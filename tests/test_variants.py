@@ -310,7 +310,7 @@ def test_course_club_sandwich_without_butter(course10_ctx):
     assert safe.status is Status.OPTIMAL and safe.n_units == 20 and not any("butter" in n for n in names(safe))
     for method in ("iddfs", "h1", "h2"):
         h = retrieve_variants(ctx, GoalPattern("club sandwich", without=["butter"], states=["ready"]), method)
-        assert h.status is Status.FEASIBLE and h.n_units == 19 and not h.valid   # caught by the validator
+        assert h.status is Status.CANNOT_RUN and h.n_units == 19 and not h.valid   # caught by the validator
         assert "only it makes itself" in h.validity["course"].reason
 
 

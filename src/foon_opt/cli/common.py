@@ -22,7 +22,9 @@ from ..planning.status import Status
 from ..semantics import Semantics
 
 EXIT_OK, EXIT_NO_TREE, EXIT_BAD_INPUT, EXIT_TIME_LIMIT, EXIT_NO_GRAPHVIZ, EXIT_SOLVER_ERROR = 0, 1, 2, 3, 4, 5
-_EXIT = {Status.TIME_LIMIT_NO_TREE: EXIT_TIME_LIMIT, Status.SOLVER_ERROR: EXIT_SOLVER_ERROR}
+# a tree that cannot run is shown, but no usable tree came back
+_EXIT = {Status.TIME_LIMIT_NO_TREE: EXIT_TIME_LIMIT, Status.SOLVER_ERROR: EXIT_SOLVER_ERROR,
+         Status.CANNOT_RUN: EXIT_NO_TREE}
 
 SEMANTICS = tuple(s.value for s in Semantics)
 H2_COUNTS = ("paper", "inputs")
@@ -33,7 +35,7 @@ CHOICES = {"semantics": SEMANTICS, "identity": IDENTITIES, "format": FOON_FORMAT
 
 def exit_code(status: Status) -> int:
     """The exit status of one result."""
-    return EXIT_OK if status.has_tree else _EXIT.get(status, EXIT_NO_TREE)
+    return _EXIT.get(status, EXIT_OK if status.has_tree else EXIT_NO_TREE)
 
 
 def worst_exit(statuses) -> int:

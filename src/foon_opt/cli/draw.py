@@ -12,6 +12,7 @@ from ..wording import counted
 from .asked import retrieve_one, step_rates
 from .common import (
     EXIT_NO_GRAPHVIZ,
+    EXIT_NO_TREE,
     EXIT_OK,
     Console,
     add_beyond,
@@ -146,7 +147,7 @@ def cmd_render(args, console: Console) -> int:
     if args.json and args.output:
         dump({"method": res.method, "status": res.status.value, "units": res.n_units,
               "reliability": res.reliability, **report})
-    return code
+    return code or exit_code(res.status)       # a tree that cannot run is drawn, and exits 1
 
 
 def _render_all(args, console: Console) -> int:
@@ -198,10 +199,11 @@ def _render_tree(args, console: Console) -> int:
     g = tree_graph(units, goal=goal, rates=rates, title=title, rankdir=args.rankdir or "TB",
                    available=available_objects(units, ws.kitchen, args.semantics, ws.utensils), report=rep,
                    layout=args.layout, rules=Rules(args.semantics, ws.utensils))
+    runs = note == ""
     code, rep = _picture(g, args.output, console)
     if args.json and args.output:
         dump({"tree": args.tree, "units": len(units), **rep})
-    return code
+    return code or (EXIT_OK if runs else EXIT_NO_TREE)      # drawn, and exits 1 as validate does
 
 
 def _render_around(args, console: Console) -> int:

@@ -27,7 +27,7 @@ from ..errors import InputError
 from ..model import ObjectNode
 from ..planning.limits import Limits
 from ..planning.plans import plan_cost, trim_plan
-from ..planning.status import Status
+from ..planning.status import Status, judged
 from ..semantics import Semantics
 from .context import Context
 from .extend import Extension
@@ -120,6 +120,8 @@ def meal_finish(ctx: Context, method: str, goal_ids: Sequence[int], status: Stat
     res = MealResult(**{f.name: getattr(first, f.name) for f in fields(Result)},
                      goals=[ctx.foon.objects[g] for g in goal_ids], goal_ids=list(goal_ids), **extra)
     res.validity = _combined(per_goal)
+    # one goal's judgement may pass where another's fails: the meal's status is the whole tree's
+    res.status = judged(status, res.valid)
     order = next((r.unit_ids for r in per_goal if r.validity[jc.semantics.value].valid), None)
     if order is not None:
         res.unit_ids, res.units = list(order), [ctx.foon.units[u] for u in order]

@@ -6,7 +6,7 @@ from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 
 from ..model import FunctionalUnit, ObjectNode
-from ..planning.status import Status
+from ..planning.status import Status, judged
 from ..semantics import Semantics
 from ..timing import shown
 from ..validate import ValidationReport, judge_tree
@@ -143,6 +143,7 @@ def finish(ctx, method: str, goal_id: int, status: Status, unit_ids: list[int], 
 
     validity = Validity(judge_under)
     rep = validity[semantics]
+    status = judged(status, rep.valid)
     units = list(map(foon.units.__getitem__, unit_ids))
     if not rep.file_order_ok and unit_ids:
         order = rep.order
