@@ -132,7 +132,8 @@ def test_every_backend_returns_the_same_course_trees():
     for goal in ws.all_goals():
         gid = ctx.foon.object_id[goal]
         trees = {b: retrieve(ctx, gid, "ilp", ilp_backend=b) for b in ILP_BACKENDS}
-        assert len({(r.status, tuple(sorted(r.unit_ids))) for r in trees.values()}) == 1, goal.label
+        # the same units in the same order, to the last bit of the reliability: the same output
+        assert len({(r.status, tuple(r.unit_ids), r.reliability) for r in trees.values()}) == 1, goal.label
 
 
 @settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])

@@ -14,6 +14,7 @@ from ..errors import InputError
 from ..planning.backends import ILP_BACKENDS, solve_with
 from ..planning.driver import Query
 from ..planning.limits import Limits
+from ..planning.plans import execution_order
 from ..planning.solution import Solution
 from ..planning.solvers import BACKENDS as MIP_ENGINES
 from ..planning.status import Status
@@ -144,6 +145,9 @@ def retrieve_ilp(ctx: Context, goal: int, objective: str = "units", costs: dict[
     message = claim(sol, objective)
     if sol.status is Status.UNREACHABLE:
         blockers, message = unreachable_message(ctx, goal)
-    res = finish(ctx, "ilp", goal, sol.status, list(sol.units), seconds, stats, blockers, message)
+    # One order for one set of units, whatever the backend found it by (the lowest id first among
+    # the units that can run), so that the same tree gives the same file, recipe and report
+    units = (execution_order(ctx.problem(goal), sol.units) or list(sol.units)) if sol.units else []
+    res = finish(ctx, "ilp", goal, sol.status, units, seconds, stats, blockers, message)
     res.timings = timings
     return res
