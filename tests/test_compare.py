@@ -111,3 +111,35 @@ def test_a_trees_folder_of_run_folders_points_to_them(capsys):
     peers = need_shared("peer-outputs", "sainikhil08+AI_MonteCarloTreeSearch")
     rc, _, err = run_cli(capsys, "compare", "--data", need_shared("foon", "course-2021-10"), "--trees", peers)
     assert rc == 2 and "its subfolders run1, run2, run3 have such files: give each with --trees" in err
+
+
+def test_a_strict_only_failure_counts_its_other_problems_and_the_table_cuts_at_a_word(capsys):
+    """Greek salad's IDDFS tree runs under course only: its why_not names the first strict problem
+    and how many more validate lists; the text table cuts a long why_not at a word, and says so."""
+    d = need_shared("foon", "course-2021-10")
+    rc, out, _ = run_cli(capsys, "compare", "--data", d, "--goal", "greek salad", "--method", "iddfs", "--csv")
+    row = next(csv.DictReader(io.StringIO(out)))
+    assert rc == 0 and row["valid_course"] == "True" and row["why_not"].startswith("strict: unit 1 (pour) needs")
+    assert row["why_not"].endswith("more problems; foon-opt validate lists them)")
+    rc, out, _ = run_cli(capsys, "compare", "--data", d, "--goal", "greek salad", "--method", "iddfs")
+    line = next(x for x in out.splitlines() if x.startswith("greek salad"))
+    assert line.endswith("validate lists them)") and "strict: unit 1 (pour)" in line
+    assert "(why_not cut at" not in out   # every greek salad reason fits in 200 characters
+
+
+def test_the_text_table_cuts_a_long_why_not_at_a_word_and_says_so():
+    from dataclasses import replace
+
+    from foon_opt.analysis.compare import WHY_WIDTH
+
+    d = need_shared("foon", "course-2021-10")
+    import foon_opt
+
+    ws = foon_opt.load(d, warn=lambda m: None)
+    row = ws.compare(["ice"], methods=["h2"])[0]
+    long = replace(row, why_not="word " * 60)
+    text = format_table([row, long])
+    last = text.splitlines()[2]
+    assert last.endswith("word…") and len(last.split("  ")[-1]) <= WHY_WIDTH
+    assert text.endswith(f"(why_not cut at {WHY_WIDTH} characters: --csv and --json have it whole)")
+    assert "cut at" not in format_table([row])

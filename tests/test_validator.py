@@ -211,7 +211,7 @@ def test_a_unit_listed_again_is_no_other_maker_of_what_it_needs():
     loop = U((p, k), "blend", (p, g))
     rep = validate([loop, loop], [k], g)
     assert not rep.valid and {x.kind for x in rep.problems} == {"needs_own_output", "goal_not_made"}
-    assert "is not in the kitchen, and only it makes itself (the tree lists it again as unit 2)" in rep.reason
+    assert "which the kitchen lacks and only this unit makes (the tree lists it again as unit 2)" in rep.reason
 
 
 def test_the_report_says_when_the_goal_is_made_and_how_many_problems_it_left_out():

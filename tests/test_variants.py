@@ -311,7 +311,7 @@ def test_course_club_sandwich_without_butter(course10_ctx):
     for method in ("iddfs", "h1", "h2"):
         h = retrieve_variants(ctx, GoalPattern("club sandwich", without=["butter"], states=["ready"]), method)
         assert h.status is Status.CANNOT_RUN and h.n_units == 19 and not h.valid   # caught by the validator
-        assert "only it makes itself" in h.validity["course"].reason
+        assert "the kitchen lacks and only this unit makes" in h.validity["course"].reason
 
 
 def test_course_one_model_equals_the_best_single_variant(course10_ctx):

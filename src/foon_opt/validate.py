@@ -153,9 +153,9 @@ def judge(units: Sequence[FunctionalUnit], needs: Sequence[Sequence[int]], outpu
                     # (a tool it takes and gives back, course-2021-09's knife, reads so too)
                     again = [str(j + 1) for j in makers if j != i]
                     as_ = f"unit {again[0]}" if len(again) == 1 else "units " + ", ".join(again)
-                    problems.append(Issue(IssueKind.NEEDS_OWN_OUTPUT, what + "is not in the kitchen, and only it "
-                                          "makes itself" + (f" (the tree lists it again as {as_})"
-                                                            if again else ""), (i,), (obj(o),)))
+                    problems.append(Issue(IssueKind.NEEDS_OWN_OUTPUT, what + "the kitchen lacks and only this unit "
+                                          "makes" + (f" (the tree lists it again as {as_})"
+                                                     if again else ""), (i,), (obj(o),)))
         # a cycle is its own reason, also beside a missing item or a unit that needs its own output
         cycle = find_cycle(waits)
         if cycle:

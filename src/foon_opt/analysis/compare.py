@@ -23,7 +23,7 @@ from ..retrieval.result import Status
 from ..semantics import Semantics
 from ..timing import visible
 from ..validate import IssueKind, repeats_note, validate
-from ..wording import counted
+from ..wording import counted, cut
 
 DEFAULT_METHODS = ("iddfs", "iddfs-full", "h1", "h2", "ilp:units", "ilp:reliability")
 
@@ -62,15 +62,18 @@ def why_not(reports, semantics: Semantics, message: str = "") -> str:
     """
     main, strict = reports[semantics], reports[Semantics.STRICT]
     if not main.valid:
-        why = main.reason or message
-        # the goal not made is the others' consequence: only the problems that stop units count
-        more = sum(p.kind is not IssueKind.GOAL_NOT_MADE for p in main.problems[1:])
-        if more:
-            why += f" (and {counted(more, 'more problem')}; foon-opt validate lists them)"
+        why = (main.reason or message) + _more(main)
     else:
-        why = "" if strict.valid else "strict: " + strict.reason
+        why = "" if strict.valid else "strict: " + strict.reason + _more(strict)
     # a unit listed twice counts twice (scored as written); the row says so, once, beside any reason
     return "; ".join(x for x in (why, repeats_note(main.remarks)) if x)
+
+
+def _more(report) -> str:
+    """How many problems of ``report`` its reason (the first) leaves out, as a note to append;
+    the goal not made is the others' consequence, so only the problems that stop units count."""
+    more = sum(p.kind is not IssueKind.GOAL_NOT_MADE for p in report.problems[1:])
+    return f" (and {counted(more, 'more problem')}; foon-opt validate lists them)" if more else ""
 
 
 def _score(ctx: Context, goal: ObjectNode, units: list[FunctionalUnit]) -> tuple:
@@ -284,6 +287,8 @@ def compare(ctx: Context, goals: list[ObjectNode], methods=DEFAULT_METHODS,
     return rows
 
 
+#: The text table's last column (why_not) is cut at a word beyond this many characters.
+WHY_WIDTH = 200
 COLUMNS = ["goal", "method", "status", "units", "reliability", "total_inputs", "valid_course", "valid_strict",
            "gap_units", "gap_reliability", "ms", "why_not"]
 
@@ -301,9 +306,11 @@ def format_table(rows: list[Row]) -> str:
     columns = visible(COLUMNS)
     table = [columns] + [[cell(getattr(r, c)) for c in columns] for r in rows]
     widths = [max(len(row[i]) for row in table[:]) if i < len(columns) - 1 else 0 for i in range(len(columns))]
-    lines = []
-    for row in table:
-        lines.append("  ".join(v.ljust(w) if w else v[:100] for v, w in zip(row, widths)).rstrip())
+    # the last column (why_not) is unpadded and cut at a word, the cut said once below the table
+    last = [row[-1] for row in table]
+    lines = ["  ".join(v.ljust(w) if w else cut(v, WHY_WIDTH) for v, w in zip(row, widths)).rstrip() for row in table]
+    if any(len(v) > WHY_WIDTH for v in last[1:]):
+        lines.append(f"({columns[-1]} cut at {WHY_WIDTH} characters: --csv and --json have it whole)")
     return "\n".join(lines)
 
 
