@@ -162,3 +162,16 @@ def test_a_file_of_no_units_without_the_empty_mark_is_still_an_error(capsys, tmp
     f.write_text(content)
     rc, out, err = run_cli(capsys, "validate", f, "--data", egg_world, "--goal", "egg")
     assert rc == 2 and out == "" and phrase in err and "Traceback" not in err, err
+
+
+@pytest.mark.parametrize("content", ["# Tree:\tempty\n//\n", "# Tree:  Empty (the egg is on hand)\n",
+                                     '{"functional_units": [], "tree": "empty"}'])
+def test_a_hand_written_empty_mark_is_enough(capsys, tmp_path, egg_world, content):
+    """The mark is the word 'empty' after '# Tree:' (JSON: a "tree" value starting with it), with
+    any tail; a file of no units without it says how to write it."""
+    f = tmp_path / ("t.json" if content.startswith("{") else "t.txt")
+    f.write_text(content)
+    assert read_parsed(f).units == []
+    f.write_text(content.replace("mpty", "mptiness is not a mark").replace("Tree:", "Tre:"))
+    rc, out, err = run_cli(capsys, "validate", f, "--data", egg_world, "--goal", "egg")
+    assert rc == 2 and "no functional units found" in err and "empty" in err.split("found", 1)[1], err

@@ -30,7 +30,7 @@ from ..identity import IDENTITIES, INGREDIENT_WORDS, INGREDIENTS, PLAIN, RELATIO
 from ..model import FunctionalUnit, ObjectNode
 from .files import Unwritable, parse_json, read_text, source_name, write_atomic
 from .text import IdTable, ParsedFoon
-from .textwrite import EMPTY_TREE
+from .textwrite import EMPTY_TREE, marks_empty_tree
 
 LAYOUTS = ("foon_api", "list")
 WHAT = ('FOON JSON: a list of units {"input_nodes", "motion_node", "output_nodes"} or '
@@ -343,8 +343,9 @@ def parse_foon_json(text: str, path: str, identity: str | None = None) -> Parsed
         except ShapeError as e:
             raise ParseError(path, None, str(e)) from None
     # no units is a mistake, unless the file says it is an empty tree (as the writer marks one)
-    if not units and not (isinstance(data, dict) and data.get("tree") == EMPTY_TREE):
-        raise ParseError(path, None, f"no functional units found; expected {WHAT}")
+    if not units and not (isinstance(data, dict) and marks_empty_tree(data.get("tree"))):
+        raise ParseError(path, None, f"no functional units found; expected {WHAT} (a tree of no units, the goal "
+                                     'at hand, says so with "tree": "empty")')
     native = (data.get("identity") if isinstance(data, dict) and data.get("identity") in IDENTITIES
               else "course" if dialect == "json" else "official")
     identity = identity or native

@@ -40,7 +40,8 @@ from .files import read_text, source_name
 from .textlines import Block, dialect_of, no_gc, split_record, state_line
 from .texttables import ReadTables
 from .textunits import UnitReader
-from .textwrite import DEFAULT_IDENTITY, EMPTY_TREE_LINE, IDENTITY_LINE, IdTable, format_course, format_official
+from .textwrite import (DEFAULT_IDENTITY, EMPTY_TREE_HINT, IDENTITY_LINE, IdTable, format_course, format_official,
+                        marks_empty_tree)
 
 __all__ = ["DEFAULT_IDENTITY", "DIALECTS", "IdTable", "ParsedFoon", "ReadFoon", "format_course", "format_official",
            "parse_lines", "read_foon_text", "read_objects_text"]
@@ -301,9 +302,9 @@ class _Reader(UnitReader):
                                                           "no M line (motion); expected O/S lines, an M line and // "
                                                           "for each unit")
             # a file of no units is a mistake, unless it says it is an empty tree (as we write one)
-            if not self.t.motions and EMPTY_TREE_LINE not in self.header:
+            if not self.t.motions and not any(map(marks_empty_tree, self.header)):
                 raise ParseError(path, None, "no functional units found; expected O/S lines, an M line and // "
-                                             "for each unit")
+                                             f"for each unit ({EMPTY_TREE_HINT})")
         if self.objects_only:
             return ParsedFoon(path, self.dialect, [], self.goals, [o.node(self.ident) for o in self.loose],
                               self.header, self.warnings, self.ident)

@@ -20,6 +20,28 @@ IDENTITY_LINE = re.compile(r"^# Identity:\t(course|official)\s*$")
 #: the JSON layout as its ``"tree"`` field; a reader takes a file of no units only with it.
 EMPTY_TREE = "empty: no unit is needed, the goal is at hand"
 EMPTY_TREE_LINE = f"# Tree:\t{EMPTY_TREE}"
+#: What a reader takes as the mark: the word ``empty`` first, whatever follows (a hand-written
+#: ``# Tree:<TAB>empty`` is enough).
+_EMPTY_MARK = re.compile(r"empty\b", re.IGNORECASE)
+#: The hint of a "no units" error: how to say that a tree of no units is meant.
+EMPTY_TREE_HINT = "a tree of no units (the goal at hand) says so on a line '# Tree:<TAB>empty'"
+
+
+def marks_empty_tree(value) -> bool:
+    """Whether a header line (``# Tree:<TAB>...``) or a JSON ``"tree"`` value marks an empty tree.
+
+    >>> marks_empty_tree(EMPTY_TREE_LINE), marks_empty_tree("# Tree:\tempty"), marks_empty_tree("empty")
+    (True, True, True)
+    >>> marks_empty_tree("# Tree:\tfull"), marks_empty_tree(None), marks_empty_tree("# emptiness")
+    (False, False, False)
+    """
+    if not isinstance(value, str):
+        return False
+    if value.startswith("#"):               # a header line: only the Tree line marks
+        if not value.startswith("# Tree:"):
+            return False
+        value = value[len("# Tree:"):]
+    return bool(_EMPTY_MARK.match(value.strip()))
 
 
 def _state_text(line: StateLine) -> str:
@@ -34,7 +56,7 @@ def _header(units: list[FunctionalUnit], header: list[str] | None, dialect: str)
     """``header``, plus ``# Identity:<TAB>rule`` when the objects compare under another rule
     than the dialect's own, so that reading the file back gives the same objects (the course
     and official programs skip ``#`` lines), and :data:`EMPTY_TREE_LINE` when there are no units."""
-    lines = [l for l in (header or []) if not IDENTITY_LINE.match(l) and l != EMPTY_TREE_LINE]
+    lines = [l for l in (header or []) if not IDENTITY_LINE.match(l) and not marks_empty_tree(l)]
     check_header(lines, dialect)
     rule = next((o.identity for u in units for o in (*u.inputs, *u.outputs)), None)
     if rule is not None and rule != DEFAULT_IDENTITY[dialect]:
