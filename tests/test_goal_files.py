@@ -279,3 +279,25 @@ def test_objects_that_differ_in_their_ingredients_point_to_the_pattern_options()
     twice = AmbiguousGoalError("kofta", ["kofta (a)", "kofta (b)"], narrowing=(),
                                differ="how often an ingredient is listed")
     assert "--with" not in str(twice)            # a pattern cannot count an ingredient
+
+
+def test_a_json_goal_and_kitchen_with_an_empty_item_name_the_foons_object(capsys, tmp_path):
+    # the S line "contains {sugar,cinnamon,}" keeps its empty item; the JSON files say it with ""
+    foon = tmp_path / "f.txt"
+    foon.write_text("//\nO1\tsugar\t0\nS1\tgranulated\nO2\tbowl\t1\nS2\tempty\nM1\tpour\t<Assumed>\n"
+                    "O2\tbowl\t0\nS3\tcontains\t{sugar,cinnamon,}\n//\n")
+    bowl = {"label": "bowl", "states": [], "ingredients": ["sugar", "cinnamon", ""], "container": None}
+    kitchen, goals, tree = tmp_path / "k.json", tmp_path / "g.json", tmp_path / "t.json"
+    kitchen.write_text(json.dumps([{"label": "sugar", "states": ["granulated"]}, {"label": "bowl", "states": ["empty"]}]))
+    goals.write_text(json.dumps([bowl]))
+    rc, out, err = run(capsys, "retrieve", "--foon", foon, "--kitchen", kitchen, "--goals", goals, "--goal", "bowl",
+                       "--method", "ilp", "--json")
+    assert rc == 0 and "warning" not in err, err
+    res = json.loads(out)
+    assert res["goal"] == bowl and res["units"][0]["outputs"] == [bowl]
+    assert run(capsys, "retrieve", "--foon", foon, "--kitchen", kitchen, "--goals", goals, "--goal", "bowl",
+               "-o", tree)[0] == 0
+    rc, out, err = run(capsys, "validate", tree, "--foon", foon, "--kitchen", kitchen, "--goals", goals,
+                       "--goal", "bowl", "--json")
+    checked = json.loads(out)
+    assert rc == 0 and checked["valid"] and checked["goal"] == bowl, out

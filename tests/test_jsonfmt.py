@@ -17,7 +17,9 @@ from foon_opt.io.jsonfmt import (
     read_foon_json,
     write_foon_json,
 )
-from foon_opt.io.text import ParsedFoon, read_foon_text
+from foon_opt.identity import StateLine
+from foon_opt.io.kitchen import read_objects
+from foon_opt.io.text import ParsedFoon, parse_lines, read_foon_text
 from foon_opt.model import FunctionalUnit, ObjectNode
 
 # Counted from the 111 files of json-subgraphs/ (2022 revision): 2,487 units in all, of which
@@ -300,3 +302,26 @@ def test_every_ingredient_list_and_angle_times_survive_foon_json():
     first = doc["functional_units"][0]["input_nodes"][0]
     assert first["ingredients"] == ["flour"]     # the list the identity compares, as the official code reads it
     assert {"state_id": 23, "state_label": "contains", "relative_object": "{potato,meat mix}"} in first["object_states"]
+
+
+# -- an empty item of {a,b,} through JSON ------------------------------------------------------
+
+TRAILING = ("//\nO1\tsugar\t0\nS1\tgranulated\nO2\tbowl\t1\nS2\tempty\nM1\tpour\t<Assumed>\n"
+            "O2\tbowl\t0\t!\nS3\tcontains\t{sugar,cinnamon,}\n//\n")
+
+
+def test_an_empty_item_is_kept_by_every_json_that_carries_ingredients(tmp_path):
+    bowl = parse_lines(TRAILING, "f.txt").units[0].outputs[0]
+    assert bowl.describe() == "bowl (contains cinnamon, sugar, (empty))"
+    written = bowl.to_dict()
+    assert written["ingredients"] == ["sugar", "cinnamon", ""]        # not the ["sugar", "cinnamon"] of another object
+    kitchen = tmp_path / "k.json"
+    kitchen.write_text(json.dumps([written, {"label": "bowl", "ingredients": ["sugar", "cinnamon"]}]))
+    comma, full = read_objects(kitchen)
+    assert comma.with_identity(bowl.identity) == bowl and full.with_identity(bowl.identity) != bowl
+    units = parse_lines(TRAILING, "f.txt").units
+    for text in (format_foon_list_json(units), format_foon_api_json(units)):
+        assert parse_foon_json(text, "t.json", identity=bowl.identity).units[0].outputs[0] == bowl
+    # "{}" is one empty item, as an S line reads it: [""], not the [] of an object with no list
+    empty = ObjectNode("bowl", [StateLine("contains", "{", ("",))])
+    assert empty.to_dict()["ingredients"] == [""] and ObjectNode("bowl").to_dict()["ingredients"] == []

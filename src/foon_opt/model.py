@@ -113,13 +113,32 @@ class ObjectNode(_NodeSlots):
         """An object from its parts, laid out as the course files write them: the states,
         then ``contains {..}``, then the relations and ``in [container]``. Blanks around each
         part are stripped and empty parts dropped; repetitions are kept."""
-        lines = [StateLine(s.strip()) for s in states if s and s.strip()]
-        items = tuple(s.strip() for s in ingredients if s and s.strip())
+        items = [s for s in ingredients if s and s.strip()]
+        rels = [(w, t) for w, t in relations if t and t.strip()]
+        if container and container.strip():
+            rels.append(("in", container))
+        return cls.laid_out(label, [s for s in states if s and s.strip()], items, rels,
+                            identity=identity, ingredient_word=ingredient_word)
+
+    @classmethod
+    def laid_out(cls, label: str, states: Iterable[str] = (), ingredients: Iterable[str] = (),
+                 relations: Iterable[tuple[str, str]] = (), *, identity: str = "course",
+                 ingredient_word: str = "contains") -> "ObjectNode":
+        """An object from its parts as a file gave them, laid out as the course files write
+        them: the states, then ``ingredient_word {..}`` when there is an item, then the
+        relations. Blanks around each part are stripped, nothing is dropped: an empty item (of
+        ``{a,b,}``, or ``{}`` read as one empty item) counts under both identity rules, as it
+        does on an S line, so the kitchen readers (JSON and one object a line) keep it too, and
+        an object read back from :meth:`to_dict` equals the one written.
+
+        >>> ObjectNode.laid_out("bowl", ingredients=["sugar", ""]).describe()
+        'bowl (contains sugar, (empty))'
+        """
+        lines = [StateLine(s.strip()) for s in states]
+        items = tuple(s.strip() for s in ingredients)
         if items:
             lines.append(StateLine(ingredient_word, INGREDIENTS, items))
-        lines += [StateLine(w.strip(), RELATION, t.strip()) for w, t in relations if t and t.strip()]
-        if container and container.strip():
-            lines.append(StateLine("in", RELATION, container.strip()))
+        lines += [StateLine(w.strip(), RELATION, t.strip()) for w, t in relations]
         return cls(label.strip(), lines, identity)
 
     def with_identity(self, identity: str) -> "ObjectNode":
@@ -231,7 +250,8 @@ class ObjectNode(_NodeSlots):
 
     def to_dict(self) -> dict:
         """``label``, ``states``, ``ingredients``, ``container`` (states and ingredients as the
-        lines give them, repetitions kept, an empty item of a trailing comma left out); ``relations``
+        lines give them, repetitions kept, an empty item of a trailing comma as ``""``: it counts
+        under both rules, and the JSON readers keep it, so the object reads back equal); ``relations``
         (every ``[word, object]`` in file order) too when the object has a relation other than one
         ``in [x]``, and ``ingredient_state`` when its list is not on ``contains`` (kitchen files
         read both back). ``container`` is what the identity rule takes for one: under the course
@@ -247,7 +267,7 @@ class ObjectNode(_NodeSlots):
         word = None
         for line in self.lines:
             if line.kind == INGREDIENTS:
-                items, word = [s.strip() for s in line.value if s.strip()], line.word
+                items, word = [s.strip() for s in line.value], line.word
         rel = self.relations
         # the container as the identity rule reads it: the course programs take any [x] (the
         # last) and drop its word; the official rule keeps words, so only an "in [x]" is one

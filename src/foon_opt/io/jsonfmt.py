@@ -141,9 +141,12 @@ def node_from_dict(node: dict, where: str = "") -> ObjectNode:
         raise ShapeError(f"{where}expected 'relations' to be a list of [word, object] pairs, got {_describe(rels)}")
     word = _string(node, "ingredient_state", where, required=False) or "contains"
     relations = [(w.lower(), t.lower()) for w, t in rels]
-    if container and not any(t == container.lower() for _, t in relations):
+    if container and container.strip() and not any(t == container.lower() for _, t in relations):
         relations.append(("in", container.lower()))
-    return ObjectNode.make(label.lower(), states, ingredients, relations=relations, ingredient_word=word.lower())
+    # laid out as the one-object-a-line reader lays out its object (not make(), which drops
+    # parts): an item "" is the empty item of an S line's {a,b,}, and counts as it does there
+    return ObjectNode.laid_out(label.lower(), [s for s in states if s.strip()], ingredients, relations,
+                               ingredient_word=word.lower())
 
 
 def _api_node(node: dict, where: str, odd: list[str]) -> tuple[ObjectNode, bool | None]:

@@ -112,16 +112,13 @@ def _plain_objects(text: str, path: str) -> list[ObjectNode]:
                         relations.append(st)
                     else:
                         states.append(st.word)
-        # the lines as an S line's bracketed field gives them (related_value: the one rule), laid
-        # out as make() lays out an object; not through make(), which would drop an empty item of
+        # the parts as an S line's bracketed field gives them (related_value: the one rule), laid
+        # out by laid_out(), as the JSON reader does; not make(), which would drop an empty item of
         # "{a,b,}" (an S line keeps it) and a relation to nothing (foon-111's "on []")
-        lines = [StateLine(s) for s in states]
-        if ingredients:
-            lines.append(StateLine(word, INGREDIENTS, ingredients))
-        lines += relations
+        rels = [(r.word, r.value) for r in relations]
         if container and container.strip():
-            lines.append(StateLine("in", RELATION, container.strip()))
-        out.append(ObjectNode(label.lower(), lines))
+            rels.append(("in", container))
+        out.append(ObjectNode.laid_out(label.lower(), states, ingredients, rels, ingredient_word=word))
     if not out:
         raise ParseError(path, None, f"no objects found; expected {OBJECTS}")
     return out
