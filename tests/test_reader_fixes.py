@@ -157,3 +157,35 @@ def test_contains_lines_survive_foon_api_json(lines):
     o = ObjectNode("pot", lines, "official")
     back = parse_foon_json(format_foon_api_json([FunctionalUnit((o,), "stir", (o,))]), "x.json")
     assert _lines(back.units[0].inputs[0]) == _lines(o)
+
+
+# -- a JSON state that reads like a relation or a list: the warning says how to write it -------
+
+@pytest.mark.parametrize("state,made,field", [
+    ("on [plate]", StateLine("on", "[", "plate"), '"relations": [["on", "plate"]]'),
+    ("in [plate]", StateLine("in", "[", "plate"), '"container": "plate"'),
+    ("seasoned {salt,pepper}", StateLine("seasoned", "{", ("salt", "pepper")),
+     '"ingredients": ["salt", "pepper"], "container": null, "ingredient_state": "seasoned"'),
+])
+def test_a_json_state_like_a_relation_or_a_list_gets_its_json_form(tmp_path, state, made, field):
+    from foon_opt.goals import goals_file_problem
+    from foon_opt.io.jsonfmt import node_from_dict
+    from foon_opt.io.kitchen import state_hint
+
+    toast = ObjectNode("toast", [StateLine("toasted"), made], "official")
+    foon = Foon.from_units([FunctionalUnit((ObjectNode.make("toast"),), "toast", (toast,))], identity="official")
+    path = tmp_path / "k.json"
+    path.write_text(json.dumps([{"label": "toast", "states": ["toasted", state]}]))
+    item, = read_objects(path)
+    warns, _ = kitchen_mismatches(foon, [item], "k.json", hint=state_hint(path))
+    assert f"correct it in the kitchen file; in JSON the state {state!r} is read as a plain state" in warns[0]
+    assert 'write a relation in "relations"' in warns[0] and field in warns[0], warns[0]
+    example = json.loads(warns[0].split("e.g. ", 1)[1])
+    assert node_from_dict(example).with_identity("official") == toast          # the rewritten item is the object
+    problem = goals_file_problem(foon, [item], "g.json", hint=state_hint(path))
+    assert "e.g. " in problem and node_from_dict(json.loads(problem.split("e.g. ", 1)[1])).with_identity(
+        "official") == toast
+    # an O/S text kitchen writes the state as the FOON file does: no JSON hint there
+    text = tmp_path / "k.txt"
+    text.write_text(f"O\ttoast\nS\ttoasted\nS\t{state.replace(' ', chr(9), 1)}\n")
+    assert state_hint(text) is None

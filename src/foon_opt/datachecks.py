@@ -13,7 +13,7 @@ from the FOON, and course-2021-10's ``motion.txt`` lists all 129 motions of its 
 from __future__ import annotations
 
 import difflib
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 
 from .foon import Foon
 from .model import ObjectNode
@@ -32,9 +32,21 @@ def _closest_object(foon: Foon, item: ObjectNode, labels: list[str]) -> str:
     return difflib.get_close_matches(item.describe(), seen, n=1, cutoff=0.0)[0]
 
 
+#: how to write an item's odd states in its file's layout (the reader's, one layer up:
+#: :func:`foon_opt.io.kitchen.json_state_hint`), or None when it has none
+Hint = Callable[[ObjectNode], "str | None"]
+
+
+def with_hints(message: str, items: Iterable[ObjectNode], hint: Hint | None) -> str:
+    """``message`` and, after it, the ``hint`` of each of ``items`` that has one."""
+    said = [h for h in map(hint, items) if h] if hint is not None else []
+    return message + "".join(f"; {h}" for h in dict.fromkeys(said))
+
+
 def kitchen_mismatches(foon: Foon, kitchen: Iterable[ObjectNode], source: str,
-                       shown: int = 5) -> tuple[list[str], list[str]]:
-    """Warnings and notes for the kitchen items that match no object of ``foon``.
+                       shown: int = 5, hint: Hint | None = None) -> tuple[list[str], list[str]]:
+    """Warnings and notes for the kitchen items that match no object of ``foon``; ``hint`` says how
+    to write a shown item's odd states (a relation written as a plain state ``on [plate]``).
 
     An item whose label the FOON has, or nearly has (:data:`TYPO_CUTOFF`), is a likely typo
     (``onion (choped)``): a warning naming the closest FOON object of each. An item whose
@@ -74,11 +86,12 @@ def kitchen_mismatches(foon: Foon, kitchen: Iterable[ObjectNode], source: str,
     if typos:
         named = [f"{o.describe()!r} (closest: {_closest_object(foon, o, near)!r})" for o, near in typos[:shown]]
         one = len(typos) == 1
-        warns.append(f"{source}: {len(typos)} of {counted(len(items), 'kitchen item')} "
-                     f"{'matches' if one else 'match'} no object of this FOON, though it has "
-                     f"{'its label or a close one' if one else 'their labels or close ones'} (a typo? other states?), "
-                     f"so {'it' if one else 'they'} cannot be used: {listed(named, typos)}; "
-                     f"correct {'it' if one else 'them'} in the kitchen file")
+        warns.append(with_hints(
+            f"{source}: {len(typos)} of {counted(len(items), 'kitchen item')} "
+            f"{'matches' if one else 'match'} no object of this FOON, though it has "
+            f"{'its label or a close one' if one else 'their labels or close ones'} (a typo? other states?), "
+            f"so {'it' if one else 'they'} cannot be used: {listed(named, typos)}; "
+            f"correct {'it' if one else 'them'} in the kitchen file", (o for o, _ in typos[:shown]), hint))
     if unknown:
         named = []
         for o in unknown[:shown]:

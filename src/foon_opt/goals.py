@@ -4,6 +4,7 @@ the ingredients it must and must not have) is :mod:`foon_opt.goal_patterns`."""
 from __future__ import annotations
 
 
+from .datachecks import Hint, with_hints
 from .errors import AmbiguousGoalError, UnknownGoalError, closest
 from .foon import Foon
 from .model import ObjectNode
@@ -12,7 +13,7 @@ from .wording import counted
 
 def resolve_goal(foon: Foon, label: str, goals: list[ObjectNode] | None = None,
                  states: list[str] | None = None, container: str | None = None,
-                 source: str | None = "the goal file") -> ObjectNode:
+                 source: str | None = "the goal file", hint: Hint | None = None) -> ObjectNode:
     """The one goal object meant by ``label``.
 
     With ``goals`` (a goal_nodes file) the full object comes from there; otherwise (no file, or a
@@ -33,6 +34,9 @@ def resolve_goal(foon: Foon, label: str, goals: list[ObjectNode] | None = None,
         The goal file as messages name it when the user gave it; None when it came with a
         data folder (then an unknown label is not answered with "pick a label from" a file
         the user never named).
+    hint : callable, optional
+        How to write a goal file object's odd states (:func:`~foon_opt.datachecks.with_hints`),
+        said when the FOON does not hold it.
 
     Returns
     -------
@@ -72,7 +76,8 @@ def resolve_goal(foon: Foon, label: str, goals: list[ObjectNode] | None = None,
             if goal not in foon.object_id:
                 same = labelled(foon, label)
                 raise UnknownGoalError(goal.describe(), [] if same else foon.by_label,
-                                       "The goal file names an object this FOON does not hold", objects=same,
+                                       with_hints("The goal file names an object this FOON does not hold",
+                                                  [goal], hint), objects=same,
                                        label=label)
             return goal
     ids = foon.by_label.get(label)
@@ -243,9 +248,11 @@ def why_not_held(foon: Foon, goal: ObjectNode, n: int = 3) -> str:
     return f"closest labels: {', '.join(map(repr, close))}" if close else "no label of this FOON is close"
 
 
-def goals_file_problem(foon: Foon, goals: list[ObjectNode], source: str, n: int = 20) -> str | None:
+def goals_file_problem(foon: Foon, goals: list[ObjectNode], source: str, n: int = 20,
+                       hint: Hint | None = None) -> str | None:
     """What is wrong with a goal file for this FOON, for people, or None when it holds every goal:
-    each goal that is not an object of ``foon`` (the first ``n``) with :func:`why_not_held`.
+    each goal that is not an object of ``foon`` (the first ``n``) with :func:`why_not_held`, and
+    ``hint`` on how to write its odd states (:func:`~foon_opt.datachecks.with_hints`).
 
     >>> from foon_opt.retrieval.examples import tiny_context
     >>> foon = tiny_context()[0].foon
@@ -263,7 +270,8 @@ def goals_file_problem(foon: Foon, goals: list[ObjectNode], source: str, n: int 
     else:
         are = "is not an object" if len(missing) == 1 else "are not objects"
         head = f"{len(missing)} of the {len(goals)} goals in {source} {are} of this FOON:"
-    lines = [head] + [f"  {g.describe()}: {why_not_held(foon, g)}" for g in missing[:n]]
+    lines = [head] + [with_hints(f"  {g.describe()}: {why_not_held(foon, g)}", [g.with_identity(foon.identity)], hint)
+                      for g in missing[:n]]
     if len(missing) > n:
         lines.append(f"  ... and {len(missing) - n} more")
     return "\n".join(lines)

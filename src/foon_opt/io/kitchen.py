@@ -7,6 +7,7 @@ from pathlib import Path
 
 from ..errors import ParseError
 from ..identity import INGREDIENTS, RELATION, StateLine
+from ..identity import PLAIN as PLAIN_LINE
 from ..model import ObjectNode
 from .files import parse_json, read_text, source_name
 from .jsonfmt import ShapeError, node_from_dict
@@ -199,6 +200,56 @@ def _refuse_other_format(raw: str, path: str, no: int) -> None:
                                    f"read: write {PLAIN}, or a JSON list like kitchen.json")
 
 
+def looks_json(text: str, path: str | Path) -> bool:
+    """Whether :func:`read_objects` reads ``text`` (of ``path``) as a JSON list of objects."""
+    return text.lstrip()[:1] in "[{" or Path(path).suffix.lower() == ".json"
+
+
+def state_hint(path: str | Path):
+    """The hint for the items of the kitchen or goals file ``path`` whose states the FOON does not
+    match (:func:`json_state_hint` for a JSON file), or None: the other layouts read ``on [x]``
+    as the relation already, or write it as the FOON file does."""
+    return json_state_hint if looks_json(read_text(path, OBJECTS), source_name(path)) else None
+
+
+def json_state_hint(item: ObjectNode) -> str | None:
+    """How to write in JSON a plain state of ``item`` that reads like a relation (``on [plate]``)
+    or a list (``seasoned {salt}``), with the item rewritten; None when it has none. The states
+    are read by the rule of the one-object-a-line layout (:func:`_state`: an S line's bracketed
+    field), so the example is the object that layout reads from them.
+
+    >>> print(json_state_hint(ObjectNode.make("toast", ["toasted", "on [plate]"])))
+    in JSON the state 'on [plate]' is read as a plain state of that name; write a relation in "relations" ([word, object] pairs; "in [x]" may be "container": "x") and a list in "ingredients" ("ingredient_state" names its word when it is not contains), e.g. {"label": "toast", "states": ["toasted"], "ingredients": [], "container": "plate", "relations": [["on", "plate"]]}
+    """
+    odd, states, rels = [], [], list(item.relations)
+    word = item.ingredient_word or "contains"
+    items = next(([s for s in l.value] for l in reversed(item.lines) if l.kind == INGREDIENTS), [])
+    for line in item.lines:
+        if line.kind != PLAIN_LINE:
+            continue
+        try:
+            st = _state(line.word, "", 0) if re.search(r"[{\[]", line.word) else line
+        except ParseError:          # a broken bracket: no rewrite to offer
+            st = line
+        if st.kind == PLAIN_LINE:
+            states.append(st.word)
+            continue
+        odd.append(line.word)
+        if st.kind == RELATION:
+            rels.append((st.word, st.value))
+        else:
+            items, word = list(st.value), st.word
+    if not odd:
+        return None
+    fixed = ObjectNode.laid_out(item.label, states, items, rels, identity=item.identity, ingredient_word=word)
+    many = len(odd) > 1
+    return (f"in JSON the state{'s' if many else ''} {', '.join(map(repr, odd))} "
+            f"{'are read as plain states of those names' if many else 'is read as a plain state of that name'}; "
+            'write a relation in "relations" ([word, object] pairs; "in [x]" may be "container": "x") and a list '
+            'in "ingredients" ("ingredient_state" names its word when it is not contains), e.g. '
+            + json.dumps(fixed.to_dict(), ensure_ascii=False))
+
+
 def read_objects(path: str | Path) -> list[ObjectNode]:
     """Read a kitchen or a goal list in any supported layout (detected from the content).
 
@@ -225,8 +276,7 @@ def read_objects(path: str | Path) -> list[ObjectNode]:
     """
     text = read_text(path, OBJECTS)
     p = source_name(path)
-    head = text.lstrip()[:1]
-    if head in "[{" or Path(p).suffix.lower() == ".json":
+    if looks_json(text, p):
         return _json_objects(text, p)
     # (a "//" between objects, as in a FOON, is skipped like the course programs' readers skip it)
     first = next((l for l in text.split("\n") if l.strip() and not l.lstrip().startswith(("#", "//"))), None)
