@@ -421,3 +421,39 @@ def test_goal_file_label_with_states_that_match_nothing():
     with pytest.raises(UnknownGoalError, match="no goal with that label has those states|No goal with that label"):
         goal_from_file(goals, "macaroni", ["raw"])
     assert goal_from_file(goals, "Macaroni ", ["cooked"]) == goals[0]
+
+
+# -- fields beyond an official O or M line's grammar (FORMATS.md section 1) -----------------------
+
+OFFICIAL = f"//\nO1{T}bread{T}0\nS1{T}whole\nM1{T}cut{T}<Assumed>\nO1{T}bread{T}0\nS2{T}sliced\n//\n"
+
+
+@pytest.mark.parametrize("old,new,phrase", [
+    (f"O1{T}bread{T}0\nS1", f"O1{T}bread{T}0{T}5{T}extra\nS1",
+     "field 5 'extra' of the O line ignored; an O line is O<TAB>label<TAB>flag[<TAB>goal]"),
+    (f"M1{T}cut{T}<Assumed>", f"M1{T}cut{T}<Assumed>{T}robot",
+     "field 4 'robot' of the M line ignored: an entity without its rate"),
+    (f"M1{T}cut{T}<Assumed>", f"M1{T}cut{T}1:00{T}1:10{T}robot",
+     "field 5 'robot' of the M line ignored: an entity without its rate"),
+    (f"M1{T}cut{T}<Assumed>", f"M1{T}cut{T}1:00{T}1:10{T}robot{T}0.9{T}more",
+     "field 7 'more' of the M line ignored; an M line is M<TAB>motion<TAB>times[<TAB>entity<TAB>rate]"),
+])
+def test_a_field_beyond_an_official_line_is_a_warning_with_its_line(tmp_path, old, new, phrase):
+    path = _write(tmp_path, "extra.txt", OFFICIAL.replace(old, new, 1))
+    warnings: list[str] = []
+    foon = read_foon(path, warn=warnings.append)
+    line = 2 if old.startswith("O") else 4
+    assert foon.n_units == 1 and len(warnings) == 1, warnings
+    assert warnings[0].startswith(f"{path}:{line}: ") and phrase in warnings[0], warnings[0]
+
+
+@pytest.mark.parametrize("old,new", [
+    (f"O1{T}bread{T}0\nS1", f"O1{T}bread{T}0{T}5\nS1"),          # the goal field FORMATS.md documents
+    (f"O1{T}bread{T}0\nS1", f"O1{T}bread{T}0{T}!\nS1"),
+    (f"M1{T}cut{T}<Assumed>", f"M1{T}cut{T}<Assumed>{T}robot{T}0.9"),   # entity and rate
+    (f"M1{T}cut{T}<Assumed>", f"M1{T}cut{T}1:00{T}1:10"),
+])
+def test_the_fields_the_grammar_allows_stay_silent(tmp_path, old, new):
+    path = _write(tmp_path, "allowed.txt", OFFICIAL.replace(old, new, 1))
+    warnings: list[str] = []
+    assert read_foon(path, warn=warnings.append).n_units == 1 and warnings == []

@@ -242,7 +242,9 @@ class _Reader(UnitReader):
         self.flush_obj()
         if self.motion is not None and not self.quirks:
             raise ParseError(path, no, "a second M line in one unit; expected // before it")
-        self.motion = self.motion_value(fields, tag_id, no)
+        self.motion, warning = self.motion_value(fields, tag_id, no)
+        if warning is not None:
+            self.warnings.append(warning)
         return self.motion
 
     # -- objects and units ------------------------------------------------------------------------

@@ -32,6 +32,26 @@ def _no_match(line: str) -> None:
     return None
 
 
+def _motion_fields(rest: tuple[str, ...], path: str, no: int) -> str | None:
+    """The warning for an official M line whose fields after the motion are more than its
+    times (two, or one in the angle form ``<a,b>``) and an entity with its rate, or None. The
+    fields are kept (the writers give them back) but foon_opt reads no entity or rate from them.
+
+    >>> _motion_fields(("<Assumed>", "robot"), "f.txt", 4)
+    "f.txt:4: field 4 'robot' of the M line ignored: an entity without its rate; an M line is M<TAB>motion<TAB>times[<TAB>entity<TAB>rate]"
+    >>> _motion_fields(("1:15", "1:31", "robot", "0.9"), "f.txt", 4) is None
+    True
+    """
+    times = 1 if rest and rest[0].startswith("<") else 2
+    after = rest[times:]
+    if len(after) in (0, 2):
+        return None
+    field, why = (after[0], ": an entity without its rate") if len(after) == 1 else (after[2], "")
+    at = len(rest) - len(after) + (0 if len(after) == 1 else 2) + 3
+    return (f"{path}:{no}: field {at} {field[:40]!r} of the M line ignored{why}; an M line is "
+            "M<TAB>motion<TAB>times[<TAB>entity<TAB>rate]")
+
+
 class LineValues:
     """The checks and values of single lines, under one reading's dialect and id convention."""
 
@@ -70,14 +90,22 @@ class LineValues:
                 warning = f"{path}:{no}: motion flag {flag!r} is not 0 or 1; read as 0"
             if len(fields) > 2 and fields[2]:
                 mark = fields[2]
+        # label, flag, goal: the most any dialect's O line holds (the official one's); a further
+        # field would otherwise vanish unsaid (the FOON programs split on TAB and ignore it too)
+        extra = [f for f in fields[3:] if f]
+        if extra and warning is None:
+            warning = (f"{path}:{no}: field {fields.index(extra[0], 3) + 2} {extra[0][:40]!r} of the O line "
+                       "ignored; an O line is O<TAB>label<TAB>flag[<TAB>goal]")
         return (fields[0].lower(), int(tag_id) if tag_id else None, moving, mark), warning
 
-    def motion_value(self, fields: list[str], tag_id: str, no: int) -> tuple:
-        """An M line's (motion, the fields after it, motion id)."""
+    def motion_value(self, fields: list[str], tag_id: str, no: int) -> tuple[tuple, str | None]:
+        """An M line's (motion, the fields after it, motion id), and its warning or None."""
         if not fields or not fields[0]:
             raise ParseError(self.path, no, "expected M<TAB>motion")
         check_field(fields[0], "motion", "{}[]", self.path, no)
-        return fields[0].lower(), tuple(f for f in fields[1:] if f), int(tag_id) if tag_id else None
+        rest = tuple(f for f in fields[1:] if f)
+        warning = _motion_fields(rest, self.path, no) if tag_id else None
+        return (fields[0].lower(), rest, int(tag_id) if tag_id else None), warning
 
     def check(self, line: str) -> tuple | None:
         """The value of an O, S or M line read with every check by the general code; None
@@ -91,7 +119,8 @@ class LineValues:
                 return None if warning is not None else value
             if tag == "S":
                 return state_line(fields, tag_id, self.path, 0)
-            return self.motion_value(fields, tag_id, 0)
+            value, warning = self.motion_value(fields, tag_id, 0)
+            return None if warning is not None else value
         except ParseError:
             return None
 
