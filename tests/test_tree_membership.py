@@ -175,3 +175,20 @@ def test_a_hand_written_empty_mark_is_enough(capsys, tmp_path, egg_world, conten
     f.write_text(content.replace("mpty", "mptiness is not a mark").replace("Tree:", "Tre:"))
     rc, out, err = run_cli(capsys, "validate", f, "--data", egg_world, "--goal", "egg")
     assert rc == 2 and "no functional units found" in err and "empty" in err.split("found", 1)[1], err
+
+
+def test_a_foreign_unit_no_foon_unit_is_near_names_the_objects_the_foon_lacks():
+    """sivaa-s's greek salad opens a 'garlic press' that course-2021-10 spells 'garlic pres': no FOON
+    unit shares an object with it, so the problem names what the FOON lacks and the closest label."""
+    from foon_opt.foon import Foon
+    from foon_opt.model import FunctionalUnit as U, ObjectNode as O
+    from foon_opt.validate import foreign_units
+
+    def press(label, state):
+        return O.make(label, ["empty", state])
+
+    foon = Foon.from_units([U((press("garlic pres", "closed"),), "open", (press("garlic pres", "opened"),))])
+    (issue,) = foreign_units([U((press("garlic press", "closed"),), "open", (press("garlic press", "opened"),))], foon)
+    assert issue.message.endswith("; no FOON unit makes its outputs or takes its inputs; garlic press (closed; empty) "
+                                  "and 1 more are not objects of the FOON (the closest label to 'garlic press': "
+                                  "'garlic pres')")

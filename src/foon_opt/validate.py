@@ -11,6 +11,7 @@ from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from enum import Enum
 
+from .errors import closest
 from .foon import Foon
 from .io.textlines import no_gc
 from .model import FunctionalUnit, ObjectNode
@@ -238,7 +239,7 @@ def _closest(foon: Foon, unit: FunctionalUnit) -> str:
     near = sorted({k for o in outs if o in ids for k in foon.producers[ids[o]]}) or \
         sorted({k for o in ins if o in ids for k in foon.consumers[ids[o]]})
     if not near:
-        return ""
+        return _strangers(foon, ins + outs)
 
     def cost(k: int) -> int:
         u = foon.units[k]
@@ -254,6 +255,19 @@ def _closest(foon: Foon, unit: FunctionalUnit) -> str:
         said += [f"it also {verb}s {_some(extra)}"] if extra else []
         said += [f"it does not {verb} {_some(lacks)}"] if lacks else []
     return f"; the closest is FOON unit #{k + 1} ({theirs.motion}): " + "; ".join(said)
+
+
+def _strangers(foon: Foon, objects: list[ObjectNode]) -> str:
+    """What to say of a unit no FOON unit is near (none makes its outputs or takes its inputs):
+    its objects the FOON lacks, and the closest FOON label to the first (a misspelt label, as
+    sivaa-s's 'garlic press' for course-2021-10's 'garlic pres')."""
+    lacking = [o for o in dict.fromkeys(objects) if o not in foon.object_id]
+    said = "; no FOON unit makes its outputs or takes its inputs"
+    if not lacking:
+        return said
+    close = [c for c in closest(lacking[0].label, foon.by_label, n=2) if c != lacking[0].label]
+    return (said + f"; {_some(lacking)} {'is not an object' if len(lacking) == 1 else 'are not objects'} of the "
+            "FOON" + (f" (the closest label to {lacking[0].label!r}: {close[0]!r})" if close else ""))
 
 
 def foreign_units(units: Sequence[FunctionalUnit], foon: Foon) -> list[Issue]:
