@@ -7,7 +7,8 @@ import io
 
 from conftest import need_shared, run_cli
 
-from foon_opt.analysis.compare import compare, format_csv, format_table, tree_files
+from foon_opt.analysis.compare import compare, format_csv, format_table
+from foon_opt.analysis.treefiles import tree_files
 
 
 def test_peer_files_join_as_columns_and_are_scored_like_our_trees(course10, course10_ctx):
@@ -143,3 +144,19 @@ def test_the_text_table_cuts_a_long_why_not_at_a_word_and_says_so():
     assert last.endswith("word…") and len(last.split("  ")[-1]) <= WHY_WIDTH
     assert text.endswith(f"(why_not cut at {WHY_WIDTH} characters: --csv and --json have it whole)")
     assert "cut at" not in format_table([row])
+
+
+def test_compare_reads_a_folder_that_retrieve_all_goals_wrote(capsys, tmp_path):
+    """retrieve --all-goals --out-dir names its files after recipe files or slugs (sweet_potato.txt),
+    not labels: compare --trees reads the folder's summary.json, one row named after the folder."""
+    d = need_shared("foon", "course-2021-10")
+    out = tmp_path / "ours"
+    rc, _, _ = run_cli(capsys, "retrieve", "--data", d, "--all-goals", "--method", "ilp", "--out-dir", out, "-q")
+    assert rc == 1 and (out / "sweet_potato.txt").is_file()      # 1: two goals are proved unreachable
+    rc, text, err = run_cli(capsys, "compare", "--data", d, "--goal", "sweet potato", "--goal", "macaroni",
+                            "--method", "h2", "--trees", out, "--csv")
+    assert rc == 2 and "meal" in err          # several --goal make a meal; one goal at a time
+    rc, text, err = run_cli(capsys, "compare", "--data", d, "--method", "h2", "--trees", out, "--csv")
+    rows = [r for r in csv.DictReader(io.StringIO(text)) if r["method"] == "ours"]
+    assert rc == 0 and len(rows) == 23 and all(r["gap_units"] == "0" and r["valid_course"] == "True" for r in rows)
+    assert "named after no goal" not in err      # the summaries are no trees

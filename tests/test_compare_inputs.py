@@ -11,7 +11,8 @@ import pytest
 from conftest import run_cli
 
 from foon_opt import load
-from foon_opt.analysis.compare import UNREADABLE, files_for_pattern, pattern_files, unmatched_files
+from foon_opt.analysis.compare import UNREADABLE
+from foon_opt.analysis.treefiles import files_for_pattern, pattern_files, unmatched_files
 from foon_opt.errors import FoonError, InputError
 from foon_opt.model import ObjectNode as O
 
@@ -119,7 +120,7 @@ def test_api_trees_take_a_path_a_mapping_or_say_what_to_give(ws, tree_dir, capsy
     for trees, said in [({"n": 3}, r"trees\['n'\]: expected a path \(str or Path; \{goal\}"),
                         ([good], "trees: expected a dict from a row name"),
                         ({"n": {"tea cup": 3}}, r"trees\['n'\]: expected a path"),
-                        ({"n": tree_dir}, "is a folder, not a tree file; foon_opt.analysis.compare.tree_files"),
+                        ({"n": tree_dir}, "is a folder, not a tree file; foon_opt.analysis.treefiles.tree_files"),
                         ({"ilp:units": good}, "trees: ilp:units: the name is also a method's row")]:
         with pytest.raises(FoonError, match=said):
             ws.compare("tea cup", methods=["ilp:units"], trees=trees)

@@ -17,7 +17,7 @@ import networkx as nx
 import pytest
 
 from foon_opt import Context, Foon, retrieve
-from foon_opt.analysis.compare import pattern_files
+from foon_opt.analysis.treefiles import pattern_files
 from foon_opt.errors import FoonError, InputError, OutputError, ParseError
 from foon_opt.export import export_texts, format_graphml, format_pddl, plan_with_pyperplan
 from foon_opt.export import pddl as pddl_module

@@ -79,7 +79,7 @@ def sequence_of(items, kind: type, name: str, expected: str) -> list:
 
 def tree_files_argument(trees, goals: list[ObjectNode]) -> dict[str, dict[str, Path]] | None:
     """``compare``'s ``trees`` as a file per goal label for each name."""
-    from .analysis.compare import files_for_pattern
+    from .analysis.treefiles import files_for_pattern
 
     if trees is None:
         return None
@@ -93,7 +93,7 @@ def tree_files_argument(trees, goals: list[ObjectNode]) -> dict[str, dict[str, P
             raise InputError(f"trees: a row name is a non-empty string, got {name!r:.60}")
         what = f"trees[{name!r}]"
         if isinstance(spec, (str, Path)):
-            out[name] = files_for_pattern(spec, goals, what, "foon_opt.analysis.compare.tree_files(folder, "
+            out[name] = files_for_pattern(spec, goals, what, "foon_opt.analysis.treefiles.tree_files(folder, "
                                           "goals) reads a folder")
         elif isinstance(spec, Mapping) and all(isinstance(k, str) and isinstance(v, (str, Path))
                                                for k, v in spec.items()):

@@ -328,7 +328,8 @@ class Workspace:
         >>> [(r.method, r.units) for r in ws.compare("tea cup", methods="ilp:units")]
         [('ilp:units', 9)]
         """
-        from .analysis.compare import DEFAULT_METHODS, check_tree_names, compare
+        from .analysis.compare import DEFAULT_METHODS, compare
+        from .analysis.treefiles import check_tree_names
 
         chosen = [self.goal(g) for g in goal_list(goals)] if goals is not None else self.all_goals()
         if not chosen:      # as ``foon-opt compare`` refuses it: an empty table would answer nothing

@@ -7,13 +7,12 @@ file is scored exactly as a retriever's tree is: the validator is the only judge
 from __future__ import annotations
 
 import math
-import re
 from collections import Counter
-from collections.abc import Callable, Iterable
+from collections.abc import Callable
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-from ..errors import FoonError, InputError
+from ..errors import FoonError
 from ..io.files import reader_warning
 from ..io.foonfile import read_parsed
 from ..model import FunctionalUnit, ObjectNode
@@ -24,6 +23,7 @@ from ..semantics import Semantics
 from ..timing import visible
 from ..validate import IssueKind, repeats_note, validate
 from ..wording import counted, cut
+from .treefiles import check_tree_names
 
 DEFAULT_METHODS = ("iddfs", "iddfs-full", "h1", "h2", "ilp:units", "ilp:reliability")
 
@@ -116,100 +116,6 @@ def _result_row(goal: str, method: str, res, opt_units: int | None, opt_rel: flo
                round(res.seconds * 1e3, 3))
 
 
-def tree_files(folder: str | Path, goals: list[ObjectNode]) -> dict[str, dict[str, Path]]:
-    """Group the files of a folder by name prefix: ``output_IDDFS_greek salad.txt`` ->
-    ``{"output_IDDFS": {"greek salad": path}}`` for the goals given."""
-    labels = sorted({g.label for g in goals}, key=len, reverse=True)
-    out: dict[str, dict[str, Path]] = {}
-    for f in sorted(Path(folder).iterdir()):
-        if not f.is_file():
-            continue
-        for label in labels:
-            m = re.fullmatch(rf"(.*?)[_ -]?{re.escape(label)}\.\w+", f.name)
-            if m:
-                out.setdefault(m.group(1) or f.stem, {})[label] = f
-                break
-    return out
-
-
-def unmatched_files(folder: str | Path, goals: list[ObjectNode]) -> list[str]:
-    """The names of the files of ``folder`` that :func:`tree_files` matches to none of ``goals``
-    (sorted): files a ``--trees`` run leaves out, such as notes or a misspelt goal."""
-    matched = {p.name for files in tree_files(folder, goals).values() for p in files.values()}
-    return sorted(f.name for f in Path(folder).iterdir() if f.is_file() and f.name not in matched)
-
-
-def _leaves_folder(label: str) -> bool:
-    return any(c in label for c in "/\\\0") or label.startswith(".")
-
-
-def _exists(path: str) -> bool:
-    try:
-        return Path(path).exists()
-    except (OSError, ValueError):       # a NUL in the name, a name too long
-        return False
-
-
-def files_for_pattern(pattern: str | Path, goals: list[ObjectNode], what: str,
-                      folder_hint: str = "give the folder to --trees DIR",
-                      warn: Callable[[str], None] | None = None) -> dict[str, Path]:
-    """The file of each goal that has one: ``pattern`` with ``{goal}`` replaced by the goal's label.
-
-    The label replaces ``{goal}`` as it is (peer files are named after labels with blanks), but
-    a label that would leave the pattern's folder (a path separator, a leading ``.``, a NUL) is
-    never substituted; when such a file exists, the refusal is said (an error when no goal has a
-    file, else a warning to ``warn``). ``what`` starts the messages (``--tree NAME=PATH``).
-    A folder is refused with ``folder_hint``.
-    """
-    pattern = str(pattern)
-    if "{goal}" not in pattern and Path(pattern).is_dir():
-        raise InputError(f"{what}: {pattern} is a folder, not a tree file; {folder_hint} "
-                         "(its files named PREFIX<goal label>.txt)")
-    found: dict[str, Path] = {}
-    refused: list[str] = []
-    for g in goals:
-        label = g.label
-        if "{goal}" in pattern and _leaves_folder(label):
-            if _exists(pattern.replace("{goal}", label)):
-                refused.append(label)
-            continue
-        path = Path(pattern.replace("{goal}", label))
-        if path.is_file():
-            found[label] = path
-    why = ("its label would take the path out of the folder of PATH (a '/', a '\\' or a leading '.'), "
-           "so it is refused")
-    if refused and not found:
-        raise InputError(f"{what}: the file of goal {refused[0]!r} was not read: {why}; no other goal has a file")
-    for label in refused:
-        (warn or reader_warning)(f"{what}: the file of goal {label!r} is left out: {why}")
-    if not found:
-        raise InputError(f"{what}: no such file for any goal (use {{goal}} in PATH for several goals)")
-    return found
-
-
-def pattern_files(spec: str, goals: list[ObjectNode],
-                  warn: Callable[[str], None] | None = None) -> tuple[str, dict[str, Path]]:
-    """``NAME=PATH`` with ``{goal}`` in PATH: the name, and the file of each goal that has one
-    (:func:`files_for_pattern`)."""
-    name, sep, pattern = spec.partition("=")
-    if not sep or not name or not pattern:
-        raise InputError(f"--tree expects NAME=PATH, got {spec!r}")
-    return name, files_for_pattern(pattern, goals, f"--tree {spec}", "use --trees DIR for a folder", warn)
-
-
-def check_tree_names(names: Iterable[str], methods: Iterable[str], what: str = "--tree") -> None:
-    """Refuse a tree name given twice, or one that is also a method's row name: the rows of both
-    would carry one name (a dict would keep only the last)."""
-    methods = set(methods)
-    seen: set[str] = set()
-    for name in names:
-        if name in seen:
-            raise InputError(f"{what} {name}: the name is given twice; give each tree file its own name")
-        if name in methods:
-            raise InputError(f"{what} {name}: the name is also a method's row; give the tree file another name")
-        seen.add(name)
-
-
 def _file_row(ctx: Context, goal: ObjectNode, shown: str, name: str, path: Path, opt_units, opt_rel,
               warn: Callable[[str], None] | None) -> Row:
     """A tree file's row, scored as a retriever's tree is; a file that cannot be read gets a row
@@ -281,7 +187,8 @@ def compare(ctx: Context, goals: list[ObjectNode], methods=DEFAULT_METHODS,
                 res = retrieve(ctx, gid, name)
             rows.append(_result_row(shown, m, res, opt_units, opt_rel, ctx.semantics))
         for name, files in (trees or {}).items():
-            path = files.get(goal.label)
+            # by the goal's description (a folder retrieve wrote), else by its label (a peer's files)
+            path = files.get(goal.describe(), files.get(goal.label))
             if path is not None:
                 rows.append(_file_row(ctx, goal, shown, name, Path(path), opt_units, opt_rel, warn))
     return rows

@@ -95,7 +95,7 @@ def cmd_compare(args, console: Console) -> int:
 def _tree_columns(args, chosen, known_goals, methods, console: Console) -> dict[str, dict[str, Path]]:
     """The tree files of ``--tree`` and ``--trees`` by row name; a ``--tree`` name given twice or
     equal to a method's row is refused, a ``--trees`` prefix that clashes gets its folder's name."""
-    from ..analysis.compare import check_tree_names, pattern_files, tree_files, unmatched_files
+    from ..analysis.treefiles import check_tree_names, pattern_files, tree_files, unmatched_files
 
     check_tree_names([spec.partition("=")[0] for spec in args.tree], methods)
     trees: dict[str, dict[str, Path]] = {}
