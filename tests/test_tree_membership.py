@@ -192,3 +192,13 @@ def test_a_foreign_unit_no_foon_unit_is_near_names_the_objects_the_foon_lacks():
     assert issue.message.endswith("; no FOON unit makes its outputs or takes its inputs; garlic press (closed; empty) "
                                   "and 1 more are not objects of the FOON (the closest label to 'garlic press': "
                                   "'garlic pres')")
+
+
+def test_validate_of_an_empty_tree_says_there_is_nothing_to_run(capsys, tmp_path, egg_world):
+    f = tmp_path / "t.txt"
+    f.write_text("# Tree:\tempty\n")
+    rc, out, err = run_cli(capsys, "validate", f, "--data", egg_world, "--goal", "egg", "--state", "whole")
+    assert rc == 0 and out.rstrip().endswith("no unit to run: the goal is at hand"), out
+    assert "execution order" not in out
+    rc, out, err = run_cli(capsys, "validate", f, "--data", egg_world)
+    assert rc == 2 and "an empty tree has no object to mark" in err

@@ -299,8 +299,9 @@ class Workspace:
             if len(marked) != 1:
                 raise InputError(f"{ask}: " + (
                     f"the tree file marks {len(marked)} goal objects ({'; '.join(g.describe() for g in marked)})"
-                    if marked else "the tree file marks no goal object (of the tree formats, only the official "
-                                   "one carries goal marks)"))
+                    if marked else "the tree file marks no goal object (" + (
+                        "of the tree formats, only the official one carries goal marks)" if tree.units else
+                        "an empty tree has no object to mark)")))
             return marked[0]
         if self.foon.n_units:
             # the goal the tree file marks, when it names one object of the FOON with this label (a

@@ -27,7 +27,9 @@ def validation_text(tree: str, units, goal, reports: dict, main) -> str:
             lines.append(f"          ... and {len(r.problems) - 6} more (--json lists them all)")
         if not r.valid and r.goal_made:
             lines.append("          the goal is made all the same: the tree fails only by the units above")
-    if main.valid:
+    if main.valid and not units:
+        lines.append("\nno unit to run: the goal is at hand")
+    elif main.valid:
         lines.append("\nexecution order (" + main.semantics.value + "):")
         lines += [f"  {step:>3}. unit {i + 1}: {units[i].describe()}" for step, i in enumerate(main.order, 1)]
     lines += [f"note: {rem.message}" for rem in main.remarks]
