@@ -19,6 +19,7 @@ from foon_opt import (
 )
 from foon_opt.defaults import default_paths
 from foon_opt.errors import AmbiguousGoalError, FoonError, ParseError, UnknownGoalError
+from foon_opt.io.foonfile import read_parsed
 from foon_opt.io.text import parse_lines
 from foon_opt.model import ObjectNode
 
@@ -457,3 +458,15 @@ def test_the_fields_the_grammar_allows_stay_silent(tmp_path, old, new):
     path = _write(tmp_path, "allowed.txt", OFFICIAL.replace(old, new, 1))
     warnings: list[str] = []
     assert read_foon(path, warn=warnings.append).n_units == 1 and warnings == []
+
+
+def test_a_goal_field_that_is_neither_a_number_nor_a_bang_is_said_and_marks_no_goal(tmp_path):
+    """foon-111 marks its goal with a number, the official writer with '!'; the official reader
+    ignores any other word there, so 'extra' marks no goal, and the reader says so."""
+    path = _write(tmp_path, "mark.txt", OFFICIAL.replace(f"O1{T}bread{T}0\nS1", f"O1{T}bread{T}0{T}extra\nS1", 1))
+    warnings: list[str] = []
+    parsed = read_parsed(path, warn=warnings.append)
+    assert parsed.goals == [] and len(warnings) == 1
+    assert warnings[0].startswith(f"{path}:2: goal field 'extra' is neither a number nor '!'"), warnings
+    marked = _write(tmp_path, "m2.txt", OFFICIAL.replace(f"O1{T}bread{T}0\nS1", f"O1{T}bread{T}0{T}7\nS1", 1))
+    assert [g.label for g in read_parsed(marked).goals] == ["bread"]

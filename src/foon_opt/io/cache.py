@@ -87,7 +87,8 @@ def _code() -> str:
     if not _code_hash:
         h = hashlib.sha256()
         here = Path(__file__).resolve().parent
-        for name in (*_CODE, "../model.py", "../foon.py"):
+        # the objects' classes and their identity rules build what the readers read
+        for name in (*_CODE, "../model.py", "../identity.py", "../foon.py"):
             try:
                 h.update((here / name).read_bytes())
             except OSError:

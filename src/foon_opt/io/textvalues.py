@@ -90,6 +90,12 @@ class LineValues:
                 warning = f"{path}:{no}: motion flag {flag!r} is not 0 or 1; read as 0"
             if len(fields) > 2 and fields[2]:
                 mark = fields[2]
+                # a recipe-category id (foon-111) or '!' (the official writer) marks the goal; the
+                # official reader takes '!' anywhere and ignores any other word, as this one does
+                if not (mark.isdigit() or "!" in mark):
+                    warning = warning or (f"{path}:{no}: goal field {mark[:40]!r} is neither a number nor '!'; "
+                                          "ignored (the object is not marked as a goal)")
+                    mark = ""
         # label, flag, goal: the most any dialect's O line holds (the official one's); a further
         # field would otherwise vanish unsaid (the FOON programs split on TAB and ignore it too)
         extra = [f for f in fields[3:] if f]
