@@ -170,22 +170,23 @@ def test_contains_lines_survive_foon_api_json(lines):
 def test_a_json_state_like_a_relation_or_a_list_gets_its_json_form(tmp_path, state, made, field):
     from foon_opt.goals import goals_file_problem
     from foon_opt.io.jsonfmt import node_from_dict
-    from foon_opt.io.kitchen import state_hint
+    from foon_opt.io.kitchen import json_state_hint
 
     toast = ObjectNode("toast", [StateLine("toasted"), made], "official")
     foon = Foon.from_units([FunctionalUnit((ObjectNode.make("toast"),), "toast", (toast,))], identity="official")
     path = tmp_path / "k.json"
     path.write_text(json.dumps([{"label": "toast", "states": ["toasted", state]}]))
     item, = read_objects(path)
-    warns, _ = kitchen_mismatches(foon, [item], "k.json", hint=state_hint(path))
+    warns, _ = kitchen_mismatches(foon, [item], "k.json", hint=json_state_hint)
     assert f"correct it in the kitchen file; in JSON the state {state!r} is read as a plain state" in warns[0]
     assert 'write a relation in "relations"' in warns[0] and field in warns[0], warns[0]
     example = json.loads(warns[0].split("e.g. ", 1)[1])
     assert node_from_dict(example).with_identity("official") == toast          # the rewritten item is the object
-    problem = goals_file_problem(foon, [item], "g.json", hint=state_hint(path))
+    problem = goals_file_problem(foon, [item], "g.json", hint=json_state_hint)
     assert "e.g. " in problem and node_from_dict(json.loads(problem.split("e.g. ", 1)[1])).with_identity(
         "official") == toast
-    # an O/S text kitchen writes the state as the FOON file does: no JSON hint there
+    # an O/S text kitchen writes the state as the FOON file does: it reads as the object, no hint
     text = tmp_path / "k.txt"
     text.write_text(f"O\ttoast\nS\ttoasted\nS\t{state.replace(' ', chr(9), 1)}\n")
-    assert state_hint(text) is None
+    (same,) = read_objects(text)
+    assert json_state_hint(same) is None and kitchen_mismatches(foon, [same], "k.txt", hint=json_state_hint) == ([], [])

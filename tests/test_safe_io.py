@@ -358,3 +358,18 @@ def test_no_file_opened_later_takes_the_closed_descriptor(tmp_path):
 def test_read_text_refuses_a_missing_file_with_what_was_expected(tmp_path):
     with pytest.raises(ParseError, match="no such file; expected a thing"):
         read_text(tmp_path / "nope", "a thing")
+
+
+@pytest.mark.parametrize("option", ["--kitchen", "--goals"])
+def test_dash_reads_a_kitchen_or_goals_file_from_standard_input(tmp_path, option):
+    """The JSON hint for odd states once read the file a second time, which left standard input
+    empty ('<stdin>: empty file'): the file is read once."""
+    from foon_opt.defaults import default_paths
+
+    paths = default_paths()
+    args = {"--foon": paths["foon"], "--kitchen": paths["kitchen"], "--goals": paths["goals"], option: "-"}
+    given = paths["kitchen" if option == "--kitchen" else "goals"]
+    proc = subprocess.run([sys.executable, "-m", "foon_opt.cli", "retrieve", *[str(x) for kv in args.items() for x in kv],
+                           "--goal", "tea cup", "--method", "h2", "-q"], input=given.read_text(),
+                          capture_output=True, text=True, timeout=120, cwd=tmp_path)
+    assert proc.returncode == 0 and "status    feasible" in proc.stdout, proc.stderr

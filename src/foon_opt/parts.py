@@ -16,7 +16,7 @@ from .foon import Foon
 from .io.datafolder import OFFICIAL, DataFiles
 from .io.files import reader_warning, source_name
 from .io.foonfile import read_foon
-from .io.kitchen import read_goals, read_kitchen, state_hint
+from .io.kitchen import json_state_hint, read_goals, read_kitchen
 from .io.profile import read_profile, read_utensils
 from .model import ObjectNode
 from .profile import Profile
@@ -54,7 +54,7 @@ def read_parts(files: DataFiles, *, semantics: Semantics | str = Semantics.COURS
                      + ("" if given else "; give --kitchen FILE to use a kitchen of your own"))
     elif files.kitchen is not None:
         kitchen = frozenset(read_kitchen(files.kitchen))
-        typos, unused = kitchen_mismatches(foon, kitchen, source_name(files.kitchen), hint=state_hint(files.kitchen))
+        typos, unused = kitchen_mismatches(foon, kitchen, source_name(files.kitchen), hint=json_state_hint)
         for w in typos:
             (warn or reader_warning)(w)
         notes += unused

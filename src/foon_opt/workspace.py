@@ -25,7 +25,7 @@ from .foon import Foon
 from .goal_patterns import GoalPattern, words
 from .goals import goals_file_problem, resolve_goal
 from .io.datafolder import DataFiles
-from .io.kitchen import state_hint
+from .io.kitchen import json_state_hint
 from .model import FunctionalUnit, ObjectNode
 from .profile import Profile, uniform_profile
 from .retrieval import retrieve
@@ -81,7 +81,7 @@ class Workspace:
                              f"{type(goal).__name__} {goal!r:.60}")
         return self.foon.object_id[resolve_goal(self.foon, goal, self.goals, list(words(states, "states")) or None,
                                                 optional_word(container, "container"), self.goals_source,
-                                                hint=self._goals_hint())]
+                                                hint=json_state_hint)]
 
     @property
     def goals_source(self) -> str | None:
@@ -97,11 +97,7 @@ class Workspace:
         if self.goals is None:
             return None
         name = str(self.files.goals) if self.files is not None and self.files.goals is not None else "the goal file"
-        return goals_file_problem(self.foon, self.goals, name, hint=self._goals_hint())
-
-    def _goals_hint(self):
-        """How to write a goal's odd states in the goals file's layout (None: no file, or no hint)."""
-        return state_hint(self.files.goals) if self.files is not None and self.files.goals is not None else None
+        return goals_file_problem(self.foon, self.goals, name, hint=json_state_hint)
 
     def goal(self, goal: str | ObjectNode | int, **narrow) -> ObjectNode:
         """The goal object."""

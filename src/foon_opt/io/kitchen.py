@@ -205,18 +205,18 @@ def looks_json(text: str, path: str | Path) -> bool:
     return text.lstrip()[:1] in "[{" or Path(path).suffix.lower() == ".json"
 
 
-def state_hint(path: str | Path):
-    """The hint for the items of the kitchen or goals file ``path`` whose states the FOON does not
-    match (:func:`json_state_hint` for a JSON file), or None: the other layouts read ``on [x]``
-    as the relation already, or write it as the FOON file does."""
-    return json_state_hint if looks_json(read_text(path, OBJECTS), source_name(path)) else None
-
-
 def json_state_hint(item: ObjectNode) -> str | None:
     """How to write in JSON a plain state of ``item`` that reads like a relation (``on [plate]``)
-    or a list (``seasoned {salt}``), with the item rewritten; None when it has none. The states
-    are read by the rule of the one-object-a-line layout (:func:`_state`: an S line's bracketed
-    field), so the example is the object that layout reads from them.
+    or a list (``seasoned {salt}``), with the item rewritten; None when it has none. Only JSON
+    makes such a state: the other layouts read ``on [x]`` as the relation (or refuse the line),
+    so the hint serves every kitchen and goals file without a second reading of it (standard
+    input cannot be read twice). The states are read by the rule of the one-object-a-line layout
+    (:func:`_state`: an S line's bracketed field), so the example is the object that layout reads
+    from them. An empty ingredient item (``""``, an S line's ``{a,b,}``) is named too: it is kept,
+    so ``"ingredients": [""]`` is not "no ingredients".
+
+    >>> print(json_state_hint(ObjectNode.laid_out("egg", ["whole"], [""], [])))
+    the ingredient list holds an empty item (""), which is kept; drop it for no ingredients
 
     >>> print(json_state_hint(ObjectNode.make("toast", ["toasted", "on [plate]"])))
     in JSON the state 'on [plate]' is read as a plain state of that name; write a relation in "relations" ([word, object] pairs; "in [x]" may be "container": "x") and a list in "ingredients" ("ingredient_state" names its word when it is not contains), e.g. {"label": "toast", "states": ["toasted"], "ingredients": [], "container": "plate", "relations": [["on", "plate"]]}
@@ -239,15 +239,17 @@ def json_state_hint(item: ObjectNode) -> str | None:
             rels.append((st.word, st.value))
         else:
             items, word = list(st.value), st.word
+    empty = ('the ingredient list holds an empty item (""), which is kept; drop it for no ingredients'
+             if "" in items else "")
     if not odd:
-        return None
+        return empty or None
     fixed = ObjectNode.laid_out(item.label, states, items, rels, identity=item.identity, ingredient_word=word)
     many = len(odd) > 1
     return (f"in JSON the state{'s' if many else ''} {', '.join(map(repr, odd))} "
             f"{'are read as plain states of those names' if many else 'is read as a plain state of that name'}; "
             'write a relation in "relations" ([word, object] pairs; "in [x]" may be "container": "x") and a list '
             'in "ingredients" ("ingredient_state" names its word when it is not contains), e.g. '
-            + json.dumps(fixed.to_dict(), ensure_ascii=False))
+            + json.dumps(fixed.to_dict(), ensure_ascii=False) + (f"; {empty}" if empty else ""))
 
 
 def read_objects(path: str | Path) -> list[ObjectNode]:
