@@ -99,7 +99,7 @@ def test_a_valid_tree_that_lists_units_again_carries_one_note(course10, course10
     tree = need_shared("peer-outputs", "sivaa-s+AI-Recipe_Detector", "solutionfile3.txt")
     row = compare(course10_ctx, [goal], methods=["h2"], trees={"sivaa": {"macaroni": tree}})[1]
     assert row.valid_course and row.valid_strict and row.units == 14
-    assert row.why_not == ("the tree lists 3 units again, and counts each listing: unit 3 (turn on) repeats unit 2, "
+    assert row.why_not == ("the tree repeats 3 listings, and counts each: unit 3 (turn on) repeats unit 2, "
                            "unit 6 (fill) repeats unit 5, unit 13 (pour) repeats unit 12")
     # a tree that runs and lists nothing twice has no note; one that cannot run, its first problem
     rows = compare(course10_ctx, [goal], methods=["h2", "h1"])

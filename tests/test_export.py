@@ -298,3 +298,16 @@ def test_a_whole_foon_export_needs_no_kitchen(capsys, tmp_path):
         fmt = "pddl" if extra == ["--goal", "tea"] else "official"
         rc, _, err = run(capsys, "-q", "export", "--foon", c10, "--format", fmt, *extra, "-o", tmp_path / "y.txt")
         assert rc == 2 and "error: no kitchen given: give --kitchen FILE" in err, (extra, err)
+
+
+def test_export_of_a_tree_that_cannot_run_exits_1(capsys):
+    """export --method writes the tree as retrieve does, and exits as retrieve does (cannot_run: 1)."""
+    from conftest import need_shared, run_cli
+
+    d = need_shared("foon", "course-2021-10")
+    rc, out, _ = run_cli(capsys, "export", "--data", d, "--goal", "whipped cream", "--method", "iddfs",
+                         "--format", "official", "-q")
+    assert rc == 1 and out.count("\nM") >= 1
+    rc, out, _ = run_cli(capsys, "export", "--data", d, "--goal", "macaroni", "--method", "ilp", "--format", "official",
+                         "-q")
+    assert rc == 0 and out.count("\nM") == 5

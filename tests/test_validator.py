@@ -200,7 +200,7 @@ def test_a_unit_the_file_lists_twice_is_a_remark_and_counts_twice():
     repeats = [(r.units, r.message) for r in rep.remarks if r.kind.value == "repeated"]
     assert rep.valid and rep.n_units == len(units) == 7
     assert [u for u, _ in repeats] == [(0, 1), (4, 5)]
-    assert repeats[0][1] == "unit 2 (pick-and-place) repeats unit 1: the tree lists it twice, and counts it twice"
+    assert repeats[0][1] == "unit 2 (pick-and-place) repeats unit 1: the tree lists it again, and counts each listing"
     once = list(dict.fromkeys(units))
     assert not [r for r in validate(once, kitchen, goals[2], "course").remarks if r.kind.value == "repeated"]
 
@@ -247,3 +247,16 @@ def test_a_repeated_unit_that_cannot_run_is_reported_once():
     rep = validate([lacking, lacking], [k], g)
     assert [(x.kind.value, x.units) for x in rep.problems] == [("missing", (0,)), ("goal_not_made", ())]
     assert [x.units for x in rep.remarks if x.kind.value == "repeated"] == [(0, 1)]
+
+
+def test_a_unit_listed_three_times_is_counted_by_listings_and_a_foreign_one_said_once():
+    from foon_opt.foon import Foon
+    from foon_opt.validate import repeats_note
+
+    mix = U((k,), "mix", (g,))
+    rep = validate([mix, mix, mix], [k], g)
+    assert repeats_note(rep.remarks) == ("the tree repeats 2 listings, and counts each: unit 2 (mix) repeats unit 1, "
+                                         "unit 3 (mix) repeats unit 1")
+    other = Foon.from_units([U((k,), "stir", (g,))])
+    rep = validate([mix, mix], [k], g, foon=other)
+    assert [(x.kind.value, x.units) for x in rep.problems] == [("not_in_foon", (0,))]

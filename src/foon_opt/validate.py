@@ -202,7 +202,7 @@ def judge_tree(tree: Sequence[int], units: Sequence[FunctionalUnit], needs: Sequ
                  goal, obj, semantics, None if no_op is None else [no_op[u] for u in tree])
 
 
-_REPEAT_TAIL = ": the tree lists it twice, and counts it twice"
+_REPEAT_TAIL = ": the tree lists it again, and counts each listing"
 
 
 def repeats_note(remarks: Sequence[Issue]) -> str:
@@ -212,15 +212,16 @@ def repeats_note(remarks: Sequence[Issue]) -> str:
     >>> a, b, c = O.make("a"), O.make("b", ["cut"]), O.make("c", ["cut"])
     >>> cut, chop = U((a,), "cut", (b,)), U((a,), "chop", (c,))
     >>> repeats_note(validate([cut, chop, cut], [a], c, Semantics.COURSE).remarks)
-    'unit 3 (cut) repeats unit 1: the tree lists it twice, and counts it twice'
+    'unit 3 (cut) repeats unit 1: the tree lists it again, and counts each listing'
     >>> repeats_note(validate([cut, chop, cut, chop], [a], c, Semantics.COURSE).remarks)
-    'the tree lists 2 units again, and counts each listing: unit 3 (cut) repeats unit 1, unit 4 (chop) repeats unit 2'
+    'the tree repeats 2 listings, and counts each: unit 3 (cut) repeats unit 1, unit 4 (chop) repeats unit 2'
     """
     repeats = [r.message for r in remarks if r.kind is IssueKind.REPEATED]
     if len(repeats) < 2:
         return "".join(repeats)
     # each message is "unit I (motion) repeats unit J" and the tail this module gave it
-    return (f"the tree lists {len(repeats)} units again, and counts each listing: "
+    # (a count of listings, not of units: one unit may be listed three times)
+    return (f"the tree repeats {len(repeats)} listings, and counts each: "
             + ", ".join(m.removesuffix(_REPEAT_TAIL) for m in repeats))
 
 
@@ -280,10 +281,11 @@ def foreign_units(units: Sequence[FunctionalUnit], foon: Foon) -> list[Issue]:
     ["unit 1 (chop) is not a unit of the FOON (no unit has its motion, inputs and outputs); the closest is \
 FOON unit #1 (cut): its motion is 'cut'"]
     """
-    unit_id = foon.unit_id
+    unit_id, first = foon.unit_id, {}
+    # a unit listed again is said once, at its first listing (the remarks name the repeats)
     return [Issue(IssueKind.NOT_IN_FOON, f"unit {i + 1} ({u.motion}) is not a unit of the FOON (no unit has its "
                   "motion, inputs and outputs)" + _closest(foon, u), (i,))
-            for i, u in enumerate(units) if unit_id(u) is None]
+            for i, u in enumerate(units) if first.setdefault(u, i) == i and unit_id(u) is None]
 
 
 def validate(units: Sequence[FunctionalUnit], kitchen: Iterable[ObjectNode], goal: ObjectNode,

@@ -58,7 +58,7 @@ def why_not(reports, semantics: Semantics, message: str = "") -> str:
     >>> cut, chop = U((a,), "cut", (b,)), U((a,), "chop", (c,))
     >>> reps = {s: validate([cut, chop, cut, chop], [a], c, s) for s in Semantics}
     >>> why_not(reps, Semantics.COURSE)
-    'the tree lists 2 units again, and counts each listing: unit 3 (cut) repeats unit 1, unit 4 (chop) repeats unit 2'
+    'the tree repeats 2 listings, and counts each: unit 3 (cut) repeats unit 1, unit 4 (chop) repeats unit 2'
     """
     main, strict = reports[semantics], reports[Semantics.STRICT]
     if not main.valid:

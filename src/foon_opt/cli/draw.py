@@ -277,9 +277,10 @@ def cmd_export(args, console: Console) -> int:
     goal = ws.goal_id(args.goal, args.state, args.container) if args.goal else None
     unit_ids = None
     what = f"the whole FOON ({counted(foon.n_units, 'unit')})"
-    who = None
+    who, code = None, EXIT_OK
     if args.method:
         res = retrieve_one(args, ctx, goal)
+        code = exit_code(res.status)     # a tree that cannot run is exported, and exits 1
         if not res.status.has_tree:
             console.note(result_text(res))
             return exit_code(res.status)
@@ -297,11 +298,11 @@ def cmd_export(args, console: Console) -> int:
             if part:
                 sys.stdout.write(f";;; {part}.pddl\n")
             sys.stdout.write(text)
-        return EXIT_OK
+        return code
     written = write_export(texts, args.to, args.output, "tree" if args.method else "foon")
     if args.json:
         dump({"format": args.to, "what": what, "units": foon.n_units if unit_ids is None else len(unit_ids),
               "written": [str(w) for w in written]})
     else:
         console.note(f"wrote {what} as {args.to}: " + ", ".join(map(str, written)))
-    return EXIT_OK
+    return code
