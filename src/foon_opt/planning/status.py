@@ -39,7 +39,9 @@ def judged(status: Status, runs: bool) -> Status:
     that cannot run is ``CANNOT_RUN``, never ``FEASIBLE``. (A claimed tree that cannot run, an
     optimum, is an internal error, which the exact retrievers check themselves.)
 
-    >>> judged(Status.FEASIBLE, False), judged(Status.FEASIBLE, True), judged(Status.OPTIMAL, True)
+    >>> judged(Status.FEASIBLE, False), judged(Status.CANNOT_RUN, True), judged(Status.OPTIMAL, True)
     (<Status.CANNOT_RUN: 'cannot_run'>, <Status.FEASIBLE: 'feasible'>, <Status.OPTIMAL: 'optimal'>)
     """
-    return Status.CANNOT_RUN if status is Status.FEASIBLE and not runs else status
+    if status in (Status.FEASIBLE, Status.CANNOT_RUN):   # (a judged status may come back: variants)
+        return Status.FEASIBLE if runs else Status.CANNOT_RUN
+    return status

@@ -149,5 +149,8 @@ def retrieve_ilp(ctx: Context, goal: int, objective: str = "units", costs: dict[
     # the units that can run), so that the same tree gives the same file, recipe and report
     units = (execution_order(ctx.problem(goal), sol.units) or list(sol.units)) if sol.units else []
     res = finish(ctx, "ilp", goal, sol.status, units, seconds, stats, blockers, message)
+    if res.status.has_tree and not res.valid:   # a hard check, kept under python -O
+        raise RuntimeError(f"internal error: the ILP tree for {res.goal.describe()} does not run on the FOON: "
+                           f"{res.validity[ctx.semantics.value].reason}; please report it")
     res.timings = timings
     return res

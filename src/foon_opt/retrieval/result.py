@@ -143,7 +143,10 @@ def finish(ctx, method: str, goal_id: int, status: Status, unit_ids: list[int], 
 
     validity = Validity(judge_under)
     rep = validity[semantics]
-    status = judged(status, rep.valid)
+    was, status = status, judged(status, rep.valid)
+    if status is Status.CANNOT_RUN and was is not status:
+        message += ("; " if message else "") + ("the tree cannot run (the valid lines say why): --method ilp "
+                                                 "finds one that runs, or proves that none exists")
     units = list(map(foon.units.__getitem__, unit_ids))
     if not rep.file_order_ok and unit_ids:
         order = rep.order
