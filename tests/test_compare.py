@@ -160,3 +160,20 @@ def test_compare_reads_a_folder_that_retrieve_all_goals_wrote(capsys, tmp_path):
     rows = [r for r in csv.DictReader(io.StringIO(text)) if r["method"] == "ours"]
     assert rc == 0 and len(rows) == 23 and all(r["gap_units"] == "0" and r["valid_course"] == "True" for r in rows)
     assert "named after no goal" not in err      # the summaries are no trees
+
+
+def test_a_summary_folder_falls_back_to_file_names_and_rows_take_the_names_given(tmp_path):
+    """A summary.json that lists none of the chosen goals leaves the folder to its file names; a
+    link names its row by the name given, not its target's."""
+    from foon_opt.model import ObjectNode
+
+    ice = ObjectNode.make("ice", ["frozen"])
+    (tmp_path / "ours").mkdir()
+    (tmp_path / "ours" / "summary.json").write_text(json.dumps([{"goal": "tea (hot)", "tree": "tea.txt"}]))
+    (tmp_path / "ours" / "output_ice.txt").write_text("//\n")
+    assert {k: {g: p.name for g, p in v.items()} for k, v in tree_files(tmp_path / "ours", [ice]).items()} == \
+        {"output": {"ice": "output_ice.txt"}}
+    (tmp_path / "ours" / "ice.txt").write_text("//\n")
+    (tmp_path / "ours" / "summary.json").write_text(json.dumps([{"goal": "ice (frozen)", "tree": "ice.txt"}]))
+    (tmp_path / "latest").symlink_to(tmp_path / "ours")
+    assert list(tree_files(tmp_path / "latest", [ice])) == ["latest"]

@@ -51,8 +51,9 @@ def tree_files(folder: str | Path, goals: list[ObjectNode]) -> dict[str, dict[st
     ``retrieve --all-goals --out-dir`` wrote is one group, named after the folder, by goal
     description (:func:`summary_files`)."""
     ours = summary_files(folder, goals)
-    if ours is not None:
-        return {Path(folder).resolve().name: ours} if ours else {}
+    if ours:           # (a summary of other goals: the files are read by their names, as any folder's)
+        # the folder as given names the row, not a link's target (absolute: '.' has a name too)
+        return {Path(folder).absolute().name: ours}
     labels = sorted({g.label for g in goals}, key=len, reverse=True)
     out: dict[str, dict[str, Path]] = {}
     for f in sorted(Path(folder).iterdir()):
@@ -70,7 +71,7 @@ def unmatched_files(folder: str | Path, goals: list[ObjectNode]) -> list[str]:
     """The names of the files of ``folder`` that :func:`tree_files` matches to none of ``goals``
     (sorted): files a ``--trees`` run leaves out, such as notes or a misspelt goal."""
     matched = {p.name for files in tree_files(folder, goals).values() for p in files.values()}
-    if summary_files(folder, goals) is not None:      # the summaries are no trees
+    if summary_files(folder, goals):      # the summaries are no trees
         matched |= {SUMMARY, Path(SUMMARY).with_suffix(".csv").name}
     return sorted(f.name for f in Path(folder).iterdir() if f.is_file() and f.name not in matched)
 

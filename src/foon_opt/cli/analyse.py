@@ -112,7 +112,10 @@ def _tree_columns(args, chosen, known_goals, methods, console: Console) -> dict[
                              + (f"; its subfolders {', '.join(subs)} have such files: give each with --trees"
                                 if subs else "; give a file of another name with --tree NAME=FILE"))
         for name, files in found.items():
-            trees[name if name not in trees and name not in methods else f"{Path(folder).name}/{name}"] = files
+            if name in trees or name in methods:     # a clash: the folder as given tells them apart
+                own = name == Path(folder).absolute().name      # (a summary folder's own row)
+                name = str(folder).rstrip("/") if own else f"{Path(folder).name}/{name}"
+            trees[name] = files
         # files named after a goal not chosen (--goal) are expected; the others may be typos
         left = unmatched_files(folder, [*chosen, *known_goals])
         if left:
