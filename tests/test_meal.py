@@ -171,3 +171,29 @@ def test_compare_a_meal_with_tree_files_says_how_to_compare_the_goals_one_by_one
         "to compare the methods on the meal\n")
     rc, out, err = run_cli(capsys, "compare", "--all-of", "--trees", ".")
     assert rc == 2 and "(--all-goals instead of --all-of: a row for each goal)" in err
+
+
+def test_a_heuristic_meal_measures_no_saving_against_a_tree_that_cannot_run(capsys):
+    # h1's whipped cream tree cannot run and whipped cream is proved unreachable: the meal is
+    # unreachable, as the ILP meal says; h1's macaroni tree cannot run (a cycle) though macaroni can
+    # be made: the union is shown as cannot_run, with no separate total and no saving against it
+    from foon_opt.analysis.meals import compare_meal
+
+    d = need_shared("foon", "course-2021-10")
+    import foon_opt
+
+    ws = foon_opt.load(d, warn=lambda m: None)
+    m = ws.meal(["whipped cream", "greek salad"], method="h1")
+    assert m.status is Status.UNREACHABLE and not m.status.has_tree and m.separate_total is None
+    assert m.separate[0].status is Status.CANNOT_RUN
+    assert m.message.startswith("proved: no tree makes every goal; 1 of the 2 goals cannot be made")
+    assert "[cannot_run]" in meal_text(m) and "alone" not in meal_text(m)
+    m = ws.meal(["macaroni", "greek salad"], method="h1")
+    assert m.status is Status.CANNOT_RUN and m.n_units == 42
+    assert m.separate_values == [None, 35.0] and m.separate_total is None and m.saving is None
+    assert "h1's own tree for macaroni (cooked; in [pot]) cannot run, so no saving is measured" in m.message
+    text = meal_text(m)
+    assert "macaroni (cooked; in [pot])  [cannot_run]" in text and "[35 alone]" in text and "saves" not in text
+    row = compare_meal(ws.context(), m.goal_ids, ["h1"])[0]
+    assert (row.status, row.units, row.separate_total, row.saving, row.valid) == ("cannot_run", 42, None, None, False)
+

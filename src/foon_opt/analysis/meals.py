@@ -27,7 +27,7 @@ class MealRow:
     method: str
     status: str
     units: int | None
-    separate_total: float | None     # the sum of the method's own trees, one goal at a time
+    separate_total: float | None     # the method goal by goal (None when a goal has no tree that runs)
     saving: float | None             # separate_total - units
     gap_units: int | None            # units - the proved meal optimum (valid trees only)
     valid: bool

@@ -46,7 +46,8 @@ class MealResult(Result):
     ``serves`` maps each unit id to the 0-based indices of the goals it serves; ``separate``
     holds each goal's own result (the separate optimum for the ILP, the heuristic's tree
     otherwise); ``value`` is the meal tree's objective value, ``separate_total`` the sum of
-    the separate values and ``saving`` their difference (None when a goal has no tree);
+    the separate values and ``saving`` their difference (None when a goal has no tree that runs:
+    that goal's ``separate_values`` entry is None too);
     ``saving_proved`` says whether every value in it is a proved optimum."""
 
     goals: list[ObjectNode] = field(default_factory=list)
@@ -217,11 +218,17 @@ def retrieve_meal(ctx: Context, goal_ids: Sequence[int], method: str = "ilp", *,
     return res
 
 
+def _runs(r: Result) -> bool:
+    """Whether a separate result is a usable tree: one that the validator says runs (a heuristic's
+    ``cannot_run`` tree is shown, but a saving measured against it would be against no tree)."""
+    return r.status.has_tree and r.valid
+
+
 def _score(res: MealResult, c1, proved: bool) -> None:
     if not res.status.has_tree:
         return
     res.value = plan_cost(c1, res.unit_ids)
-    res.separate_values = [plan_cost(c1, r.unit_ids) if r.status.has_tree else None for r in res.separate]
+    res.separate_values = [plan_cost(c1, r.unit_ids) if _runs(r) else None for r in res.separate]
     if all(v is not None for v in res.separate_values):
         res.separate_total = float(sum(res.separate_values))
         res.saving = res.separate_total - res.value
@@ -248,21 +255,31 @@ def _per_goal(ctx: Context, ids: list[int], method: str, objective: str, c1, run
     separate = [run(ctx, g, **options) for g in ids]
     seconds = sum(r.seconds for r in separate)
     extra = {"objective": objective, "separate": separate}
-    missing = [g for g, r in zip(ids, separate) if not r.status.has_tree]
-    if missing:
-        proved = [g for g in missing if not is_reachable(ctx, g)]
-        if proved:
-            return _blocked(ctx, ids, proved, method, seconds, extra)
-        names = "; ".join(ctx.foon.objects[g].describe() for g in missing)
+    missing = [g for g, r in zip(ids, separate) if not _runs(r)]
+    proved = [g for g in missing if not is_reachable(ctx, g)]
+    if proved:
+        return _blocked(ctx, ids, proved, method, seconds, extra)
+    no_tree = [g for g, r in zip(ids, separate) if not r.status.has_tree]
+    broken = [g for g in missing if g not in no_tree]
+    cannot = (f"; {method}'s own tree for {_names(ctx, broken)} cannot run, so no saving is measured"
+              if broken else "")
+    if no_tree:
         return meal_finish(ctx, method, ids, Status.NOT_FOUND, [], seconds, {"goals": len(ids)},
-                           f"{method} found no tree for {names}, though every goal is reachable; try --method ilp",
-                           **extra)
+                           f"{method} found no tree for {_names(ctx, no_tree)}{cannot}, though every goal is "
+                           "reachable; try --method ilp", **extra)
+    # every goal has a tree, some that cannot run: the union is still the heuristic's meal tree, shown
+    # as a single goal's cannot_run tree is, and judged per goal like any meal tree (so cannot_run, unless
+    # another goal's tree supplies what was missing); the message says whose trees cannot run
     union = list(dict.fromkeys(u for r in separate for u in r.unit_ids))
     message = (f"the union of {method}'s trees, one goal at a time ({len(union)} distinct units of "
-               f"{sum(r.n_units for r in separate)}); no optimality claim")
+               f"{sum(r.n_units for r in separate)}){cannot}; no optimality claim")
     res = meal_finish(ctx, method, ids, Status.FEASIBLE, union, seconds, {"goals": len(ids)}, message, **extra)
     _score(res, c1, False)
     return res
+
+
+def _names(ctx: Context, goal_ids: list[int]) -> str:
+    return "; ".join(ctx.foon.objects[g].describe() for g in goal_ids)
 
 
 def meal_text(res: MealResult, recipe=None) -> str:
