@@ -197,3 +197,21 @@ def test_a_heuristic_meal_measures_no_saving_against_a_tree_that_cannot_run(caps
     row = compare_meal(ws.context(), m.goal_ids, ["h1"])[0]
     assert (row.status, row.units, row.separate_total, row.saving, row.valid) == ("cannot_run", 42, None, None, False)
 
+
+def test_the_meal_table_cuts_a_long_why_not_at_a_word_and_says_so(capsys):
+    from foon_opt.analysis.compare import WHY_WIDTH
+
+    # the proved reason is over 200 characters: the table cuts it at a word, and says so below it
+    d = need_shared("foon", "course-2021-10")
+    args = ("compare", "--data", d, "--goal", "whipped cream", "--goal", "greek salad", "--method", "ilp")
+    rc, out, _ = run_cli(capsys, *args, "--csv")
+    import csv
+    import io
+
+    why = next(csv.DictReader(io.StringIO(out)))["why_not"]
+    assert len(why) > WHY_WIDTH and why.endswith("333 (pour and blend).")
+    rc, out, _ = run_cli(capsys, *args)
+    row = next(x for x in out.splitlines() if x.startswith("ilp "))
+    shown = row.split("  no  ", 1)[1].strip()
+    assert shown.endswith("in…") and len(shown) <= WHY_WIDTH and why.startswith(shown[:-1])
+    assert out.rstrip("\n").endswith(f"(why_not cut at {WHY_WIDTH} characters: --csv and --json have it whole)")

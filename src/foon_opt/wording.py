@@ -42,6 +42,10 @@ def bulleted(items: list[str], most: int, indent: str = "  ", rest: str = "") ->
     return lines
 
 
+#: A text table's why_not column is cut at a word beyond this many characters (CSV and JSON keep it whole).
+WHY_WIDTH = 200
+
+
 def cut(text: str, limit: int) -> str:
     """``text`` cut to at most ``limit`` characters at a word boundary, ``…`` marking the cut (a
     cut mid-word, ``olive oil, oni``, reads as a label of its own); a list's comma goes with it.
@@ -57,3 +61,17 @@ def cut(text: str, limit: int) -> str:
     if not text[limit - 1].isspace():          # the cut falls inside a word: drop that word
         head = head.rsplit(" ", 1)[0] if " " in head else head
     return head.rstrip(" ,;") + "…"
+
+
+def cut_note(column: str, texts, limit: int = WHY_WIDTH) -> list[str]:
+    """The line to print below a text table whose ``column`` holds ``texts`` and is :func:`cut` at
+    ``limit``: one line when any text is longer (a cut said once, not on every row), else none.
+
+    >>> cut_note("why_not", ["short", "x" * 201])
+    ['(why_not cut at 200 characters: --csv and --json have it whole)']
+    >>> cut_note("why_not", ["short"])
+    []
+    """
+    if any(len(t) > limit for t in texts):
+        return [f"({column} cut at {limit} characters: --csv and --json have it whole)"]
+    return []

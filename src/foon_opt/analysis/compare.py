@@ -22,7 +22,7 @@ from ..retrieval.result import Status
 from ..semantics import Semantics
 from ..timing import visible
 from ..validate import IssueKind, repeats_note, validate
-from ..wording import counted, cut
+from ..wording import WHY_WIDTH, counted, cut, cut_note
 from .treefiles import check_tree_names
 
 DEFAULT_METHODS = ("iddfs", "iddfs-full", "h1", "h2", "ilp:units", "ilp:reliability")
@@ -194,8 +194,6 @@ def compare(ctx: Context, goals: list[ObjectNode], methods=DEFAULT_METHODS,
     return rows
 
 
-#: The text table's last column (why_not) is cut at a word beyond this many characters.
-WHY_WIDTH = 200
 COLUMNS = ["goal", "method", "status", "units", "reliability", "total_inputs", "valid_course", "valid_strict",
            "gap_units", "gap_reliability", "ms", "why_not"]
 
@@ -216,9 +214,7 @@ def format_table(rows: list[Row]) -> str:
     # the last column (why_not) is unpadded and cut at a word, the cut said once below the table
     last = [row[-1] for row in table]
     lines = ["  ".join(v.ljust(w) if w else cut(v, WHY_WIDTH) for v, w in zip(row, widths)).rstrip() for row in table]
-    if any(len(v) > WHY_WIDTH for v in last[1:]):
-        lines.append(f"({columns[-1]} cut at {WHY_WIDTH} characters: --csv and --json have it whole)")
-    return "\n".join(lines)
+    return "\n".join(lines + cut_note(columns[-1], last[1:]))
 
 
 def format_csv(rows: list[Row], columns: list[str] = COLUMNS) -> str:

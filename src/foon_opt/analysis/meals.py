@@ -13,6 +13,7 @@ from ..planning.status import Status
 from ..retrieval.context import Context
 from ..retrieval.meal import retrieve_meal
 from ..timing import visible
+from ..wording import WHY_WIDTH, cut, cut_note
 
 __all__ = ["MealRow", "compare_meal", "format_meal"]
 
@@ -75,12 +76,13 @@ def format_meal(rows: Sequence[MealRow]) -> str:
         return "-" if v is None else ("yes" if v else "no") if isinstance(v, bool) else f"{v:g}" \
             if isinstance(v, float) else str(v)
 
-    head = visible(MEAL_COLUMNS[1:])
+    # why_not goes last in the text (CSV keeps MEAL_COLUMNS' order), unpadded and cut at a word as in
+    # compare's table, the cut said once below the table
+    head = [c for c in visible(MEAL_COLUMNS[1:]) if c != "why_not"] + ["why_not"]
     table = [head] + [[cell(getattr(r, c)) for c in head] for r in rows]
-    free = ("why_not", "ms")              # the last columns, printed unpadded
-    widths = [0 if c in free else max(len(t[i]) for t in table) for i, c in enumerate(head)]
+    widths = [max(len(t[i]) for t in table) for i in range(len(head) - 1)] + [0]
     lines = [f"meal: {rows[0].meal}" if rows else "meal: -",
              "units: the whole meal's tree; separate_total: the same method goal by goal; gap_units: above the proved "
              "meal optimum"]
-    lines += ["  ".join(v.ljust(w) if w else v[:90] for v, w in zip(t, widths)).rstrip() for t in table]
-    return "\n".join(lines)
+    lines += ["  ".join(v.ljust(w) if w else cut(v, WHY_WIDTH) for v, w in zip(t, widths)).rstrip() for t in table]
+    return "\n".join(lines + cut_note("why_not", [t[-1] for t in table[1:]]))
