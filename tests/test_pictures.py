@@ -550,3 +550,11 @@ def test_a_tree_drawn_without_a_goal_ends_in_made_objects_not_by_products():
     assert kinds[toast] == "made"
     assert "no goal given: the last step's outputs are blue" in tree_graph(units).caption
     assert {n.obj: n.kind for n in tree_graph(units, goal=toast).nodes if n.obj is not None}[toast] == "goal"
+
+
+def test_render_tree_without_a_goal_says_it_is_not_judged(capsys, tmp_path):
+    d = need_shared("foon", "course-2021-10")
+    tree = tmp_path / "mac.txt"
+    run(capsys, "retrieve", "--data", d, "--goal", "macaroni", "--method", "h1", "-o", tree, "--quiet")
+    rc, out, err = run(capsys, "render", "--tree", tree, "--data", d, "-o", tmp_path / "t.dot")
+    assert rc == 0 and "drawn without being judged; give --goal LABEL" in err and (tmp_path / "t.dot").is_file()

@@ -186,7 +186,11 @@ def _render_tree(args, console: Console) -> int:
     # the goal as validate names it: --goal (the tree's mark first), else the one object the file marks
     goal = tree_goal(args, ws, tree) if args.goal or len(set(tree.goals)) == 1 else None
     note, rep = "", None
-    if goal is not None:
+    if goal is None:
+        marks = len(set(tree.goals))
+        console.note(f"note: no goal (the tree file marks {'none' if not marks else marks}): the tree is drawn "
+                     "without being judged; give --goal LABEL to check that it runs")
+    else:
         rep = validate(units, ws.kitchen, goal, args.semantics, ws.utensils, ws.foon)
         if rep.valid:
             units = [units[i] for i in rep.order]
