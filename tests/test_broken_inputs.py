@@ -453,11 +453,31 @@ def test_a_field_beyond_an_official_line_is_a_warning_with_its_line(tmp_path, ol
     (f"O1{T}bread{T}0\nS1", f"O1{T}bread{T}0{T}!\nS1"),
     (f"M1{T}cut{T}<Assumed>", f"M1{T}cut{T}<Assumed>{T}robot{T}0.9"),   # entity and rate
     (f"M1{T}cut{T}<Assumed>", f"M1{T}cut{T}1:00{T}1:10"),
+    (f"M1{T}cut{T}<Assumed>", f"M1{T}cut{T}<Assumed>{T}<Assumed>"),     # two times, each in "<..>"
+    (f"M1{T}cut{T}<Assumed>", f"M1{T}cut{T}<Assumed>{T}<Assumed>{T}robot{T}0.9"),
 ])
 def test_the_fields_the_grammar_allows_stay_silent(tmp_path, old, new):
     path = _write(tmp_path, "allowed.txt", OFFICIAL.replace(old, new, 1))
     warnings: list[str] = []
     assert read_foon(path, warn=warnings.append).n_units == 1 and warnings == []
+
+
+def test_grouped_warnings_give_each_line_its_own_value(tmp_path, capsys):
+    """Two O lines whose extra fields differ: one grouped warning, each line with its own field
+    and value (it once printed the first line's for both); identical warnings stay one line."""
+    from foon_opt.cli.common import Console
+
+    unit = OFFICIAL.replace(f"O1{T}bread{T}0\nS1", f"O1{T}bread{T}0{T}5{T}more\nS1", 1)
+    path = _write(tmp_path, "extra.txt", unit + unit.replace(f"5{T}more", f"5{T}{T}x")[3:])
+    console = Console()
+    read_foon(path, warn=console.quirk)
+    console.quirk(f"{path}:30: unit 'cut' has no output objects")
+    console.quirk(f"{path}:40: unit 'cut' has no output objects")
+    console.flush()
+    assert capsys.readouterr().err.splitlines() == [
+        f"warning: {path}: 2 times (lines 2 (5 'more'), 8 (6 'x')): field … of the O line ignored; "
+        "an O line is O<TAB>label<TAB>flag[<TAB>goal]",
+        f"warning: {path}: 2 times (lines 30, 40): unit 'cut' has no output objects"]
 
 
 def test_a_goal_field_that_is_neither_a_number_nor_a_bang_is_said_and_marks_no_goal(tmp_path):

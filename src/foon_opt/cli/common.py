@@ -54,10 +54,12 @@ class Console:
     ``quiet`` keeps everything but errors off stderr."""
 
     _LINE = re.compile(r"^(?P<file>.*?):(?P<line>\d+): (?P<what>.*)$")
+    # the values in a warning (quoted texts and numbers): warnings that differ only in them are one kind
+    _VALUE = re.compile(r"('[^']*'|\d+)")
 
     def __init__(self, quiet: bool = False):
         self.quiet = quiet
-        self.quirks: dict[tuple[str, str], list[str]] = defaultdict(list)
+        self.quirks: dict[tuple[str, str], list[tuple[str, str]]] = defaultdict(list)
 
     def note(self, message: str) -> None:
         if not self.quiet:
@@ -72,21 +74,48 @@ class Console:
         """A reader's warning: collected, and printed by :meth:`flush` grouped by file and kind."""
         m = self._LINE.match(message)
         if m is None:
-            self.quirks[(message, "")].append("")
+            self.quirks[(message, "")].append(("", ""))
         else:
-            kind = re.sub(r"'[^']*'|\d+", "#", m["what"])
-            self.quirks[(m["file"], kind)].append(f"{m['line']}|{m['what']}")
+            self.quirks[(m["file"], self._VALUE.sub("#", m["what"]))].append((m["line"], m["what"]))
+
+    @classmethod
+    def grouped(cls, hits: list[tuple[str, str]]) -> str:
+        """Warnings of one kind as one: their lines (the first five), each with its own values
+        where the values differ, then the message with those values left out ("…").
+
+        >>> Console.grouped([("9", "field 5 'more' of the O line ignored"), ("25", "field 6 'x' of the O line ignored")])
+        "2 times (lines 9 (5 'more'), 25 (6 'x')): field … of the O line ignored"
+        >>> Console.grouped([("3", "unit 'cut' has no outputs"), ("8", "unit 'cut' has no outputs")])
+        "2 times (lines 3, 8): unit 'cut' has no outputs"
+        """
+        # one kind: the same texts around the values (even places), as many values (odd places)
+        parts = [cls._VALUE.split(what) for _, what in hits]
+        differs = [i % 2 == 1 and len({p[i] for p in parts}) > 1 for i in range(len(parts[0]))]
+        # a slot: a run of differing values with nothing but blanks between them, said as one "…"
+        slots: list[list[int]] = []
+        message: list[str] = []
+        for i, text in enumerate(parts[0]):
+            if not differs[i]:
+                message.append(text)
+            elif slots and slots[-1][-1] == i - 2 and not parts[0][i - 1].strip():
+                message.pop()
+                slots[-1] += [i - 1, i]
+            else:
+                slots.append([i])
+                message.append("…")
+        own = ["" if not slots else " (" + ", ".join("".join(p[j] for j in slot) for slot in slots) + ")"
+               for p in parts]
+        lines = ", ".join(f"{line}{o}" for (line, _), o in zip(hits[:5], own)) + (", ..." if len(hits) > 5 else "")
+        return f"{len(hits)} times (lines {lines}): {''.join(message)}"
 
     def flush(self) -> None:
         for (file, kind), hits in self.quirks.items():
             if not kind:
                 self.note(f"warning: {file}")
             elif len(hits) == 1:
-                line, what = hits[0].split("|", 1)
-                self.note(f"warning: {file}:{line}: {what}")
+                self.note(f"warning: {file}:{hits[0][0]}: {hits[0][1]}")
             else:
-                lines = ", ".join(h.split("|", 1)[0] for h in hits[:5]) + (", ..." if len(hits) > 5 else "")
-                self.note(f"warning: {file}: {len(hits)} times (lines {lines}): {hits[0].split('|', 1)[1]}")
+                self.note(f"warning: {file}: {self.grouped(hits)}")
         self.quirks.clear()
 
 

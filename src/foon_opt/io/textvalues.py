@@ -34,15 +34,19 @@ def _no_match(line: str) -> None:
 
 def _motion_fields(rest: tuple[str, ...], path: str, no: int) -> str | None:
     """The warning for an official M line whose fields after the motion are more than its
-    times (two, or one in the angle form ``<a,b>``) and an entity with its rate, or None. The
-    fields are kept (the writers give them back) but foon_opt reads no entity or rate from them.
+    times (two, or one in the angle form ``<a,b>`` unless a second field starts with ``<`` too)
+    and an entity with its rate, or None. The fields are kept (the writers give them back) but
+    foon_opt reads no entity or rate from them.
 
     >>> _motion_fields(("<Assumed>", "robot"), "f.txt", 4)
     "f.txt:4: field 4 'robot' of the M line ignored: an entity without its rate; an M line is M<TAB>motion<TAB>times[<TAB>entity<TAB>rate]"
     >>> _motion_fields(("1:15", "1:31", "robot", "0.9"), "f.txt", 4) is None
     True
+    >>> _motion_fields(("<Assumed>", "<Assumed>"), "f.txt", 4) is None
+    True
     """
-    times = 1 if rest and rest[0].startswith("<") else 2
+    # FORMATS.md's times are two fields or one "<..>"; "<Assumed><TAB><Assumed>" is two, not one and an entity
+    times = 1 if rest and rest[0].startswith("<") and not (len(rest) > 1 and rest[1].startswith("<")) else 2
     after = rest[times:]
     if len(after) in (0, 2):
         return None
