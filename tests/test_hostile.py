@@ -22,7 +22,8 @@ from foon_opt.errors import FoonError, InputError, OutputError, ParseError
 from foon_opt.export import export_texts, format_graphml, format_pddl, plan_with_pyperplan
 from foon_opt.export import pddl as pddl_module
 from foon_opt.io.foonfile import format_tree, read_foon, read_parsed
-from foon_opt.io.jsonfmt import format_foon_list_json, parse_foon_json
+from foon_opt.io.jsonfmt import parse_foon_json
+from foon_opt.io.jsonwrite import format_foon_list_json
 from foon_opt.io.kitchen import read_objects
 from foon_opt.io.text import parse_lines
 from foon_opt.model import FunctionalUnit as U

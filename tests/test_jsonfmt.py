@@ -10,13 +10,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from foon_opt.errors import ParseError
-from foon_opt.io.jsonfmt import (
-    format_foon_api_json,
-    format_foon_list_json,
-    parse_foon_json,
-    read_foon_json,
-    write_foon_json,
-)
+from foon_opt.io.jsonfmt import parse_foon_json, read_foon_json
+from foon_opt.io.jsonwrite import format_foon_api_json, format_foon_list_json, write_foon_json
 from foon_opt.identity import StateLine
 from foon_opt.io.kitchen import read_objects
 from foon_opt.io.text import ParsedFoon, parse_lines, read_foon_text

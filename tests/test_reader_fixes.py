@@ -12,7 +12,8 @@ from foon_opt.errors import ParseError
 from foon_opt.foon import Foon
 from foon_opt.identity import StateLine
 from foon_opt.io.foonfile import read_foon, read_parsed
-from foon_opt.io.jsonfmt import format_foon_api_json, parse_foon_json, read_foon_json
+from foon_opt.io.jsonfmt import parse_foon_json, read_foon_json
+from foon_opt.io.jsonwrite import format_foon_api_json
 from foon_opt.io.kitchen import read_objects
 from foon_opt.io.text import parse_lines
 from foon_opt.io.textvalues import LineValues

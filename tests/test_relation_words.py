@@ -15,7 +15,8 @@ from conftest import need_shared
 
 from foon_opt.identity import INGREDIENTS, StateLine
 from foon_opt.io.foonfile import read_foon
-from foon_opt.io.jsonfmt import format_foon_api_json, node_from_dict, parse_foon_json
+from foon_opt.io.jsonfmt import node_from_dict, parse_foon_json
+from foon_opt.io.jsonwrite import format_foon_api_json
 from foon_opt.io.kitchen import read_objects
 from foon_opt.io.text import parse_lines
 from foon_opt.io.textwrite import format_official

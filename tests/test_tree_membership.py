@@ -177,6 +177,20 @@ def test_a_hand_written_empty_mark_is_enough(capsys, tmp_path, egg_world, conten
     assert rc == 2 and "no functional units found" in err and "empty" in err.split("found", 1)[1], err
 
 
+def test_the_json_mark_alone_is_the_empty_tree(capsys, tmp_path, egg_world):
+    """README's '"tree": "empty"' is enough without a "functional_units" list (it was refused as
+    missing one); a bare list cannot hold the mark, so its error names the object that can."""
+    f = tmp_path / "t.json"
+    f.write_text('{"tree": "empty"}')
+    rc, out, err = run_cli(capsys, "validate", f, "--data", egg_world, "--goal", "egg", "--state", "whole")
+    assert rc == 0 and out.rstrip().endswith("no unit to run: the goal is at hand"), (out, err)
+    for content, hint in (("[]", '{"functional_units": [], "tree": "empty"}'),
+                          ('{"functional_units": []}', 'says so with "tree": "empty")')):
+        f.write_text(content)
+        rc, out, err = run_cli(capsys, "validate", f, "--data", egg_world, "--goal", "egg")
+        assert rc == 2 and "no functional units found" in err and hint in err, err
+
+
 def test_a_foreign_unit_no_foon_unit_is_near_names_the_objects_the_foon_lacks():
     """sivaa-s's greek salad opens a 'garlic press' that course-2021-10 spells 'garlic pres': no FOON
     unit shares an object with it, so the problem names what the FOON lacks and the closest label."""

@@ -2,7 +2,7 @@
 
 * ``official``: the official FOON text format with ids (:func:`~foon_opt.io.text.format_official`).
 * ``foon-json``: the FOON_API JSON layout the lab's FOON_view reads
-  (:func:`~foon_opt.io.jsonfmt.format_foon_api_json`).
+  (:func:`~foon_opt.io.jsonwrite.format_foon_api_json`).
 * ``graphml``: objects and units as the nodes of a bipartite directed graph (:mod:`.graph`).
 * ``pddl``: the query as a delete-free STRIPS task (:mod:`.pddl`).
 * ``dot``: the Graphviz text of :mod:`foon_opt.present.render`.
@@ -15,7 +15,7 @@ from pathlib import Path
 from ..errors import InputError
 from ..foon import Foon
 from ..io.files import make_folder, write_atomic
-from ..io.jsonfmt import format_foon_api_json
+from ..io.jsonwrite import format_foon_api_json
 from ..io.foonfile import mark_goals
 from ..io.text import format_official
 from ..present.render import available_objects, foon_legend, tree_graph

@@ -20,7 +20,8 @@ from .files import (
     write_atomic,
 )
 from .jsonfmt import WHAT as JSON_WHAT
-from .jsonfmt import format_foon_api_json, parse_foon_json
+from .jsonfmt import parse_foon_json
+from .jsonwrite import format_foon_api_json
 from .text import WHAT as TEXT_WHAT
 from .text import ParsedFoon, ReadFoon, format_course, format_official, parse_lines
 from .textlines import no_gc

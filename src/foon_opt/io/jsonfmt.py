@@ -17,22 +17,21 @@ a relative object is the bare ``S<TAB>contains`` of foon-111 when ``ingredients`
 (``contains {}`` is written ``[""]``). Labels, states and motions are lower-cased.
 Structural mistakes raise :class:`~foon_opt.errors.ParseError` naming the unit and the field.
 Messages count units, nodes and states from 1 (``unit 9`` is the ninth unit of the file), as
-every other message of foon_opt counts units.
+every other message of foon_opt counts units. The writers of both layouts are in :mod:`.jsonwrite`.
 """
 from __future__ import annotations
 
 import json
-from collections.abc import Iterable, Sequence
+from collections.abc import Sequence
 from pathlib import Path
 
-from ..errors import InputError, ParseError
+from ..errors import ParseError
 from ..identity import IDENTITIES, INGREDIENT_WORDS, INGREDIENTS, PLAIN, RELATION, StateLine
 from ..model import FunctionalUnit, ObjectNode
-from .files import Unwritable, parse_json, read_text, source_name, write_atomic
-from .text import IdTable, ParsedFoon
-from .textwrite import EMPTY_TREE, marks_empty_tree
+from .files import parse_json, read_text, source_name
+from .text import ParsedFoon
+from .textwrite import marks_empty_tree
 
-LAYOUTS = ("foon_api", "list")
 WHAT = ('FOON JSON: a list of units {"input_nodes", "motion_node", "output_nodes"} or '
         'the FOON_API object {"functional_units": [...], "source": [...]}')
 _FLAGS = {"0": False, "1": True, "00": False, "01": True, "false": False, "true": True}
@@ -313,6 +312,9 @@ def parse_foon_json(text: str, path: str, identity: str | None = None) -> Parsed
     json-subgraphs revision keeps one container) and ``official`` for the FOON_API layout."""
     data = parse_json(text, path, WHAT)
     header: list[str] = []
+    # a file of no units is a mistake unless it says it is an empty tree, as the writer marks one;
+    # the mark alone is such a tree (README: '"tree": "empty"' is enough)
+    marked = isinstance(data, dict) and marks_empty_tree(data.get("tree"))
     if isinstance(data, list):
         dialect, raw_units = "json", data
         first = data[0] if data else None
@@ -321,7 +323,7 @@ def parse_foon_json(text: str, path: str, identity: str | None = None) -> Parsed
             raise ParseError(path, None, "a list of objects (like kitchen.json or goal_nodes.json), "
                                          f"not of units; expected {WHAT}")
     elif isinstance(data, dict):
-        dialect, raw_units = "foon_api_json", data.get("functional_units")
+        dialect, raw_units = "foon_api_json", data.get("functional_units", [] if marked else None)
         if not isinstance(raw_units, list):
             got = "nothing" if "functional_units" not in data else _describe(raw_units)
             raise ParseError(path, None, f"expected 'functional_units' (a list of units), got {got}; "
@@ -345,10 +347,11 @@ def parse_foon_json(text: str, path: str, identity: str | None = None) -> Parsed
             units.append(_unit(raw, i, name, warnings, path))
         except ShapeError as e:
             raise ParseError(path, None, str(e)) from None
-    # no units is a mistake, unless the file says it is an empty tree (as the writer marks one)
-    if not units and not (isinstance(data, dict) and marks_empty_tree(data.get("tree"))):
+    if not units and not marked:
+        # only the object layout holds the mark: a list is told the whole object to write
+        mark = '"tree": "empty"' if isinstance(data, dict) else '{"functional_units": [], "tree": "empty"}'
         raise ParseError(path, None, f"no functional units found; expected {WHAT} (a tree of no units, the goal "
-                                     'at hand, says so with "tree": "empty")')
+                                     f"at hand, says so with {mark})")
     native = (data.get("identity") if isinstance(data, dict) and data.get("identity") in IDENTITIES
               else "course" if dialect == "json" else "official")
     identity = identity or native
@@ -360,91 +363,3 @@ def parse_foon_json(text: str, path: str, identity: str | None = None) -> Parsed
 def read_foon_json(path: str | Path, identity: str | None = None) -> ParsedFoon:
     """Read a FOON JSON file; ``dialect`` is ``"json"`` (bare list) or ``"foon_api_json"``."""
     return parse_foon_json(read_text(path, WHAT), source_name(path), identity)
-
-
-# -- writers -------------------------------------------------------------------------------
-
-def _dumps(data: object) -> str:
-    return json.dumps(data, indent=2, sort_keys=False, ensure_ascii=False) + "\n"
-
-
-def format_foon_list_json(units: Iterable[FunctionalUnit]) -> str:
-    """The bare-list layout of ``json-subgraphs/`` (no ids, flags or times)."""
-    return _dumps([{"input_nodes": [o.to_dict() for o in u.inputs], "motion_node": u.motion,
-                    "output_nodes": [o.to_dict() for o in u.outputs]} for u in units])
-
-
-def _split_angle(times: Sequence[str]) -> list[str]:
-    """Times as a start and an end: the angle form of an M line (``<0:22,0:24>``,
-    ``<Assumed>``, course-2021-09) is one field that holds both.
-
-    >>> _split_angle(("<0:22,0:24>",)), _split_angle(("<Assumed>",)), _split_angle(("1:15", "1:31"))
-    (['0:22', '0:24'], ['Assumed', 'Assumed'], ['1:15', '1:31'])
-    """
-    if len(times) == 1 and times[0].startswith("<") and times[0].endswith(">"):
-        parts = [t.strip() for t in times[0][1:-1].split(",")]
-        return parts * 2 if len(parts) == 1 else parts
-    return list(times)
-
-
-def format_foon_api_json(units: Iterable[FunctionalUnit], source: Sequence[str] | str = ()) -> str:
-    """The FOON_API layout: every state line as read, with the file's own object, state and
-    motion ids where it gave them (others numbered by label from the next free id, as the
-    official text writer does); missing times are written ``"Assumed"``."""
-    units = list(units)
-    oids, sids, mids = IdTable.reserved(units)
-
-    def node(o: ObjectNode, moving: bool) -> dict:
-        states, ingredients = [], []
-        # "ingredients" holds the last list (the one the identity compares, as the official code
-        # reads it); every other list is written on its own state, so that none is lost
-        last = max((i for i, line in enumerate(o.lines) if line.kind == INGREDIENTS), default=-1)
-        for i, line in enumerate(o.lines):
-            st: dict = {"state_id": sids.get(line.word, line.sid), "state_label": line.word}
-            if line.kind == RELATION:
-                # The reader takes "{..}" for ingredients and strips one "[..]": wrap values it
-                # would misread (an empty one, foon-111's "on []", or one starting with [ or {).
-                value = line.value
-                st["relative_object"] = f"[{value}]" if not value or value[0] in "[{" else value
-            elif line.kind == INGREDIENTS:
-                if i == last:
-                    ingredients = list(line.value)
-                if line.word not in INGREDIENT_WORDS or i != last:
-                    if any("," in item for item in line.value):
-                        raise Unwritable(f"cannot write object {o.describe()[:80]!r} as FOON JSON: an ingredient "
-                                         f"of its state {line.word!r} holds ',', which the '{{a,b}}' form of "
-                                         "that state cannot hold; nothing was written")
-                    st["relative_object"] = "{" + ",".join(line.value) + "}"
-            states.append(st)
-        return {"object_id": oids.get(o.label, o.oid), "object_label": o.label, "object_states": states,
-                "ingredients": ingredients, "object_in_motion": "1" if moving else "0",
-                "has_portions": "False"}
-
-    def flag(flags: tuple[bool, ...], i: int) -> bool:
-        return bool(flags[i]) if i < len(flags) else False
-
-    out = []
-    for u in units:
-        ins = [node(o, flag(u.input_moving, i)) for i, o in enumerate(u.inputs)]
-        times = [t for t in _split_angle(u.times or ()) if t] + ["Assumed", "Assumed"]
-        motion = {"motion_id": mids.get(u.motion_name, u.motion_id), "motion_label": u.motion,
-                  "start_time": times[0], "end_time": times[1]}
-        outs = [node(o, flag(u.output_moving, i)) for i, o in enumerate(u.outputs)]
-        out.append({"input_nodes": ins, "motion_node": motion, "output_nodes": outs})
-    sources = [source] if isinstance(source, str) else list(source)
-    doc = {"functional_units": out, "source": sources}
-    rule = next((o.identity for u in units for o in (*u.inputs, *u.outputs)), "official")
-    if rule != "official":          # read back under the same rule (FOON_view ignores the key)
-        doc["identity"] = rule
-    if not out:                     # read back as the empty tree it is, not as a file of no units
-        doc["tree"] = EMPTY_TREE
-    return _dumps(doc)
-
-
-def write_foon_json(units: Iterable[FunctionalUnit], path: str | Path, layout: str = "foon_api",
-                    source: Sequence[str] | str = ()) -> None:
-    """Write units atomically in the ``"foon_api"`` or the ``"list"`` layout."""
-    if layout not in LAYOUTS:
-        raise InputError(f"unknown JSON layout {layout!r}; expected one of {', '.join(LAYOUTS)}")
-    text = format_foon_api_json(units, source) if layout == "foon_api" else format_foon_list_json(units)
-    write_atomic(path, text)
