@@ -162,6 +162,22 @@ def test_compare_reads_a_folder_that_retrieve_all_goals_wrote(capsys, tmp_path):
     assert "named after no goal" not in err      # the summaries are no trees
 
 
+def test_a_summary_folder_named_after_a_method_is_its_own_row(capsys, tmp_path, monkeypatch):
+    """retrieve --all-goals --method h1 --out-dir h1 names the folder after the method: its row is
+    ``h1/`` beside the method's ``h1``, however the folder is given (it was refused, with advice to
+    rename a file that does not exist)."""
+    d = need_shared("foon", "course-2021-10")
+    monkeypatch.chdir(tmp_path)
+    run_cli(capsys, "retrieve", "--data", d, "--all-goals", "--method", "h1", "--out-dir", "h1", "-q")
+    for given in ("h1", "h1/", "./h1"):
+        rc, text, err = run_cli(capsys, "compare", "--data", d, "--goal", "macaroni", "--method", "h1",
+                                "--trees", given, "--csv")
+        rows = {r["method"]: r for r in csv.DictReader(io.StringIO(text))}
+        assert rc == 0, err
+        folder_row = rows[given.rstrip("/") + "/"]
+        assert folder_row["status"] == "file" and folder_row["units"] == rows["h1"]["units"]
+
+
 def test_a_summary_folder_falls_back_to_file_names_and_rows_take_the_names_given(tmp_path):
     """A summary.json that lists none of the chosen goals leaves the folder to its file names; a
     link names its row by the name given, not its target's."""

@@ -447,3 +447,31 @@ def test_a_json_recipe_names_the_unit_of_each_step(capsys):
     res = json.loads(out)
     steps = [s["unit_id"] for s in res["recipe"]["steps"]]
     assert rc == 0 and sorted(steps) == sorted(res["unit_ids"]) and steps != res["unit_ids"]   # reordered, same units
+
+
+def test_all_goals_batches_name_each_goal_without_a_tree_that_runs(capsys, tmp_path):
+    """render/export --all-goals exit 1 when a goal's tree cannot run or none exists: each such goal
+    gets a stdout line with its file, status and why (the exit code alone named none)."""
+    from conftest import need_shared, run_cli
+
+    d = need_shared("foon", "course-2021-10")
+    goals = json.loads((d / "goal_nodes.json").read_text())
+    picked = tmp_path / "goals.json"
+    picked.write_text(json.dumps([g for g in goals if g["label"] in ("whipped cream", "macaroni", "ice")]))
+    rc, out, err = run_cli(capsys, "export", "--data", d, "--goals", picked, "--all-goals", "--method", "h1",
+                           "--format", "official", "-o", f"{tmp_path / 'h1'}/", "-q")
+    lines = out.splitlines()
+    assert rc == 1 and len(lines) == 2 and all(" cannot_run: " in line for line in lines), out
+    assert lines[1].startswith("macaroni  cannot_run: units wait on each other in a cycle")
+    assert lines[1].endswith("(written all the same)") and (tmp_path / "h1" / "macaroni.txt").is_file()
+    rc, out, err = run_cli(capsys, "export", "--data", d, "--goals", picked, "--all-goals", "--method", "ilp",
+                           "--format", "official", "-o", f"{tmp_path / 'ilp'}/", "--json", "-q")
+    failed = json.loads(out)["failed"]
+    assert rc == 1 and [(f["file"], f["status"]) for f in failed] == [("whipped_cream", "unreachable")]
+    assert "retrieve --goal 'whipped cream' says more" in failed[0]["why"]
+    pytest.importorskip("graphviz")
+    rc, out, err = run_cli(capsys, "render", "--data", d, "--goals", picked, "--all-goals", "--method", "h1",
+                           "-o", f"{tmp_path / 'pics'}/", "-q")
+    assert rc == 1 and [line.split(":")[0] for line in out.splitlines()] == \
+        ["whipped_cream.svg  cannot_run", "macaroni.svg  cannot_run"]
+    assert out.splitlines()[1].endswith("(drawn all the same)") and (tmp_path / "pics" / "macaroni.svg").is_file()

@@ -141,7 +141,7 @@ def test_paper_iddfs_accepts_cyclic_support_and_the_validator_catches_it():
 def test_a_tree_that_cannot_run_says_what_to_do(course10, course10_ctx):
     r = retrieve(course10_ctx, _goal(course10, "macaroni"), "h1")
     assert r.status is Status.CANNOT_RUN
-    assert r.message.endswith("the tree cannot run (the valid lines say why): --method ilp finds one that runs, "
-                              "or proves that none exists")
+    assert r.message.endswith("the tree cannot run under course (the validator says why): --method ilp "
+                              "finds one that runs, or proves that none exists")
     ok = retrieve(course10_ctx, _goal(course10, "macaroni"), "h2")
     assert ok.status is Status.FEASIBLE and "cannot run" not in ok.message

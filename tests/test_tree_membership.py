@@ -208,6 +208,22 @@ def test_a_foreign_unit_no_foon_unit_is_near_names_the_objects_the_foon_lacks():
                                   "'garlic pres')")
 
 
+def test_a_foreign_unit_of_known_labels_is_not_told_to_respell_them():
+    """Every label is the FOON's, only the states differ: no closest label (it had offered 'onion
+    ring' for 'onion'), but that the FOON's objects of that label differ."""
+    from foon_opt.foon import Foon
+    from foon_opt.model import FunctionalUnit as U, ObjectNode as O
+    from foon_opt.validate import foreign_units
+
+    foon = Foon.from_units([U((O.make("onion", ["whole"]),), "cut", (O.make("onion", ["sliced"]),)),
+                            U((O.make("onion ring", ["raw"]),), "fry", (O.make("onion ring", ["fried"]),))])
+    (issue,) = foreign_units([U((O.make("onion", ["zzz"]),), "cut", (O.make("onion", ["yyy"]),))], foon)
+    assert issue.message.endswith("onion (zzz) and 1 more are not objects of the FOON (its 2 'onion' objects "
+                                  "differ in their states, relations or ingredients)"), issue.message
+    (issue,) = foreign_units([U((O.make("onion", ["zzz"]),), "cut", (O.make("onoin", ["yyy"]),))], foon)
+    assert issue.message.endswith("(the closest label to 'onoin': 'onion')"), issue.message
+
+
 def test_validate_of_an_empty_tree_says_there_is_nothing_to_run(capsys, tmp_path, egg_world):
     f = tmp_path / "t.txt"
     f.write_text("# Tree:\tempty\n")

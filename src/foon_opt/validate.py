@@ -260,15 +260,23 @@ def _closest(foon: Foon, unit: FunctionalUnit) -> str:
 
 def _strangers(foon: Foon, objects: list[ObjectNode]) -> str:
     """What to say of a unit no FOON unit is near (none makes its outputs or takes its inputs):
-    its objects the FOON lacks, and the closest FOON label to the first (a misspelt label, as
-    sivaa-s's 'garlic press' for course-2021-10's 'garlic pres')."""
+    its objects the FOON lacks, and the closest FOON label to the first whose label it lacks (a
+    misspelt label, as sivaa-s's 'garlic press' for course-2021-10's 'garlic pres'); when it has
+    every label, that the objects differ from the FOON's of the first label (no label to respell)."""
     lacking = [o for o in dict.fromkeys(objects) if o not in foon.object_id]
     said = "; no FOON unit makes its outputs or takes its inputs"
     if not lacking:
         return said
-    close = [c for c in closest(lacking[0].label, foon.by_label, n=2) if c != lacking[0].label]
-    return (said + f"; {_some(lacking)} {'is not an object' if len(lacking) == 1 else 'are not objects'} of the "
-            "FOON" + (f" (the closest label to {lacking[0].label!r}: {close[0]!r})" if close else ""))
+    said += f"; {_some(lacking)} {'is not an object' if len(lacking) == 1 else 'are not objects'} of the FOON"
+    unknown = next((o.label for o in lacking if o.label not in foon.by_label), None)
+    if unknown is None:
+        first = lacking[0].label
+        known = len(foon.by_label[first])
+        return said + (f" (its {known} {first!r} objects differ in their states, relations or ingredients)"
+                       if known > 1 else f" (its one {first!r} object differs in its states, relations or "
+                                         "ingredients)")
+    close = [c for c in closest(unknown, foon.by_label, n=2) if c != unknown]
+    return said + (f" (the closest label to {unknown!r}: {close[0]!r})" if close else "")
 
 
 def foreign_units(units: Sequence[FunctionalUnit], foon: Foon) -> list[Issue]:

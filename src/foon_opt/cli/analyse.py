@@ -112,9 +112,8 @@ def _tree_columns(args, chosen, known_goals, methods, console: Console) -> dict[
                              + (f"; its subfolders {', '.join(subs)} have such files: give each with --trees"
                                 if subs else "; give a file of another name with --tree NAME=FILE"))
         for name, files in found.items():
-            if name in trees or name in methods:     # a clash: the folder as given tells them apart
-                own = name == Path(folder).absolute().name      # (a summary folder's own row)
-                name = str(folder).rstrip("/") if own else f"{Path(folder).name}/{name}"
+            if name in trees or name in methods:
+                name = _clash_free(folder, name, [*trees, *methods])
             trees[name] = files
         # files named after a goal not chosen (--goal) are expected; the others may be typos
         left = unmatched_files(folder, [*chosen, *known_goals])
@@ -123,6 +122,19 @@ def _tree_columns(args, chosen, known_goals, methods, console: Console) -> dict[
             console.note(f"note: --trees {folder}: {counted(len(left), 'file')} named after no goal, not compared "
                          f"(files are named PREFIX<goal label>.txt): {shown}")
     return trees
+
+
+def _clash_free(folder: str, name: str, taken: list[str]) -> str:
+    """The row name of a folder's tree files whose own name is taken (a method's row, an earlier
+    tree): ``FOLDER/PREFIX`` (the folder's name), or ``FOLDER/`` for a summary folder's one row
+    (the folder as given), and the folder's whole path where that is taken too."""
+    own = name == Path(folder).absolute().name
+    whole = str(Path(folder).absolute())
+    for base in (str(folder) if own else Path(folder).name, whole):
+        candidate = f"{base.rstrip('/')}/" if own else f"{base.rstrip('/')}/{name}"
+        if candidate not in taken:
+            return candidate
+    raise InputError(f"--trees {folder}: its row {name!r} is already taken; give its files with --tree NAME=PATH")
 
 
 def _emit_rows(args, rows, csv_text, table_text) -> int:

@@ -6,6 +6,7 @@ import sys
 from pathlib import Path
 
 from ..errors import InputError
+from ..planning.status import Status
 from ..io.files import make_folder
 from ..present.layout import LAYOUTS, RANKDIRS
 from ..wording import counted
@@ -140,9 +141,7 @@ def cmd_render(args, console: Console) -> int:
     if not res.status.has_tree:
         console.note(result_text(res))
         return exit_code(res.status)
-    if not res.valid:
-        console.note(f"warning: the tree cannot run under {res.semantics.value}: "
-                     f"{res.validity[res.semantics.value].reason}")
+    _warn_if_cannot_run(res, console)
     code, report = _picture(_result_graph(res, ws.context(), args), args.output, console)
     if args.json and args.output:
         dump({"method": res.method, "status": res.status.value, "units": res.n_units,
@@ -160,17 +159,45 @@ def _render_all(args, console: Console) -> int:
     ws = load(args, console)
     goals = chosen_goals(args, ws)
     out = make_folder(args.output, "-o")
-    statuses = []
+    statuses, failed = [], []
     for gid, name in zip(goals, tree_names(ws.foon, goals, ".svg")):
         res = retrieve(ws.context(), gid, args.method, **method_options(args))
         statuses.append(res.status)
+        failed += _failure(name, res, "drawn")
         if res.status.has_tree:
             outcome = write_picture(_result_graph(res, ws.context(), args).to_dot(measure=True), out / name)
             if not outcome.complete:
                 console.error(outcome.message)
                 return EXIT_NO_GRAPHVIZ
     console.note(f"wrote {counted(sum(s.has_tree for s in statuses), 'picture')} to {out}")
+    _say_failures(failed, False)       # render --all-goals writes no JSON report
     return worst_exit(statuses)
+
+
+def _warn_if_cannot_run(res, console: Console) -> None:
+    """A tree that cannot run is drawn or exported all the same (exit 1): say why."""
+    if not res.valid:
+        console.note(f"warning: the tree cannot run under {res.semantics.value}: "
+                     f"{res.validity[res.semantics.value].reason}")
+
+
+def _failure(name: str, res, done: str = "written") -> list[dict]:
+    """A goal of a batch (``--all-goals``) that makes it exit non-zero, with its status and why
+    (the exit code alone names no goal): ``[]`` for one whose tree runs."""
+    if exit_code(res.status) == EXIT_OK:
+        return []
+    if res.status is Status.CANNOT_RUN:
+        why = f"{res.validity[res.semantics.value].reason} ({done} all the same)"
+    else:
+        why = res.message.split(". ")[0] + f" (foon-opt retrieve --goal {res.goal.label!r} says more)"
+    return [{"file": name, "goal": res.goal.describe(), "status": res.status.value, "why": why}]
+
+
+def _say_failures(failed: list[dict], as_json: bool) -> None:
+    """The goals without a tree that runs, on stdout: they are the batch's result (exit 1)."""
+    if not as_json:
+        for f in failed:
+            print(f"{f['file']}  {f['status']}: {f['why']}")
 
 
 def _render_tree(args, console: Console) -> int:
@@ -263,11 +290,12 @@ def cmd_export(args, console: Console) -> int:
     if args.all_goals:
         from .retrieve import tree_names
 
-        goals, statuses, written = chosen_goals(args, ws), [], []
+        goals, statuses, written, failed = chosen_goals(args, ws), [], [], []
         out = make_folder(args.output, "-o")
         for gid, name in zip(goals, tree_names(foon, goals, "")):
             res = retrieve(ctx, gid, args.method, **method_options(args))
             statuses.append(res.status)
+            failed += _failure(name, res)
             if res.status.has_tree:
                 texts = export_texts(args.to, foon, res.unit_ids, ctx, gid, [ctx.rates[u] for u in res.unit_ids],
                                      tree=True)
@@ -276,7 +304,9 @@ def cmd_export(args, console: Console) -> int:
                 written += write_export(texts, args.to, target, name)
         console.note(f"wrote {counted(len(written), 'file')} to {out}")
         if args.json:
-            dump({"format": args.to, "written": [str(w) for w in written]})
+            dump({"format": args.to, "written": [str(w) for w in written], "failed": failed})
+        else:
+            _say_failures(failed, False)
         return worst_exit(statuses)
     goal = ws.goal_id(args.goal, args.state, args.container) if args.goal else None
     unit_ids = None
@@ -288,6 +318,7 @@ def cmd_export(args, console: Console) -> int:
         if not res.status.has_tree:
             console.note(result_text(res))
             return exit_code(res.status)
+        _warn_if_cannot_run(res, console)
         unit_ids = res.unit_ids
         what = f"the {res.method} tree ({counted(res.n_units, 'unit')}, {res.status.value})"
         rates, who = step_rates(res, ctx)

@@ -145,8 +145,10 @@ def finish(ctx, method: str, goal_id: int, status: Status, unit_ids: list[int], 
     rep = validity[semantics]
     was, status = status, judged(status, rep.valid)
     if status is Status.CANNOT_RUN and was is not status:
-        message += ("; " if message else "") + ("the tree cannot run (the valid lines say why): --method ilp "
-                                                 "finds one that runs, or proves that none exists")
+        # the reason is the validator's (text: the valid lines; JSON and the API: validity)
+        message += ("; " if message else "") + (f"the tree cannot run under {semantics.value} (the validator "
+                                                 "says why): --method ilp finds one that runs, or proves that "
+                                                 "none exists")
     units = list(map(foon.units.__getitem__, unit_ids))
     if not rep.file_order_ok and unit_ids:
         order = rep.order
