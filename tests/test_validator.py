@@ -260,3 +260,18 @@ def test_a_unit_listed_three_times_is_counted_by_listings_and_a_foreign_one_said
     other = Foon.from_units([U((k,), "stir", (g,))])
     rep = validate([mix, mix], [k], g, foon=other)
     assert [(x.kind.value, x.units) for x in rep.problems] == [("not_in_foon", (0,))]
+
+
+def test_repeats_are_found_whatever_the_listing_order_and_only_among_equal_units():
+    """A unit listed again with its objects in another order is a repeat; units that share a
+    motion and an output but differ are not (the validator buckets units by motion and lowest
+    output before it compares them)."""
+    from foon_opt.model import ObjectNode as O
+    from foon_opt.validate import first_listings
+
+    x, y, z, w = O.make("x"), O.make("y", ["cut"]), O.make("z", ["cut"]), O.make("w")
+    units = [U((x, w), "cut", (y, z)), U((x,), "cut", (y, z)), U((w, x), "cut", (z, y)), U((x,), "cut", (y,))]
+    rep = validate(units, [x, w], z, "strict")
+    assert [r.units for r in rep.remarks if r.kind.value == "repeated"] == [(0, 2)]
+    ids = {x: 0, w: 1, y: 2, z: 3}
+    assert first_listings(units, [[ids[o] for o in u.outputs] for u in units]) == [0, 1, 0, 3]

@@ -100,12 +100,12 @@ def judge(units: Sequence[FunctionalUnit], needs: Sequence[Sequence[int]], outpu
     remarks = [Issue(IssueKind.NO_OP, f"unit {i + 1} ({units[i].motion}) gives back exactly its inputs: it changes "
                      "nothing", (i,)) for i in positions if same[i]] if True in same else []
     # a file may list a unit twice (a peer's macaroni tree does): it is scored as written, and said
-    first: dict[FunctionalUnit, int] = {}
-    for i, u in enumerate(units):
-        j = first.setdefault(u, i)
+    listed = first_listings(units, outputs)
+    for i in positions:
+        j = listed[i]
         if j != i:
-            remarks.append(Issue(IssueKind.REPEATED, f"unit {i + 1} ({u.motion}) repeats unit {j + 1}" + _REPEAT_TAIL,
-                                 (j, i)))
+            remarks.append(Issue(IssueKind.REPEATED, f"unit {i + 1} ({units[i].motion}) repeats unit {j + 1}"
+                                 + _REPEAT_TAIL, (j, i)))
     # The lowest position that can run goes first, so the file's own order runs exactly when
     # that order is 0, 1, ..., n-1 (by induction: unit i is then the lowest that can run). A
     # retriever's tree comes in an execution order: the plain pass in file order (no heap, no
@@ -130,17 +130,17 @@ def judge(units: Sequence[FunctionalUnit], needs: Sequence[Sequence[int]], outpu
             for o in outputs[i]:
                 made_by.setdefault(o, []).append(i)
         waits: dict[int, list[int]] = {}
-        first_pending: dict[FunctionalUnit, int] = {}
         for i in pending:
-            # a listing of a unit again fails as its first listing does: it waits as that one
-            # does, but its problems are said once, at the first (the remarks name the repeats)
-            copy = first_pending.setdefault(units[i], i) != i
+            # a listing of a unit again fails as its first listing does (it needs the same, so
+            # that one is pending too): it waits as that one does, but its problems are said
+            # once, at the first (the remarks name the repeats)
+            copy = listed[i] != i
             for o in dict.fromkeys(needs[i]):
                 if ready(o):
                     continue
                 makers = made_by.get(o, [])
                 # a listing of the same unit again is no other maker: it waits as this one does
-                others = [j for j in makers if j != i and units[j] != units[i]]
+                others = [j for j in makers if listed[j] != listed[i]]
                 if others:                  # (the common case on a long cycle: no message to write)
                     waits.setdefault(i, []).extend(others)
                     continue
@@ -169,6 +169,33 @@ def judge(units: Sequence[FunctionalUnit], needs: Sequence[Sequence[int]], outpu
     problems.sort(key=lambda p: (p.kind is IssueKind.GOAL_NOT_MADE, p.units[:1] or (n,)))
     valid = goal_made and not pending
     return ValidationReport(semantics, valid, n, order if valid else None, file_ok, goal_made, problems, remarks)
+
+
+def first_listings(units: Sequence[FunctionalUnit], outputs: Sequence[Sequence[int]]) -> list[int]:
+    """Per position of a tree, the first position that lists the same unit (itself when none
+    does). Units are sorted into buckets by their motion and lowest output id (what equal units
+    share), and compared as units only within a bucket of two or more: hashing a unit sorts its
+    objects' keys, which on a 100k-unit chain had doubled the validator's time.
+
+    >>> from foon_opt.model import ObjectNode as O, FunctionalUnit as U
+    >>> a, b = O.make("a"), O.make("b", ["cut"])
+    >>> cut, chop = U((a,), "cut", (b,)), U((a,), "chop", (b,))
+    >>> first_listings([cut, chop, U((a,), "cut", (b,))], [[1], [1], [1]])
+    [0, 1, 0]
+    """
+    listed = list(range(len(units)))
+    keys = [(u.motion, min(out) if out else -1) for u, out in zip(units, outputs)]
+    if len(set(keys)) == len(keys):         # the common case: no two units share a bucket
+        return listed
+    buckets: dict[tuple, int | dict[FunctionalUnit, int]] = {}
+    for i, key in enumerate(keys):
+        seen = buckets.setdefault(key, i)
+        if seen == i:
+            continue
+        if not isinstance(seen, dict):
+            seen = buckets[key] = {units[seen]: seen}
+        listed[i] = seen.setdefault(units[i], i)
+    return listed
 
 
 def judge_tree(tree: Sequence[int], units: Sequence[FunctionalUnit], needs: Sequence[Sequence[int]],
