@@ -146,8 +146,8 @@ def is_valid_plan(problem: PlanningProblem, units) -> bool:
     >>> is_valid_plan(p, [0, 1]), is_valid_plan(p, [1, 0])
     (True, False)
     """
-    units = [int(u) for u in units]
-    if any(not 0 <= u < problem.n_units for u in units):
+    units, n = [int(u) for u in units], problem.n_units
+    if any(not 0 <= u < n for u in units):
         return False
     fired, made = run(*_lists(problem), units, in_order=True)
     return len(fired) == len(set(units)) and bool(problem.initial[problem.goal] or problem.goal in made)
@@ -163,8 +163,12 @@ def execution_order(problem: PlanningProblem, units) -> list[int] | None:
     >>> execution_order(p, [1, 0])
     [0, 1]
     """
-    units = {int(u) for u in units}
-    fired, _ = run(*_lists(problem), units)
+    units = sorted({int(u) for u in units})
+    # When the ids run in increasing order (a chain read in file order), that is the order: each
+    # unit is then the lowest that can run. One plain pass; the general run keeps a heap.
+    fired, _ = run(*_lists(problem), units, in_order=True, once=False)
+    if len(fired) < len(units):
+        fired, _ = run(*_lists(problem), units)
     return fired if len(fired) == len(units) else None
 
 
