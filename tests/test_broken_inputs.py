@@ -372,8 +372,12 @@ def test_ambiguous_goal_lists_candidates(embedded):
         resolve_goal(embedded, "tea cup")
     msg = str(ei.value)
     made = [o for o in embedded.objects if o.label == "tea cup" and embedded.producers[embedded.object_id[o]]]
-    assert len(ei.value.candidates) == len(made) >= 2
-    assert f"goal label 'tea cup' names {len(made)} objects" in msg
+    every = [o for o in embedded.objects if o.label == "tea cup"]
+    assert len(ei.value.candidates) == len(made) >= 2 and len(every) > len(made)
+    # the count is every tea cup; those no unit makes are said after the list (one may match a
+    # --state too, and the next message would list it)
+    assert f"goal label 'tea cup' names {len(every)} objects" in msg
+    assert msg.splitlines()[-1].startswith("  (not listed, as no unit makes them: tea cup")
     # no tea cup is in a container, so the hint names --state alone; four have no states, so it
     # says --state cannot tell those apart
     assert "pick one with --goals FILE" in msg and "--container" not in msg
@@ -490,3 +494,9 @@ def test_a_goal_field_that_is_neither_a_number_nor_a_bang_is_said_and_marks_no_g
     assert warnings[0].startswith(f"{path}:2: goal field 'extra' is neither a number nor '!'"), warnings
     marked = _write(tmp_path, "m2.txt", OFFICIAL.replace(f"O1{T}bread{T}0\nS1", f"O1{T}bread{T}0{T}7\nS1", 1))
     assert [g.label for g in read_parsed(marked).goals] == ["bread"]
+    # a field beyond that one is said in the same warning (it went unsaid)
+    both = _write(tmp_path, "m3.txt", OFFICIAL.replace(f"O1{T}bread{T}0\nS1", f"O1{T}bread{T}0{T}extra{T}more\nS1", 1))
+    warnings.clear()
+    read_parsed(both, warn=warnings.append)
+    assert len(warnings) == 1 and warnings[0].endswith("; and field 5 'more' of the O line ignored; an O line is "
+                                                       "O<TAB>label<TAB>flag[<TAB>goal]"), warnings

@@ -120,9 +120,11 @@ def test_states_the_goals_file_does_not_match_are_read_among_the_foons_objects(c
                        "--container", "pot", "--method", "h2")
     assert rc == 0 and "goal      macaroni (raw; in [pot])" in out, err
     rc, _, err = run(capsys, "retrieve", "--data", d, "--goal", "tea", "--method", "h2")
-    # both teas are liquid, so only --container tells them apart
-    assert rc == 2 and "names 2 objects of the FOON (the goals file has none with it); pick one with " \
+    # both made teas are liquid, so only --container tells them apart; the third, which no unit
+    # makes, is said after the list
+    assert rc == 2 and "names 3 objects of the FOON (the goals file has none with it); pick one with " \
                        "--container:" in err and "--goals FILE" not in err
+    assert "\n  (not listed, as no unit makes them: tea (in [blender cup]))" in err
     # the file has macaroni, but not uncooked: the note says which
     rc, _, err = run(capsys, "retrieve", "--data", d, "--goal", "macaroni", "--state", "uncooked")
     assert rc == 2 and "(the goals file has none with these states/container)" in err

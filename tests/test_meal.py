@@ -209,9 +209,12 @@ def test_the_meal_table_cuts_a_long_why_not_at_a_word_and_says_so(capsys):
     import io
 
     why = next(csv.DictReader(io.StringIO(out)))["why_not"]
-    assert len(why) > WHY_WIDTH and why.endswith("333 (pour and blend).")
+    assert len(why) > WHY_WIDTH and why.endswith("333 (pour and blend). (foon-opt menu chooses among the dishes "
+                                                 "that can be made)")
+    # the goal that cannot be made comes before the cut
+    assert why.startswith("proved: no tree makes every goal; 1 of the 2 goals cannot be made: whipped cream")
     rc, out, _ = run_cli(capsys, *args)
     row = next(x for x in out.splitlines() if x.startswith("ilp "))
     shown = row.split("  no  ", 1)[1].strip()
-    assert shown.endswith("in…") and len(shown) <= WHY_WIDTH and why.startswith(shown[:-1])
+    assert shown.endswith(" on…") and len(shown) <= WHY_WIDTH and why.startswith(shown[:-1])
     assert out.rstrip("\n").endswith(f"(why_not cut at {WHY_WIDTH} characters: --csv and --json have it whole)")

@@ -134,7 +134,8 @@ class AmbiguousGoalError(FoonError):
 
     def __init__(self, label: str, candidates: list[str], in_goal_file: bool = False, goals_note: str = "",
                  narrowing: tuple[str, ...] = ("--state", "--container"), differ: str = "",
-                 sources: list[str] | None = None, by_ingredients: bool = False):
+                 sources: list[str] | None = None, by_ingredients: bool = False, aside: str = "",
+                 n_left: int = 0):
         # narrowing: the options that can tell the candidates apart (goals.separating); none of
         # them: ``differ`` says what does, and the hint points to a goals file holding the object;
         # both: the options tell only some apart, and ``differ`` says what the others differ in
@@ -142,6 +143,7 @@ class AmbiguousGoalError(FoonError):
         shown = "\n  ".join(lines[:20])
         more = f"\n  ... and {len(candidates) - 20} more" if len(candidates) > 20 else ""
         one = "object" if len(candidates) == 1 else "objects"
+        named = len(candidates) + n_left        # n_left more are said after the list (aside)
         opts = "/".join(narrowing) + (f" (it cannot tell apart those that differ only in {differ})"
                                       if narrowing and differ else "")
         alike = (f": they differ only in {differ or 'their state lines'}, which --state/--container cannot "
@@ -151,15 +153,16 @@ class AmbiguousGoalError(FoonError):
             what = f"goal label {label!r}: the goal file holds {len(candidates)} {one} with it" + (
                 f"; add {opts}" if narrowing else f"{alike}; keep only the one you mean in the goal file")
         elif goals_note:       # a goals file is already given and does not settle it: only narrowing helps
-            what = f"goal label {label!r} names {len(candidates)} {one} of the FOON ({goals_note})" + (
+            what = f"goal label {label!r} names {named} {one} of the FOON ({goals_note})" + (
                 f"; pick one with {opts}" if narrowing else f"{alike}; add the one you mean to the goals file {exact}")
         elif narrowing:
-            what = (f"goal label {label!r} names {len(candidates)} {one}; pick one with --goals FILE (a goal_nodes.json "
+            what = (f"goal label {label!r} names {named} {one}; pick one with --goals FILE (a goal_nodes.json "
                     f"or goal_nodes.txt) or add {opts}")
         else:
-            what = (f"goal label {label!r} names {len(candidates)} {one}{alike}; pick one with --goals FILE holding "
+            what = (f"goal label {label!r} names {named} {one}{alike}; pick one with --goals FILE holding "
                     f"it {exact}")
         if by_ingredients:      # some differ in which ingredients they hold: a pattern picks by them
             what += "; retrieve and compare also pick by ingredients: --with ING, --without ING"
-        super().__init__(f"{what}:\n  {shown}{more}")
+        # aside: the objects of the label left out of the list, and why ("no unit makes them: ...")
+        super().__init__(f"{what}:\n  {shown}{more}" + (f"\n  (not listed, as {aside})" if aside else ""))
         self.candidates = candidates

@@ -98,8 +98,14 @@ def resolve_goal(foon: Foon, label: str, goals: list[ObjectNode] | None = None,
         shown = marked or (made if len(made) > 1 else hits)
         note = "" if goals is None else ("the goals file has none with these states/container"
                                          if any(g.label == label for g in goals) else "the goals file has none with it")
+        # objects no unit makes are said, not listed, so that a narrowing that still matches one
+        # of them is no surprise (a subgraph's goal marks are the dishes: the rest go unsaid)
+        left = [] if marked else [h.describe() for h in hits if h not in shown]
+        aside = ("no unit makes them: " + "; ".join(left[:3])
+                 + (f" and {len(left) - 3} more" if len(left) > 3 else "")) if left else ""
         raise AmbiguousGoalError(label, [h.describe() for h in shown], goals_note=note, **separating(shown),
-                                 sources=[foon.goal_files.get(h, "") for h in shown])
+                                 sources=[foon.goal_files.get(h, "") for h in shown], aside=aside,
+                                 n_left=len(left))
     return hits[0]
 
 

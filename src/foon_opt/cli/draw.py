@@ -115,6 +115,8 @@ def _result_graph(res, ctx, args):
     from ..present.render import result_graph
 
     rates, who = step_rates(res, ctx)
+    if who is None and ctx.profile.uniform:
+        rates = None            # the robot does every step at rate 1: no rate is drawn
     return result_graph(res, ctx, rankdir=args.rankdir or "TB", layout=args.layout, rates=rates, notes=who)
 
 

@@ -219,6 +219,8 @@ def shortfall(results, k: int) -> str:
     >>> from types import SimpleNamespace as Listed
     >>> shortfall([Listed(status=Status.OPTIMAL), Listed(status=Status.TIME_LIMIT)], 3)
     ' (the time limit ended the list after 2)'
+    >>> shortfall([Listed(status=Status.OPTIMAL)], 3)
+    ' (only 1 exists: no other minimal tree makes the goal)'
     """
     trees = sum(r.status.has_tree for r in results)
     if len(results) >= k or not results:
@@ -228,7 +230,7 @@ def shortfall(results, k: int) -> str:
         return " (none: the goal is unreachable)"
     if all(r.status is Status.OPTIMAL for r in results):
         # k_best stopped on the solver's infeasibility proof: no other minimal tree exists
-        return f" (only {trees} exist: no other minimal tree makes the goal)"
+        return f" (only {trees} {'exists' if trees == 1 else 'exist'}: no other minimal tree makes the goal)"
     if last in (Status.TIME_LIMIT, Status.TIME_LIMIT_NO_TREE):
         return f" (the time limit ended the list after {trees})"
     return f" ({last.value} ended the list after {trees})"

@@ -103,9 +103,10 @@ class LineValues:
         # label, flag, goal: the most any dialect's O line holds (the official one's); a further
         # field would otherwise vanish unsaid (the FOON programs split on TAB and ignore it too)
         extra = [f for f in fields[3:] if f]
-        if extra and warning is None:
-            warning = (f"{path}:{no}: field {fields.index(extra[0], 3) + 2} {extra[0][:40]!r} of the O line "
-                       "ignored; an O line is O<TAB>label<TAB>flag[<TAB>goal]")
+        if extra:
+            beyond = (f"field {fields.index(extra[0], 3) + 2} {extra[0][:40]!r} of the O line ignored; an O line "
+                      "is O<TAB>label<TAB>flag[<TAB>goal]")
+            warning = f"{path}:{no}: {beyond}" if warning is None else f"{warning}; and {beyond}"
         return (fields[0].lower(), int(tag_id) if tag_id else None, moving, mark), warning
 
     def motion_value(self, fields: list[str], tag_id: str, no: int) -> tuple[tuple, str | None]:

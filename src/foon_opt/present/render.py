@@ -348,7 +348,8 @@ def tree_graph(units: Sequence[FunctionalUnit], goal: ObjectNode | None = None,
                    highlight=highlight, caption="", rankdir=rankdir, available=available, sequential=numbered,
                    notes=notes, rules=rules)
     g.layout, g.goal_title = layout, goal.label if goal is not None else ""
-    legend = LEGEND
+    # no rates (no robot profile): a motion carries its step alone
+    legend = LEGEND if rates is not None else LEGEND.replace("(step, success rate)", "(step)")
     if goal is None and numbered and units:
         # no goal named (a course tree file marks none): the last step's outputs are the tree's
         # end, not by-products of a goal the picture does not know
@@ -390,9 +391,9 @@ def available_objects(units: Iterable[FunctionalUnit], kitchen: Iterable[ObjectN
 
 def result_graph(res, ctx, title: str | None = None, rankdir: str = "TB", layout: str = "auto",
                  rates: Sequence[float] | None = None, notes: Sequence[str | None] | None = None) -> Graph:
-    """The picture of a retrieval result: rates from ``ctx`` (or ``rates``, one per step), a
-    default title, who does each step (``notes``), and, when the tree cannot run, the
-    validator's problems (re-judged on the units in the order drawn).
+    """The picture of a retrieval result: rates from ``ctx`` (none with a uniform profile) or
+    ``rates`` (one per step), a default title, who does each step (``notes``), and, when the
+    tree cannot run, the validator's problems (re-judged on the units in the order drawn).
 
     >>> from foon_opt.retrieval.examples import tiny_context
     >>> from foon_opt.retrieval import retrieve
@@ -411,7 +412,10 @@ def result_graph(res, ctx, title: str | None = None, rankdir: str = "TB", layout
         if notes and "human" in notes:
             title += f"; {counted(list(notes).count('human'), 'step')} by the human"
     report = None if res.valid else validate(res.units, ctx.kitchen, res.goal, res.semantics, ctx.utensils)
-    rates = [ctx.rates[u] for u in res.unit_ids] if rates is None else list(rates)
+    if rates is None:       # no profile: every rate is 1, and none is drawn (as render --tree does)
+        rates = None if ctx.profile.uniform else [ctx.rates[u] for u in res.unit_ids]
+    else:
+        rates = list(rates)
     return tree_graph(res.units, goal=res.goal, rates=rates, title=title, rankdir=rankdir,
                       available=available_objects(res.units, ctx.kitchen, ctx.semantics, ctx.utensils),
                       report=report, layout=layout, notes=notes, rules=ctx.rules)

@@ -242,9 +242,9 @@ def _blocked(ctx: Context, ids: list[int], blocked: list[int], method: str, seco
     for g in blocked:
         _, why = unreachable_message(ctx, g)
         parts.append(f"{ctx.foon.objects[g].describe()}: {why}")
-    message = (f"proved: no tree makes every goal; {len(blocked)} of the {len(ids)} goals cannot be made "
-               "(forward reachability from the kitchen; foon-opt menu chooses among the dishes that can be "
-               "made). " + " ".join(parts))
+    # the goals that cannot be made come first: a table cuts a long message (compare's why_not)
+    message = (f"proved: no tree makes every goal; {len(blocked)} of the {len(ids)} goals cannot be made: "
+               + " ".join(parts) + " (foon-opt menu chooses among the dishes that can be made)")
     blockers = sorted({b for g in blocked for b in unreachable_message(ctx, g)[0]})
     res = meal_finish(ctx, method, ids, Status.UNREACHABLE, [], seconds, {"goals": len(ids)}, message, **extra)
     res.blockers = [ctx.foon.objects[b] for b in blockers]
