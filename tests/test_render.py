@@ -468,10 +468,30 @@ def test_all_goals_batches_name_each_goal_without_a_tree_that_runs(capsys, tmp_p
                            "--format", "official", "-o", f"{tmp_path / 'ilp'}/", "--json", "-q")
     failed = json.loads(out)["failed"]
     assert rc == 1 and [(f["file"], f["status"]) for f in failed] == [("whipped_cream", "unreachable")]
-    assert "retrieve --goal 'whipped cream' says more" in failed[0]["why"]
+    assert failed[0]["why"].startswith("proved: no task tree exists (forward reachability from the kitchen). ")
     pytest.importorskip("graphviz")
     rc, out, err = run_cli(capsys, "render", "--data", d, "--goals", picked, "--all-goals", "--method", "h1",
                            "-o", f"{tmp_path / 'pics'}/", "-q")
     assert rc == 1 and [line.split(":")[0] for line in out.splitlines()] == \
         ["whipped_cream.svg  cannot_run", "macaroni.svg  cannot_run"]
     assert out.splitlines()[1].endswith("(drawn all the same)") and (tmp_path / "pics" / "macaroni.svg").is_file()
+
+
+def test_rates_are_drawn_unless_every_rate_is_one(capsys, tmp_path):
+    """No profile: a motion carries its step alone, and the legend says so; a profile of a default
+    rate alone (every step 0.7) still draws its rates."""
+    from conftest import run_cli
+
+    star = tmp_path / "star.txt"
+    star.write_text("*\t0.7\n")
+    models = Path(__file__).resolve().parents[1] / "models"
+    for profile, rate, legend in ((["--profile", star], "0.70", "(step, success rate)"), ([], None, "(step)")):
+        out = tmp_path / "tea.dot"
+        foon = ["--foon", models / "foon.txt", "--kitchen", models / "kitchen.json", "--goals", models / "goals.json"] \
+            if not profile else []
+        rc, _, err = run_cli(capsys, "render", *(foon or ["--data", models]), "--goal", "tea cup", "--method", "ilp",
+                             *profile, "-o", out)
+        text = out.read_text()
+        assert rc == 0 and f"red: motion {legend}" in text, err
+        rates = re.findall(r'color="#333333">([0-9.]+)</font>', text)       # a motion node's rate line
+        assert (rates == [rate] * 9) if rate else rates == []

@@ -275,3 +275,23 @@ def test_repeats_are_found_whatever_the_listing_order_and_only_among_equal_units
     assert [r.units for r in rep.remarks if r.kind.value == "repeated"] == [(0, 2)]
     ids = {x: 0, w: 1, y: 2, z: 3}
     assert first_listings(units, [[ids[o] for o in u.outputs] for u in units]) == [0, 1, 0, 3]
+
+
+def test_a_repeat_whose_first_listing_ran_still_says_why_it_cannot_run():
+    """Under the official identity two equal units may need different inputs (the set of salt's
+    relation lines is the same, its container, the last [x], is not; a paired utensil reads the
+    container): the first listing runs, the repeat does not, and it must say why (it was left
+    without a reason, as a copy of a listing that had run)."""
+    from foon_opt.identity import StateLine as L
+    from foon_opt.model import ObjectNode as O
+
+    bowl = O("bowl", (L("contains", "{", ("salt",)),), identity="official")
+    salt1 = O("salt", (L("from", "[", "shaker"), L("in", "[", "bowl")), identity="official")
+    salt2 = O("salt", (L("in", "[", "bowl"), L("from", "[", "shaker")), identity="official")
+    pot = O("pot", (L("contains", "{", ("salt",)),), identity="official")
+    first, again = U((bowl, salt1), "pour", (pot,)), U((bowl, salt2), "pour", (pot,))
+    assert first == again and salt1.container != salt2.container
+    for tree, late in (([first, again], 2), ([again, first], 1)):
+        rep = validate(tree, [salt1], pot, "course", frozenset({"bowl"}))
+        assert not rep.valid and [p.kind.value for p in rep.problems] == ["missing"], rep.problems
+        assert rep.problems[0].message.startswith(f"unit {late} (pour) needs bowl (contains salt)")

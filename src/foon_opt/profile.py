@@ -70,6 +70,15 @@ class Profile:
         """Every unit has the same rate (no rates were given): reliabilities say nothing."""
         return not self.rates and not self.overrides
 
+    @property
+    def all_one(self) -> bool:
+        """Every rate is 1 (no profile, or a default of 1 alone): a picture draws no rates.
+
+        >>> Profile({}, {}, 0.7).all_one, uniform_profile().all_one
+        (False, True)
+        """
+        return self.uniform and self.fallback == 1.0
+
     def __repr__(self) -> str:
         return (f"<Profile {self.source}: {len(self.rates)} motions, {len(self.overrides)} overrides"
                 + (f", default {self.default:g}" if self.default is not None else "") + ">")

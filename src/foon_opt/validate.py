@@ -130,11 +130,14 @@ def judge(units: Sequence[FunctionalUnit], needs: Sequence[Sequence[int]], outpu
             for o in outputs[i]:
                 made_by.setdefault(o, []).append(i)
         waits: dict[int, list[int]] = {}
+        first_pending: dict[int, int] = {}
         for i in pending:
-            # a listing of a unit again fails as its first listing does (it needs the same, so
-            # that one is pending too): it waits as that one does, but its problems are said
-            # once, at the first (the remarks name the repeats)
-            copy = listed[i] != i
+            # a listing of a unit again fails as its first pending listing does: it waits as that
+            # one does, but its problems are said once, at the first (the remarks name the
+            # repeats). Not the first listing: equal units may need other inputs (the official
+            # identity compares a set of relation lines, a paired utensil reads the last [x]),
+            # so that one may have run
+            copy = first_pending.setdefault(listed[i], i) != i
             for o in dict.fromkeys(needs[i]):
                 if ready(o):
                     continue

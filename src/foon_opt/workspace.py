@@ -379,7 +379,7 @@ class Workspace:
             report = validate(units, ctx.kitchen, goal_obj, ctx.semantics, ctx.utensils, foon=ctx.foon)
             if report.valid:
                 units, report = [units[i] for i in report.order], None
-        rates = None if self.profile.uniform else [self.profile.rate(u) for u in units]
+        rates = None if self.profile.all_one else [self.profile.rate(u) for u in units]
         return tree_graph(units, goal=goal_obj, rates=rates, title=title, rankdir=rankdir, notes=notes,
                           available=available_objects(units, ctx.kitchen, ctx.semantics, ctx.utensils), report=report,
                           layout=layout, rules=ctx.rules)

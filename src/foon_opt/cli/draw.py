@@ -9,7 +9,7 @@ from ..errors import InputError
 from ..planning.status import Status
 from ..io.files import make_folder
 from ..present.layout import LAYOUTS, RANKDIRS
-from ..wording import counted
+from ..wording import WHY_WIDTH, counted, cut
 from .asked import retrieve_one, step_rates
 from .common import (
     EXIT_NO_GRAPHVIZ,
@@ -115,7 +115,7 @@ def _result_graph(res, ctx, args):
     from ..present.render import result_graph
 
     rates, who = step_rates(res, ctx)
-    if who is None and ctx.profile.uniform:
+    if who is None and ctx.profile.all_one:
         rates = None            # the robot does every step at rate 1: no rate is drawn
     return result_graph(res, ctx, rankdir=args.rankdir or "TB", layout=args.layout, rates=rates, notes=who)
 
@@ -191,7 +191,7 @@ def _failure(name: str, res, done: str = "written") -> list[dict]:
     if res.status is Status.CANNOT_RUN:
         why = f"{res.validity[res.semantics.value].reason} ({done} all the same)"
     else:
-        why = res.message.split(". ")[0] + f" (foon-opt retrieve --goal {res.goal.label!r} says more)"
+        why = res.message     # the proof, with what blocks the goal (the text line cuts it)
     return [{"file": name, "goal": res.goal.describe(), "status": res.status.value, "why": why}]
 
 
@@ -199,7 +199,7 @@ def _say_failures(failed: list[dict], as_json: bool) -> None:
     """The goals without a tree that runs, on stdout: they are the batch's result (exit 1)."""
     if not as_json:
         for f in failed:
-            print(f"{f['file']}  {f['status']}: {f['why']}")
+            print(f"{f['file']}  {f['status']}: {cut(f['why'], WHY_WIDTH)}")
 
 
 def _render_tree(args, console: Console) -> int:
@@ -227,7 +227,7 @@ def _render_tree(args, console: Console) -> int:
         else:
             note = "drawn in file order"
             console.note(f"warning: the tree cannot run under {args.semantics}: {rep.reason}")
-    rates = None if ws.profile.uniform else [ws.profile.rate(u) for u in units]
+    rates = None if ws.profile.all_one else [ws.profile.rate(u) for u in units]
     title = f"{Path(args.tree).name}: {counted(len(units), 'unit')}" + (f" ({note})" if note else "")
     g = tree_graph(units, goal=goal, rates=rates, title=title, rankdir=args.rankdir or "TB",
                    available=available_objects(units, ws.kitchen, args.semantics, ws.utensils), report=rep,
@@ -254,7 +254,7 @@ def _render_around(args, console: Console) -> int:
     if not objs:
         raise UnknownGoalError(label, [foon.objects[i].describe() for i in ids],
                                "No object with that label has those states/container")
-    rates = None if ws.profile.uniform else [ws.profile.rate(u) for u in foon.units]
+    rates = None if ws.profile.all_one else [ws.profile.rate(u) for u in foon.units]
     g, hood = neighbourhood_graph(foon, [foon.object_id[o] for o in objs], args.levels, rates,
                                   args.max_units, args.rankdir, args.layout)
     if hood.truncated:

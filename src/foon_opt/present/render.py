@@ -413,7 +413,7 @@ def result_graph(res, ctx, title: str | None = None, rankdir: str = "TB", layout
             title += f"; {counted(list(notes).count('human'), 'step')} by the human"
     report = None if res.valid else validate(res.units, ctx.kitchen, res.goal, res.semantics, ctx.utensils)
     if rates is None:       # no profile: every rate is 1, and none is drawn (as render --tree does)
-        rates = None if ctx.profile.uniform else [ctx.rates[u] for u in res.unit_ids]
+        rates = None if ctx.profile.all_one else [ctx.rates[u] for u in res.unit_ids]
     else:
         rates = list(rates)
     return tree_graph(res.units, goal=res.goal, rates=rates, title=title, rankdir=rankdir,
