@@ -6,8 +6,8 @@ import sys
 from pathlib import Path
 
 from ..errors import InputError
-from ..planning.status import Status
 from ..io.files import make_folder
+from ..planning.status import Status
 from ..present.layout import LAYOUTS, RANKDIRS
 from ..wording import WHY_WIDTH, counted, cut
 from .asked import retrieve_one, step_rates
@@ -172,7 +172,7 @@ def _render_all(args, console: Console) -> int:
                 console.error(outcome.message)
                 return EXIT_NO_GRAPHVIZ
     console.note(f"wrote {counted(sum(s.has_tree for s in statuses), 'picture')} to {out}")
-    _say_failures(failed, False)       # render --all-goals writes no JSON report
+    _say_failures(failed)       # (render --all-goals writes no JSON report)
     return worst_exit(statuses)
 
 
@@ -195,11 +195,10 @@ def _failure(name: str, res, done: str = "written") -> list[dict]:
     return [{"file": name, "goal": res.goal.describe(), "status": res.status.value, "why": why}]
 
 
-def _say_failures(failed: list[dict], as_json: bool) -> None:
+def _say_failures(failed: list[dict]) -> None:
     """The goals without a tree that runs, on stdout: they are the batch's result (exit 1)."""
-    if not as_json:
-        for f in failed:
-            print(f"{f['file']}  {f['status']}: {cut(f['why'], WHY_WIDTH)}")
+    for f in failed:
+        print(f"{f['file']}  {f['status']}: {cut(f['why'], WHY_WIDTH)}")
 
 
 def _render_tree(args, console: Console) -> int:
@@ -308,7 +307,7 @@ def cmd_export(args, console: Console) -> int:
         if args.json:
             dump({"format": args.to, "written": [str(w) for w in written], "failed": failed})
         else:
-            _say_failures(failed, False)
+            _say_failures(failed)
         return worst_exit(statuses)
     goal = ws.goal_id(args.goal, args.state, args.container) if args.goal else None
     unit_ids = None

@@ -348,7 +348,7 @@ def tree_graph(units: Sequence[FunctionalUnit], goal: ObjectNode | None = None,
                    highlight=highlight, caption="", rankdir=rankdir, available=available, sequential=numbered,
                    notes=notes, rules=rules)
     g.layout, g.goal_title = layout, goal.label if goal is not None else ""
-    # no rates (no robot profile): a motion carries its step alone
+    # no rates (every rate is 1: no robot profile): a motion carries its step alone
     legend = LEGEND if rates is not None else LEGEND.replace("(step, success rate)", "(step)")
     if goal is None and numbered and units:
         # no goal named (a course tree file marks none): the last step's outputs are the tree's
@@ -391,7 +391,7 @@ def available_objects(units: Iterable[FunctionalUnit], kitchen: Iterable[ObjectN
 
 def result_graph(res, ctx, title: str | None = None, rankdir: str = "TB", layout: str = "auto",
                  rates: Sequence[float] | None = None, notes: Sequence[str | None] | None = None) -> Graph:
-    """The picture of a retrieval result: rates from ``ctx`` (none with a uniform profile) or
+    """The picture of a retrieval result: rates from ``ctx`` (none when every rate is 1) or
     ``rates`` (one per step), a default title, who does each step (``notes``), and, when the
     tree cannot run, the validator's problems (re-judged on the units in the order drawn).
 
@@ -412,7 +412,7 @@ def result_graph(res, ctx, title: str | None = None, rankdir: str = "TB", layout
         if notes and "human" in notes:
             title += f"; {counted(list(notes).count('human'), 'step')} by the human"
     report = None if res.valid else validate(res.units, ctx.kitchen, res.goal, res.semantics, ctx.utensils)
-    if rates is None:       # no profile: every rate is 1, and none is drawn (as render --tree does)
+    if rates is None:       # every rate is 1 (no profile): none is drawn, as render --tree does
         rates = None if ctx.profile.all_one else [ctx.rates[u] for u in res.unit_ids]
     else:
         rates = list(rates)
