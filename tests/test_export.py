@@ -311,3 +311,32 @@ def test_export_of_a_tree_that_cannot_run_exits_1(capsys):
     rc, out, _ = run_cli(capsys, "export", "--data", d, "--goal", "macaroni", "--method", "ilp", "--format", "official",
                          "-q")
     assert rc == 0 and out.count("\nM") == 5
+
+
+def test_a_whole_foon_export_gives_back_its_source_urls(capsys, tmp_path, monkeypatch):
+    """foon-111's files name their videos on '# Source:' lines, which the official loader reads as
+    its source list: a whole-FOON export writes them back (official text: the lines; FOON_API JSON:
+    'source', which held local file paths before), each once, from a parse and from the cache
+    alike; they read back the same; a tree claims none."""
+    from conftest import need_shared
+
+    d = need_shared("foon", "foon-111")
+    urls = list(dict.fromkeys(re.findall(r"^#\s*Source:\s*(\S.*?)\s*$", "".join(
+        p.read_text(encoding="utf-8", errors="replace") for p in sorted(d.glob("*.txt"))), re.M)))
+    assert len(urls) > 50
+    monkeypatch.setenv("FOON_OPT_CACHE_DIR", str(tmp_path / "cache"))
+    texts = []
+    for i in range(2):                      # the second read is the cache's
+        out = tmp_path / f"f{i}.txt"
+        rc, _, err = run(capsys, "export", "--data", d, "--format", "official", "-o", out)
+        texts.append(out.read_text())
+        assert rc == 0, err
+    assert texts[0] == texts[1] and re.findall(r"^# Source:\t(.*)$", texts[0], re.M) == urls
+    assert any((tmp_path / "cache").rglob("*"))           # the second export did read a cache entry
+    rc, _, _ = run(capsys, "export", "--data", d, "--format", "foon-json", "-o", tmp_path / "f.json")
+    assert rc == 0 and json.loads((tmp_path / "f.json").read_text())["source"] == urls
+    rc, _, _ = run(capsys, "export", "--foon", tmp_path / "f.json", "--format", "official", "-o", tmp_path / "b.txt")
+    assert rc == 0 and re.findall(r"^# Source:\t(.*)$", (tmp_path / "b.txt").read_text(), re.M) == urls
+    rc, _, _ = run(capsys, "export", "--data", d, "--goal", "whipped cream", "--method", "ilp", "--format", "official",
+                   "-o", tmp_path / "tree.txt")
+    assert rc == 0 and "# Source" not in (tmp_path / "tree.txt").read_text()

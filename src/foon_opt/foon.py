@@ -103,6 +103,9 @@ class Foon:
     dialects: tuple[str, ...] = ()
     goals: list[ObjectNode] = field(default_factory=list)        # goal-marked objects, first mark first
     goal_files: dict[ObjectNode, str] = field(default_factory=dict)  # the file that marks each goal
+    #: the files' ``# Source:`` URLs, each once (written back by a whole-FOON export); a plain
+    #: default, so that a FOON built without __init__ (DeferredFoon) has it too
+    source_urls: tuple[str, ...] = ()
     _cache: dict = field(default_factory=dict, repr=False, compare=False)
 
     @classmethod
@@ -240,6 +243,7 @@ class Foon:
                                 dialects=[d for f in foons for d in f.dialects],
                                 goals=[g for f in foons for g in f.goals], goal_files=files)
         merged.duplicates_dropped += sum(f.duplicates_dropped for f in foons)
+        merged.source_urls = tuple(dict.fromkeys(u for f in foons for u in f.source_urls))
         return merged
 
     def __repr__(self) -> str:
@@ -443,4 +447,4 @@ class DeferredFoon(Foon):
     def __reduce__(self):
         return (Foon, (self.units, self.objects, self.object_id, self.unit_inputs, self.unit_outputs,
                        self.producers, self.consumers, self.duplicates_dropped, self.sources, self.identity,
-                       self.dialects, self.goals, self.goal_files))
+                       self.dialects, self.goals, self.goal_files, self.source_urls))

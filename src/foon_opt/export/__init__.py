@@ -69,9 +69,12 @@ def export_texts(fmt: str, foon: Foon, unit_ids: Sequence[int] | None = None, ct
             # a tree marks its own goal and no other recipe's, as retrieve's tree files do, so that
             # validate FILE picks the same object
             units = mark_goals(units, [foon.objects[goal]])
-        return {"": (who_header(who, units) if who else "") + format_official(units)}
+        # the whole FOON gives back the files' sources (their video URLs), as the official loader
+        # reads them; a tree or a part does not claim them
+        sources = [f"# Source:\t{u}" for u in foon.source_urls] if unit_ids is None else None
+        return {"": (who_header(who, units) if who else "") + format_official(units, sources)}
     if fmt == "foon-json":
-        return {"": format_foon_api_json(units, foon.sources if unit_ids is None else ())}
+        return {"": format_foon_api_json(units, foon.source_urls if unit_ids is None else ())}
     if fmt == "graphml":
         return {"": format_graphml(foon, unit_ids, ctx, goal, who)}
     if fmt == "pddl":

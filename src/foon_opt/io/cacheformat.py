@@ -22,7 +22,7 @@ from .textlines import no_gc
 __all__ = ["CACHE_VERSION", "dump_foon", "load_foon", "rows_of"]
 
 #: Bumped whenever the layout of an entry changes (entries of another version are not read).
-CACHE_VERSION = 2
+CACHE_VERSION = 3          # 3: the files' source URLs
 
 
 # -- the entry: a Foon as numpy arrays and JSON -------------------------------------------------
@@ -126,6 +126,7 @@ def dump_foon(foon: Foon, warnings: Sequence[str]) -> bytes | None:
     head = json.dumps({"version": CACHE_VERSION, "identity": ident, "strings": list(strings), "spans": spans,
                        "dtype": dtype,
                        "dropped": foon.duplicates_dropped, "sources": list(foon.sources),
+                       "source_urls": list(foon.source_urls),
                        "dialects": list(foon.dialects), "warnings": list(warnings),
                        "blob_crc32": zlib.crc32(blob)}, separators=(",", ":")).encode()
     pad = -(len(_MAGIC) + 16 + len(head)) % 8
@@ -216,7 +217,10 @@ def _decode(data: bytes) -> tuple[Foon, list[str]]:
     objects = arr["objects"]
     _check(bool(np.array_equal(arr["node_obj"][objects], np.arange(no))), "objects")
     dropped, sources, dialects, warnings = head["dropped"], head["sources"], head["dialects"], head["warnings"]
-    _check(type(dropped) is int and all(type(x) is str for x in (*sources, *dialects, *warnings)), "annotations")
+    urls = head["source_urls"]
+    _check(type(dropped) is int and type(urls) is list and all(type(x) is str for x in (*sources, *urls, *dialects,
+                                                                                   *warnings)),
+           "annotations")
     # the FOON's integer structure, from the units' own objects (node -> object id), in numpy;
     # its lists of tuples are made on first use (most uses need two of the four, or none)
     sides = {}
@@ -244,6 +248,7 @@ def _decode(data: bytes) -> tuple[Foon, list[str]]:
     foon = DeferredFoon.made(build, ident, Later(nu, lambda: rows("in")), Later(nu, lambda: rows("out")),
                              Later(no, lambda: by_object("out")), Later(no, lambda: by_object("in")),
                              dropped, list(sources), tuple(dialects))
+    foon.source_urls = tuple(urls)
     return foon, list(warnings)
 
 

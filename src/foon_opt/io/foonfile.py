@@ -25,6 +25,7 @@ from .jsonwrite import format_foon_api_json
 from .text import WHAT as TEXT_WHAT
 from .text import ParsedFoon, ReadFoon, format_course, format_official, parse_lines
 from .textlines import no_gc
+from .textwrite import header_sources
 
 FORMATS = ("auto", "course", "official", "fig3", "json")
 
@@ -104,6 +105,7 @@ def read_foon(paths: str | Path | Iterable[str | Path], fmt: str = "auto",
     with no_gc():
         parsed = [_parse(f, fmt, identity, quirks) for f in files]
         foon = _merge(files, parsed, identity, warn)
+    foon.source_urls = _source_urls(parsed)
     return foon
 
 
@@ -139,8 +141,14 @@ def _read_cached(files: list[Path], fmt: str, identity: str | None, quirks: bool
 
         parsed = [_parse(f, fmt, identity, quirks, t) for f, t in zip(files, texts)]
         foon = _merge(files, parsed, identity, keep)
+        foon.source_urls = _source_urls(parsed)
     store(key, foon, said, warn)
     return foon
+
+
+def _source_urls(parsed: list[ParsedFoon]) -> tuple[str, ...]:
+    """The files' ``# Source:`` URLs, each once, in file order."""
+    return tuple(dict.fromkeys(u for pf in parsed for u in header_sources(pf.header)))
 
 
 def _merge(files: list[Path], parsed: list[ParsedFoon], identity: str | None, warn: Callable[[str], None]) -> Foon:

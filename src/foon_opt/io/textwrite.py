@@ -15,6 +15,19 @@ from .writable import TextChecker, check_header
 DEFAULT_IDENTITY = {"course": "course", "official": "official", "fig3": "official"}
 #: ``# Identity:<TAB>rule``: written when the objects compare under another rule than the dialect's.
 IDENTITY_LINE = re.compile(r"^# Identity:\t(course|official)\s*$")
+SOURCE_LINE = re.compile(r"^#\s*Source:\s*(\S.*?)\s*$")
+
+
+def header_sources(header) -> list[str]:
+    """The sources (video URLs) that a file's ``# Source:<TAB>url`` header lines name, as the
+    official loader reads them (FOON_API JSON's ``source`` list reads as such lines).
+
+    >>> header_sources(["# Source:\\thttp://a.mp4\\r", "# Date created:\\t01.01.2020"])
+    ['http://a.mp4']
+    """
+    return [m.group(1) for m in map(SOURCE_LINE.match, header) if m]
+
+
 #: What a tree file of no units says it is (the goal is at hand): without it such a file would
 #: read as one that holds no units by mistake. The text formats write it as :data:`EMPTY_TREE_LINE`,
 #: the JSON layout as its ``"tree"`` field; a reader takes a file of no units only with it.
