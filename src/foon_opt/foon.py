@@ -103,9 +103,7 @@ class Foon:
     dialects: tuple[str, ...] = ()
     goals: list[ObjectNode] = field(default_factory=list)        # goal-marked objects, first mark first
     goal_files: dict[ObjectNode, str] = field(default_factory=dict)  # the file that marks each goal
-    #: the files' ``# Source:`` URLs, each once (written back by a whole-FOON export); a plain
-    #: default, so that a FOON built without __init__ (DeferredFoon) has it too
-    source_urls: tuple[str, ...] = ()
+    source_urls: tuple[str, ...] = ()   # the files' "# Source:" URLs (a plain default: DeferredFoon has it)
     _cache: dict = field(default_factory=dict, repr=False, compare=False)
 
     @classmethod
