@@ -179,8 +179,11 @@ def _render_all(args, console: Console) -> int:
 def _warn_if_cannot_run(res, console: Console) -> None:
     """A tree that cannot run is drawn or exported all the same (exit 1): say why."""
     if not res.valid:
-        console.note(f"warning: the tree cannot run under {res.semantics.value}: "
-                     f"{res.validity[res.semantics.value].reason}")
+        _warn_cannot_run(res.semantics.value, res.validity[res.semantics.value].reason, console)
+
+
+def _warn_cannot_run(semantics: str, reason: str, console: Console) -> None:
+    console.note(f"warning: the tree cannot run under {semantics}: {reason}")
 
 
 def _failure(name: str, res, done: str = "written") -> list[dict]:
@@ -225,7 +228,7 @@ def _render_tree(args, console: Console) -> int:
             rep = None
         else:
             note = "drawn in file order"
-            console.note(f"warning: the tree cannot run under {args.semantics}: {rep.reason}")
+            _warn_cannot_run(args.semantics, rep.reason, console)
     rates = None if ws.profile.all_one else [ws.profile.rate(u) for u in units]
     title = f"{Path(args.tree).name}: {counted(len(units), 'unit')}" + (f" ({note})" if note else "")
     g = tree_graph(units, goal=goal, rates=rates, title=title, rankdir=args.rankdir or "TB",

@@ -105,7 +105,6 @@ def read_foon(paths: str | Path | Iterable[str | Path], fmt: str = "auto",
     with no_gc():
         parsed = [_parse(f, fmt, identity, quirks) for f in files]
         foon = _merge(files, parsed, identity, warn)
-    foon.source_urls = _source_urls(parsed)
     return foon
 
 
@@ -141,14 +140,8 @@ def _read_cached(files: list[Path], fmt: str, identity: str | None, quirks: bool
 
         parsed = [_parse(f, fmt, identity, quirks, t) for f, t in zip(files, texts)]
         foon = _merge(files, parsed, identity, keep)
-        foon.source_urls = _source_urls(parsed)
     store(key, foon, said, warn)
     return foon
-
-
-def _source_urls(parsed: list[ParsedFoon]) -> tuple[str, ...]:
-    """The files' ``# Source:`` URLs, each once, in file order."""
-    return tuple(dict.fromkeys(u for pf in parsed for u in header_sources(pf.header)))
 
 
 def _merge(files: list[Path], parsed: list[ParsedFoon], identity: str | None, warn: Callable[[str], None]) -> Foon:
@@ -174,12 +167,16 @@ def _merge(files: list[Path], parsed: list[ParsedFoon], identity: str | None, wa
                   goal_files=goal_files)
     if len(parsed) == 1 and isinstance(parsed[0], ReadFoon) and parsed[0].identity == rule:
         t = parsed[0].tables            # one text file: its objects and units made on first use
-        return Foon.from_ids([m[0] for m in t.motions], t.unit_inputs, t.unit_outputs, len(t.obj_node), t.build,
+        foon = Foon.from_ids([m[0] for m in t.motions], t.unit_inputs, t.unit_outputs, len(t.obj_node), t.build,
                              [str(f) for f in files], build_objects=t.build_objects,
                              build_units=t.some_units, **common)
-    if all(pf.numbered is not None and pf.identity == rule for pf in parsed):
-        return Foon.from_numbered([(pf.units, *pf.numbered) for pf in parsed], [str(f) for f in files], **common)
-    return Foon.from_units((u for pf in parsed for u in pf.units), [str(f) for f in files], **common)
+    elif all(pf.numbered is not None and pf.identity == rule for pf in parsed):
+        foon = Foon.from_numbered([(pf.units, *pf.numbered) for pf in parsed], [str(f) for f in files], **common)
+    else:
+        foon = Foon.from_units((u for pf in parsed for u in pf.units), [str(f) for f in files], **common)
+    # the files' "# Source:" URLs, each once, in file order (a whole-FOON export writes them back)
+    foon.source_urls = tuple(dict.fromkeys(u for pf in parsed for u in header_sources(pf.header)))
+    return foon
 
 
 def merged_warning(identity: str, native: str, instances, n: int = 3) -> str | None:

@@ -223,7 +223,7 @@ def json_state_hint(item: ObjectNode) -> str | None:
     """
     odd, states, rels = [], [], list(item.relations)
     word = item.ingredient_word or "contains"
-    items = next(([s for s in l.value] for l in reversed(item.lines) if l.kind == INGREDIENTS), [])
+    items = next((list(l.value) for l in reversed(item.lines) if l.kind == INGREDIENTS), [])
     for line in item.lines:
         if line.kind != PLAIN_LINE:
             continue
